@@ -1,0 +1,298 @@
+//! Linear autonomous delay differential equations and their stability.
+//!
+//! The problem is
+//!
+//! ```text
+//! x'(t) = A x(t) + Σ_j b_j s_j(t − τ_j),      s_j(t) = F_j x(t)
+//! ```
+//!
+//! with `b_j` of size n×m_j and `F_j` of size m_j×n. A full delay matrix `B_j` is the case
+//! `b_j = B_j`, `F_j = I`; the drilling model has one delay and a scalar delayed signal
+//! (m = 1, MODEL.md §6.3), for which the semi-discretized map stays of size n + k.
+//!
+//! The module knows nothing about drilling. Three nouns carry it: a [`LinearDde`] (the
+//! problem), a [`Method`] (order and step), and a [`Mapping`] (the discrete map of the
+//! semi-discretization, with its multipliers). [`roots`] refines characteristic roots by
+//! Newton's method.
+
+mod expm;
+pub mod roots;
+pub mod sdm;
+
+pub use expm::expm;
+pub use roots::{refine_root, RootRefinement};
+pub use sdm::{Mapping, Method, Order, Spectrum, StepChoice};
+
+use faer::Mat;
+
+/// Errors of the DDE engine: always about the shape or values of the problem, or a
+/// numerical failure the caller must hear about.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum DdeError {
+    #[error("matrix A must be square and non-empty, got {rows}×{cols}")]
+    NotSquare { rows: usize, cols: usize },
+    #[error("delay term {term}: {what} has size {rows}×{cols}, expected {expected}")]
+    Shape {
+        term: usize,
+        what: &'static str,
+        rows: usize,
+        cols: usize,
+        expected: String,
+    },
+    #[error("{what} has a non-finite entry ({value}) at ({row}, {col})")]
+    NonFinite {
+        what: String,
+        row: usize,
+        col: usize,
+        value: f64,
+    },
+    #[error("delay {term} is τ = {tau}; delays must be finite and > 0")]
+    BadDelay { term: usize, tau: f64 },
+    #[error("the problem has no delay term")]
+    NoDelay,
+    #[error("steps per delay must be at least 1, got {0}")]
+    BadSteps(usize),
+    #[error("step h = {h} is not positive and finite")]
+    BadStep { h: f64 },
+    #[error(
+        "the map has no multiplier within {tol:e} of 1 (nearest: {nearest_re} + {nearest_im}i, \
+         distance {distance:e}); the trivial multiplier expected by the caller is missing"
+    )]
+    TrivialMissing {
+        tol: f64,
+        nearest_re: f64,
+        nearest_im: f64,
+        distance: f64,
+    },
+    #[error("eigenvalue computation did not converge for a {0}×{0} map")]
+    EigenFailed(usize),
+    #[error("map of size {size} exceeds the dense limit {limit}; use fewer steps per delay")]
+    TooLarge { size: usize, limit: usize },
+}
+
+/// One delayed term `b s(t − τ)`, `s = F x`.
+#[derive(Debug, Clone)]
+pub struct DelayTerm {
+    /// τ > 0.
+    pub tau: f64,
+    /// n×m input matrix.
+    pub b: Mat<f64>,
+    /// m×n output matrix selecting the delayed signal.
+    pub f: Mat<f64>,
+}
+
+/// `x' = A x + Σ_j b_j F_j x(t − τ_j)`, validated on construction.
+#[derive(Debug, Clone)]
+pub struct LinearDde {
+    a: Mat<f64>,
+    terms: Vec<DelayTerm>,
+}
+
+fn check_finite(what: &str, m: &Mat<f64>) -> Result<(), DdeError> {
+    for j in 0..m.ncols() {
+        for i in 0..m.nrows() {
+            let v = m[(i, j)];
+            if !v.is_finite() {
+                return Err(DdeError::NonFinite {
+                    what: what.to_string(),
+                    row: i,
+                    col: j,
+                    value: v,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+impl LinearDde {
+    /// The low-rank form. Checks shapes, finiteness and τ > 0.
+    pub fn new(a: Mat<f64>, terms: Vec<DelayTerm>) -> Result<Self, DdeError> {
+        let n = a.nrows();
+        if n == 0 || a.ncols() != n {
+            return Err(DdeError::NotSquare {
+                rows: a.nrows(),
+                cols: a.ncols(),
+            });
+        }
+        if terms.is_empty() {
+            return Err(DdeError::NoDelay);
+        }
+        check_finite("A", &a)?;
+        for (j, t) in terms.iter().enumerate() {
+            if !(t.tau.is_finite() && t.tau > 0.0) {
+                return Err(DdeError::BadDelay {
+                    term: j,
+                    tau: t.tau,
+                });
+            }
+            let m = t.b.ncols();
+            if t.b.nrows() != n || m == 0 {
+                return Err(DdeError::Shape {
+                    term: j,
+                    what: "b",
+                    rows: t.b.nrows(),
+                    cols: t.b.ncols(),
+                    expected: format!("{n}×m with m ≥ 1"),
+                });
+            }
+            if t.f.nrows() != m || t.f.ncols() != n {
+                return Err(DdeError::Shape {
+                    term: j,
+                    what: "F",
+                    rows: t.f.nrows(),
+                    cols: t.f.ncols(),
+                    expected: format!("{m}×{n}"),
+                });
+            }
+            check_finite(&format!("b of delay term {j}"), &t.b)?;
+            check_finite(&format!("F of delay term {j}"), &t.f)?;
+        }
+        Ok(Self { a, terms })
+    }
+
+    /// `x' = A x + Σ_j B_j x(t − τ_j)` with full n×n delay matrices.
+    pub fn with_delay_matrices(
+        a: Mat<f64>,
+        b: Vec<Mat<f64>>,
+        tau: Vec<f64>,
+    ) -> Result<Self, DdeError> {
+        let n = a.nrows();
+        if b.len() != tau.len() {
+            return Err(DdeError::Shape {
+                term: b.len().min(tau.len()),
+                what: "B",
+                rows: b.len(),
+                cols: tau.len(),
+                expected: "one delay τ for each matrix B".to_string(),
+            });
+        }
+        let terms = b
+            .into_iter()
+            .zip(tau)
+            .enumerate()
+            .map(|(j, (bj, tau))| {
+                if bj.nrows() != n || bj.ncols() != n {
+                    return Err(DdeError::Shape {
+                        term: j,
+                        what: "B",
+                        rows: bj.nrows(),
+                        cols: bj.ncols(),
+                        expected: format!("{n}×{n}"),
+                    });
+                }
+                Ok(DelayTerm {
+                    tau,
+                    b: bj,
+                    f: Mat::identity(n, n),
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Self::new(a, terms)
+    }
+
+    /// Dimension n of the state x.
+    pub fn dim(&self) -> usize {
+        self.a.nrows()
+    }
+
+    pub fn a(&self) -> &Mat<f64> {
+        &self.a
+    }
+
+    pub fn terms(&self) -> &[DelayTerm] {
+        &self.terms
+    }
+
+    /// The largest delay.
+    pub fn max_delay(&self) -> f64 {
+        self.terms.iter().map(|t| t.tau).fold(0.0, f64::max)
+    }
+
+    /// The smallest delay.
+    pub fn min_delay(&self) -> f64 {
+        self.terms
+            .iter()
+            .map(|t| t.tau)
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The delay matrix `B_j = b_j F_j` of term j (n×n).
+    pub fn delay_matrix(&self, j: usize) -> Mat<f64> {
+        &self.terms[j].b * &self.terms[j].f
+    }
+}
+
+/// The stability verdict on a linear DDE: SDM multiplier, then Newton on the
+/// characteristic equation from the SDM estimate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Verdict {
+    /// |μ*| < 1 for the semi-discretized map.
+    pub stable: bool,
+    pub spectrum: Spectrum,
+    pub steps_per_delay: usize,
+    /// The rightmost root: Newton's result when it converged near the SDM estimate,
+    /// else the SDM estimate.
+    pub rightmost_root: faer::c64,
+    /// Newton converged.
+    pub newton_converged: bool,
+    /// Newton's root is within 2 % (plus 1e-6 absolute) of the SDM estimate.
+    pub newton_agrees: bool,
+}
+
+/// Default tolerance for the trivial multiplier |μ − 1| (MODEL.md §7.5).
+pub const TRIVIAL_TOLERANCE: f64 = 1e-8;
+
+/// SDM verdict plus Newton refinement of the rightmost root.
+///
+/// `trivial`: remove a known multiplier μ = 1 (within the given tolerance) first.
+pub fn analyse(
+    dde: &LinearDde,
+    method: &Method,
+    trivial: Option<f64>,
+) -> Result<Verdict, DdeError> {
+    let map = Mapping::new(dde, method)?;
+    let spectrum = map.spectrum(trivial)?;
+    let estimate = spectrum.root_estimate();
+    let newton = refine_root(dde, estimate, 1e-12, 60);
+    let agrees =
+        newton.converged && (newton.root - estimate).norm() <= 0.02 * estimate.norm() + 1e-6;
+    let root = if agrees {
+        faer::c64::new(newton.root.re, newton.root.im.abs())
+    } else {
+        estimate
+    };
+    Ok(Verdict {
+        stable: spectrum.stable(),
+        spectrum,
+        steps_per_delay: map.steps_per_delay(),
+        rightmost_root: root,
+        newton_converged: newton.converged,
+        newton_agrees: agrees,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rejects_bad_problems() {
+        let a = Mat::<f64>::zeros(2, 3);
+        assert!(matches!(
+            LinearDde::with_delay_matrices(a, vec![Mat::zeros(2, 2)], vec![1.0]),
+            Err(DdeError::NotSquare { rows: 2, cols: 3 })
+        ));
+        let a = Mat::<f64>::zeros(2, 2);
+        let e = LinearDde::with_delay_matrices(a.clone(), vec![Mat::zeros(2, 2)], vec![0.0]);
+        assert_eq!(e.unwrap_err(), DdeError::BadDelay { term: 0, tau: 0.0 });
+        let e = LinearDde::with_delay_matrices(a.clone(), vec![Mat::zeros(3, 2)], vec![1.0]);
+        assert!(matches!(e, Err(DdeError::Shape { what: "B", .. })));
+        let mut nan = Mat::<f64>::zeros(2, 2);
+        nan[(1, 0)] = f64::NAN;
+        let e = LinearDde::with_delay_matrices(nan, vec![Mat::zeros(2, 2)], vec![1.0]);
+        assert!(matches!(e, Err(DdeError::NonFinite { row: 1, col: 0, .. })));
+        let e = LinearDde::with_delay_matrices(a, vec![], vec![]);
+        assert_eq!(e.unwrap_err(), DdeError::NoDelay);
+    }
+}

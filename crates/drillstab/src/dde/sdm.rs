@@ -1,0 +1,467 @@
+//! Semi-discretization of `x' = A x + Σ_j b_j s_j(t − τ_j)`, `s_j = F_j x`
+//! (MODEL.md §7; Insperger & Stépán 2002, 2004; Insperger, Stépán & Turi 2008).
+//!
+//! On each step [t_i, t_i + h) the ODE part `A x` is kept exact and only the delayed
+//! signal is approximated: piecewise constant (zeroth order) or piecewise linear (first
+//! order). The augmented state stores the history of the delayed signals only, so the
+//! map has size n + Σ_j D_j m_j with D_j ≈ τ_j/h.
+
+use super::{expm, DdeError, LinearDde};
+use faer::{c64, Mat};
+
+/// How the delayed signal is approximated on each step (MODEL.md §7.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Order {
+    /// Piecewise constant, the single sample nearest to the delayed point
+    /// (Insperger & Stépán 2002).
+    ZerothOriginal,
+    /// Piecewise constant, the value interpolated at the delayed mid-step
+    /// (the "updated" zeroth-order method, Insperger & Stépán 2004).
+    ZerothUpdated,
+    /// Piecewise linear between the delayed step ends (Insperger, Stépán & Turi 2008).
+    First,
+}
+
+/// How the step h is chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StepChoice {
+    /// h = τ_max/k with k = max(min_steps, ⌈τ_max / (t_min/points_per_period)⌉,
+    /// ⌈τ_max/τ_min⌉). `t_min` is the shortest period to resolve; `None` takes
+    /// 2π / max |λ(A)| (no constraint when A is nilpotent).
+    Auto {
+        min_steps: usize,
+        points_per_period: f64,
+        t_min: Option<f64>,
+    },
+    /// Exactly k steps over the largest delay, h = τ_max/k.
+    StepsPerDelay(usize),
+}
+
+/// The semi-discretization method: order and step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Method {
+    pub order: Order,
+    pub steps: StepChoice,
+}
+
+impl Default for Method {
+    /// First order with h ≤ T_min/20 and k ≥ 20 (MODEL.md §7.6).
+    fn default() -> Self {
+        Self {
+            order: Order::First,
+            steps: StepChoice::Auto {
+                min_steps: 20,
+                points_per_period: 20.0,
+                t_min: None,
+            },
+        }
+    }
+}
+
+impl Method {
+    pub fn new(order: Order, steps_per_delay: usize) -> Self {
+        Self {
+            order,
+            steps: StepChoice::StepsPerDelay(steps_per_delay),
+        }
+    }
+
+    /// The number of steps k over the largest delay this method uses on `dde`.
+    pub fn steps_per_delay(&self, dde: &LinearDde) -> Result<usize, DdeError> {
+        let tau = dde.max_delay();
+        let delay_bound = (tau / dde.min_delay() - 1e-9).ceil().max(1.0) as usize;
+        match self.steps {
+            StepChoice::StepsPerDelay(k) => {
+                if k == 0 {
+                    Err(DdeError::BadSteps(k))
+                } else {
+                    Ok(k)
+                }
+            }
+            StepChoice::Auto {
+                min_steps,
+                points_per_period,
+                t_min,
+            } => {
+                let t_min = match t_min {
+                    Some(t) => t,
+                    None => {
+                        let fastest = dde
+                            .a()
+                            .eigenvalues()
+                            .map_err(|_| DdeError::EigenFailed(dde.dim()))?
+                            .iter()
+                            .map(|l| l.norm())
+                            .fold(0.0, f64::max);
+                        if fastest > 0.0 {
+                            2.0 * std::f64::consts::PI / fastest
+                        } else {
+                            f64::INFINITY
+                        }
+                    }
+                };
+                let by_period = if t_min.is_finite() && t_min > 0.0 {
+                    (tau / (t_min / points_per_period)).ceil() as usize
+                } else {
+                    0
+                };
+                Ok(min_steps.max(by_period).max(delay_bound).max(1))
+            }
+        }
+    }
+}
+
+/// Largest map the dense eigen-solver is asked to handle.
+pub const DENSE_LIMIT: usize = 4000;
+
+/// The discrete map z_{i+1} = G z_i of the semi-discretization, with
+/// z_i = [x_i; s_{i−1}; …; s_{i−D}] for each delay term (MODEL.md §7.4).
+#[derive(Debug, Clone)]
+pub struct Mapping {
+    g: Mat<f64>,
+    h: f64,
+    steps_per_delay: usize,
+    n: usize,
+}
+
+/// Coefficient of the sample s_{i−lag} in x_{i+1} for one delay term.
+struct LagWeight {
+    lag: usize,
+    gamma0: f64,
+    gamma1: f64,
+}
+
+/// The weights of the delayed samples for delay τ = (lag + φ) h (MODEL.md §7.3,
+/// generalized to τ not a multiple of h by linear interpolation between samples).
+///
+/// Each entry multiplies `gamma0·Γ0 + gamma1·Γ1`.
+fn lag_weights(order: Order, tau_steps: f64) -> Vec<LagWeight> {
+    let mut whole = tau_steps.floor();
+    let mut phi = tau_steps - whole;
+    if phi < 1e-9 {
+        phi = 0.0;
+    } else if phi > 1.0 - 1e-9 {
+        whole += 1.0;
+        phi = 0.0;
+    }
+    let m = whole as usize;
+    // interpolated sample at a point `back` steps before t_i, as (lag, weight) pairs
+    let at = |back: f64| -> Vec<(usize, f64)> {
+        let lo = back.floor();
+        let frac = back - lo;
+        let lo = lo as usize;
+        if frac < 1e-9 {
+            vec![(lo, 1.0)]
+        } else {
+            vec![(lo, 1.0 - frac), (lo + 1, frac)]
+        }
+    };
+    let mut out: Vec<LagWeight> = Vec::new();
+    let mut add = |lag: usize, g0: f64, g1: f64| {
+        if let Some(w) = out.iter_mut().find(|w| w.lag == lag) {
+            w.gamma0 += g0;
+            w.gamma1 += g1;
+        } else {
+            out.push(LagWeight {
+                lag,
+                gamma0: g0,
+                gamma1: g1,
+            });
+        }
+    };
+    let tau = m as f64 + phi;
+    match order {
+        Order::ZerothOriginal => {
+            add((tau + 0.5).floor() as usize, 1.0, 0.0);
+        }
+        Order::ZerothUpdated => {
+            for (lag, w) in at(tau - 0.5) {
+                add(lag, w, 0.0);
+            }
+        }
+        Order::First => {
+            // s(t_i + σ − τ) ≈ s_a + (σ/h)(s_b − s_a):  (Γ0 − Γ1) s_a + Γ1 s_b
+            for (lag, w) in at(tau) {
+                add(lag, w, -w);
+            }
+            for (lag, w) in at(tau - 1.0) {
+                add(lag, 0.0, w);
+            }
+        }
+    }
+    out.sort_by_key(|w| w.lag);
+    out
+}
+
+impl Mapping {
+    /// Builds the one-step map. All exponential integrals come from one exponential of
+    /// the Van Loan block matrix [[A, B, 0], [0, 0, I], [0, 0, 0]] (MODEL.md §7.2), with
+    /// B = [b_1 … b_J]; A may be singular.
+    pub fn new(dde: &LinearDde, method: &Method) -> Result<Self, DdeError> {
+        let k = method.steps_per_delay(dde)?;
+        let h = dde.max_delay() / k as f64;
+        Self::with_step(dde, method.order, h, k)
+    }
+
+    /// The map for a given step h (`steps_per_delay` is only recorded).
+    pub fn with_step(
+        dde: &LinearDde,
+        order: Order,
+        h: f64,
+        steps_per_delay: usize,
+    ) -> Result<Self, DdeError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(DdeError::BadStep { h });
+        }
+        let n = dde.dim();
+        let terms = dde.terms();
+        let widths: Vec<usize> = terms.iter().map(|t| t.b.ncols()).collect();
+        let m_total: usize = widths.iter().sum();
+
+        let size = n + 2 * m_total;
+        let mut big = Mat::<f64>::zeros(size, size);
+        for j in 0..n {
+            for i in 0..n {
+                big[(i, j)] = dde.a()[(i, j)] * h;
+            }
+        }
+        let mut col = n;
+        for t in terms {
+            for c in 0..t.b.ncols() {
+                for i in 0..n {
+                    big[(i, col + c)] = t.b[(i, c)] * h;
+                }
+            }
+            col += t.b.ncols();
+        }
+        for c in 0..m_total {
+            big[(n + c, n + m_total + c)] = h;
+        }
+        let e = expm(big.as_ref());
+        // Γ0 columns: n..n+M ; h·Γ1 columns: n+M..n+2M
+        let gamma0 = |i: usize, c: usize| e[(i, n + c)];
+        let gamma1 = |i: usize, c: usize| e[(i, n + m_total + c)] / h;
+
+        // weights and history depth per term
+        let weights: Vec<Vec<LagWeight>> = terms
+            .iter()
+            .map(|t| lag_weights(order, t.tau / h))
+            .collect();
+        let depths: Vec<usize> = weights
+            .iter()
+            .map(|w| w.iter().map(|x| x.lag).max().unwrap_or(0))
+            .collect();
+        let dim = n + depths
+            .iter()
+            .zip(&widths)
+            .map(|(d, m)| d * m)
+            .sum::<usize>();
+        if dim > DENSE_LIMIT {
+            return Err(DdeError::TooLarge {
+                size: dim,
+                limit: DENSE_LIMIT,
+            });
+        }
+
+        let mut g = Mat::<f64>::zeros(dim, dim);
+        for j in 0..n {
+            for i in 0..n {
+                g[(i, j)] = e[(i, j)];
+            }
+        }
+        let mut offset = n; // first history column of the current term
+        let mut bcol = 0; // first column of the current term in B
+        for (t, (w, (&depth, &m))) in terms
+            .iter()
+            .zip(weights.iter().zip(depths.iter().zip(&widths)))
+        {
+            for lw in w {
+                for c in 0..m {
+                    for i in 0..n {
+                        let coeff =
+                            lw.gamma0 * gamma0(i, bcol + c) + lw.gamma1 * gamma1(i, bcol + c);
+                        if lw.lag == 0 {
+                            // s_i = F x_i enters through the x columns
+                            for jx in 0..n {
+                                g[(i, jx)] += coeff * t.f[(c, jx)];
+                            }
+                        } else {
+                            g[(i, offset + (lw.lag - 1) * m + c)] += coeff;
+                        }
+                    }
+                }
+            }
+            if depth > 0 {
+                // slot 1 receives s_i = F x_i
+                for c in 0..m {
+                    for jx in 0..n {
+                        g[(offset + c, jx)] = t.f[(c, jx)];
+                    }
+                }
+                // slots 2..D copy the slot above (shift register)
+                for slot in 1..depth {
+                    for c in 0..m {
+                        g[(offset + slot * m + c, offset + (slot - 1) * m + c)] = 1.0;
+                    }
+                }
+            }
+            offset += depth * m;
+            bcol += m;
+        }
+        Ok(Self {
+            g,
+            h,
+            steps_per_delay,
+            n,
+        })
+    }
+
+    /// The map matrix G.
+    pub fn matrix(&self) -> &Mat<f64> {
+        &self.g
+    }
+
+    /// The step h.
+    pub fn step(&self) -> f64 {
+        self.h
+    }
+
+    /// The number of steps k over the largest delay.
+    pub fn steps_per_delay(&self) -> usize {
+        self.steps_per_delay
+    }
+
+    /// Dimension of the DDE state x (the first n coordinates of z).
+    pub fn state_dim(&self) -> usize {
+        self.n
+    }
+
+    /// All multipliers of the one-step map (dense eigenvalues).
+    pub fn multipliers(&self) -> Result<Vec<c64>, DdeError> {
+        self.g
+            .eigenvalues()
+            .map_err(|_| DdeError::EigenFailed(self.g.nrows()))
+    }
+
+    /// The dominant multiplier μ* and what follows from it (MODEL.md §7.5).
+    ///
+    /// With `trivial = Some(tol)`, the multiplier nearest to 1 is removed first; it must
+    /// lie within `tol` of 1, else [`DdeError::TrivialMissing`].
+    pub fn spectrum(&self, trivial: Option<f64>) -> Result<Spectrum, DdeError> {
+        let mut mu = self.multipliers()?;
+        let mut trivial_distance = None;
+        if let Some(tol) = trivial {
+            let (idx, dist) = mu
+                .iter()
+                .enumerate()
+                .map(|(i, m)| (i, (m - c64::new(1.0, 0.0)).norm()))
+                .fold((usize::MAX, f64::INFINITY), |best, cur| {
+                    if cur.1 < best.1 {
+                        cur
+                    } else {
+                        best
+                    }
+                });
+            if idx == usize::MAX || dist >= tol {
+                let nearest = mu.get(idx).copied().unwrap_or(c64::new(f64::NAN, f64::NAN));
+                return Err(DdeError::TrivialMissing {
+                    tol,
+                    nearest_re: nearest.re,
+                    nearest_im: nearest.im,
+                    distance: dist,
+                });
+            }
+            mu.swap_remove(idx);
+            trivial_distance = Some(dist);
+        }
+        // largest modulus; of a conjugate pair the one with Im ≥ 0
+        let dominant = mu.iter().copied().fold(c64::new(0.0, 0.0), |best, m| {
+            let (nb, nm) = (best.norm(), m.norm());
+            if nm > nb * (1.0 + 1e-13) || (nm >= nb * (1.0 - 1e-13) && m.im > best.im) {
+                m
+            } else {
+                best
+            }
+        });
+        let radius = dominant.norm();
+        Ok(Spectrum {
+            dominant,
+            spectral_radius: radius,
+            growth_rate: radius.ln() / self.h,
+            frequency: dominant.im.atan2(dominant.re).abs() / self.h,
+            step: self.h,
+            trivial_distance,
+        })
+    }
+}
+
+/// The dominant multiplier of a map and the rates it implies.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Spectrum {
+    /// μ*, the multiplier of largest modulus (after removing the trivial one).
+    pub dominant: c64,
+    /// |μ*|.
+    pub spectral_radius: f64,
+    /// σ* = ln|μ*|/h, the estimate of Re λ of the rightmost characteristic root.
+    pub growth_rate: f64,
+    /// |arg μ*|/h, the estimate of |Im λ|.
+    pub frequency: f64,
+    /// The step h.
+    pub step: f64,
+    /// |μ − 1| of the removed trivial multiplier.
+    pub trivial_distance: Option<f64>,
+}
+
+impl Spectrum {
+    /// Asymptotically stable ⇔ |μ*| < 1.
+    pub fn stable(&self) -> bool {
+        self.spectral_radius < 1.0
+    }
+
+    /// λ ≈ (ln|μ*| + i arg μ*)/h, with Im λ ≥ 0.
+    pub fn root_estimate(&self) -> c64 {
+        c64::new(self.growth_rate, self.frequency)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn first_order_weights_reduce_to_the_textbook_map() {
+        // τ = k h: Γ1 on s_{i−k+1}, Γ0 − Γ1 on s_{i−k} (MODEL.md §7.3)
+        let w = lag_weights(Order::First, 10.0);
+        assert_eq!(w.len(), 2);
+        assert_eq!((w[0].lag, w[0].gamma0, w[0].gamma1), (9, 0.0, 1.0));
+        assert_eq!((w[1].lag, w[1].gamma0, w[1].gamma1), (10, 1.0, -1.0));
+        let w = lag_weights(Order::ZerothUpdated, 10.0);
+        assert_eq!((w[0].lag, w[0].gamma0), (9, 0.5));
+        assert_eq!((w[1].lag, w[1].gamma0), (10, 0.5));
+        let w = lag_weights(Order::ZerothOriginal, 10.0);
+        assert_eq!((w.len(), w[0].lag, w[0].gamma0), (1, 10, 1.0));
+    }
+
+    #[test]
+    fn fractional_delay_weights_sum_to_one() {
+        // consistency: a constant history must be reproduced exactly, Σ γ0 = 1, Σ γ1 = 0
+        for order in [Order::First, Order::ZerothUpdated, Order::ZerothOriginal] {
+            for &t in &[1.0, 1.3, 2.5, 7.999_999_999_99, 12.75] {
+                let w = lag_weights(order, t);
+                let s0: f64 = w.iter().map(|x| x.gamma0).sum();
+                let s1: f64 = w.iter().map(|x| x.gamma1).sum();
+                assert!(
+                    (s0 - 1.0).abs() < 1e-14 && s1.abs() < 1e-14,
+                    "{order:?} {t}"
+                );
+                // first moment: a linear history s(t) = t must be reproduced by FO
+                if order == Order::First {
+                    let at_start: f64 = w.iter().map(|x| -(x.lag as f64) * (x.gamma0)).sum();
+                    let slope: f64 = w.iter().map(|x| -(x.lag as f64) * x.gamma1).sum();
+                    assert!((at_start + t).abs() < 1e-9, "s_a = −τ/h for t={t}");
+                    assert!((slope - 1.0).abs() < 1e-9, "slope 1 for t={t}");
+                }
+            }
+        }
+    }
+}
