@@ -1,1 +1,58 @@
-fn main() {}
+//! `drillstab`: the command-line front end. It parses, calls the library and prints;
+//! all numerics live in the `drillstab` crate.
+
+mod dde_cmd;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Stability of rotary drilling: where the coupled axial–torsional motion runs smoothly
+/// and where it turns into stick-slip or bit bounce.
+#[derive(Parser)]
+#[command(name = "drillstab", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Stability of a linear DDE x' = A x + Σ B_j x(t − τ_j) given as JSON.
+    Dde(dde_cmd::Args),
+}
+
+/// An error in what the user gave (exit code 2), as opposed to a failure of the
+/// computation (exit code 1).
+#[derive(Debug)]
+pub struct InputError(pub String);
+
+impl std::fmt::Display for InputError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for InputError {}
+
+/// Shorthand for an input error.
+pub fn input_error(msg: impl Into<String>) -> anyhow::Error {
+    InputError(msg.into()).into()
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Dde(args) => dde_cmd::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            if e.downcast_ref::<InputError>().is_some() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::from(1)
+            }
+        }
+    }
+}

@@ -1,0 +1,145 @@
+//! `drillstab dde CASE.json`
+
+use crate::input_error;
+use anyhow::Context;
+use drillstab::dde::{analyse, LinearDde, Method, Order, StepChoice, TRIVIAL_TOLERANCE};
+use faer::Mat;
+use serde::Deserialize;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// JSON file: {"A": [[..]], "B": [[[..]], ..], "tau": [..], "name": ".."} (row-major;
+    /// one B and one τ per delay).
+    case: PathBuf,
+    /// Semi-discretization order: 1 (first), 0 (zeroth, updated) or 0-original.
+    #[arg(long, default_value = "1")]
+    order: String,
+    /// Steps per (largest) delay; default: automatic (k ≥ 20, h ≤ T_min/20).
+    #[arg(long)]
+    steps: Option<usize>,
+    /// Remove a multiplier μ = 1 (checked to 1e-8) before judging stability.
+    #[arg(long)]
+    exclude_trivial: bool,
+    /// Print machine-readable JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Case {
+    #[serde(rename = "A")]
+    a: Vec<Vec<f64>>,
+    #[serde(rename = "B")]
+    b: Vec<Vec<Vec<f64>>>,
+    tau: Vec<f64>,
+    name: Option<String>,
+}
+
+fn matrix(what: &str, rows: &[Vec<f64>]) -> anyhow::Result<Mat<f64>> {
+    let ncols = rows.first().map_or(0, Vec::len);
+    if let Some((i, r)) = rows.iter().enumerate().find(|(_, r)| r.len() != ncols) {
+        return Err(input_error(format!(
+            "{what}: row {i} has {} entries, row 0 has {ncols}; a matrix needs rows of equal length",
+            r.len()
+        )));
+    }
+    Ok(Mat::from_fn(rows.len(), ncols, |i, j| rows[i][j]))
+}
+
+pub fn parse_order(s: &str) -> anyhow::Result<Order> {
+    match s {
+        "1" | "first" => Ok(Order::First),
+        "0" | "zeroth" | "0-updated" => Ok(Order::ZerothUpdated),
+        "0-original" => Ok(Order::ZerothOriginal),
+        _ => Err(input_error(format!(
+            "--order {s:?}: accepted values are 1 (first order), 0 (zeroth order, updated), 0-original"
+        ))),
+    }
+}
+
+fn load(path: &PathBuf) -> anyhow::Result<(LinearDde, Option<String>)> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| input_error(format!("cannot read {}: {e}", path.display())))?;
+    let case: Case = serde_json::from_str(&text)
+        .map_err(|e| input_error(format!("{}: not a valid DDE case: {e}", path.display())))?;
+    if case.b.len() != case.tau.len() {
+        return Err(input_error(format!(
+            "{}: {} matrices B but {} delays tau; give one tau per B",
+            path.display(),
+            case.b.len(),
+            case.tau.len()
+        )));
+    }
+    let a = matrix("A", &case.a)?;
+    let b = case
+        .b
+        .iter()
+        .enumerate()
+        .map(|(j, m)| matrix(&format!("B[{j}]"), m))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let dde = LinearDde::with_delay_matrices(a, b, case.tau)
+        .map_err(|e| input_error(format!("{}: {e}", path.display())))?;
+    Ok((dde, case.name))
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let order = parse_order(&args.order)?;
+    let (dde, name) = load(&args.case)?;
+    let steps = match args.steps {
+        Some(0) | Some(1) => {
+            return Err(input_error("--steps must be at least 2"));
+        }
+        Some(k) => StepChoice::StepsPerDelay(k),
+        None => Method::default().steps,
+    };
+    let method = Method { order, steps };
+    let trivial = args.exclude_trivial.then_some(TRIVIAL_TOLERANCE);
+    let v = analyse(&dde, &method, trivial).context("stability analysis failed")?;
+    if args.json {
+        let out = serde_json::json!({
+            "stable": v.stable,
+            "spectral_radius": v.spectrum.spectral_radius,
+            "steps_per_delay": v.steps_per_delay,
+            "step": v.spectrum.step,
+            "growth_rate": v.spectrum.growth_rate,
+            "frequency": v.spectrum.frequency,
+            "rightmost_root": {"re": v.rightmost_root.re, "im": v.rightmost_root.im},
+            "newton_converged": v.newton_converged,
+        });
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        if let Some(n) = name {
+            println!("{n}");
+        }
+        println!(
+            "verdict            {}",
+            if v.stable { "STABLE" } else { "UNSTABLE" }
+        );
+        println!(
+            "spectral radius    {:.12}  (one step of the map)",
+            v.spectrum.spectral_radius
+        );
+        println!(
+            "growth rate        {:+.6e} 1/s  (ln|mu|/h)",
+            v.spectrum.growth_rate
+        );
+        println!("frequency          {:.6} rad/s", v.spectrum.frequency);
+        println!(
+            "rightmost root     {:+.8} {:+.8}i 1/s  (Newton {})",
+            v.rightmost_root.re,
+            v.rightmost_root.im,
+            match (v.newton_converged, v.newton_agrees) {
+                (true, true) => "converged, agrees with SDM",
+                (true, false) => "converged elsewhere; SDM estimate shown",
+                _ => "did not converge; SDM estimate shown",
+            }
+        );
+        println!(
+            "discretization     {:?}, k = {} steps per delay, h = {:.6e} s",
+            order, v.steps_per_delay, v.spectrum.step
+        );
+    }
+    Ok(())
+}
