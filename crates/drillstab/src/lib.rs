@@ -7,3 +7,12 @@
 //! drilling.
 
 pub mod dde;
+
+pub mod analysis;
+pub mod bit;
+pub mod linear;
+pub mod modes;
+pub mod params;
+pub mod steady;
+pub mod structure;
+pub mod units;

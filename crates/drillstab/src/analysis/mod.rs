@@ -1,0 +1,182 @@
+//! From a parameter set to stability verdicts: the drilling model at an operating point.
+
+use crate::bit::BitRock;
+use crate::dde::{self, DdeError, Method, Order, StepChoice, TRIVIAL_TOLERANCE};
+use crate::linear::{linearize, Linearization, Variants};
+use crate::modes::ModesError;
+use crate::params::{Params, SdmOrder};
+use crate::steady::{steady_state, OperatingPointError, SteadyState};
+use crate::structure::Structure;
+use faer::linalg::solvers::Solve;
+use faer::{c64, Mat};
+
+/// Everything that can go wrong between a valid parameter set and a verdict.
+#[derive(Debug, thiserror::Error)]
+pub enum ModelError {
+    #[error(transparent)]
+    OperatingPoint(#[from] OperatingPointError),
+    #[error("drill-string modes: {0}")]
+    Modes(#[from] ModesError),
+    #[error("stability analysis: {0}")]
+    Dde(#[from] DdeError),
+}
+
+/// Which motion carries most of the energy of the critical mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Motion {
+    /// Axial: bit-bounce type.
+    Axial,
+    /// Torsional: stick-slip type.
+    Torsional,
+}
+
+impl Motion {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Motion::Axial => "axial",
+            Motion::Torsional => "torsional",
+        }
+    }
+}
+
+/// The verdict at one operating point (Ω, W0).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointVerdict {
+    pub steady: SteadyState,
+    pub stable: bool,
+    /// σ* = ln|μ*|/h [1/s]
+    pub growth_rate: f64,
+    /// |Im λ| of the critical mode [rad/s]
+    pub frequency: f64,
+    /// Rightmost non-trivial characteristic root (Newton-refined when it agrees) [1/s]
+    pub rightmost_root: c64,
+    pub newton_converged: bool,
+    /// Share of the critical mode's energy that is axial, in [0, 1].
+    pub axial_energy_share: f64,
+    pub dominant: Motion,
+    pub steps_per_delay: usize,
+    pub step: f64,
+}
+
+/// The drilling model of one parameter set: structure and bit, ready for any operating
+/// point.
+#[derive(Debug, Clone)]
+pub struct DrillingModel {
+    pub params: Params,
+    pub structure: Structure,
+    pub bit: BitRock,
+    pub variants: Variants,
+}
+
+impl DrillingModel {
+    pub fn new(params: &Params) -> Result<Self, ModelError> {
+        Ok(Self {
+            params: params.clone(),
+            structure: Structure::from_params(params)?,
+            bit: BitRock::from_params(params),
+            variants: Variants {
+                state_dependent_delay: params.model.state_dependent_delay,
+                velocity_weakening: params.model.velocity_weakening,
+                regenerative: params.model.regenerative,
+            },
+        })
+    }
+
+    /// Steady state at rotary speed Ω [rad/s] and nominal WOB W0 [N] (MODEL.md §5).
+    pub fn steady(&self, rotary_speed: f64, wob: f64) -> Result<SteadyState, ModelError> {
+        Ok(steady_state(
+            &self.bit,
+            self.structure.rigid_body_drag,
+            rotary_speed,
+            wob,
+        )?)
+    }
+
+    /// The linear DDE at (Ω, W0) (MODEL.md §6).
+    pub fn linearize(&self, rotary_speed: f64, wob: f64) -> Result<Linearization, ModelError> {
+        let s = self.steady(rotary_speed, wob)?;
+        Ok(linearize(&self.structure, &self.bit, &s, self.variants)?)
+    }
+
+    /// The SDM method of the parameter set: its order, and k = max(30, ⌈τ0/(T_min/20)⌉)
+    /// with T_min = 2π/ω_max of the retained modes unless `steps_per_delay` is given
+    /// (MODEL.md §10).
+    pub fn method(&self) -> Method {
+        let order = match self.params.analysis.sdm_order {
+            SdmOrder::First => Order::First,
+            SdmOrder::ZerothUpdated => Order::ZerothUpdated,
+            SdmOrder::ZerothOriginal => Order::ZerothOriginal,
+        };
+        let steps = match self.params.analysis.steps_per_delay {
+            Some(k) => StepChoice::StepsPerDelay(k),
+            None => StepChoice::Auto {
+                min_steps: 30,
+                points_per_period: 20.0,
+                t_min: Some(2.0 * std::f64::consts::PI / self.structure.omega_max.max(1e-12)),
+            },
+        };
+        Method { order, steps }
+    }
+
+    /// Stability at (Ω, W0): SDM multiplier with the trivial μ = 1 removed for the hook
+    /// model, Newton-refined rightmost root, and the dominant motion of that root's mode.
+    pub fn point(&self, rotary_speed: f64, wob: f64) -> Result<PointVerdict, ModelError> {
+        let lin = self.linearize(rotary_speed, wob)?;
+        let steady = self.steady(rotary_speed, wob)?;
+        let trivial = lin.has_trivial_root.then_some(TRIVIAL_TOLERANCE);
+        let v = dde::analyse(&lin.dde, &self.method(), trivial)?;
+        let share = axial_energy_share(&self.structure, &lin, v.rightmost_root);
+        Ok(PointVerdict {
+            steady,
+            stable: v.stable,
+            growth_rate: v.spectrum.growth_rate,
+            frequency: v.spectrum.frequency,
+            rightmost_root: v.rightmost_root,
+            newton_converged: v.newton_converged,
+            axial_energy_share: share,
+            dominant: if share >= 0.5 {
+                Motion::Axial
+            } else {
+                Motion::Torsional
+            },
+            steps_per_delay: v.steps_per_delay,
+            step: v.spectrum.step,
+        })
+    }
+}
+
+/// Energy split of the mode at root λ: the null vector v of Δ(λ) by two steps of inverse
+/// iteration, then E_i = m_i|q̇_i|² + k_i|q_i|² summed over axial and torsional coordinates.
+pub fn axial_energy_share(structure: &Structure, lin: &Linearization, lambda: c64) -> f64 {
+    let n = lin.dde.dim();
+    let nq = lin.n_q;
+    let mut delta = lin.dde.characteristic_matrix(lambda);
+    // a relative shift keeps the factorization finite when λ is a root to round-off
+    let scale = (0..n).map(|i| delta[(i, i)].norm()).fold(1.0, f64::max);
+    for i in 0..n {
+        delta[(i, i)] += c64::new(scale * 1e-14, 0.0);
+    }
+    let lu = delta.partial_piv_lu();
+    let mut v = Mat::<c64>::from_fn(n, 1, |i, _| c64::new(1.0 + 0.1 * i as f64, 0.3));
+    for _ in 0..3 {
+        v = lu.solve(&v);
+        let norm = (0..n).map(|i| v[(i, 0)].norm_sqr()).sum::<f64>().sqrt();
+        if !(norm.is_finite() && norm > 0.0) {
+            return f64::NAN;
+        }
+        for i in 0..n {
+            v[(i, 0)] /= c64::new(norm, 0.0);
+        }
+    }
+    let (mut axial, mut torsional) = (0.0, 0.0);
+    for i in 0..nq {
+        let e = structure.mass[i] * v[(nq + i, 0)].norm_sqr()
+            + structure.stiffness[i] * v[(i, 0)].norm_sqr();
+        if structure.is_axial(i) {
+            axial += e;
+        } else {
+            torsional += e;
+        }
+    }
+    axial / (axial + torsional)
+}

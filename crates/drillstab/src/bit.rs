@@ -1,0 +1,228 @@
+//! Bit–rock interaction: cutting and wearflat forces, velocity-weakening friction
+//! (MODEL.md §4; Detournay & Defourny 1992, Richard, Germay & Detournay 2007).
+
+use crate::params::{FrictionActsOn, FrictionLaw, Params};
+
+/// The bit–rock law of one bit in one rock, SI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BitRock {
+    /// a [m]
+    pub radius: f64,
+    /// N
+    pub blades: u32,
+    /// ε [Pa]
+    pub intrinsic_specific_energy: f64,
+    /// ζ [-]
+    pub cutting_force_ratio: f64,
+    /// σ [Pa]
+    pub contact_strength: f64,
+    /// ℓ [m], total over the blades
+    pub wearflat_length: f64,
+    /// γ [-]
+    pub bit_constant: f64,
+    pub friction: FrictionModel,
+}
+
+/// μ(ω_b) and whether the friction torque acts on the wearflat force or the total WOB.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrictionModel {
+    pub law: FrictionLaw,
+    /// μ_s
+    pub static_coefficient: f64,
+    /// μ_c
+    pub kinetic_coefficient: f64,
+    /// γ_v [s/rad] (exponential) or ω_s [rad/s] (gaussian)
+    pub decay: f64,
+    pub acts_on: FrictionActsOn,
+}
+
+impl FrictionModel {
+    /// μ(ω), MODEL.md §4.3: exponential μ_c + (μ_s − μ_c) e^{−γ_v|ω|}, gaussian
+    /// μ_c + (μ_s − μ_c) e^{−(ω/ω_s)²}, or constant μ_c.
+    pub fn coefficient(&self, omega: f64) -> f64 {
+        let (mu_s, mu_c) = (self.static_coefficient, self.kinetic_coefficient);
+        match self.law {
+            FrictionLaw::Exponential => mu_c + (mu_s - mu_c) * (-self.decay * omega.abs()).exp(),
+            FrictionLaw::Gaussian => mu_c + (mu_s - mu_c) * (-(omega / self.decay).powi(2)).exp(),
+            FrictionLaw::Constant => mu_c,
+        }
+    }
+
+    /// dμ/dω at ω > 0.
+    pub fn slope(&self, omega: f64) -> f64 {
+        let (mu_s, mu_c) = (self.static_coefficient, self.kinetic_coefficient);
+        match self.law {
+            FrictionLaw::Exponential => -self.decay * (mu_s - mu_c) * (-self.decay * omega).exp(),
+            FrictionLaw::Gaussian => {
+                let x = omega / self.decay;
+                -2.0 * x / self.decay * (mu_s - mu_c) * (-x * x).exp()
+            }
+            FrictionLaw::Constant => 0.0,
+        }
+    }
+}
+
+impl BitRock {
+    pub fn from_params(p: &Params) -> Self {
+        Self {
+            radius: p.bit.radius,
+            blades: p.bit.blades,
+            intrinsic_specific_energy: p.rock.intrinsic_specific_energy,
+            cutting_force_ratio: p.rock.cutting_force_ratio,
+            contact_strength: p.rock.contact_strength,
+            wearflat_length: p.rock.wearflat_length,
+            bit_constant: p.rock.bit_constant,
+            friction: FrictionModel {
+                law: p.friction.law,
+                static_coefficient: p.friction.static_coefficient,
+                kinetic_coefficient: p.friction.kinetic_coefficient,
+                decay: p.friction.decay,
+                acts_on: p.friction.acts_on,
+            },
+        }
+    }
+
+    /// W_f = a σ ℓ [N], the wearflat force while in contact: the WOB below which the bit
+    /// does not cut.
+    pub fn wearflat_force(&self) -> f64 {
+        self.radius * self.contact_strength * self.wearflat_length
+    }
+
+    /// a ζ ε [N/m]: cutting WOB per unit depth of cut per revolution, W_c = aζε d.
+    pub fn cutting_wob_per_depth(&self) -> f64 {
+        self.radius * self.cutting_force_ratio * self.intrinsic_specific_energy
+    }
+
+    /// ½ a² ε [N·m/m]: cutting torque per unit depth, T_c = ½a²ε d.
+    pub fn cutting_torque_per_depth(&self) -> f64 {
+        0.5 * self.radius * self.radius * self.intrinsic_specific_energy
+    }
+
+    /// k_w = N a ζ ε [N/m] (MODEL.md §6.2).
+    pub fn axial_cutting_stiffness(&self) -> f64 {
+        self.blades as f64 * self.cutting_wob_per_depth()
+    }
+
+    /// Bit forces for depth of cut d ≥ 0 per revolution and bit speed ω_b, in contact:
+    /// (W, T) with W = aζεd + aσℓ and T = ½a²εd + ½aγμ(ω_b)·(W_f or W)·sgn(ω_b).
+    pub fn loads(&self, depth_of_cut: f64, bit_speed: f64) -> (f64, f64) {
+        let d = depth_of_cut.max(0.0);
+        let w_f = self.wearflat_force();
+        let wob = self.cutting_wob_per_depth() * d + w_f;
+        let normal = match self.friction.acts_on {
+            FrictionActsOn::Wearflat => w_f,
+            FrictionActsOn::TotalWob => wob,
+        };
+        let friction = 0.5
+            * self.radius
+            * self.bit_constant
+            * self.friction.coefficient(bit_speed)
+            * normal
+            * bit_speed.signum();
+        (wob, self.cutting_torque_per_depth() * d + friction)
+    }
+
+    /// Coefficients of the linearized bit loads about a steady state with bit speed Ω
+    /// and bit WOB W̄ (MODEL.md §6.2, §15 for the total-WOB variant):
+    /// δW = k_w s̃, δT = k_T s̃ + c_μ φ̇_b.
+    pub fn linear_coefficients(&self, speed: f64, wob_bit: f64) -> LinearBitCoefficients {
+        let n = self.blades as f64;
+        let k_w = self.axial_cutting_stiffness();
+        let k_cut = n * self.cutting_torque_per_depth();
+        let half_a_gamma = 0.5 * self.radius * self.bit_constant;
+        match self.friction.acts_on {
+            FrictionActsOn::Wearflat => LinearBitCoefficients {
+                k_w,
+                k_t: k_cut,
+                c_mu: half_a_gamma * self.wearflat_force() * self.friction.slope(speed),
+            },
+            FrictionActsOn::TotalWob => LinearBitCoefficients {
+                k_w,
+                k_t: k_cut + half_a_gamma * self.friction.coefficient(speed) * k_w,
+                c_mu: half_a_gamma * wob_bit * self.friction.slope(speed),
+            },
+        }
+    }
+}
+
+/// δW = k_w s̃, δT = k_T s̃ + c_μ φ̇_b (MODEL.md §6.2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinearBitCoefficients {
+    /// [N/m]
+    pub k_w: f64,
+    /// [N] (torque per metre of s̃)
+    pub k_t: f64,
+    /// [N·m·s/rad], negative under velocity weakening
+    pub c_mu: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn default_bit() -> BitRock {
+        BitRock::from_params(&Params::default())
+    }
+
+    #[test]
+    fn default_bit_constants_match_model_section_10() {
+        let b = default_bit();
+        // aσℓ = 0.108·60e6·3.5e-3 = 22 680 N; k_w = 4·0.108·0.6·60e6 = 1.5552e7 N/m
+        assert!((b.wearflat_force() - 22_680.0).abs() < 1e-6);
+        assert!((b.axial_cutting_stiffness() - 1.5552e7).abs() < 1e-3);
+        assert!((b.cutting_wob_per_depth() - 3.888e6).abs() < 1e-4);
+        let c = b.linear_coefficients(10.0, 50e3);
+        assert!((c.k_t - 1.39968e6).abs() < 1e-3);
+        // K_f = ½a²γσℓ = 1224.72 N·m; c_μ = K_f μ'(Ω), μ' = −γ_v(μ_s − μ_c)e^{−γ_vΩ}
+        let mu_prime = -0.15 * 0.4 * (-0.15f64 * 10.0).exp();
+        assert!((c.c_mu - 1224.72 * mu_prime).abs() < 1e-9);
+    }
+
+    #[test]
+    fn friction_slope_is_the_derivative_of_the_law() {
+        for law in [
+            FrictionLaw::Exponential,
+            FrictionLaw::Gaussian,
+            FrictionLaw::Constant,
+        ] {
+            let f = FrictionModel {
+                law,
+                static_coefficient: 0.9,
+                kinetic_coefficient: 0.5,
+                decay: 0.7,
+                acts_on: FrictionActsOn::Wearflat,
+            };
+            for &w in &[0.3, 1.0, 4.0] {
+                let h = 1e-6;
+                let fd = (f.coefficient(w + h) - f.coefficient(w - h)) / (2.0 * h);
+                assert!((fd - f.slope(w)).abs() < 1e-8, "{law:?} at {w}");
+            }
+            assert!(
+                (f.coefficient(0.0)
+                    - if law == FrictionLaw::Constant {
+                        0.5
+                    } else {
+                        0.9
+                    })
+                .abs()
+                    < 1e-15
+            );
+        }
+    }
+
+    #[test]
+    fn total_wob_variant_linearizes_its_own_loads() {
+        // finite differences of T(d, ω) = ½a²εd + ½aγμ(ω)(aζεd + aσℓ)
+        let mut b = default_bit();
+        b.friction.acts_on = FrictionActsOn::TotalWob;
+        let (d0, w0) = (0.01, 12.0);
+        let (wob, _) = b.loads(d0, w0);
+        let c = b.linear_coefficients(w0, wob);
+        let h = 1e-7;
+        let dt_dd = (b.loads(d0 + h, w0).1 - b.loads(d0 - h, w0).1) / (2.0 * h);
+        let dt_dw = (b.loads(d0, w0 + h).1 - b.loads(d0, w0 - h).1) / (2.0 * h);
+        // s̃ is per-blade advance: d = N s̃
+        assert!((dt_dd * b.blades as f64 - c.k_t).abs() < 1e-3 * c.k_t);
+        assert!((dt_dw - c.c_mu).abs() < 1e-6 * c.c_mu.abs());
+    }
+}

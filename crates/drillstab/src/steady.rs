@@ -1,0 +1,123 @@
+//! Steady drilling, the trivial solution (MODEL.md §5).
+
+use crate::bit::BitRock;
+
+/// Why an operating point cannot be analysed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OperatingPointError {
+    #[error(
+        "wob = {wob:.6e} N is at or below the wearflat load a·σ·ℓ = {wearflat_force:.6e} N: \
+         the bit does not cut (no penetration, no regenerative dynamics); choose a WOB above \
+         {wearflat_force:.6e} N"
+    )]
+    NoCutting { wob: f64, wearflat_force: f64 },
+    #[error("{name} = {value}: {accepted}")]
+    Invalid {
+        name: &'static str,
+        value: f64,
+        accepted: &'static str,
+    },
+}
+
+/// The steady state at rotary speed Ω and nominal WOB W0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteadyState {
+    /// Ω [rad/s]
+    pub rotary_speed: f64,
+    /// W0 [N], weight minus hook load
+    pub wob: f64,
+    /// V0 [m/s], the rate of penetration
+    pub v0: f64,
+    /// d0 = 2πV0/Ω [m per revolution]
+    pub depth_of_cut: f64,
+    /// τ0 = 2π/(NΩ) [s]
+    pub tau0: f64,
+    /// T̄ [N·m], torque on bit
+    pub torque: f64,
+    /// W̄ = W0 − C^a_00 V0 [N], the actual force on the bit
+    pub wob_bit: f64,
+    /// r = V0/Ω [m/rad], the feed per radian (the state-dependent-delay coefficient)
+    pub feed_per_radian: f64,
+}
+
+/// V0(Ω, W0) = Ω(W0 − aσℓ)/(2πaζε + C^a_00 Ω) and the rest of MODEL.md §5;
+/// `rigid_body_drag` is C^a_00 [N·s/m].
+pub fn steady_state(
+    bit: &BitRock,
+    rigid_body_drag: f64,
+    rotary_speed: f64,
+    wob: f64,
+) -> Result<SteadyState, OperatingPointError> {
+    if !(rotary_speed.is_finite() && rotary_speed > 0.0) {
+        return Err(OperatingPointError::Invalid {
+            name: "rotary speed",
+            value: rotary_speed,
+            accepted: "must be finite and > 0 (e.g. \"60 rpm\", \"6.28 rad/s\")",
+        });
+    }
+    if !wob.is_finite() {
+        return Err(OperatingPointError::Invalid {
+            name: "wob",
+            value: wob,
+            accepted: "must be a finite force (e.g. \"50 kN\", \"11.2 klbf\")",
+        });
+    }
+    let w_f = bit.wearflat_force();
+    if wob <= w_f {
+        return Err(OperatingPointError::NoCutting {
+            wob,
+            wearflat_force: w_f,
+        });
+    }
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let v0 = rotary_speed * (wob - w_f)
+        / (two_pi * bit.cutting_wob_per_depth() + rigid_body_drag * rotary_speed);
+    let depth = two_pi * v0 / rotary_speed;
+    let (wob_bit, torque) = bit.loads(depth, rotary_speed);
+    Ok(SteadyState {
+        rotary_speed,
+        wob,
+        v0,
+        depth_of_cut: depth,
+        tau0: two_pi / (bit.blades as f64 * rotary_speed),
+        torque,
+        wob_bit,
+        feed_per_radian: v0 / rotary_speed,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Params;
+
+    #[test]
+    fn worked_numbers_of_model_section_5() {
+        // D0 bit (ℓ = 1.2 mm), Ω = 10 rad/s, W0 = 50 kN, C00 = 0:
+        // d0 = 10.8601 mm, V0 = 17.2844 mm/s (62.22 m/h), τ0 = 0.157080 s, T̄ = 4010.13 N·m
+        let bit = BitRock::from_params(&Params::d0());
+        assert!((bit.wearflat_force() - 7776.0).abs() < 1e-6);
+        let s = steady_state(&bit, 0.0, 10.0, 50e3).unwrap();
+        assert!((s.depth_of_cut * 1e3 - 10.8601).abs() < 5e-5);
+        assert!((s.v0 * 1e3 - 17.2844).abs() < 5e-5);
+        assert!((s.v0 * 3600.0 - 62.22).abs() < 5e-3);
+        assert!((s.tau0 - 0.157_080).abs() < 5e-7);
+        assert!((s.torque - 4010.13).abs() < 5e-3);
+        assert!((s.wob_bit - 50e3).abs() < 1e-6);
+        // with C00 = 28 340 N·s/m: V0 = 17.0861 mm/s, d0 = 10.7355 mm, W̄ = W0 − C00 V0
+        let s = steady_state(&bit, 28_340.0, 10.0, 50e3).unwrap();
+        assert!((s.v0 * 1e3 - 17.0861).abs() < 5e-5);
+        assert!((s.depth_of_cut * 1e3 - 10.7355).abs() < 5e-5);
+        assert!((s.wob_bit - (50e3 - 28_340.0 * s.v0)).abs() < 1e-6);
+    }
+
+    #[test]
+    fn no_cutting_below_the_wearflat_load() {
+        let bit = BitRock::from_params(&Params::default());
+        let e = steady_state(&bit, 0.0, 10.0, 20e3).unwrap_err();
+        assert!(matches!(e, OperatingPointError::NoCutting { .. }));
+        assert!(e.to_string().contains("does not cut"), "{e}");
+        assert!(steady_state(&bit, 0.0, -1.0, 50e3).is_err());
+        assert!(steady_state(&bit, 0.0, 10.0, f64::NAN).is_err());
+    }
+}

@@ -1,0 +1,116 @@
+//! VALIDATION.md V4 and V6: the drilling model's linearization on cases with known answers.
+
+use drillstab::bit::BitRock;
+use drillstab::dde::{analyse, Method, Order, TRIVIAL_TOLERANCE};
+use drillstab::linear::{linearize, Variants};
+use drillstab::params::{FrictionLaw, Params, TopBoundary};
+use drillstab::steady::steady_state;
+use drillstab::structure::Structure;
+use faer::{c64, Mat};
+
+/// A hand-built structure: axial coordinates first, then torsional.
+fn structure(
+    axial: &[(f64, f64, f64)],
+    torsional: &[(f64, f64, f64)],
+    top: TopBoundary,
+) -> Structure {
+    let all: Vec<(f64, f64, f64)> = axial.iter().chain(torsional).copied().collect();
+    let nq = all.len();
+    let na = axial.len();
+    let damping = Mat::from_fn(nq, nq, |i, j| if i == j { all[i].2 } else { 0.0 });
+    Structure {
+        top,
+        n_axial: na,
+        n_torsional: torsional.len(),
+        mass: all.iter().map(|x| x.0).collect(),
+        stiffness: all.iter().map(|x| x.1).collect(),
+        damping,
+        bit_axial: (0..nq).map(|i| if i < na { 1.0 } else { 0.0 }).collect(),
+        bit_torsional: (0..nq).map(|i| if i >= na { 1.0 } else { 0.0 }).collect(),
+        top_axial: vec![0.0; na],
+        torsional_drag_load: vec![0.0; torsional.len()],
+        rigid_body_drag: 0.0,
+        total_mass: axial.first().map_or(0.0, |x| x.0),
+        omega_max: 0.0,
+        natural_frequency: vec![0.0; nq],
+    }
+}
+
+/// m ü + k_w[u − u(t−τ0)] = 0 at rotary speed Ω (the bit only cuts: W0 just above W_f).
+fn rigid_body_growth(bit: &BitRock, m: f64, speed: f64, k: usize) -> f64 {
+    let s = structure(&[(m, 0.0, 0.0)], &[], TopBoundary::Hook);
+    let steady = steady_state(bit, 0.0, speed, bit.wearflat_force() * 1.001).unwrap();
+    let lin = linearize(&s, bit, &steady, Variants::default()).unwrap();
+    analyse(
+        &lin.dde,
+        &Method::new(Order::First, k),
+        Some(TRIVIAL_TOLERANCE),
+    )
+    .unwrap()
+    .spectrum
+    .growth_rate
+}
+
+#[test]
+fn v4_rigid_body_threshold_speed() {
+    let params = Params::d0();
+    let bit = BitRock::from_params(&params);
+    let m = 56_680.3;
+    // exact: Ω_th = (2/N)√(2k_w/m) = 11.7128 rad/s
+    let exact = 2.0 / 4.0 * (2.0 * bit.axial_cutting_stiffness() / m).sqrt();
+    assert!((exact - 11.7128).abs() < 5e-5, "exact {exact}");
+    for (k, want) in [(20, 11.7068), (40, 11.7113), (200, 11.7128)] {
+        let (mut lo, mut hi) = (8.0, 16.0);
+        assert!(rigid_body_growth(&bit, m, lo, k) > 0.0 && rigid_body_growth(&bit, m, hi, k) < 0.0);
+        for _ in 0..40 {
+            let mid = 0.5 * (lo + hi);
+            if rigid_body_growth(&bit, m, mid, k) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let th = 0.5 * (lo + hi);
+        assert!((th - want).abs() < 1e-4, "k = {k}: {th:.6} vs {want}");
+    }
+}
+
+/// V6 lumped model: rigid axial mass m = 56 680 kg, torsional pendulum I = 100 kg·m²,
+/// K_t = 938 N·m/rad, C_t = 20 N·m·s/rad, C_a = 0, μ = 0.6, Ω = 20 rad/s, W0 = 100 kN, D0 bit.
+fn v6_root(variants: Variants) -> c64 {
+    let mut params = Params::d0();
+    params.friction.law = FrictionLaw::Constant;
+    params.friction.static_coefficient = 0.6;
+    params.friction.kinetic_coefficient = 0.6;
+    let bit = BitRock::from_params(&params);
+    let s = structure(
+        &[(56_680.0, 0.0, 0.0)],
+        &[(100.0, 938.0, 20.0)],
+        TopBoundary::Hook,
+    );
+    let steady = steady_state(&bit, 0.0, 20.0, 100e3).unwrap();
+    let lin = linearize(&s, &bit, &steady, variants).unwrap();
+    let v = analyse(
+        &lin.dde,
+        &Method::new(Order::First, 100),
+        Some(TRIVIAL_TOLERANCE),
+    )
+    .unwrap();
+    assert!(v.newton_converged);
+    v.rightmost_root
+}
+
+#[test]
+fn v6_state_dependent_delay_linearization() {
+    // linearized rightmost root −0.05877 + 3.40852 i (SDM k = 100, Newton-refined here)
+    let root = v6_root(Variants::default());
+    assert!((root.re + 0.05877).abs() < 5e-5, "{root}");
+    assert!((root.im - 3.40852).abs() < 5e-5, "{root}");
+    // constant delay (r = 0): −0.1000 + 3.0610 i
+    let root = v6_root(Variants {
+        state_dependent_delay: false,
+        ..Variants::default()
+    });
+    assert!((root.re + 0.1000).abs() < 5e-4, "{root}");
+    assert!((root.im - 3.0610).abs() < 5e-4, "{root}");
+}
