@@ -35,6 +35,10 @@ struct Case {
     b: Vec<Vec<Vec<f64>>>,
     tau: Vec<f64>,
     name: Option<String>,
+    /// The case has a known multiplier μ = 1 (as written by `drillstab linearize` for the
+    /// hook model); same as `--exclude-trivial`.
+    #[serde(default)]
+    exclude_trivial: bool,
 }
 
 fn matrix(what: &str, rows: &[Vec<f64>]) -> anyhow::Result<Mat<f64>> {
@@ -59,7 +63,7 @@ pub fn parse_order(s: &str) -> anyhow::Result<Order> {
     }
 }
 
-fn load(path: &PathBuf) -> anyhow::Result<(LinearDde, Option<String>)> {
+fn load(path: &PathBuf) -> anyhow::Result<(LinearDde, Option<String>, bool)> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| input_error(format!("cannot read {}: {e}", path.display())))?;
     let case: Case = serde_json::from_str(&text)
@@ -81,12 +85,12 @@ fn load(path: &PathBuf) -> anyhow::Result<(LinearDde, Option<String>)> {
         .collect::<anyhow::Result<Vec<_>>>()?;
     let dde = LinearDde::with_delay_matrices(a, b, case.tau)
         .map_err(|e| input_error(format!("{}: {e}", path.display())))?;
-    Ok((dde, case.name))
+    Ok((dde, case.name, case.exclude_trivial))
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
     let order = parse_order(&args.order)?;
-    let (dde, name) = load(&args.case)?;
+    let (dde, name, case_trivial) = load(&args.case)?;
     let steps = match args.steps {
         Some(0) | Some(1) => {
             return Err(input_error("--steps must be at least 2"));
@@ -95,7 +99,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         None => Method::default().steps,
     };
     let method = Method { order, steps };
-    let trivial = args.exclude_trivial.then_some(TRIVIAL_TOLERANCE);
+    let trivial = (args.exclude_trivial || case_trivial).then_some(TRIVIAL_TOLERANCE);
     let v = analyse(&dde, &method, trivial).context("stability analysis failed")?;
     if args.json {
         let out = serde_json::json!({

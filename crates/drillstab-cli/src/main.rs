@@ -1,7 +1,9 @@
 //! `drillstab`: the command-line front end. It parses, calls the library and prints;
 //! all numerics live in the `drillstab` crate.
 
+mod common;
 mod dde_cmd;
+mod model_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -19,6 +21,16 @@ struct Cli {
 enum Command {
     /// Stability of a linear DDE x' = A x + Σ B_j x(t − τ_j) given as JSON.
     Dde(dde_cmd::Args),
+    /// Print the default parameter file (every key commented), or a given file validated.
+    Params(model_cmd::ParamsCmd),
+    /// Natural frequencies, modal masses and bit values of the drill string.
+    Modes(model_cmd::ModesCmd),
+    /// Steady drilling at one operating point: ROP, depth of cut, delay, torque.
+    Steady(model_cmd::PointCmd),
+    /// Stability at one operating point (rotary speed, WOB).
+    Point(model_cmd::PointCmd),
+    /// The linear DDE at one operating point, as a `drillstab dde` case (JSON).
+    Linearize(model_cmd::PointCmd),
 }
 
 /// An error in what the user gave (exit code 2), as opposed to a failure of the
@@ -43,6 +55,11 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Dde(args) => dde_cmd::run(args),
+        Command::Params(args) => model_cmd::params(args),
+        Command::Modes(args) => model_cmd::modes(args),
+        Command::Steady(args) => model_cmd::steady(args),
+        Command::Point(args) => model_cmd::point(args),
+        Command::Linearize(args) => model_cmd::linearize(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,7 +1,7 @@
 //! Bit–rock interaction: cutting and wearflat forces, velocity-weakening friction
 //! (MODEL.md §4; Detournay & Defourny 1992, Richard, Germay & Detournay 2007).
 
-use crate::params::{FrictionActsOn, FrictionLaw, Params};
+use crate::params::{Friction, FrictionActsOn, Params};
 
 /// The bit–rock law of one bit in one rock, SI.
 #[derive(Debug, Clone, PartialEq)]
@@ -20,46 +20,8 @@ pub struct BitRock {
     pub wearflat_length: f64,
     /// γ [-]
     pub bit_constant: f64,
-    pub friction: FrictionModel,
-}
-
-/// μ(ω_b) and whether the friction torque acts on the wearflat force or the total WOB.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FrictionModel {
-    pub law: FrictionLaw,
-    /// μ_s
-    pub static_coefficient: f64,
-    /// μ_c
-    pub kinetic_coefficient: f64,
-    /// γ_v [s/rad] (exponential) or ω_s [rad/s] (gaussian)
-    pub decay: f64,
-    pub acts_on: FrictionActsOn,
-}
-
-impl FrictionModel {
-    /// μ(ω), MODEL.md §4.3: exponential μ_c + (μ_s − μ_c) e^{−γ_v|ω|}, gaussian
-    /// μ_c + (μ_s − μ_c) e^{−(ω/ω_s)²}, or constant μ_c.
-    pub fn coefficient(&self, omega: f64) -> f64 {
-        let (mu_s, mu_c) = (self.static_coefficient, self.kinetic_coefficient);
-        match self.law {
-            FrictionLaw::Exponential => mu_c + (mu_s - mu_c) * (-self.decay * omega.abs()).exp(),
-            FrictionLaw::Gaussian => mu_c + (mu_s - mu_c) * (-(omega / self.decay).powi(2)).exp(),
-            FrictionLaw::Constant => mu_c,
-        }
-    }
-
-    /// dμ/dω at ω > 0.
-    pub fn slope(&self, omega: f64) -> f64 {
-        let (mu_s, mu_c) = (self.static_coefficient, self.kinetic_coefficient);
-        match self.law {
-            FrictionLaw::Exponential => -self.decay * (mu_s - mu_c) * (-self.decay * omega).exp(),
-            FrictionLaw::Gaussian => {
-                let x = omega / self.decay;
-                -2.0 * x / self.decay * (mu_s - mu_c) * (-x * x).exp()
-            }
-            FrictionLaw::Constant => 0.0,
-        }
-    }
+    /// μ(ω_b) and what it acts on (MODEL.md §4.3)
+    pub friction: Friction,
 }
 
 impl BitRock {
@@ -72,13 +34,7 @@ impl BitRock {
             contact_strength: p.rock.contact_strength,
             wearflat_length: p.rock.wearflat_length,
             bit_constant: p.rock.bit_constant,
-            friction: FrictionModel {
-                law: p.friction.law,
-                static_coefficient: p.friction.static_coefficient,
-                kinetic_coefficient: p.friction.kinetic_coefficient,
-                decay: p.friction.decay,
-                acts_on: p.friction.acts_on,
-            },
+            friction: p.friction.clone(),
         }
     }
 
@@ -159,6 +115,7 @@ pub struct LinearBitCoefficients {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::params::FrictionLaw;
 
     fn default_bit() -> BitRock {
         BitRock::from_params(&Params::default())
@@ -185,7 +142,7 @@ mod tests {
             FrictionLaw::Gaussian,
             FrictionLaw::Constant,
         ] {
-            let f = FrictionModel {
+            let f = Friction {
                 law,
                 static_coefficient: 0.9,
                 kinetic_coefficient: 0.5,

@@ -1,0 +1,102 @@
+//! What every drilling command shares: the parameter set and quantities with units.
+
+use crate::input_error;
+use drillstab::params::Params;
+use drillstab::units::{parse_quantity, Dimension};
+use std::path::PathBuf;
+
+/// `--params FILE` (TOML or JSON); the embedded default set when absent.
+#[derive(clap::Args, Clone, Debug)]
+pub struct ParamsArg {
+    /// Parameter file (.toml or .json); default: the embedded set (`drillstab params`).
+    #[arg(long, value_name = "FILE")]
+    pub params: Option<PathBuf>,
+    /// Change one key of the set, e.g. --set rock.intrinsic_specific_energy="70 MPa"
+    /// (repeatable; applied after --params).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+impl ParamsArg {
+    /// Loads and validates the set; warnings go to stderr.
+    pub fn load(&self) -> anyhow::Result<Params> {
+        let base = self.load_file()?;
+        if self.set.is_empty() {
+            return Ok(base);
+        }
+        let pairs = self
+            .set
+            .iter()
+            .map(|kv| {
+                kv.split_once('=').ok_or_else(|| {
+                    input_error(format!(
+                        "--set {kv:?}: expected KEY=VALUE, e.g. --set damping.axial_ratio=0.2"
+                    ))
+                })
+            })
+            .collect::<anyhow::Result<Vec<_>>>()?;
+        let (p, warnings) = base
+            .with_overrides(&pairs)
+            .map_err(|e| input_error(format!("--set: {e}")))?;
+        for w in warnings {
+            eprintln!("warning: --set: {w}");
+        }
+        Ok(p)
+    }
+
+    fn load_file(&self) -> anyhow::Result<Params> {
+        match &self.params {
+            None => Ok(Params::default()),
+            Some(path) => {
+                let (p, warnings) = Params::from_path(path)
+                    .map_err(|e| input_error(format!("{}: {e}", path.display())))?;
+                for w in warnings {
+                    eprintln!("warning: {}: {w}", path.display());
+                }
+                Ok(p)
+            }
+        }
+    }
+}
+
+/// A quantity given on the command line, e.g. `--speed "60 rpm"`.
+pub fn quantity(option: &str, text: &str, dim: Dimension) -> anyhow::Result<f64> {
+    parse_quantity(text, dim).map_err(|e| input_error(format!("{option} {text:?}: {e}")))
+}
+
+/// The operating point (rotary speed, WOB).
+#[derive(clap::Args, Clone, Debug)]
+pub struct PointArgs {
+    /// Rotary (top) speed, e.g. "120 rpm" or "12.5 rad/s".
+    #[arg(long)]
+    pub speed: String,
+    /// Nominal weight on bit W0 (string weight minus hook load), e.g. "80 kN" or "18 klbf".
+    #[arg(long)]
+    pub wob: String,
+}
+
+impl PointArgs {
+    /// (Ω [rad/s], W0 [N]).
+    pub fn parse(&self) -> anyhow::Result<(f64, f64)> {
+        let speed = quantity("--speed", &self.speed, Dimension::AngularVelocity)?;
+        let wob = quantity("--wob", &self.wob, Dimension::Force)?;
+        if speed <= 0.0 {
+            return Err(input_error(format!(
+                "--speed {:?}: the rotary speed must be > 0",
+                self.speed
+            )));
+        }
+        Ok((speed, wob))
+    }
+}
+
+pub const RPM_PER_RAD_S: f64 = 60.0 / (2.0 * std::f64::consts::PI);
+
+/// An analysis failure that comes from the operating point is the user's input.
+pub fn model_error(e: drillstab::analysis::ModelError) -> anyhow::Error {
+    use drillstab::analysis::ModelError;
+    match e {
+        ModelError::OperatingPoint(_) => input_error(e.to_string()),
+        other => anyhow::Error::new(other),
+    }
+}

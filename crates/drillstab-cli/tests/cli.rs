@@ -1,0 +1,289 @@
+//! The command line: every bad-input class gets a clear message and exit code 2, and the
+//! commands print what they promise.
+
+use assert_cmd::Command;
+use std::io::Write;
+
+fn drillstab() -> Command {
+    let mut c = Command::cargo_bin("drillstab").unwrap();
+    c.env("RUST_BACKTRACE", "0");
+    c
+}
+
+/// Runs with the given args; returns (exit code, stdout, stderr).
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = drillstab().args(args).output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn file(suffix: &str, text: &str) -> tempfile::NamedTempFile {
+    let mut f = tempfile::Builder::new().suffix(suffix).tempfile().unwrap();
+    f.write_all(text.as_bytes()).unwrap();
+    f
+}
+
+/// The default parameter file with one line replaced (or removed when `new` is empty).
+fn default_with(old: &str, new: &str) -> tempfile::NamedTempFile {
+    let text = drillstab::params::DEFAULT_TOML;
+    assert!(text.contains(old), "template lacks {old:?}");
+    file(".toml", &text.replacen(old, new, 1))
+}
+
+fn assert_input_error(args: &[&str], needles: &[&str]) {
+    let (code, _, err) = run(args);
+    assert_eq!(code, 2, "args {args:?}: stderr {err}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+    for n in needles {
+        assert!(err.contains(n), "stderr lacks {n:?}: {err}");
+    }
+}
+
+#[test]
+fn dde_prints_the_verdict_as_json() {
+    let (code, out, err) = run(&[
+        "dde",
+        "../../examples/hayes.json",
+        "--json",
+        "--steps",
+        "10",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["stable"], true);
+    assert_eq!(v["steps_per_delay"], 10);
+    let r = v["spectral_radius"].as_f64().unwrap();
+    assert!((r - 0.941_189_374_166_563).abs() < 1e-13);
+    assert!((v["rightmost_root"]["re"].as_f64().unwrap() + 0.605_020_9).abs() < 1e-7);
+    assert_eq!(v["newton_converged"], true);
+}
+
+#[test]
+fn dde_bad_inputs() {
+    let cases: [(&str, &[&str]); 6] = [
+        (
+            "{\"A\": [[1, 2]], \"B\": [[[1]]], \"tau\": [1]}",
+            &["square"],
+        ),
+        (
+            "{\"A\": [[1]], \"B\": [[[1]]], \"tau\": [0]}",
+            &["τ = 0", "> 0"],
+        ),
+        ("{\"A\": [[1]], \"B\": [[[1]]], \"tau\": [-2]}", &["τ = -2"]),
+        ("{\"A\": [[1]], \"B\": [[[1, 0]]], \"tau\": [1]}", &["B"]),
+        (
+            "{\"A\": [[1]], \"B\": [[[1]]], \"tau\": [1, 2]}",
+            &["one tau per B"],
+        ),
+        ("{\"A\": [[1]], \"B\": [[[1]]] ", &["not a valid DDE case"]),
+    ];
+    for (text, needles) in cases {
+        let f = file(".json", text);
+        assert_input_error(&["dde", f.path().to_str().unwrap()], needles);
+    }
+    let f = file(".json", "{\"A\": [[1e999]], \"B\": [[[1]]], \"tau\": [1]}");
+    assert_input_error(
+        &["dde", f.path().to_str().unwrap()],
+        &["not a valid DDE case"],
+    );
+    assert_input_error(&["dde", "/nonexistent.json"], &["cannot read"]);
+    assert_input_error(
+        &["dde", "../../examples/hayes.json", "--order", "2"],
+        &["--order", "accepted"],
+    );
+}
+
+#[test]
+fn params_prints_a_template_that_parses_back() {
+    let (code, out, _) = run(&["params"]);
+    assert_eq!(code, 0);
+    assert_eq!(out, drillstab::params::DEFAULT_TOML);
+    let f = file(".toml", &out);
+    let (code, _, err) = run(&[
+        "steady",
+        "--params",
+        f.path().to_str().unwrap(),
+        "--speed",
+        "10 rad/s",
+        "--wob",
+        "50 kN",
+    ]);
+    assert_eq!(code, 0, "{err}");
+}
+
+#[test]
+fn parameter_file_errors_name_the_key() {
+    let speed = ["--speed", "100 rpm", "--wob", "80 kN"];
+    let cases: Vec<(tempfile::NamedTempFile, Vec<&str>)> = vec![
+        (
+            default_with("length = \"1000 m\"", "length = \"-1000 m\""),
+            vec!["length", "-1000 m"],
+        ),
+        (
+            default_with("length = \"1000 m\"", ""),
+            vec!["missing", "length"],
+        ),
+        (
+            default_with("length = \"1000 m\"", "length = \"1000 furlong\""),
+            vec!["furlong", "accepted"],
+        ),
+        (
+            default_with("length = \"1000 m\"", "length = nan"),
+            vec!["length"],
+        ),
+        (
+            default_with("length = \"1000 m\"", "length = \"lots\""),
+            vec!["length", "lots"],
+        ),
+        (
+            default_with("inner_diameter = \"108.6 mm\"", "inner_diameter = \"6 in\""),
+            vec!["inner_diameter"],
+        ),
+        (default_with("blades = 4", "blades = 0"), vec!["blades"]),
+        (
+            default_with("blades = 4", "blades = 4\nepsilon = 3"),
+            vec!["epsilon"],
+        ),
+        (default_with("[rock]", "[rock"), vec!["line"]),
+    ];
+    for (f, needles) in &cases {
+        let mut args = vec!["point", "--params", f.path().to_str().unwrap()];
+        args.extend_from_slice(&speed);
+        assert_input_error(&args, needles);
+    }
+    assert_input_error(
+        &[
+            "point",
+            "--params",
+            "/no/such.toml",
+            "--speed",
+            "1 rad/s",
+            "--wob",
+            "80 kN",
+        ],
+        &["such.toml"],
+    );
+    assert_input_error(
+        &[
+            "point",
+            "--set",
+            "rock.wearflat_length=-2 mm",
+            "--speed",
+            "100 rpm",
+            "--wob",
+            "80 kN",
+        ],
+        &["rock.wearflat_length", "-2 mm"],
+    );
+    assert_input_error(
+        &[
+            "point",
+            "--set",
+            "rock.wearflat_length",
+            "--speed",
+            "100 rpm",
+            "--wob",
+            "80 kN",
+        ],
+        &["KEY=VALUE"],
+    );
+}
+
+#[test]
+fn operating_point_errors() {
+    assert_input_error(
+        &["point", "--speed", "100 furlongs", "--wob", "80 kN"],
+        &["--speed", "furlongs"],
+    );
+    assert_input_error(
+        &["point", "--speed", "100 Hz", "--wob", "80 kN"],
+        &["--speed", "Hz"],
+    );
+    assert_input_error(
+        &["point", "--speed=-5 rpm", "--wob", "80 kN"],
+        &["--speed", "> 0"],
+    );
+    assert_input_error(&["point", "--speed", "100 rpm", "--wob", "NaN"], &["--wob"]);
+    // WOB below the wearflat load aσℓ = 22.68 kN: no cutting, no numbers
+    let (code, out, err) = run(&["point", "--speed", "100 rpm", "--wob", "20 kN"]);
+    assert_eq!(code, 2);
+    assert!(out.is_empty(), "printed numbers: {out}");
+    assert!(
+        err.contains("does not cut") && err.contains("2.268"),
+        "{err}"
+    );
+    assert_input_error(
+        &["steady", "--speed", "100 rpm", "--wob", "4 klbf"],
+        &["does not cut"],
+    );
+}
+
+#[test]
+fn steady_json_has_the_documented_keys_and_values() {
+    // MODEL §5 worked numbers need the D0 bit; with REC: d0 = (W0 − aσℓ)/(aζε)
+    let (code, out, err) = run(&["steady", "--speed", "10 rad/s", "--wob", "50 kN", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let d0 = (50e3 - 0.108 * 60e6 * 3.5e-3) / (0.108 * 0.6 * 60e6);
+    assert!((v["depth_of_cut"].as_f64().unwrap() - d0).abs() < 1e-12);
+    assert!((v["v0"].as_f64().unwrap() - 10.0 * d0 / (2.0 * std::f64::consts::PI)).abs() < 1e-12);
+    for key in ["tau0", "torque", "wob_bit"] {
+        assert!(v[key].is_f64(), "{key}");
+    }
+}
+
+#[test]
+fn results_do_not_depend_on_the_units_used() {
+    let a = run(&["point", "--speed", "120 rpm", "--wob", "80 kN", "--json"]);
+    let b = run(&[
+        "point",
+        "--speed",
+        "12.566370614359172 rad/s",
+        "--wob",
+        "17.98473 klbf",
+        "--json",
+    ]);
+    let (va, vb): (serde_json::Value, serde_json::Value) = (
+        serde_json::from_str(&a.1).unwrap(),
+        serde_json::from_str(&b.1).unwrap(),
+    );
+    let ga = va["growth_rate"].as_f64().unwrap();
+    let gb = vb["growth_rate"].as_f64().unwrap();
+    // 17.98473 klbf = 80.000 kN to 2e-7 relative
+    assert!((ga - gb).abs() < 1e-5 * ga.abs(), "{ga} vs {gb}");
+    assert_eq!(va["stable"], vb["stable"]);
+}
+
+#[test]
+fn linearize_round_trips_through_dde() {
+    let (code, out, err) = run(&["linearize", "--speed", "20 rad/s", "--wob", "100 kN"]);
+    assert_eq!(code, 0, "{err}");
+    let f = file(".json", &out);
+    let (code, dde_out, err) = run(&["dde", f.path().to_str().unwrap(), "--json", "--steps", "30"]);
+    assert_eq!(code, 0, "{err}");
+    let (_, point_out, _) = run(&["point", "--speed", "20 rad/s", "--wob", "100 kN", "--json"]);
+    let d: serde_json::Value = serde_json::from_str(&dde_out).unwrap();
+    let p: serde_json::Value = serde_json::from_str(&point_out).unwrap();
+    // same DDE, same k = 30: the same growth rate to round-off
+    let (gd, gp) = (
+        d["growth_rate"].as_f64().unwrap(),
+        p["growth_rate"].as_f64().unwrap(),
+    );
+    assert!((gd - gp).abs() < 1e-9, "{gd} vs {gp}");
+}
+
+#[test]
+fn modes_json_lists_the_three_families() {
+    let (code, out, _) = run(&["modes", "--json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["axial"].as_array().unwrap().len(), 8);
+    assert_eq!(v["torsional"].as_array().unwrap().len(), 4);
+    assert!((v["axial"][0]["omega"].as_f64().unwrap() - 10.2162).abs() < 1e-4);
+    assert!((v["axial_fixed_free"][0]["omega"].as_f64().unwrap() - 4.2511).abs() < 1e-4);
+    assert!((v["torsional"][0]["omega"].as_f64().unwrap() - 2.4035).abs() < 1e-4);
+    assert!(v["torsional"][0]["modal_inertia"].is_f64());
+}
