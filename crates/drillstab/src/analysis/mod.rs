@@ -10,6 +10,8 @@ use crate::structure::Structure;
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
 
+pub mod chart;
+
 /// Everything that can go wrong between a valid parameter set and a verdict.
 #[derive(Debug, thiserror::Error)]
 pub enum ModelError {
