@@ -7,6 +7,9 @@ use plotters::prelude::*;
 use std::path::Path;
 use std::sync::Once;
 
+/// An axis range (min, max).
+pub type Range = (f64, f64);
+
 /// An RGB colour.
 pub type Colour = (u8, u8, u8);
 
@@ -92,7 +95,7 @@ fn rgb(c: Colour) -> RGBColor {
 }
 
 impl Figure {
-    fn ranges(&self) -> Result<((f64, f64), (f64, f64)), PlotError> {
+    fn ranges(&self) -> Result<(Range, Range), PlotError> {
         let mut xs: Vec<f64> = Vec::new();
         let mut ys: Vec<f64> = Vec::new();
         for l in &self.lines {
