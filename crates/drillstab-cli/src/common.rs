@@ -100,3 +100,31 @@ pub fn model_error(e: drillstab::analysis::ModelError) -> anyhow::Error {
         other => anyhow::Error::new(other),
     }
 }
+
+/// A range `FROM..TO` of quantities, e.g. `"10 rpm".."300 rpm"`, as (from, to) in SI with
+/// from < to.
+pub fn quantity_range(option: &str, text: &str, dim: Dimension) -> anyhow::Result<(f64, f64)> {
+    let (a, b) = drillstab::units::parse_range(text).map_err(|e| {
+        input_error(format!(
+            "{option} {text:?}: {e}; write e.g. \"10 rpm..300 rpm\""
+        ))
+    })?;
+    let (lo, hi) = (quantity(option, &a, dim)?, quantity(option, &b, dim)?);
+    if !(lo < hi) {
+        return Err(input_error(format!(
+            "{option} {text:?}: the lower end must be below the upper end"
+        )));
+    }
+    Ok((lo, hi))
+}
+
+/// A progress bar on a terminal (hidden when stderr is not one).
+pub fn progress(message: &'static str) -> indicatif::ProgressBar {
+    let pb = indicatif::ProgressBar::new_spinner();
+    pb.set_style(
+        indicatif::ProgressStyle::with_template("{spinner} {msg}: {pos} evaluated [{elapsed}]")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
+    );
+    pb.set_message(message);
+    pb
+}

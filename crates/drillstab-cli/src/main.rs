@@ -1,6 +1,7 @@
 //! `drillstab`: the command-line front end. It parses, calls the library and prints;
 //! all numerics live in the `drillstab` crate.
 
+mod chart_cmd;
 mod common;
 mod dde_cmd;
 mod model_cmd;
@@ -31,6 +32,8 @@ enum Command {
     Point(model_cmd::PointCmd),
     /// The linear DDE at one operating point, as a `drillstab dde` case (JSON).
     Linearize(model_cmd::PointCmd),
+    /// Stability chart in the (rotary speed, WOB) plane, traced adaptively.
+    Chart(chart_cmd::Args),
 }
 
 /// An error in what the user gave (exit code 2), as opposed to a failure of the
@@ -60,6 +63,7 @@ fn main() -> ExitCode {
         Command::Steady(args) => model_cmd::steady(args),
         Command::Point(args) => model_cmd::point(args),
         Command::Linearize(args) => model_cmd::linearize(args),
+        Command::Chart(args) => chart_cmd::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

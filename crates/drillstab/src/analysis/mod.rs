@@ -182,3 +182,30 @@ pub fn axial_energy_share(structure: &Structure, lin: &Linearization, lambda: c6
     }
     axial / (axial + torsional)
 }
+
+impl DrillingModel {
+    /// One node of a stability chart: the point verdict, or "no drilling" when W0 is at
+    /// or below the wearflat load.
+    pub fn chart_node(&self, rotary_speed: f64, wob: f64) -> Result<chart::NodeValue, ModelError> {
+        use chart::{NodeClass, NodeValue};
+        match self.point(rotary_speed, wob) {
+            Ok(v) => Ok(NodeValue {
+                growth_rate: v.growth_rate,
+                frequency: v.frequency,
+                class: match (v.stable, v.dominant) {
+                    (true, _) => NodeClass::Stable,
+                    (false, Motion::Axial) => NodeClass::UnstableAxial,
+                    (false, Motion::Torsional) => NodeClass::UnstableTorsional,
+                },
+            }),
+            Err(ModelError::OperatingPoint(OperatingPointError::NoCutting { .. })) => {
+                Ok(NodeValue {
+                    growth_rate: f64::NAN,
+                    frequency: f64::NAN,
+                    class: NodeClass::NoDrilling,
+                })
+            }
+            Err(e) => Err(e),
+        }
+    }
+}

@@ -1,0 +1,329 @@
+//! `drillstab chart`: the stability chart in the (rotary speed, WOB) plane.
+
+use crate::common::{progress, quantity, quantity_range, ParamsArg, RPM_PER_RAD_S};
+use crate::input_error;
+use anyhow::Context;
+use drillstab::analysis::chart::{trace_chart, Chart, ChartNode, ChartSpec, NodeClass, NodeValue};
+use drillstab::analysis::DrillingModel;
+use drillstab::report::plot::{Figure, Line, Marker, Rect};
+use drillstab::units::Dimension;
+use std::collections::BTreeMap;
+use std::io::{BufRead, Write};
+use std::path::{Path, PathBuf};
+
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    params: ParamsArg,
+    /// Rotary-speed range, e.g. "10 rpm..300 rpm".
+    #[arg(long, default_value = "10 rpm..300 rpm")]
+    speed: String,
+    /// WOB range, e.g. "1 kN..300 kN" (below the wearflat load the bit does not cut).
+    #[arg(long, default_value = "1 kN..300 kN")]
+    wob: String,
+    /// Cells per axis of the coarse grid.
+    #[arg(long, default_value_t = 16)]
+    coarse: u32,
+    /// Refinement levels: the boundary is resolved on coarse·2^levels cells per axis.
+    #[arg(long, default_value_t = 4)]
+    levels: u32,
+    /// Output directory.
+    #[arg(long, default_value = "chart")]
+    out: PathBuf,
+    /// Continue an interrupted run in --out: nodes already in points.csv are not recomputed.
+    #[arg(long)]
+    resume: bool,
+    /// Mark an operating point: its rotary speed (with --mark-wob).
+    #[arg(long, requires = "mark_wob")]
+    mark_speed: Option<String>,
+    /// Mark an operating point: its WOB (with --mark-speed).
+    #[arg(long, requires = "mark_speed")]
+    mark_wob: Option<String>,
+}
+
+const HEADER: &str =
+    "speed_rpm,speed_rad_s,wob_kN,growth_rate_1_s,frequency_rad_s,stable,dominant,grid_i,grid_j";
+
+fn class_of(stable: &str, dominant: &str) -> Option<NodeClass> {
+    match (stable, dominant) {
+        ("true", _) => Some(NodeClass::Stable),
+        ("false", "axial") => Some(NodeClass::UnstableAxial),
+        ("false", "torsional") => Some(NodeClass::UnstableTorsional),
+        (_, "no-drilling") => Some(NodeClass::NoDrilling),
+        _ => None,
+    }
+}
+
+fn row(n: &ChartNode) -> String {
+    let (stable, dominant) = match n.value.class {
+        NodeClass::Stable => ("true", "none"),
+        NodeClass::UnstableAxial => ("false", "axial"),
+        NodeClass::UnstableTorsional => ("false", "torsional"),
+        NodeClass::NoDrilling => ("", "no-drilling"),
+    };
+    format!(
+        "{},{},{},{},{},{},{},{},{}",
+        n.speed * RPM_PER_RAD_S,
+        n.speed,
+        n.wob / 1e3,
+        n.value.growth_rate,
+        n.value.frequency,
+        stable,
+        dominant,
+        n.i,
+        n.j
+    )
+}
+
+/// The nodes of an earlier run's points.csv.
+fn read_known(path: &Path) -> anyhow::Result<BTreeMap<(u32, u32), NodeValue>> {
+    let file = std::fs::File::open(path)
+        .map_err(|e| input_error(format!("--resume: cannot read {}: {e}", path.display())))?;
+    let mut known = BTreeMap::new();
+    for (k, line) in std::io::BufReader::new(file).lines().enumerate() {
+        let line = line?;
+        if k == 0 {
+            if line != HEADER {
+                return Err(input_error(format!(
+                    "--resume: {} is not a drillstab points.csv",
+                    path.display()
+                )));
+            }
+            continue;
+        }
+        let f: Vec<&str> = line.split(',').collect();
+        // a line cut short by the interruption is dropped and recomputed
+        if f.len() != 9 {
+            continue;
+        }
+        let (Ok(g), Ok(w), Some(class), Ok(i), Ok(j)) = (
+            f[3].parse::<f64>(),
+            f[4].parse::<f64>(),
+            class_of(f[5], f[6]),
+            f[7].parse(),
+            f[8].parse(),
+        ) else {
+            continue;
+        };
+        known.insert(
+            (i, j),
+            NodeValue {
+                growth_rate: g,
+                frequency: w,
+                class,
+            },
+        );
+    }
+    Ok(known)
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let p = args.params.load()?;
+    let speed = quantity_range("--speed", &args.speed, Dimension::AngularVelocity)?;
+    let wob = quantity_range("--wob", &args.wob, Dimension::Force)?;
+    if speed.0 <= 0.0 {
+        return Err(input_error(format!(
+            "--speed {:?}: rotary speeds must be > 0",
+            args.speed
+        )));
+    }
+    if !(2..=256).contains(&args.coarse) || args.levels > 8 {
+        return Err(input_error(
+            "--coarse must be in 2..=256 and --levels in 0..=8",
+        ));
+    }
+    let mark = match (&args.mark_speed, &args.mark_wob) {
+        (Some(s), Some(w)) => Some((
+            quantity("--mark-speed", s, Dimension::AngularVelocity)?,
+            quantity("--mark-wob", w, Dimension::Force)?,
+        )),
+        _ => None,
+    };
+    let spec = ChartSpec {
+        speed,
+        wob,
+        coarse_cells: args.coarse,
+        levels: args.levels,
+    };
+    let model = DrillingModel::new(&p)?;
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| input_error(format!("--out {}: {e}", args.out.display())))?;
+
+    // the spec is stored beside the points so a resume can check it is the same chart
+    let spec_path = args.out.join("chart_spec.json");
+    let spec_json = serde_json::json!({
+        "speed_rad_s": [speed.0, speed.1], "wob_N": [wob.0, wob.1],
+        "coarse": args.coarse, "levels": args.levels, "params": p.to_json_value(),
+    });
+    let points_path = args.out.join("points.csv");
+    let known = if args.resume && points_path.exists() {
+        let old: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&spec_path).unwrap_or_default())
+                .map_err(|_| {
+                    input_error(format!(
+                        "--resume: {} is missing or unreadable",
+                        spec_path.display()
+                    ))
+                })?;
+        if old != spec_json {
+            return Err(input_error(format!(
+                "--resume: {} was made with other ranges, resolution or parameters; use another --out or drop --resume",
+                args.out.display()
+            )));
+        }
+        read_known(&points_path)?
+    } else {
+        BTreeMap::new()
+    };
+    std::fs::write(&spec_path, serde_json::to_string_pretty(&spec_json)?)?;
+    // rewrite the kept rows (a partial last line is dropped), then append as we go
+    let mut out = std::io::BufWriter::new(std::fs::File::create(&points_path)?);
+    writeln!(out, "{HEADER}")?;
+    for (&(i, j), v) in &known {
+        let n = ChartNode {
+            i,
+            j,
+            speed: spec.speed_at(i),
+            wob: spec.wob_at(j),
+            value: *v,
+        };
+        writeln!(out, "{}", row(&n))?;
+    }
+    out.flush()?;
+
+    faer::set_global_parallelism(faer::Par::Seq);
+    let pb = progress("stability chart");
+    pb.set_position(0);
+    let chart = trace_chart(
+        &spec,
+        &known,
+        |s, w| {
+            let r = model.chart_node(s, w).map_err(anyhow::Error::from);
+            pb.inc(1);
+            r
+        },
+        |batch| -> anyhow::Result<()> {
+            for n in batch {
+                writeln!(out, "{}", row(n))?;
+            }
+            out.flush()?;
+            Ok(())
+        },
+    )
+    .context("stability chart")?;
+    pb.finish_and_clear();
+    drop(out);
+
+    write_boundary(&args.out, &chart)?;
+    figure(&chart, mark, model.bit.wearflat_force()).write(&args.out.join("chart"))?;
+    let fine = spec.finest_cells() + 1;
+    println!(
+        "chart: {} nodes ({} computed now) against {} of a brute-force {fine}x{fine} grid; {} boundary polylines",
+        chart.nodes.len(),
+        chart.evaluations,
+        fine * fine,
+        chart.boundary.len()
+    );
+    println!(
+        "wrote {}/{{points.csv, boundary.csv, boundary.json, chart.png, chart.svg}}",
+        args.out.display()
+    );
+    Ok(())
+}
+
+fn write_boundary(dir: &Path, chart: &Chart) -> anyhow::Result<()> {
+    let mut csv = String::from("polyline,speed_rpm,speed_rad_s,wob_kN\n");
+    let mut json = Vec::new();
+    for (k, line) in chart.boundary.iter().enumerate() {
+        for &(s, w) in line {
+            csv.push_str(&format!("{k},{},{s},{}\n", s * RPM_PER_RAD_S, w / 1e3));
+        }
+        json.push(serde_json::json!({
+            "speed_rad_s": line.iter().map(|p| p.0).collect::<Vec<_>>(),
+            "wob_N": line.iter().map(|p| p.1).collect::<Vec<_>>(),
+        }));
+    }
+    std::fs::write(dir.join("boundary.csv"), csv)?;
+    std::fs::write(
+        dir.join("boundary.json"),
+        serde_json::to_string_pretty(
+            &serde_json::json!({"units": {"speed": "rad/s", "wob": "N"}, "polylines": json}),
+        )?,
+    )?;
+    Ok(())
+}
+
+pub const STABLE: (u8, u8, u8) = (198, 233, 198);
+pub const AXIAL: (u8, u8, u8) = (246, 190, 180);
+pub const TORSIONAL: (u8, u8, u8) = (250, 221, 160);
+pub const NO_DRILLING: (u8, u8, u8) = (225, 225, 225);
+
+/// The chart as a figure: shaded leaf cells, the boundary, the wearflat load.
+pub fn figure(chart: &Chart, mark: Option<(f64, f64)>, wearflat: f64) -> Figure {
+    let colour = |c: NodeClass| match c {
+        NodeClass::Stable => STABLE,
+        NodeClass::UnstableAxial => AXIAL,
+        NodeClass::UnstableTorsional => TORSIONAL,
+        NodeClass::NoDrilling => NO_DRILLING,
+    };
+    let mut fig = Figure {
+        title: "Stability of steady drilling".into(),
+        x_label: "rotary speed [rpm]".into(),
+        y_label: "WOB W0 [kN]".into(),
+        x_range: Some((
+            chart.spec.speed.0 * RPM_PER_RAD_S,
+            chart.spec.speed.1 * RPM_PER_RAD_S,
+        )),
+        y_range: Some((chart.spec.wob.0 / 1e3, chart.spec.wob.1 / 1e3)),
+        rects: chart
+            .leaves
+            .iter()
+            .map(|l| Rect {
+                x: (l.speed.0 * RPM_PER_RAD_S, l.speed.1 * RPM_PER_RAD_S),
+                y: (l.wob.0 / 1e3, l.wob.1 / 1e3),
+                colour: colour(l.class),
+            })
+            .collect(),
+        shading_legend: vec![
+            ("stable".into(), STABLE),
+            ("unstable, axial (bit bounce)".into(), AXIAL),
+            ("unstable, torsional (stick-slip)".into(), TORSIONAL),
+            ("no cutting (W0 <= a*sigma*l)".into(), NO_DRILLING),
+        ],
+        ..Default::default()
+    };
+    for (k, line) in chart.boundary.iter().enumerate() {
+        fig.lines.push(Line {
+            label: (k == 0).then(|| "stability boundary".to_string()),
+            points: line
+                .iter()
+                .map(|&(s, w)| (s * RPM_PER_RAD_S, w / 1e3))
+                .collect(),
+            colour: (0, 0, 0),
+            width: 2,
+            markers: false,
+        });
+    }
+    fig.lines.push(Line {
+        label: Some(format!("wearflat load {:.1} kN", wearflat / 1e3)),
+        points: vec![
+            (chart.spec.speed.0 * RPM_PER_RAD_S, wearflat / 1e3),
+            (chart.spec.speed.1 * RPM_PER_RAD_S, wearflat / 1e3),
+        ],
+        colour: (110, 110, 110),
+        width: 1,
+        markers: false,
+    });
+    if let Some((s, w)) = mark {
+        fig.markers.push(Marker {
+            label: format!(
+                "operating point ({:.0} rpm, {:.0} kN)",
+                s * RPM_PER_RAD_S,
+                w / 1e3
+            ),
+            point: (s * RPM_PER_RAD_S, w / 1e3),
+            colour: (0, 0, 160),
+        });
+    }
+    fig
+}
