@@ -110,7 +110,7 @@ pub fn quantity_range(option: &str, text: &str, dim: Dimension) -> anyhow::Resul
         ))
     })?;
     let (lo, hi) = (quantity(option, &a, dim)?, quantity(option, &b, dim)?);
-    if !(lo < hi) {
+    if lo >= hi {
         return Err(input_error(format!(
             "{option} {text:?}: the lower end must be below the upper end"
         )));
