@@ -5,6 +5,7 @@ mod chart_cmd;
 mod common;
 mod dde_cmd;
 mod model_cmd;
+mod rop_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -34,6 +35,8 @@ enum Command {
     Linearize(model_cmd::PointCmd),
     /// Stability chart in the (rotary speed, WOB) plane, traced adaptively.
     Chart(chart_cmd::Args),
+    /// Steady rate of penetration vs rotary speed and vs WOB (CSV and plots).
+    Rop(rop_cmd::Args),
 }
 
 /// An error in what the user gave (exit code 2), as opposed to a failure of the
@@ -64,6 +67,7 @@ fn main() -> ExitCode {
         Command::Point(args) => model_cmd::point(args),
         Command::Linearize(args) => model_cmd::linearize(args),
         Command::Chart(args) => chart_cmd::run(args),
+        Command::Rop(args) => rop_cmd::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

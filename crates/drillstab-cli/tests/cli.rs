@@ -294,18 +294,40 @@ fn chart_writes_its_files_and_resumes_without_recomputing() {
     let out = dir.path().join("c");
     let out_s = out.to_str().unwrap();
     let base = [
-        "chart", "--speed", "60 rpm..240 rpm", "--wob", "10 kN..250 kN", "--coarse", "6", "--levels", "2", "--out", out_s,
+        "chart",
+        "--speed",
+        "60 rpm..240 rpm",
+        "--wob",
+        "10 kN..250 kN",
+        "--coarse",
+        "6",
+        "--levels",
+        "2",
+        "--out",
+        out_s,
     ];
     let (code, stdout, err) = run(&base);
     assert_eq!(code, 0, "{err}");
     let total: usize = stdout.split_whitespace().nth(1).unwrap().parse().unwrap();
-    for f in ["points.csv", "boundary.csv", "boundary.json", "chart.png", "chart.svg"] {
+    for f in [
+        "points.csv",
+        "boundary.csv",
+        "boundary.json",
+        "chart.png",
+        "chart.svg",
+    ] {
         let len = std::fs::metadata(out.join(f)).unwrap().len();
         assert!(len > 200, "{f}: {len} bytes");
     }
     let points = std::fs::read_to_string(out.join("points.csv")).unwrap();
-    assert_eq!(points.lines().count(), total + 1, "one row per node plus the header");
-    assert!(points.contains(",true,") && points.contains(",false,") && points.contains("no-drilling"));
+    assert_eq!(
+        points.lines().count(),
+        total + 1,
+        "one row per node plus the header"
+    );
+    assert!(
+        points.contains(",true,") && points.contains(",false,") && points.contains("no-drilling")
+    );
     let boundary = std::fs::read_to_string(out.join("boundary.csv")).unwrap();
     assert!(boundary.lines().count() > 10);
 
@@ -318,11 +340,20 @@ fn chart_writes_its_files_and_resumes_without_recomputing() {
     resume.push("--resume");
     let (code, stdout2, err) = run(&resume);
     assert_eq!(code, 0, "{err}");
-    assert!(stdout2.contains(&format!("({} computed now)", total - 40)), "{stdout2}");
-    assert_eq!(std::fs::read_to_string(out.join("boundary.csv")).unwrap(), boundary);
+    assert!(
+        stdout2.contains(&format!("({} computed now)", total - 40)),
+        "{stdout2}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("boundary.csv")).unwrap(),
+        boundary
+    );
     let mut sorted_a: Vec<String> = points.lines().map(String::from).collect();
-    let mut sorted_b: Vec<String> =
-        std::fs::read_to_string(out.join("points.csv")).unwrap().lines().map(String::from).collect();
+    let mut sorted_b: Vec<String> = std::fs::read_to_string(out.join("points.csv"))
+        .unwrap()
+        .lines()
+        .map(String::from)
+        .collect();
     sorted_a.sort();
     sorted_b.sort();
     assert_eq!(sorted_a, sorted_b, "the resumed run has the same rows");

@@ -1,3 +1,4 @@
 //! Plots and reports.
 
+pub mod figures;
 pub mod plot;

@@ -1,0 +1,145 @@
+//! `drillstab rop`: steady rate of penetration vs rotary speed and vs WOB (MODEL.md §5).
+
+use crate::common::{quantity, quantity_range, ParamsArg, RPM_PER_RAD_S};
+use crate::input_error;
+use drillstab::analysis::DrillingModel;
+use drillstab::report::figures::rop_figure;
+use drillstab::steady::SteadyState;
+use drillstab::units::Dimension;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    params: ParamsArg,
+    /// Rotary-speed range of the ROP-vs-speed curves.
+    #[arg(long, default_value = "10 rpm..300 rpm")]
+    speed: String,
+    /// WOB of each ROP-vs-speed curve (comma-separated).
+    #[arg(long, default_value = "40 kN,80 kN,120 kN,160 kN")]
+    wob_levels: String,
+    /// WOB range of the ROP-vs-WOB curves.
+    #[arg(long, default_value = "1 kN..300 kN")]
+    wob: String,
+    /// Rotary speed of each ROP-vs-WOB curve (comma-separated).
+    #[arg(long, default_value = "60 rpm,120 rpm,180 rpm,240 rpm")]
+    speed_levels: String,
+    /// Points per curve.
+    #[arg(long, default_value_t = 61)]
+    points: usize,
+    /// Output directory.
+    #[arg(long, default_value = "rop")]
+    out: PathBuf,
+}
+
+fn list(option: &str, text: &str, dim: Dimension) -> anyhow::Result<Vec<f64>> {
+    text.split(',')
+        .map(|t| quantity(option, t.trim(), dim))
+        .collect()
+}
+
+fn linspace((a, b): (f64, f64), n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|k| a + (b - a) * k as f64 / (n - 1) as f64)
+        .collect()
+}
+
+/// The steady state, or V0 = 0 when the bit does not cut (W0 ≤ aσℓ, MODEL.md §5).
+fn state(model: &DrillingModel, speed: f64, wob: f64) -> SteadyState {
+    model.steady(speed, wob).unwrap_or(SteadyState {
+        rotary_speed: speed,
+        wob,
+        v0: 0.0,
+        depth_of_cut: 0.0,
+        tau0: 2.0 * std::f64::consts::PI / (model.bit.blades as f64 * speed),
+        torque: f64::NAN,
+        wob_bit: wob,
+        feed_per_radian: 0.0,
+    })
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let p = args.params.load()?;
+    let model = DrillingModel::new(&p)?;
+    if args.points < 2 {
+        return Err(input_error("--points must be at least 2"));
+    }
+    let speeds = linspace(
+        quantity_range("--speed", &args.speed, Dimension::AngularVelocity)?,
+        args.points,
+    );
+    let wobs = linspace(
+        quantity_range("--wob", &args.wob, Dimension::Force)?,
+        args.points,
+    );
+    let wob_levels = list("--wob-levels", &args.wob_levels, Dimension::Force)?;
+    let speed_levels = list(
+        "--speed-levels",
+        &args.speed_levels,
+        Dimension::AngularVelocity,
+    )?;
+    if speeds[0] <= 0.0 || speed_levels.iter().any(|&s| s <= 0.0) {
+        return Err(input_error("rotary speeds must be > 0"));
+    }
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| input_error(format!("--out {}: {e}", args.out.display())))?;
+
+    let header = "speed_rpm,speed_rad_s,wob_kN,rop_m_s,rop_m_h,rop_ft_h,depth_of_cut_mm_per_rev\n";
+    let rows = |curves: &[(String, Vec<SteadyState>)]| {
+        let mut csv = String::from(header);
+        for (_, states) in curves {
+            for s in states {
+                let _ = writeln!(
+                    csv,
+                    "{},{},{},{},{},{},{}",
+                    s.rotary_speed * RPM_PER_RAD_S,
+                    s.rotary_speed,
+                    s.wob / 1e3,
+                    s.v0,
+                    s.v0 * 3600.0,
+                    s.v0 * 3600.0 / 0.3048,
+                    s.depth_of_cut * 1e3
+                );
+            }
+        }
+        csv
+    };
+    let vs_speed: Vec<(String, Vec<SteadyState>)> = wob_levels
+        .iter()
+        .map(|&w| {
+            (
+                format!("W0 = {:.0} kN", w / 1e3),
+                speeds.iter().map(|&s| state(&model, s, w)).collect(),
+            )
+        })
+        .collect();
+    let vs_wob: Vec<(String, Vec<SteadyState>)> = speed_levels
+        .iter()
+        .map(|&s| {
+            (
+                format!("{:.0} rpm", s * RPM_PER_RAD_S),
+                wobs.iter().map(|&w| state(&model, s, w)).collect(),
+            )
+        })
+        .collect();
+    std::fs::write(args.out.join("rop_vs_speed.csv"), rows(&vs_speed))?;
+    std::fs::write(args.out.join("rop_vs_wob.csv"), rows(&vs_wob))?;
+    rop_figure(
+        "Steady rate of penetration vs rotary speed",
+        &vs_speed,
+        true,
+    )
+    .write(&args.out.join("rop_vs_speed"))?;
+    rop_figure("Steady rate of penetration vs WOB", &vs_wob, false)
+        .write(&args.out.join("rop_vs_wob"))?;
+    println!(
+        "wearflat load a*sigma*l = {:.2} kN: no penetration at or below it",
+        model.bit.wearflat_force() / 1e3
+    );
+    println!(
+        "wrote {}/{{rop_vs_speed, rop_vs_wob}}.{{csv, png, svg}}",
+        args.out.display()
+    );
+    Ok(())
+}
