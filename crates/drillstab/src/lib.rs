@@ -13,6 +13,7 @@ pub mod bit;
 pub mod linear;
 pub mod modes;
 pub mod params;
+pub mod sim;
 pub mod steady;
 pub mod structure;
 pub mod units;
