@@ -735,33 +735,29 @@ pub fn simulate_structure(
     let lumped = structure.top == TopBoundary::Lumped;
 
     let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, z)| x * z).sum::<f64>();
-    let record = |t: f64,
-                  y: &[f64],
-                  yd: &[f64],
-                  e: &BitEval,
-                  stuck: bool,
-                  samples: &mut Vec<Sample>| {
-        let top_torque = if lumped {
-            let j = structure.n_axial;
-            t_bar - structure.stiffness[j] * y[j] - structure.damping[(j, j)] * yd[j]
-        } else {
-            f64::NAN
+    let record =
+        |t: f64, y: &[f64], yd: &[f64], e: &BitEval, stuck: bool, samples: &mut Vec<Sample>| {
+            let top_torque = if lumped {
+                let j = structure.n_axial;
+                t_bar - structure.stiffness[j] * y[j] - structure.damping[(j, j)] * yd[j]
+            } else {
+                f64::NAN
+            };
+            samples.push(Sample {
+                time: t,
+                bit_speed: omega + dot(bt, yd),
+                bit_axial_velocity: v0 + dot(ba, yd),
+                depth_of_cut: e.depth,
+                wob_bit: e.wob,
+                torque_on_bit: e.torque,
+                delay: e.tau,
+                bit_axial_deviation: dot(ba, y),
+                bit_angle_deviation: dot(bt, y),
+                top_torque,
+                stuck,
+                off_bottom: e.depth <= 0.0,
+            });
         };
-        samples.push(Sample {
-            time: t,
-            bit_speed: omega + dot(bt, yd),
-            bit_axial_velocity: v0 + dot(ba, yd),
-            depth_of_cut: e.depth,
-            wob_bit: e.wob,
-            torque_on_bit: e.torque,
-            delay: e.tau,
-            bit_axial_deviation: dot(ba, y),
-            bit_angle_deviation: dot(bt, y),
-            top_torque,
-            stuck,
-            off_bottom: e.depth <= 0.0,
-        });
-    };
 
     let mut e = sim.eval(&hist, 0.0, &y, &yd, stuck, tau, &mut acc);
     record(0.0, &y, &yd, &e, stuck, &mut samples);
@@ -938,7 +934,8 @@ fn summarize(
         Some((t0, x0)) if u1.0 > t0 => v0 + (u1.1 - x0) / (u1.0 - t0),
         _ => amean,
     };
-    let sticks = stuck_fraction > 0.0 || lo <= 0.0;
+    // touching zero speed counts as sticking (within 0.1 % of the mean speed)
+    let sticks = stuck_fraction > 0.0 || lo <= 1e-3 * mean.abs();
     let bounces = off_bottom_fraction > 0.0;
     let regime = match (sticks, bounces) {
         (true, true) => Regime::StickSlipAndBitBounce,
