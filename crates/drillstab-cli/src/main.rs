@@ -2,6 +2,7 @@
 //! all numerics live in the `drillstab` crate.
 
 mod dde_cmd;
+mod simulate_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -19,6 +20,8 @@ struct Cli {
 enum Command {
     /// Stability of a linear DDE x' = A x + Σ B_j x(t − τ_j) given as JSON.
     Dde(dde_cmd::Args),
+    /// Nonlinear time-domain simulation (stick-slip, bit bounce) at one operating point.
+    Simulate(simulate_cmd::Args),
 }
 
 /// An error in what the user gave (exit code 2), as opposed to a failure of the
@@ -43,6 +46,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Dde(args) => dde_cmd::run(args),
+        Command::Simulate(args) => simulate_cmd::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

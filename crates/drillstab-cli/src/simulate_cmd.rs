@@ -1,0 +1,261 @@
+//! `drillstab simulate --speed .. --wob .. --duration .. --out DIR`: nonlinear time-domain
+//! simulation (library `drillstab::sim`), writing `timeseries.csv` and `summary.json`.
+
+use crate::input_error;
+use anyhow::Context;
+use drillstab::analysis::DrillingModel;
+use drillstab::params::Params;
+use drillstab::sim::{simulate, Perturbation, SimError, SimOptions};
+use drillstab::units::{parse_quantity, Dimension};
+use std::io::Write;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Rotary (top) speed, e.g. "120 rpm" or "12.5 rad/s".
+    #[arg(long)]
+    speed: String,
+    /// Nominal weight on bit W0 (string weight minus hook load), e.g. "100 kN".
+    #[arg(long)]
+    wob: String,
+    /// Simulated time, e.g. "60 s".
+    #[arg(long, default_value = "60 s")]
+    duration: String,
+    /// Output directory (created if missing).
+    #[arg(long)]
+    out: PathBuf,
+    /// Initial kick of the bit speed, e.g. "0.1 rad/s" or "1 rpm" (0: stay steady).
+    #[arg(long, default_value = "0.1 rad/s")]
+    perturb: String,
+    /// Initial kick of the axial bit velocity, e.g. "1 mm/s".
+    #[arg(long, default_value = "0 m/s")]
+    perturb_axial: String,
+    /// Parameter file (.toml or .json); default: the embedded REC set.
+    #[arg(long)]
+    params: Option<PathBuf>,
+    /// Override a parameter, KEY=VALUE (repeatable), e.g. model.top=lumped.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// Top boundary: hook, constant-velocity or lumped (shorthand for --set model.top=..).
+    #[arg(long)]
+    top: Option<String>,
+    /// Rows of timeseries.csv (the run is decimated to about this many; 0 = every step).
+    #[arg(long, default_value_t = 6000)]
+    rows: usize,
+    /// Fraction of the run, at its end, summarised in summary.json (0 < f ≤ 1).
+    #[arg(long, default_value_t = 0.5)]
+    window: f64,
+    /// Upper bound on the integration step, e.g. "0.5 ms" (default: automatic).
+    #[arg(long)]
+    max_step: Option<String>,
+}
+
+fn quantity(option: &str, text: &str, dim: Dimension) -> anyhow::Result<f64> {
+    parse_quantity(text, dim).map_err(|e| input_error(format!("--{option} {text:?}: {e}")))
+}
+
+fn load_params(args: &Args) -> anyhow::Result<Params> {
+    let (base, warnings) = match &args.params {
+        Some(path) => Params::from_path(path).map_err(|e| input_error(format!("--params: {e}")))?,
+        None => (Params::default(), Vec::new()),
+    };
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+    let mut overrides: Vec<(String, String)> = Vec::new();
+    if let Some(top) = &args.top {
+        overrides.push(("model.top".into(), top.clone()));
+    }
+    for kv in &args.set {
+        let Some((k, v)) = kv.split_once('=') else {
+            return Err(input_error(format!(
+                "--set {kv:?}: expected KEY=VALUE, e.g. --set model.top=lumped"
+            )));
+        };
+        overrides.push((k.trim().to_string(), v.trim().to_string()));
+    }
+    if overrides.is_empty() {
+        return Ok(base);
+    }
+    let (p, warnings) = base
+        .with_overrides(&overrides)
+        .map_err(|e| input_error(format!("--set/--top: {e}")))?;
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(p)
+}
+
+fn csv_number(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x:.9e}")
+    } else {
+        String::new()
+    }
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let speed = quantity("speed", &args.speed, Dimension::AngularVelocity)?;
+    if speed <= 0.0 {
+        return Err(input_error(format!(
+            "--speed {:?}: the rotary speed must be > 0 (e.g. \"120 rpm\")",
+            args.speed
+        )));
+    }
+    let wob = quantity("wob", &args.wob, Dimension::Force)?;
+    let duration = quantity("duration", &args.duration, Dimension::Time)?;
+    if !(duration > 0.0 && duration <= 1e6) {
+        return Err(input_error(format!(
+            "--duration {:?}: must be a time > 0 and at most 1e6 s (e.g. \"60 s\")",
+            args.duration
+        )));
+    }
+    let kick = quantity("perturb", &args.perturb, Dimension::AngularVelocity)?;
+    let kick_axial = quantity("perturb-axial", &args.perturb_axial, Dimension::Velocity)?;
+    if !(args.window > 0.0 && args.window <= 1.0) {
+        return Err(input_error(format!(
+            "--window {}: accepted is a fraction in (0, 1], e.g. 0.5",
+            args.window
+        )));
+    }
+    let max_step = match &args.max_step {
+        Some(t) => {
+            let h = quantity("max-step", t, Dimension::Time)?;
+            if h <= 0.0 {
+                return Err(input_error(format!(
+                    "--max-step {t:?}: must be a time > 0 (e.g. \"0.5 ms\")"
+                )));
+            }
+            Some(h)
+        }
+        None => None,
+    };
+    let params = load_params(&args)?;
+    let model = DrillingModel::new(&params).context("building the drilling model")?;
+    let options = SimOptions {
+        duration,
+        perturbation: Perturbation {
+            bit_speed: kick,
+            bit_axial_velocity: kick_axial,
+        },
+        max_step,
+        output_rows: args.rows,
+        analysis_fraction: args.window,
+        ..SimOptions::default()
+    };
+    let r = match simulate(&model, speed, wob, &options) {
+        Ok(r) => r,
+        Err(SimError::Model(drillstab::analysis::ModelError::OperatingPoint(e))) => {
+            return Err(input_error(format!("--speed/--wob: {e}")))
+        }
+        Err(e @ (SimError::Invalid { .. } | SimError::Unsupported(_))) => {
+            return Err(input_error(e.to_string()))
+        }
+        Err(e) => return Err(anyhow::Error::new(e).context("simulation failed")),
+    };
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| input_error(format!("--out {}: {e}", args.out.display())))?;
+
+    // timeseries.csv
+    let path = args.out.join("timeseries.csv");
+    let file =
+        std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?;
+    let mut w = std::io::BufWriter::new(file);
+    let lumped = params.model.top == drillstab::params::TopBoundary::Lumped;
+    write!(
+        w,
+        "t_s,bit_speed_rad_s,bit_speed_rpm,bit_axial_velocity_m_s,depth_of_cut_m,wob_bit_N,\
+         torque_on_bit_N_m,delay_s,bit_axial_deviation_m,bit_angle_deviation_rad,stuck,off_bottom"
+    )?;
+    if lumped {
+        write!(w, ",top_torque_N_m")?;
+    }
+    writeln!(w)?;
+    for s in &r.samples {
+        write!(
+            w,
+            "{},{},{},{},{},{},{},{},{},{},{},{}",
+            csv_number(s.time),
+            csv_number(s.bit_speed),
+            csv_number(s.bit_speed * 60.0 / (2.0 * std::f64::consts::PI)),
+            csv_number(s.bit_axial_velocity),
+            csv_number(s.depth_of_cut),
+            csv_number(s.wob_bit),
+            csv_number(s.torque_on_bit),
+            csv_number(s.delay),
+            csv_number(s.bit_axial_deviation),
+            csv_number(s.bit_angle_deviation),
+            s.stuck as u8,
+            s.off_bottom as u8
+        )?;
+        if lumped {
+            write!(w, ",{}", csv_number(s.top_torque))?;
+        }
+        writeln!(w)?;
+    }
+    w.flush()?;
+
+    // summary.json
+    let sm = &r.summary;
+    let st = &r.steady;
+    let finite = |x: f64| if x.is_finite() { Some(x) } else { None };
+    let summary = serde_json::json!({
+        "operating_point": {
+            "rotary_speed_rad_s": speed,
+            "rotary_speed_rpm": speed * 60.0 / (2.0 * std::f64::consts::PI),
+            "wob_N": wob,
+            "top": params.model.top.as_str(),
+            "axial_modes": params.model.axial_modes,
+            "torsional_modes": params.model.torsional_modes,
+        },
+        "steady_state": {
+            "rop_m_s": st.v0,
+            "rop_m_h": st.v0 * 3600.0,
+            "depth_of_cut_m": st.depth_of_cut,
+            "delay_s": st.tau0,
+            "wob_bit_N": r.wob_bar,
+            "torque_on_bit_N_m": r.torque_bar,
+        },
+        "integration": {
+            "method": "RK4, fixed step, cubic-Hermite history",
+            "step_s": r.step,
+            "steps": r.steps,
+            "duration_s": duration,
+            "perturbation_bit_speed_rad_s": kick,
+            "perturbation_axial_velocity_m_s": kick_axial,
+        },
+        "window_start_s": sm.window_start,
+        "mean_rop_m_s": finite(sm.mean_rop),
+        "mean_rop_m_h": finite(sm.mean_rop * 3600.0),
+        "stick_slip_severity": finite(sm.stick_slip_severity),
+        "axial_severity": finite(sm.axial_severity),
+        "bit_speed_min_rad_s": finite(sm.min_bit_speed),
+        "bit_speed_max_rad_s": finite(sm.max_bit_speed),
+        "bit_speed_mean_rad_s": finite(sm.mean_bit_speed),
+        "stuck_fraction": sm.stuck_fraction,
+        "off_bottom_fraction": sm.off_bottom_fraction,
+        "dominant_frequency_rad_s": sm.dominant_frequency,
+        "dominant_frequency_hz": sm.dominant_frequency / (2.0 * std::f64::consts::PI),
+        "classification": sm.regime.as_str(),
+    });
+    let spath = args.out.join("summary.json");
+    std::fs::write(&spath, serde_json::to_string_pretty(&summary)? + "\n")
+        .with_context(|| format!("cannot write {}", spath.display()))?;
+    println!(
+        "{}: mean ROP {:.2} m/h, stick-slip severity {:.3}, stuck {:.1} %, off bottom {:.1} %, \
+         dominant frequency {:.3} rad/s",
+        sm.regime.as_str(),
+        sm.mean_rop * 3600.0,
+        sm.stick_slip_severity,
+        100.0 * sm.stuck_fraction,
+        100.0 * sm.off_bottom_fraction,
+        sm.dominant_frequency
+    );
+    println!(
+        "wrote {} ({} rows) and {}",
+        path.display(),
+        r.samples.len(),
+        spath.display()
+    );
+    Ok(())
+}
