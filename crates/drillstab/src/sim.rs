@@ -466,6 +466,7 @@ impl Sim<'_> {
     }
 
     /// Bit loads and accelerations at (t, y, ẏ).
+    #[allow(clippy::too_many_arguments)]
     fn eval(
         &self,
         hist: &History,
