@@ -6,6 +6,7 @@ mod common;
 mod dde_cmd;
 mod model_cmd;
 mod rop_cmd;
+mod simulate_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -37,6 +38,8 @@ enum Command {
     Chart(chart_cmd::Args),
     /// Steady rate of penetration vs rotary speed and vs WOB (CSV and plots).
     Rop(rop_cmd::Args),
+    /// Nonlinear time-domain simulation (stick-slip, bit bounce) at one operating point.
+    Simulate(simulate_cmd::Args),
 }
 
 /// An error in what the user gave (exit code 2), as opposed to a failure of the
@@ -68,6 +71,7 @@ fn main() -> ExitCode {
         Command::Linearize(args) => model_cmd::linearize(args),
         Command::Chart(args) => chart_cmd::run(args),
         Command::Rop(args) => rop_cmd::run(args),
+        Command::Simulate(args) => simulate_cmd::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -6,14 +6,14 @@
 //! [`dde`] is a self-contained engine for linear delay equations and knows nothing about
 //! drilling.
 
-pub mod dde;
-
 pub mod analysis;
 pub mod bit;
+pub mod dde;
 pub mod linear;
 pub mod modes;
 pub mod params;
 pub mod report;
+pub mod sim;
 pub mod steady;
 pub mod structure;
 pub mod units;
