@@ -1,5 +1,7 @@
 //! From a parameter set to stability verdicts: the drilling model at an operating point.
 
+pub mod wob_limit;
+
 use crate::bit::BitRock;
 use crate::dde::{self, DdeError, Method, Order, StepChoice, TRIVIAL_TOLERANCE};
 use crate::linear::{linearize, Linearization, Variants};

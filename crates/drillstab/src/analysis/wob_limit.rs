@@ -1,0 +1,961 @@
+//! The maximum allowable WOB W0_max(Ω) and the threshold speed Ω_th (MODEL.md §6.5, §7.7,
+//! §15), by the D-subdivision in the depth of cut, confirmed by the SDM.
+//!
+//! # The characteristic equation in the depth of cut
+//!
+//! At fixed Ω the steady depth of cut d0 = 2πV0/Ω enters the linear model through
+//! r = d0/(2π) in f = β_a − rβ_t and, when friction acts on the total WOB, through
+//! c_μ = c_μ0 + c_μ1 d0. Both d0 terms end in β_tᵀ, so
+//!
+//! ```text
+//! Δ(λ; d0) = Δ0(λ) + d0 u(λ) β_tᵀ,
+//! Δ0 = λ²M + λ(C + c_μ0 β_tβ_tᵀ) + K + E(λ) g β_aᵀ,   u = λ c_μ1 β_t − s E(λ) g/(2π),
+//! ```
+//!
+//! E = 1 − e^{−λτ0} (E = λτ0 without regeneration), s = 1 (s = 0 for a constant delay).
+//! With M, K diagonal and C = blkdiag(C_a, C_t), Δ0 is block lower-triangular (axial
+//! rows see no torsional column), and two Sherman–Morrison steps give, with the bit
+//! compliances H_a = β_aᵀ(λ²M_a + λC_a + K_a)⁻¹β_a and H_t = β_tᵀ(λ²M_t + λC_t + K_t)⁻¹β_t,
+//!
+//! ```text
+//! det Δ(λ; d0) = det D(λ) · [A(λ) B(λ) + d0 N(λ)],
+//! A = 1 + E k_w H_a              (bit bounce: the axial block with r = 0)
+//! B = 1 + λ c_μ0 H_t             (stick-slip: the torsional block with d0 = 0)
+//! N = H_t [λ c_μ1 A − s E k_T/(2π)]
+//! ```
+//!
+//! so h(λ) = β_tᵀΔ0⁻¹u = N/(AB), and a root on λ = iω needs h(iω) real, with d0 = −1/h > 0.
+//! This is MODEL.md §15 in closed form; the test `depth_of_cut_factorization_matches_the_
+//! full_determinant` checks it against the determinant of the full characteristic matrix
+//! for every variant. At d0 → 0⁺ the non-trivial roots are the zeros of A and of B, whose
+//! right-half-plane counts follow from the argument principle along the imaginary axis.
+
+use super::{axial_energy_share, DrillingModel, ModelError, Motion, PointVerdict};
+use crate::steady::OperatingPointError;
+use faer::linalg::solvers::Solve;
+use faer::{c64, Mat};
+use rayon::prelude::*;
+use std::f64::consts::PI;
+
+/// Relative margin (in the excess WOB W0 − W_f) of the SDM confirmation on each side of
+/// the characteristic W0_max.
+pub const CONFIRM_MARGIN: f64 = 0.005;
+
+/// What limits the WOB at one speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WobMax {
+    /// Stable for W_f < W0 < `wob`, unstable just above.
+    Limit {
+        /// W0_max [N]
+        wob: f64,
+        /// steady depth of cut at W0_max [m per revolution]
+        depth_of_cut: f64,
+    },
+    /// Unstable as W0 → W_f⁺ (below the threshold speed): no WOB drills smoothly.
+    UnstableAtEveryWob,
+    /// Stable for every W0 in (W_f, `ceiling`]: no limit found up to the search ceiling.
+    NoLimitBelow {
+        /// the search ceiling [N]
+        ceiling: f64,
+    },
+}
+
+/// How a [`WobLimit`] was obtained.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LimitMethod {
+    /// D-subdivision in d0 only (no SDM check asked for).
+    Characteristic,
+    /// D-subdivision, and the SDM agrees: stable as d0 → 0⁺, stable just below and
+    /// unstable just above W0_max (or stable at the ceiling).
+    Confirmed,
+    /// The SDM disagreed with the D-subdivision; the result is bisection on the SDM
+    /// growth rate.
+    SdmBisection,
+}
+
+impl LimitMethod {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            LimitMethod::Characteristic => "characteristic",
+            LimitMethod::Confirmed => "characteristic, SDM-confirmed",
+            LimitMethod::SdmBisection => "SDM bisection (characteristic route disagreed)",
+        }
+    }
+}
+
+/// W0_max at one rotary speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WobLimit {
+    /// Ω [rad/s]
+    pub rotary_speed: f64,
+    pub wob_max: WobMax,
+    /// |Im λ| of the critical root at the crossing (or of the unstable root as d0 → 0⁺)
+    /// [rad/s]; None when there is no limit.
+    pub frequency: Option<f64>,
+    /// Dominant motion of the critical mode.
+    pub dominant: Option<Motion>,
+    pub method: LimitMethod,
+}
+
+impl WobLimit {
+    /// W0_max [N] when a limit was found.
+    pub fn wob(&self) -> Option<f64> {
+        match self.wob_max {
+            WobMax::Limit { wob, .. } => Some(wob),
+            _ => None,
+        }
+    }
+}
+
+/// Options of [`wob_limit_with`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WobLimitOptions {
+    /// Check with the SDM (MODEL.md §7) and fall back to SDM bisection on disagreement.
+    pub confirm: bool,
+    /// Largest W0 searched [N]; None: the string weight W_s = m g (the hook load cannot
+    /// be negative), at least 2 W_f + 100 kN.
+    pub wob_ceiling: Option<f64>,
+}
+
+impl Default for WobLimitOptions {
+    fn default() -> Self {
+        Self {
+            confirm: true,
+            wob_ceiling: None,
+        }
+    }
+}
+
+/// The threshold speed: the largest Ω at which the system is unstable as W0 → W_f⁺.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Threshold {
+    /// Ω_th [rad/s] (SDM bisection when `sdm_confirmed`, else the characteristic value)
+    pub rotary_speed: f64,
+    /// Axial (bit bounce, Ω_a ≥ Ω_f) or torsional (stick-slip, Ω_f > Ω_a).
+    pub mechanism: Motion,
+    /// Frequency of the critical root at the threshold [rad/s] (SDM, just below Ω_th).
+    pub frequency: f64,
+    /// Ω_a, the bit-bounce threshold from the axial factor A [rad/s] (None: none found).
+    pub bit_bounce: Option<f64>,
+    /// Ω_f, the stick-slip threshold from the torsional factor B [rad/s].
+    pub stick_slip: Option<f64>,
+    /// The SDM growth rate changes sign at the characteristic threshold (and was bisected).
+    pub sdm_confirmed: bool,
+}
+
+/// One structural block (axial or torsional) seen from the bit.
+#[derive(Debug, Clone)]
+struct Block {
+    mass: Vec<f64>,
+    stiffness: Vec<f64>,
+    /// Some(diagonal) when the block's damping is diagonal
+    damping_diag: Option<Vec<f64>>,
+    damping: Mat<f64>,
+    beta: Vec<f64>,
+}
+
+impl Block {
+    fn new(model: &DrillingModel, range: std::ops::Range<usize>, beta: &[f64]) -> Self {
+        let s = &model.structure;
+        let (lo, n) = (range.start, range.len());
+        let damping = Mat::from_fn(n, n, |i, j| s.damping[(lo + i, lo + j)]);
+        let diagonal = (0..n).all(|i| (0..n).all(|j| i == j || damping[(i, j)] == 0.0));
+        Self {
+            mass: s.mass[range.clone()].to_vec(),
+            stiffness: s.stiffness[range.clone()].to_vec(),
+            damping_diag: diagonal.then(|| (0..n).map(|i| damping[(i, i)]).collect()),
+            damping,
+            beta: beta[range].to_vec(),
+        }
+    }
+
+    /// H(λ) = βᵀ(λ²M + λC + K)⁻¹β.
+    fn compliance(&self, lambda: c64) -> c64 {
+        let l2 = lambda * lambda;
+        if let Some(c) = &self.damping_diag {
+            let mut h = c64::new(0.0, 0.0);
+            for i in 0..self.mass.len() {
+                let b = self.beta[i];
+                if b != 0.0 {
+                    let d = l2 * self.mass[i] + lambda * c[i] + c64::new(self.stiffness[i], 0.0);
+                    h += c64::new(b * b, 0.0) / d;
+                }
+            }
+            return h;
+        }
+        let n = self.mass.len();
+        let d = Mat::<c64>::from_fn(n, n, |i, j| {
+            let mut v = lambda * self.damping[(i, j)];
+            if i == j {
+                v += l2 * self.mass[i] + c64::new(self.stiffness[i], 0.0);
+            }
+            v
+        });
+        let rhs = Mat::<c64>::from_fn(n, 1, |i, _| c64::new(self.beta[i], 0.0));
+        let x = d.partial_piv_lu().solve(&rhs);
+        (0..n).map(|i| x[(i, 0)] * self.beta[i]).sum()
+    }
+
+    /// (natural frequency, half-power bandwidth) of each elastic coordinate.
+    fn resonances(&self) -> Vec<(f64, f64)> {
+        (0..self.mass.len())
+            .filter(|&i| self.stiffness[i] > 0.0 && self.mass[i] > 0.0)
+            .map(|i| {
+                let w = (self.stiffness[i] / self.mass[i]).sqrt();
+                let bw = match &self.damping_diag {
+                    Some(c) => c[i] / self.mass[i],
+                    None => 0.0,
+                };
+                (w, bw.max(1e-4 * w))
+            })
+            .collect()
+    }
+}
+
+/// The characteristic functions A, B, N of the module documentation at one rotary speed.
+#[derive(Debug, Clone)]
+pub struct DepthOfCutCharacteristic {
+    /// Ω [rad/s]
+    pub rotary_speed: f64,
+    /// τ0 = 2π/(NΩ) [s]
+    pub tau0: f64,
+    /// k_w [N/m]
+    pub k_w: f64,
+    /// k_T [N]
+    pub k_t: f64,
+    /// c_μ at d0 = 0 [N·m·s/rad]
+    pub c_mu0: f64,
+    /// dc_μ/dd0 [N·s/rad] (non-zero only with friction on the total WOB)
+    pub c_mu1: f64,
+    /// W_f [N]
+    pub wearflat_force: f64,
+    /// dW0/dd0 = aζε + C00 Ω/(2π) [N/m]
+    pub wob_per_depth: f64,
+    regenerative: bool,
+    state_dependent_delay: bool,
+    blades: f64,
+    axial: Block,
+    torsional: Block,
+}
+
+impl DepthOfCutCharacteristic {
+    /// Sets up A, B, N at rotary speed Ω. Fails for Ω not finite and > 0, or when the
+    /// damping couples axial and torsional coordinates (the factorization needs
+    /// C = blkdiag(C_a, C_t)).
+    pub fn new(model: &DrillingModel, rotary_speed: f64) -> Result<Self, ModelError> {
+        if !(rotary_speed.is_finite() && rotary_speed > 0.0) {
+            return Err(OperatingPointError::Invalid {
+                name: "rotary speed",
+                value: rotary_speed,
+                accepted: "must be finite and > 0 (e.g. \"60 rpm\", \"6.28 rad/s\")",
+            }
+            .into());
+        }
+        let s = &model.structure;
+        let bit = &model.bit;
+        let w_f = bit.wearflat_force();
+        let per_depth = bit.cutting_wob_per_depth();
+        // c_μ(W̄) is affine in the bit WOB W̄ = W_f + aζε d0 (constant for friction on W_f)
+        let at_zero = bit.linear_coefficients(rotary_speed, w_f);
+        let at_one_metre = bit.linear_coefficients(rotary_speed, w_f + per_depth);
+        let (c_mu0, c_mu1) = if model.variants.velocity_weakening {
+            (at_zero.c_mu, at_one_metre.c_mu - at_zero.c_mu)
+        } else {
+            (0.0, 0.0)
+        };
+        let na = s.n_axial;
+        let nq = s.n_q();
+        Ok(Self {
+            rotary_speed,
+            tau0: 2.0 * PI / (bit.blades as f64 * rotary_speed),
+            k_w: at_zero.k_w,
+            k_t: at_zero.k_t,
+            c_mu0,
+            c_mu1,
+            wearflat_force: w_f,
+            wob_per_depth: per_depth + s.rigid_body_drag * rotary_speed / (2.0 * PI),
+            regenerative: model.variants.regenerative,
+            state_dependent_delay: model.variants.state_dependent_delay,
+            blades: bit.blades as f64,
+            axial: Block::new(model, 0..na, &s.bit_axial),
+            torsional: Block::new(model, na..nq, &s.bit_torsional),
+        })
+    }
+
+    /// Whether C couples axial and torsional coordinates (then the factorization fails).
+    fn coupled_damping(model: &DrillingModel) -> bool {
+        let s = &model.structure;
+        let na = s.n_axial;
+        (0..s.n_q()).any(|i| (0..s.n_q()).any(|j| (i < na) != (j < na) && s.damping[(i, j)] != 0.0))
+    }
+
+    /// W0 = W_f + (aζε + C00Ω/2π) d0.
+    pub fn wob(&self, depth_of_cut: f64) -> f64 {
+        self.wearflat_force + self.wob_per_depth * depth_of_cut
+    }
+
+    /// d0 of a WOB.
+    pub fn depth_of_cut(&self, wob: f64) -> f64 {
+        (wob - self.wearflat_force) / self.wob_per_depth
+    }
+
+    /// E(λ) = 1 − e^{−λτ0} (λτ0 without regeneration).
+    pub fn regeneration(&self, lambda: c64) -> c64 {
+        if self.regenerative {
+            c64::new(1.0, 0.0) - (-lambda * self.tau0).exp()
+        } else {
+            lambda * self.tau0
+        }
+    }
+
+    /// A(λ) = 1 + E k_w H_a: zero at the roots of the axial block at r = 0.
+    pub fn axial_factor(&self, lambda: c64) -> c64 {
+        c64::new(1.0, 0.0) + self.regeneration(lambda) * self.k_w * self.axial.compliance(lambda)
+    }
+
+    /// B(λ) = 1 + λ c_μ0 H_t: zero at the roots of the torsional block at d0 = 0.
+    pub fn torsional_factor(&self, lambda: c64) -> c64 {
+        c64::new(1.0, 0.0) + lambda * self.c_mu0 * self.torsional.compliance(lambda)
+    }
+
+    /// (A, B, N) at λ: det Δ(λ; d0) ∝ A B + d0 N.
+    pub fn factors(&self, lambda: c64) -> (c64, c64, c64) {
+        let e = self.regeneration(lambda);
+        let h_a = self.axial.compliance(lambda);
+        let h_t = self.torsional.compliance(lambda);
+        let a = c64::new(1.0, 0.0) + e * self.k_w * h_a;
+        let b = c64::new(1.0, 0.0) + lambda * self.c_mu0 * h_t;
+        let s = if self.state_dependent_delay { 1.0 } else { 0.0 };
+        let n = h_t * (lambda * self.c_mu1 * a - e * (s * self.k_t / (2.0 * PI)));
+        (a, b, n)
+    }
+
+    /// h(λ) = β_tᵀΔ0⁻¹u = N/(AB): det Δ(λ; d0) = det Δ0(λ)·(1 + d0 h(λ)).
+    pub fn h(&self, lambda: c64) -> c64 {
+        let (a, b, n) = self.factors(lambda);
+        n / (a * b)
+    }
+
+    /// The scan grid on (0, 3ω_max + 2NΩ]: steps ≤ NΩ/48 (E has period NΩ in ω), ≤ ω/4
+    /// near 0, and ≤ max(bandwidth, distance)/4 near every structural resonance.
+    pub fn frequency_grid(&self) -> Vec<f64> {
+        let period = self.blades * self.rotary_speed;
+        let res: Vec<(f64, f64)> = self
+            .axial
+            .resonances()
+            .into_iter()
+            .chain(self.torsional.resonances())
+            .collect();
+        let w_max = res.iter().map(|r| r.0).fold(0.0, f64::max);
+        let w_min = res.iter().map(|r| r.0).fold(period, f64::min);
+        let hi = 3.0 * w_max + 2.0 * period;
+        let base = period / 48.0;
+        let mut w = 1e-3 * w_min;
+        let mut grid = Vec::new();
+        while w < hi {
+            grid.push(w);
+            let mut step = base.min(w / 4.0);
+            for &(wj, bw) in &res {
+                step = step.min(bw.max((w - wj).abs()) / 4.0);
+            }
+            w += step;
+        }
+        grid.push(hi);
+        grid
+    }
+
+    /// All crossings (ω, d0 > 0) of the imaginary axis, by increasing d0.
+    pub fn crossings(&self, grid: &[f64]) -> Vec<Crossing> {
+        let mut c: Vec<Crossing> = d_subdivision(|w| self.h(c64::new(0.0, w)), grid)
+            .into_iter()
+            .filter(|c| c.parameter > 0.0 && c.parameter.is_finite())
+            .collect();
+        c.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
+        c
+    }
+
+    /// Numbers of right-half-plane zeros of A and of B (the non-trivial roots as
+    /// d0 → 0⁺), by the argument principle; None when the count is not clean.
+    pub fn unstable_counts_at_zero(&self, grid: &[f64]) -> (Option<usize>, Option<usize>) {
+        (
+            rhp_zeros(|l| self.axial_factor(l), grid),
+            rhp_zeros(|l| self.torsional_factor(l), grid),
+        )
+    }
+}
+
+/// A point where a parameter p entering Δ(λ) = Δ0(λ) + p·(rank one) puts a root on λ = iω.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Crossing {
+    /// ω [rad/s]
+    pub frequency: f64,
+    /// p = −1/h(iω)
+    pub parameter: f64,
+}
+
+/// Brent's method on [a, b] with f(a), f(b) of opposite signs.
+fn brent(f: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64, tol: f64) -> Option<f64> {
+    let (mut fa, mut fb) = (f(a), f(b));
+    if !(fa.is_finite() && fb.is_finite()) || fa * fb > 0.0 {
+        return None;
+    }
+    let (mut c, mut fc) = (a, fa);
+    let (mut d, mut e) = (b - a, b - a);
+    for _ in 0..200 {
+        if fb * fc > 0.0 {
+            c = a;
+            fc = fa;
+            d = b - a;
+            e = d;
+        }
+        if fc.abs() < fb.abs() {
+            a = b;
+            b = c;
+            c = a;
+            fa = fb;
+            fb = fc;
+            fc = fa;
+        }
+        let tol1 = 2.0 * f64::EPSILON * b.abs() + 0.5 * tol;
+        let xm = 0.5 * (c - b);
+        if xm.abs() <= tol1 || fb == 0.0 {
+            return Some(b);
+        }
+        if e.abs() >= tol1 && fa.abs() > fb.abs() {
+            let s = fb / fa;
+            let (mut p, mut q);
+            if a == c {
+                p = 2.0 * xm * s;
+                q = 1.0 - s;
+            } else {
+                let qq = fa / fc;
+                let r = fb / fc;
+                p = s * (2.0 * xm * qq * (qq - r) - (b - a) * (r - 1.0));
+                q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
+            }
+            if p > 0.0 {
+                q = -q;
+            }
+            p = p.abs();
+            if 2.0 * p < (3.0 * xm * q - (tol1 * q).abs()).min((e * q).abs()) {
+                e = d;
+                d = p / q;
+            } else {
+                d = xm;
+                e = d;
+            }
+        } else {
+            d = xm;
+            e = d;
+        }
+        a = b;
+        fa = fb;
+        b += if d.abs() > tol1 {
+            d
+        } else {
+            tol1 * xm.signum()
+        };
+        fb = f(b);
+        if !fb.is_finite() {
+            return None;
+        }
+    }
+    Some(b)
+}
+
+/// D-subdivision for a parameter entering affinely through a rank-one term,
+/// det Δ(iω; p) ∝ 1 + p h(iω) (matrix-determinant lemma): a root sits on λ = iω exactly
+/// when h(iω) is real, and then p = −1/h(iω).
+///
+/// Scans `grid` (increasing ω) for sign changes of sin arg h = Im h/|h|, refines each by
+/// Brent, and keeps those where h is real to 1e-7 relative (sign changes at poles or zeros
+/// of h are dropped). Returns every crossing, of either sign of p.
+pub fn d_subdivision(h: impl Fn(f64) -> c64, grid: &[f64]) -> Vec<Crossing> {
+    let indicator = |w: f64| {
+        let v = h(w);
+        let n = v.norm();
+        if n > 0.0 && n.is_finite() {
+            v.im / n
+        } else {
+            f64::NAN
+        }
+    };
+    let values: Vec<f64> = grid.iter().map(|&w| indicator(w)).collect();
+    let mut out = Vec::new();
+    for i in 0..grid.len().saturating_sub(1) {
+        let (sa, sb) = (values[i], values[i + 1]);
+        if !(sa.is_finite() && sb.is_finite()) {
+            continue;
+        }
+        let w = if sa == 0.0 {
+            grid[i]
+        } else if sa * sb < 0.0 {
+            match brent(&indicator, grid[i], grid[i + 1], 1e-14 * grid[i + 1]) {
+                Some(w) => w,
+                None => continue,
+            }
+        } else {
+            continue;
+        };
+        let v = h(w);
+        if v.norm() > 0.0 && v.im.abs() <= 1e-7 * v.norm() {
+            out.push(Crossing {
+                frequency: w,
+                parameter: -1.0 / v.re,
+            });
+        }
+    }
+    out
+}
+
+/// Principal arg(b/a).
+fn arg_step(a: c64, b: c64) -> f64 {
+    (b * a.conj()).arg()
+}
+
+/// Continuous change of arg f along the path p(t), t ∈ [t0, t1], subdividing until every
+/// step turns by less than 0.4 rad. None if f vanishes or is not finite.
+fn arg_change(f: &dyn Fn(c64) -> c64, p: &dyn Fn(f64) -> c64, t0: f64, t1: f64) -> Option<f64> {
+    let (f0, f1) = (f(p(t0)), f(p(t1)));
+    arg_change_rec(f, p, t0, t1, f0, f1, 0)
+}
+
+fn arg_change_rec(
+    f: &dyn Fn(c64) -> c64,
+    p: &dyn Fn(f64) -> c64,
+    t0: f64,
+    t1: f64,
+    f0: c64,
+    f1: c64,
+    depth: usize,
+) -> Option<f64> {
+    if !(f0.norm() > 0.0 && f0.norm().is_finite() && f1.norm() > 0.0 && f1.norm().is_finite()) {
+        return None;
+    }
+    let step = arg_step(f0, f1);
+    if step.abs() < 0.4 {
+        return Some(step);
+    }
+    if depth >= 30 {
+        return None;
+    }
+    let tm = 0.5 * (t0 + t1);
+    let fm = f(p(tm));
+    Some(
+        arg_change_rec(f, p, t0, tm, f0, fm, depth + 1)?
+            + arg_change_rec(f, p, tm, t1, fm, f1, depth + 1)?,
+    )
+}
+
+/// Number of zeros of f in the open right half-plane, for f real on the real axis,
+/// analytic in Re λ > 0 except perhaps a pole at λ = 0, and f → 1 as |λ| → ∞ there.
+///
+/// Argument principle on the D-contour indented to the right of 0 by ρ = `grid[0]`:
+/// Z = −(Δarg f)/(2π), and by conjugate symmetry Δarg f is twice the change along the
+/// quarter circle ρe^{iθ} (θ: 0 → π/2), then the imaginary axis from iρ up to where
+/// |f − 1| < ½ (beyond the grid, ω doubles), then the last arg f back to 0.
+/// None when the count is not within 0.05 of an integer (a root on or very near the axis).
+pub fn rhp_zeros(f: impl Fn(c64) -> c64, grid: &[f64]) -> Option<usize> {
+    let rho = *grid.first()?;
+    let f: &dyn Fn(c64) -> c64 = &f;
+    let arc = |t: f64| c64::new(0.0, t).exp() * rho;
+    let axis = |w: f64| c64::new(0.0, w);
+    let mut total = arg_change(f, &arc, 0.0, 0.5 * PI)?;
+    for pair in grid.windows(2) {
+        total += arg_change(f, &axis, pair[0], pair[1])?;
+    }
+    let mut w = *grid.last()?;
+    let mut doublings = 0;
+    while (f(axis(w)) - c64::new(1.0, 0.0)).norm() >= 0.5 {
+        if doublings > 20 {
+            return None;
+        }
+        let n = 64;
+        for k in 0..n {
+            let (a, b) = (
+                w * (1.0 + k as f64 / n as f64),
+                w * (1.0 + (k + 1) as f64 / n as f64),
+            );
+            total += arg_change(f, &axis, a, b)?;
+        }
+        w *= 2.0;
+        doublings += 1;
+    }
+    total -= f(axis(w)).arg();
+    let z = -total / PI;
+    let rounded = z.round();
+    if (z - rounded).abs() > 0.05 || rounded < -0.5 {
+        return None;
+    }
+    Some(rounded as usize)
+}
+
+/// The default WOB ceiling: the string weight m g, at least 2 W_f + 100 kN.
+pub fn default_wob_ceiling(model: &DrillingModel) -> f64 {
+    let weight = model.structure.total_mass * model.params.string.gravity;
+    let w_f = model.bit.wearflat_force();
+    weight.max(2.0 * w_f + 1e5)
+}
+
+/// A WOB "just above W_f": W_f(1 + 1e-6), or d0 = 1e-9 m for a sharp bit.
+pub fn wob_just_above_wearflat(model: &DrillingModel, rotary_speed: f64) -> f64 {
+    let w_f = model.bit.wearflat_force();
+    if w_f > 0.0 {
+        w_f * (1.0 + 1e-6)
+    } else {
+        let per_depth = model.bit.cutting_wob_per_depth()
+            + model.structure.rigid_body_drag * rotary_speed / (2.0 * PI);
+        per_depth * 1e-9
+    }
+}
+
+/// W0_max at Ω with the default options (SDM-confirmed), MODEL.md §7.7, §15.
+pub fn wob_limit(model: &DrillingModel, rotary_speed: f64) -> Result<WobLimit, ModelError> {
+    wob_limit_with(model, rotary_speed, &WobLimitOptions::default())
+}
+
+fn dominant_at(
+    model: &DrillingModel,
+    rotary_speed: f64,
+    wob: f64,
+    frequency: f64,
+) -> Result<Option<Motion>, ModelError> {
+    let lin = model.linearize(rotary_speed, wob)?;
+    let share = axial_energy_share(&model.structure, &lin, c64::new(0.0, frequency));
+    Ok(share.is_finite().then_some(if share >= 0.5 {
+        Motion::Axial
+    } else {
+        Motion::Torsional
+    }))
+}
+
+/// W0_max at Ω: the D-subdivision in d0 (module documentation), with the SDM checks of
+/// `options.confirm`: stable as d0 → 0⁺ (else [`WobMax::UnstableAtEveryWob`]), stable at
+/// d0(1 − [`CONFIRM_MARGIN`]) and unstable at d0(1 + [`CONFIRM_MARGIN`]) (or stable at the
+/// ceiling). If the SDM disagrees, the result is [`wob_limit_sdm`].
+pub fn wob_limit_with(
+    model: &DrillingModel,
+    rotary_speed: f64,
+    options: &WobLimitOptions,
+) -> Result<WobLimit, ModelError> {
+    let ceiling = options
+        .wob_ceiling
+        .unwrap_or_else(|| default_wob_ceiling(model));
+    if DepthOfCutCharacteristic::coupled_damping(model) {
+        return wob_limit_sdm(model, rotary_speed, ceiling);
+    }
+    let ch = DepthOfCutCharacteristic::new(model, rotary_speed)?;
+    let grid = ch.frequency_grid();
+    let (za, zt) = ch.unstable_counts_at_zero(&grid);
+    let zero_wob = wob_just_above_wearflat(model, rotary_speed);
+    let mut method = LimitMethod::Characteristic;
+    let zero_verdict = if options.confirm {
+        Some(model.point(rotary_speed, zero_wob)?)
+    } else {
+        None
+    };
+    let stable_at_zero = match (&zero_verdict, za, zt) {
+        (Some(v), _, _) => v.stable,
+        (None, Some(a), Some(t)) => a + t == 0,
+        // the count is not clean (a root on the axis): ask the SDM after all
+        _ => model.point(rotary_speed, zero_wob)?.stable,
+    };
+    if options.confirm {
+        method = LimitMethod::Confirmed;
+    }
+    if !stable_at_zero {
+        let (frequency, dominant) = match zero_verdict {
+            Some(v) => (Some(v.frequency), Some(v.dominant)),
+            None => (
+                None,
+                match (za, zt) {
+                    (Some(a), _) if a > 0 => Some(Motion::Axial),
+                    (_, Some(t)) if t > 0 => Some(Motion::Torsional),
+                    _ => None,
+                },
+            ),
+        };
+        return Ok(WobLimit {
+            rotary_speed,
+            wob_max: WobMax::UnstableAtEveryWob,
+            frequency,
+            dominant,
+            method,
+        });
+    }
+    let first = ch
+        .crossings(&grid)
+        .into_iter()
+        .next()
+        .filter(|c| ch.wob(c.parameter) <= ceiling);
+    let Some(c) = first else {
+        if options.confirm && !model.point(rotary_speed, ceiling)?.stable {
+            return wob_limit_sdm(model, rotary_speed, ceiling);
+        }
+        return Ok(WobLimit {
+            rotary_speed,
+            wob_max: WobMax::NoLimitBelow { ceiling },
+            frequency: None,
+            dominant: None,
+            method,
+        });
+    };
+    let wob = ch.wob(c.parameter);
+    if options.confirm {
+        let below = model.point(rotary_speed, ch.wob(c.parameter * (1.0 - CONFIRM_MARGIN)))?;
+        let above = model.point(rotary_speed, ch.wob(c.parameter * (1.0 + CONFIRM_MARGIN)))?;
+        if !below.stable || above.stable {
+            return wob_limit_sdm(model, rotary_speed, ceiling);
+        }
+    }
+    Ok(WobLimit {
+        rotary_speed,
+        wob_max: WobMax::Limit {
+            wob,
+            depth_of_cut: c.parameter,
+        },
+        frequency: Some(c.frequency),
+        dominant: dominant_at(model, rotary_speed, wob, c.frequency)?,
+        method,
+    })
+}
+
+/// W0_max at Ω by the SDM alone (MODEL.md §7.7): stability as W0 → W_f⁺, a geometric scan
+/// of the excess WOB W0 − W_f (48 points from 1e-4 of the ceiling's), then bisection on the
+/// sign of the SDM growth rate to 1e-7 relative.
+pub fn wob_limit_sdm(
+    model: &DrillingModel,
+    rotary_speed: f64,
+    ceiling: f64,
+) -> Result<WobLimit, ModelError> {
+    let w_f = model.bit.wearflat_force();
+    let zero = model.point(rotary_speed, wob_just_above_wearflat(model, rotary_speed))?;
+    let result = |wob_max, v: Option<&PointVerdict>| WobLimit {
+        rotary_speed,
+        wob_max,
+        frequency: v.map(|v| v.frequency),
+        dominant: v.map(|v| v.dominant),
+        method: LimitMethod::SdmBisection,
+    };
+    if !zero.stable {
+        return Ok(result(WobMax::UnstableAtEveryWob, Some(&zero)));
+    }
+    let span = ceiling - w_f;
+    if !(span > 0.0) {
+        return Ok(result(WobMax::NoLimitBelow { ceiling }, None));
+    }
+    let n = 48;
+    let mut lo = 0.0;
+    let mut bracket = None;
+    for i in 0..n {
+        let x = span * 1e-4f64.powf(1.0 - i as f64 / (n - 1) as f64);
+        let v = model.point(rotary_speed, w_f + x)?;
+        if !v.stable {
+            bracket = Some((lo, x, v));
+            break;
+        }
+        lo = x;
+    }
+    let Some((mut lo, mut hi, mut v_hi)) = bracket else {
+        return Ok(result(WobMax::NoLimitBelow { ceiling }, None));
+    };
+    while hi - lo > 1e-7 * hi {
+        let mid = 0.5 * (lo + hi);
+        let v = model.point(rotary_speed, w_f + mid)?;
+        if v.stable {
+            lo = mid;
+        } else {
+            hi = mid;
+            v_hi = v;
+        }
+    }
+    let x = 0.5 * (lo + hi);
+    let per_depth = model.bit.cutting_wob_per_depth()
+        + model.structure.rigid_body_drag * rotary_speed / (2.0 * PI);
+    Ok(result(
+        WobMax::Limit {
+            wob: w_f + x,
+            depth_of_cut: x / per_depth,
+        },
+        Some(&v_hi),
+    ))
+}
+
+/// [`wob_limit_with`] at every speed, in parallel (rayon); the numbers do not depend on the
+/// thread count (faer runs sequentially inside the workers, each speed is independent).
+pub fn wob_limits(
+    model: &DrillingModel,
+    speeds: &[f64],
+    options: &WobLimitOptions,
+) -> Result<Vec<WobLimit>, ModelError> {
+    faer::set_global_parallelism(faer::Par::Seq);
+    speeds
+        .par_iter()
+        .map(|&w| wob_limit_with(model, w, options))
+        .collect()
+}
+
+/// The speed range searched for the threshold: [0.2 rad/s, max(4ω_max/N, 100 rad/s)].
+pub fn threshold_search_range(model: &DrillingModel) -> (f64, f64) {
+    let n = model.bit.blades as f64;
+    (0.2, (4.0 * model.structure.omega_max / n).max(100.0))
+}
+
+/// Largest Ω in [lo, hi] where `unstable(Ω)` holds, scanning down by 1 % steps, then
+/// bisecting to 1e-9 relative. None if it never holds on the scan.
+fn largest_unstable(
+    unstable: &dyn Fn(f64) -> Result<bool, ModelError>,
+    lo: f64,
+    hi: f64,
+) -> Result<Option<f64>, ModelError> {
+    let ratio = 0.99;
+    let mut above = hi;
+    if unstable(hi)? {
+        return Ok(Some(hi));
+    }
+    let mut w = hi * ratio;
+    while w >= lo {
+        if unstable(w)? {
+            let (mut a, mut b) = (w, above);
+            while b - a > 1e-9 * b {
+                let m = 0.5 * (a + b);
+                if unstable(m)? {
+                    a = m;
+                } else {
+                    b = m;
+                }
+            }
+            return Ok(Some(0.5 * (a + b)));
+        }
+        above = w;
+        w *= ratio;
+    }
+    Ok(None)
+}
+
+/// Ω_th over [`threshold_search_range`]; see [`threshold_speed_in`].
+pub fn threshold_speed(model: &DrillingModel) -> Result<Option<Threshold>, ModelError> {
+    let (lo, hi) = threshold_search_range(model);
+    threshold_speed_in(model, lo, hi)
+}
+
+/// The threshold speed Ω_th = max(Ω_a, Ω_f) (MODEL.md §7.7, §15): the largest Ω in
+/// [lo, hi] at which the system is unstable as W0 → W_f⁺.
+///
+/// Ω_a (bit bounce) and Ω_f (stick-slip) are the largest speeds where the axial factor A,
+/// resp. the torsional factor B, has a zero in the right half-plane (argument principle,
+/// scanning down from `hi` by 1 % steps, then bisection). Ω_th is then bisected on the sign
+/// of the SDM growth rate at W0 = W_f(1 + 1e-6) in [0.99, 1.01]·max(Ω_a, Ω_f); if the SDM
+/// does not change sign there, the SDM itself is scanned down from `hi`.
+pub fn threshold_speed_in(
+    model: &DrillingModel,
+    lo: f64,
+    hi: f64,
+) -> Result<Option<Threshold>, ModelError> {
+    faer::set_global_parallelism(faer::Par::Seq);
+    let sdm_unstable = |w: f64| -> Result<bool, ModelError> {
+        Ok(!model.point(w, wob_just_above_wearflat(model, w))?.stable)
+    };
+    let (bit_bounce, stick_slip) = if DepthOfCutCharacteristic::coupled_damping(model) {
+        (None, None)
+    } else {
+        let count = |w: f64, axial: bool| -> Result<bool, ModelError> {
+            let ch = DepthOfCutCharacteristic::new(model, w)?;
+            let grid = ch.frequency_grid();
+            let z = if axial {
+                rhp_zeros(|l| ch.axial_factor(l), &grid)
+            } else {
+                rhp_zeros(|l| ch.torsional_factor(l), &grid)
+            };
+            match z {
+                Some(z) => Ok(z > 0),
+                None => sdm_unstable(w),
+            }
+        };
+        (
+            largest_unstable(&|w| count(w, true), lo, hi)?,
+            largest_unstable(&|w| count(w, false), lo, hi)?,
+        )
+    };
+    let characteristic = match (bit_bounce, stick_slip) {
+        (Some(a), Some(f)) => Some(a.max(f)),
+        (a, f) => a.or(f),
+    };
+    let mechanism_of = |w: f64| match (bit_bounce, stick_slip) {
+        (Some(a), Some(f)) if f > a => Motion::Torsional,
+        (None, Some(_)) => Motion::Torsional,
+        (Some(_), _) => Motion::Axial,
+        (None, None) => model
+            .point(w * 0.999, wob_just_above_wearflat(model, w * 0.999))
+            .map(|v| v.dominant)
+            .unwrap_or(Motion::Axial),
+    };
+    // SDM bisection in a 1 % bracket around the characteristic threshold
+    let mut confirmed = false;
+    let mut speed = None;
+    if let Some(w) = characteristic {
+        let (mut a, mut b) = ((w * 0.99).max(lo), (w * 1.01).min(hi));
+        if sdm_unstable(a)? && !sdm_unstable(b)? {
+            while b - a > 1e-6 * b {
+                let m = 0.5 * (a + b);
+                if sdm_unstable(m)? {
+                    a = m;
+                } else {
+                    b = m;
+                }
+            }
+            confirmed = true;
+            speed = Some(0.5 * (a + b));
+        }
+    }
+    if speed.is_none() {
+        speed = largest_unstable(&sdm_unstable, lo, hi)?;
+        if speed.is_some() && characteristic.is_none() {
+            confirmed = true;
+        }
+    }
+    let Some(w) = speed else {
+        return Ok(None);
+    };
+    let below = w * (1.0 - 1e-4);
+    let v = model.point(below, wob_just_above_wearflat(model, below))?;
+    Ok(Some(Threshold {
+        rotary_speed: w,
+        mechanism: mechanism_of(w),
+        frequency: v.frequency,
+        bit_bounce,
+        stick_slip,
+        sdm_confirmed: confirmed,
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn brent_finds_a_simple_root() {
+        let r = brent(&|x: f64| x * x - 2.0, 0.0, 2.0, 1e-15).unwrap();
+        assert!((r - 2f64.sqrt()).abs() < 1e-14);
+        assert!(brent(&|x: f64| x * x + 1.0, 0.0, 2.0, 1e-15).is_none());
+    }
+
+    #[test]
+    fn argument_principle_counts_right_half_plane_zeros() {
+        // f = (λ − 1)(λ − 2)(λ + 3)/((λ + 1)^3): two RHP zeros; real on the real axis, → 1
+        let f = |l: c64| {
+            let one = c64::new(1.0, 0.0);
+            (l - one) * (l - 2.0 * one) * (l + 3.0 * one) / ((l + one) * (l + one) * (l + one))
+        };
+        let grid: Vec<f64> = (0..2000).map(|i| 1e-3 + i as f64 * 0.01).collect();
+        assert_eq!(rhp_zeros(f, &grid), Some(2));
+        // a pole at 0 excluded by the indentation: 1 + 1/λ has its zero at −1
+        assert_eq!(
+            rhp_zeros(|l| c64::new(1.0, 0.0) + l.recip(), &grid),
+            Some(0)
+        );
+        // complex pair at 0.1 ± 2i: (λ² − 0.2λ + 4.01)/(λ + 1)²
+        let g = |l: c64| (l * l - l * 0.2 + c64::new(4.01, 0.0)) / ((l + 1.0) * (l + 1.0));
+        assert_eq!(rhp_zeros(g, &grid), Some(2));
+    }
+}
