@@ -2,6 +2,7 @@
 //! all numerics live in the `drillstab` crate.
 
 mod dde_cmd;
+mod limit_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -19,6 +20,10 @@ struct Cli {
 enum Command {
     /// Stability of a linear DDE x' = A x + Σ B_j x(t − τ_j) given as JSON.
     Dde(dde_cmd::Args),
+    /// Maximum allowable WOB W0_max at one or more rotary speeds (MODEL.md §7.7, §15).
+    WobLimit(limit_cmd::WobLimitArgs),
+    /// Threshold speed below which drilling is unstable at every WOB (MODEL.md §7.7, §15).
+    Threshold(limit_cmd::ThresholdArgs),
 }
 
 /// An error in what the user gave (exit code 2), as opposed to a failure of the
@@ -43,6 +48,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Dde(args) => dde_cmd::run(args),
+        Command::WobLimit(args) => limit_cmd::run_wob_limit(args),
+        Command::Threshold(args) => limit_cmd::run_threshold(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -222,6 +222,7 @@ fn c1_threshold_speed_is_about_12_rad_s_and_axial() {
     let below = wob_limit(&m, 0.97 * th.rotary_speed).unwrap();
     assert_eq!(below.wob_max, WobMax::UnstableAtEveryWob);
     assert_eq!(below.method, LimitMethod::Confirmed);
+    assert_eq!(below.dominant, Some(Motion::Axial), "bit bounce below Ω_th");
     let above = wob_limit(&m, 1.03 * th.rotary_speed).unwrap();
     assert!(above.wob().is_some());
 }

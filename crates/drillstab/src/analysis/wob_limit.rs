@@ -92,7 +92,9 @@ pub struct WobLimit {
     /// |Im λ| of the critical root at the crossing (or of the unstable root as d0 → 0⁺)
     /// [rad/s]; None when there is no limit.
     pub frequency: Option<f64>,
-    /// Dominant motion of the critical mode.
+    /// Dominant motion of the critical mode: at a crossing, by the energy share of its mode
+    /// ([`axial_energy_share`]); when unstable at every WOB, the block the unstable root
+    /// belongs to (axial factor A: bit bounce; torsional factor B: stick-slip).
     pub dominant: Option<Motion>,
     pub method: LimitMethod,
 }
@@ -664,15 +666,31 @@ pub fn wob_limit_with(
         method = LimitMethod::Confirmed;
     }
     if !stable_at_zero {
+        // The unstable root belongs to the axial factor A (bit bounce) or the torsional
+        // factor B (stick-slip). The energy share is no guide here: through k_T a bit-bounce
+        // mode drives a torsional motion that carries most of its energy.
+        let by_count = match (za, zt) {
+            (Some(a), Some(0)) if a > 0 => Some(Motion::Axial),
+            (Some(0), Some(t)) if t > 0 => Some(Motion::Torsional),
+            _ => None,
+        };
         let (frequency, dominant) = match zero_verdict {
-            Some(v) => (Some(v.frequency), Some(v.dominant)),
+            Some(v) => {
+                let root = v.rightmost_root;
+                let owner = if ch.axial_factor(root).norm() <= ch.torsional_factor(root).norm() {
+                    Motion::Axial
+                } else {
+                    Motion::Torsional
+                };
+                (Some(v.frequency), Some(by_count.unwrap_or(owner)))
+            }
             None => (
                 None,
-                match (za, zt) {
+                by_count.or(match (za, zt) {
                     (Some(a), _) if a > 0 => Some(Motion::Axial),
                     (_, Some(t)) if t > 0 => Some(Motion::Torsional),
                     _ => None,
-                },
+                }),
             ),
         };
         return Ok(WobLimit {
