@@ -71,7 +71,7 @@ pub struct ThresholdArgs {
 fn parse_speed(option: &str, text: &str) -> anyhow::Result<f64> {
     let v = parse_quantity(text, Dimension::AngularVelocity)
         .map_err(|e| input_error(format!("{option} {text:?}: {e}")))?;
-    if !(v > 0.0) {
+    if v.is_nan() || v <= 0.0 {
         return Err(input_error(format!(
             "{option} {text:?}: a rotary speed must be > 0 (e.g. \"20 rad/s\", \"120 rpm\")"
         )));
@@ -95,7 +95,7 @@ fn speeds(values: &[String], points: usize) -> anyhow::Result<Vec<f64>> {
                 "--points {points}: a range needs at least 2 points"
             )));
         }
-        if !(hi > lo) {
+        if hi <= lo {
             return Err(input_error(format!(
                 "--speed {text:?}: the upper end must exceed the lower end (FROM..TO, e.g. \"10 rpm..300 rpm\")"
             )));
@@ -143,7 +143,7 @@ pub fn run_wob_limit(args: WobLimitArgs) -> anyhow::Result<()> {
             let v = parse_quantity(text, Dimension::Force)
                 .map_err(|e| input_error(format!("--ceiling {text:?}: {e}")))?;
             let w_f = model.bit.wearflat_force();
-            if !(v > w_f) {
+            if v <= w_f {
                 return Err(input_error(format!(
                     "--ceiling {text:?}: must exceed the wearflat load W_f = {:.3} kN (e.g. \"600 kN\")",
                     w_f / 1e3

@@ -58,11 +58,13 @@ fn variants() -> Vec<(&'static str, Params)> {
     let mut p = Params::default();
     p.model.top = TopBoundary::Lumped;
     out.push(("lumped 2-DOF", p));
-    let mut p = Params::default();
-    p.damping = Damping::Modal {
-        axial_ratio: 0.1,
-        torsional_ratio: 0.02,
-        rigid_body_drag: 5e3,
+    let mut p = Params {
+        damping: Damping::Modal {
+            axial_ratio: 0.1,
+            torsional_ratio: 0.02,
+            rigid_body_drag: 5e3,
+        },
+        ..Params::default()
     };
     p.friction.acts_on = FrictionActsOn::TotalWob;
     out.push(("rigid-body drag, friction on total WOB", p));

@@ -176,11 +176,11 @@ impl Block {
         let l2 = lambda * lambda;
         if let Some(c) = &self.damping_diag {
             let mut h = c64::new(0.0, 0.0);
-            for i in 0..self.mass.len() {
-                let b = self.beta[i];
+            for (((&b, &m), &k), &ci) in
+                self.beta.iter().zip(&self.mass).zip(&self.stiffness).zip(c)
+            {
                 if b != 0.0 {
-                    let d = l2 * self.mass[i] + lambda * c[i] + c64::new(self.stiffness[i], 0.0);
-                    h += c64::new(b * b, 0.0) / d;
+                    h += c64::new(b * b, 0.0) / (l2 * m + lambda * ci + c64::new(k, 0.0));
                 }
             }
             return h;
@@ -759,7 +759,7 @@ pub fn wob_limit_sdm(
         return Ok(result(WobMax::UnstableAtEveryWob, Some(&zero)));
     }
     let span = ceiling - w_f;
-    if !(span > 0.0) {
+    if span.is_nan() || span <= 0.0 {
         return Ok(result(WobMax::NoLimitBelow { ceiling }, None));
     }
     let n = 48;
@@ -969,7 +969,7 @@ mod tests {
         assert_eq!(rhp_zeros(f, &grid), Some(2));
         // a pole at 0 excluded by the indentation: 1 + 1/λ has its zero at −1
         assert_eq!(
-            rhp_zeros(|l| c64::new(1.0, 0.0) + l.recip(), &grid),
+            rhp_zeros(|l| c64::new(1.0, 0.0) + c64::new(1.0, 0.0) / l, &grid),
             Some(0)
         );
         // complex pair at 0.1 ± 2i: (λ² − 0.2λ + 4.01)/(λ + 1)²
