@@ -49,7 +49,7 @@ impl ParamsArg {
             None => Ok(Params::default()),
             Some(path) => {
                 let (p, warnings) = Params::from_path(path)
-                    .map_err(|e| input_error(format!("{}: {e}", path.display())))?;
+                    .map_err(|e| input_error(format!("--params {}: {e}", path.display())))?;
                 for w in warnings {
                     eprintln!("warning: {}: {w}", path.display());
                 }

@@ -4,6 +4,7 @@
 mod chart_cmd;
 mod common;
 mod dde_cmd;
+mod limit_cmd;
 mod model_cmd;
 mod rop_cmd;
 mod simulate_cmd;
@@ -40,6 +41,10 @@ enum Command {
     Rop(rop_cmd::Args),
     /// Nonlinear time-domain simulation (stick-slip, bit bounce) at one operating point.
     Simulate(simulate_cmd::Args),
+    /// Maximum allowable WOB W0_max at one or more rotary speeds (MODEL.md §7.7, §15).
+    WobLimit(limit_cmd::WobLimitArgs),
+    /// Threshold speed below which drilling is unstable at every WOB (MODEL.md §7.7, §15).
+    Threshold(limit_cmd::ThresholdArgs),
 }
 
 /// An error in what the user gave (exit code 2), as opposed to a failure of the
@@ -72,6 +77,8 @@ fn main() -> ExitCode {
         Command::Chart(args) => chart_cmd::run(args),
         Command::Rop(args) => rop_cmd::run(args),
         Command::Simulate(args) => simulate_cmd::run(args),
+        Command::WobLimit(args) => limit_cmd::run_wob_limit(args),
+        Command::Threshold(args) => limit_cmd::run_threshold(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
