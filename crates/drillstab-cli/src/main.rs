@@ -6,6 +6,7 @@ mod common;
 mod dde_cmd;
 mod limit_cmd;
 mod model_cmd;
+mod paper_cmd;
 mod rop_cmd;
 mod simulate_cmd;
 
@@ -39,6 +40,8 @@ enum Command {
     Chart(chart_cmd::Args),
     /// Steady rate of penetration vs rotary speed and vs WOB (CSV and plots).
     Rop(rop_cmd::Args),
+    /// The paper's whole analysis on one parameter set: report.html with every figure.
+    Paper(paper_cmd::Args),
     /// Nonlinear time-domain simulation (stick-slip, bit bounce) at one operating point.
     Simulate(simulate_cmd::Args),
     /// Maximum allowable WOB W0_max at one or more rotary speeds (MODEL.md §7.7, §15).
@@ -76,6 +79,7 @@ fn main() -> ExitCode {
         Command::Linearize(args) => model_cmd::linearize(args),
         Command::Chart(args) => chart_cmd::run(args),
         Command::Rop(args) => rop_cmd::run(args),
+        Command::Paper(args) => paper_cmd::run(args),
         Command::Simulate(args) => simulate_cmd::run(args),
         Command::WobLimit(args) => limit_cmd::run_wob_limit(args),
         Command::Threshold(args) => limit_cmd::run_threshold(args),

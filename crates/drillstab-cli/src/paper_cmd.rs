@@ -1,0 +1,50 @@
+//! `drillstab paper --out DIR`: the paper's whole analysis as an HTML report.
+
+use crate::common::ParamsArg;
+use crate::input_error;
+use drillstab::report::paper::{write_paper, PaperOptions};
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    params: ParamsArg,
+    /// Output directory: report.html plus the PNG/SVG and CSV of every figure.
+    #[arg(long, default_value = "paper")]
+    out: PathBuf,
+    /// A coarse, fast report (fewer speeds, coarser chart, short simulations).
+    #[arg(long)]
+    quick: bool,
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let p = args.params.load()?;
+    let options = if args.quick {
+        PaperOptions::quick()
+    } else {
+        PaperOptions::default()
+    };
+    if args.out.is_file() {
+        return Err(input_error(format!(
+            "--out {}: is a file, expected a directory",
+            args.out.display()
+        )));
+    }
+    let pb = crate::common::progress("paper");
+    let start = std::time::Instant::now();
+    let summary = write_paper(&p, &args.out, &options, &|stage| {
+        pb.set_message(stage.to_string())
+    })?;
+    pb.finish_and_clear();
+    println!("Findings:");
+    for (k, f) in summary.findings.iter().enumerate() {
+        println!("{:>2}. {f}", k + 1);
+    }
+    println!(
+        "wrote {} ({} files) in {:.1} s",
+        args.out.join("report.html").display(),
+        summary.files.len(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}

@@ -1,0 +1,1056 @@
+//! `drillstab paper`: the paper's whole analysis on one parameter set, as a self-contained
+//! HTML report with the PNG/SVG and CSV of every figure. Every sentence with a number in
+//! the findings is computed here from the data.
+
+use super::figures::{chart_figure, rop_figure, RPM_PER_RAD_S};
+use super::html::{self, escape, Section};
+use super::plot::{Figure, Line, PlotError, PALETTE};
+use crate::analysis::chart::{trace_chart, ChartSpec};
+use crate::analysis::wob_limit::{
+    threshold_speed, wob_limits, Threshold, WobLimit, WobLimitOptions, WobMax,
+};
+use crate::analysis::{DrillingModel, ModelError, Motion};
+use crate::params::{Damping, ParamError, Params};
+use crate::sim::{simulate, SimError, SimOptions};
+use crate::steady::SteadyState;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, thiserror::Error)]
+pub enum PaperError {
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    #[error(transparent)]
+    Plot(#[from] PlotError),
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("the threshold speed could not be found in the search range; the report needs it to place its speed axis")]
+    NoThreshold,
+}
+
+/// Resolution of the report.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PaperOptions {
+    /// Speeds per W0_max curve.
+    pub curve_points: usize,
+    /// Chart refinement levels over 16 coarse cells.
+    pub chart_levels: u32,
+    /// Simulated time of each time-domain run [s].
+    pub sim_duration: f64,
+}
+
+impl Default for PaperOptions {
+    fn default() -> Self {
+        Self {
+            curve_points: 41,
+            chart_levels: 3,
+            sim_duration: 60.0,
+        }
+    }
+}
+
+impl PaperOptions {
+    /// A coarse report (tests, previews).
+    pub fn quick() -> Self {
+        Self {
+            curve_points: 9,
+            chart_levels: 1,
+            sim_duration: 10.0,
+        }
+    }
+}
+
+/// What the run produced.
+#[derive(Debug, Clone)]
+pub struct PaperSummary {
+    pub findings: Vec<String>,
+    pub files: Vec<PathBuf>,
+    pub threshold: Threshold,
+}
+
+/// One W0_max curve.
+#[derive(Debug, Clone)]
+pub struct Curve {
+    pub label: String,
+    pub limits: Vec<WobLimit>,
+}
+
+impl Curve {
+    /// (Ω, W0_max) where a limit exists.
+    fn points(&self) -> Vec<(f64, f64)> {
+        self.limits
+            .iter()
+            .filter_map(|l| l.wob().map(|w| (l.rotary_speed, w)))
+            .collect()
+    }
+
+    /// Peak (Ω, W0_max).
+    fn peak(&self) -> Option<(f64, f64)> {
+        self.points().into_iter().max_by(|a, b| a.1.total_cmp(&b.1))
+    }
+
+    /// ∫ (W0_max − W_f) dΩ over the speeds with a limit [N·rad/s] (trapezoid).
+    fn stable_area(&self, wearflat: f64) -> f64 {
+        self.points()
+            .windows(2)
+            .map(|p| 0.5 * (p[1].0 - p[0].0) * (p[0].1 + p[1].1 - 2.0 * wearflat))
+            .sum()
+    }
+
+    /// "rises to a peak, then falls" / "decreases monotonically" / ... from the numbers.
+    fn shape(&self) -> String {
+        let p = self.points();
+        if p.len() < 3 {
+            return "has too few stable speeds to describe".into();
+        }
+        let k = p
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1 .1.total_cmp(&b.1 .1))
+            .map(|x| x.0)
+            .unwrap_or(0);
+        let rise = (p[k].1 - p[0].1) / p[k].1;
+        let fall = (p[k].1 - p[p.len() - 1].1) / p[k].1;
+        let decreasing = p.windows(2).all(|w| w[1].1 <= w[0].1 * (1.0 + 1e-9));
+        let increasing = p.windows(2).all(|w| w[1].1 >= w[0].1 * (1.0 - 1e-9));
+        if decreasing {
+            "decreases monotonically".into()
+        } else if increasing {
+            "increases monotonically".into()
+        } else if rise > 0.02 && fall > 0.02 {
+            format!(
+                "rises by {:.0} % to a peak of {:.1} kN at {:.1} rad/s, then falls by {:.0} %",
+                100.0 * rise,
+                p[k].1 / 1e3,
+                p[k].0,
+                100.0 * fall
+            )
+        } else {
+            format!(
+                "is nearly flat with a shallow peak ({:.1} % rise, {:.1} % fall)",
+                100.0 * rise,
+                100.0 * fall
+            )
+        }
+    }
+}
+
+/// The set with every damping coefficient multiplied by `s` (MODEL.md §10 "increased damping").
+pub fn scale_damping(p: &Params, s: f64) -> Params {
+    let mut q = p.clone();
+    q.damping = match p.damping {
+        Damping::Modal {
+            axial_ratio,
+            torsional_ratio,
+            rigid_body_drag,
+        } => Damping::Modal {
+            axial_ratio: s * axial_ratio,
+            torsional_ratio: s * torsional_ratio,
+            rigid_body_drag: s * rigid_body_drag,
+        },
+        Damping::MassProportional {
+            axial_rate,
+            torsional_rate,
+        } => Damping::MassProportional {
+            axial_rate: s * axial_rate,
+            torsional_rate: s * torsional_rate,
+        },
+    };
+    q
+}
+
+fn curve(label: &str, p: &Params, speeds: &[f64]) -> Result<Curve, PaperError> {
+    let model = DrillingModel::new(p)?;
+    Ok(Curve {
+        label: label.to_string(),
+        limits: wob_limits(&model, speeds, &WobLimitOptions::default())?,
+    })
+}
+
+fn curves_figure(title: &str, curves: &[Curve], wearflat: f64) -> Figure {
+    let mut lines: Vec<Line> = curves
+        .iter()
+        .enumerate()
+        .map(|(k, c)| Line {
+            label: Some(c.label.clone()),
+            points: c
+                .limits
+                .iter()
+                .map(|l| {
+                    (
+                        l.rotary_speed * RPM_PER_RAD_S,
+                        l.wob().map_or(f64::NAN, |w| w / 1e3),
+                    )
+                })
+                .collect(),
+            colour: PALETTE[k % PALETTE.len()],
+            width: 2,
+            markers: true,
+        })
+        .collect();
+    let xs: Vec<f64> = curves
+        .iter()
+        .flat_map(|c| c.limits.iter().map(|l| l.rotary_speed * RPM_PER_RAD_S))
+        .collect();
+    let (x0, x1) = (
+        xs.iter().copied().fold(f64::INFINITY, f64::min),
+        xs.iter().copied().fold(0.0, f64::max),
+    );
+    lines.push(Line {
+        label: Some(format!("wearflat load {:.1} kN", wearflat / 1e3)),
+        points: vec![(x0, wearflat / 1e3), (x1, wearflat / 1e3)],
+        colour: (120, 120, 120),
+        width: 1,
+        markers: false,
+    });
+    Figure {
+        title: title.into(),
+        x_label: "rotary speed [rpm]".into(),
+        y_label: "maximum allowable WOB W0_max [kN]".into(),
+        lines,
+        ..Default::default()
+    }
+}
+
+fn curves_csv(curves: &[Curve]) -> String {
+    let mut s =
+        String::from("curve,speed_rpm,speed_rad_s,wob_max_kN,status,frequency_rad_s,dominant\n");
+    for c in curves {
+        for l in &c.limits {
+            let (w, status) = match l.wob_max {
+                WobMax::Limit { wob, .. } => (format!("{}", wob / 1e3), "limit"),
+                WobMax::UnstableAtEveryWob => (String::new(), "unstable-at-every-wob"),
+                WobMax::NoLimitBelow { .. } => (String::new(), "no-limit-below-ceiling"),
+            };
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{},{}",
+                c.label.replace(',', ";"),
+                l.rotary_speed * RPM_PER_RAD_S,
+                l.rotary_speed,
+                w,
+                status,
+                l.frequency.map_or(String::new(), |f| f.to_string()),
+                l.dominant.map_or("", Motion::as_str)
+            );
+        }
+    }
+    s
+}
+
+struct Writer {
+    dir: PathBuf,
+    files: Vec<PathBuf>,
+}
+
+impl Writer {
+    fn text(&mut self, name: &str, text: &str) -> Result<String, PaperError> {
+        let path = self.dir.join(name);
+        std::fs::write(&path, text).map_err(|source| PaperError::Io {
+            path: path.clone(),
+            source,
+        })?;
+        self.files.push(path);
+        Ok(name.to_string())
+    }
+
+    /// Writes stem.png, stem.svg and returns the SVG text.
+    fn figure(&mut self, stem: &str, fig: &Figure) -> Result<String, PaperError> {
+        let path = self.dir.join(stem);
+        fig.write(&path)?;
+        self.files.push(path.with_extension("png"));
+        self.files.push(path.with_extension("svg"));
+        Ok(fig.to_svg()?)
+    }
+}
+
+fn kn(w: f64) -> String {
+    format!("{:.1} kN", w / 1e3)
+}
+
+fn speed_text(w: f64) -> String {
+    format!("{:.2} rad/s ({:.0} rpm)", w, w * RPM_PER_RAD_S)
+}
+
+/// The inputs, with units.
+fn inputs_table(p: &Params, model: &DrillingModel) -> String {
+    let mut rows: Vec<Vec<String>> = Vec::new();
+    let mut add = |k: &str, v: String| rows.push(vec![k.to_string(), v]);
+    for (i, s) in p.string.sections.iter().enumerate() {
+        add(
+            &format!("section {} ({})", i + 1, s.name),
+            format!(
+                "L = {} m, OD = {:.2} mm, ID = {:.2} mm, E = {} GPa, G = {} GPa, ρ = {} kg/m³ (A = {:.4e} m², J = {:.4e} m⁴)",
+                s.length,
+                s.outer_diameter * 1e3,
+                s.inner_diameter * 1e3,
+                s.youngs_modulus / 1e9,
+                s.shear_modulus / 1e9,
+                s.density,
+                s.area(),
+                s.polar_moment()
+            ),
+        );
+    }
+    add(
+        "string mass m, weight W_s",
+        format!(
+            "{:.1} kg, {}",
+            model.structure.total_mass,
+            kn(model.structure.total_mass * p.string.gravity)
+        ),
+    );
+    add(
+        "bit",
+        format!(
+            "radius a = {} mm, N = {} blades",
+            p.bit.radius * 1e3,
+            p.bit.blades
+        ),
+    );
+    add(
+        "rock",
+        format!(
+            "ε = {} MPa, ζ = {}, σ = {} MPa, ℓ = {} mm (total), γ = {}",
+            p.rock.intrinsic_specific_energy / 1e6,
+            p.rock.cutting_force_ratio,
+            p.rock.contact_strength / 1e6,
+            p.rock.wearflat_length * 1e3,
+            p.rock.bit_constant
+        ),
+    );
+    add("wearflat load a·σ·ℓ", kn(model.bit.wearflat_force()));
+    add(
+        "friction",
+        format!(
+            "{} law, μ_s = {}, μ_c = {}, decay = {}, acting on the {}",
+            p.friction.law.as_str(),
+            p.friction.static_coefficient,
+            p.friction.kinetic_coefficient,
+            match p.friction.law {
+                crate::params::FrictionLaw::Exponential =>
+                    format!("γ_v = {} s/rad", p.friction.decay),
+                crate::params::FrictionLaw::Gaussian => format!("ω_s = {} rad/s", p.friction.decay),
+                crate::params::FrictionLaw::Constant => "none (constant μ)".to_string(),
+            },
+            p.friction.acts_on.as_str()
+        ),
+    );
+    add(
+        "damping",
+        match p.damping {
+            Damping::Modal { axial_ratio, torsional_ratio, rigid_body_drag } => format!(
+                "modal: ζ_a = {axial_ratio}, ζ_t = {torsional_ratio}, rigid-body drag c_r = {rigid_body_drag} N·s/m"
+            ),
+            Damping::MassProportional { axial_rate, torsional_rate } => {
+                format!("mass-proportional: α_a = {axial_rate} 1/s, α_t = {torsional_rate} 1/s")
+            }
+        },
+    );
+    add(
+        "model",
+        format!(
+            "{} top, {} axial + {} torsional modes (highest kept: {:.1} rad/s), state-dependent delay: {}, velocity weakening: {}, regenerative cutting: {}",
+            p.model.top.as_str(),
+            p.model.axial_modes,
+            p.model.torsional_modes,
+            model.structure.omega_max,
+            p.model.state_dependent_delay,
+            p.model.velocity_weakening,
+            p.model.regenerative
+        ),
+    );
+    add(
+        "SDM",
+        format!(
+            "{:?}, steps per delay: {}",
+            p.analysis.sdm_order,
+            p.analysis
+                .steps_per_delay
+                .map_or("auto: max(30, ⌈τ0/(T_min/20)⌉)".to_string(), |k| k
+                    .to_string())
+        ),
+    );
+    html::table(&["input", "value"], &rows)
+}
+
+const ASSUMPTIONS: &[&str] = &[
+    "Axial motion = rigid-body motion of the centre of mass U(t) + elastic vibration on free–free bar modes; torsion on fixed–free shaft modes (ideal speed source at the top) (MODEL.md §2–§3, §13.1).",
+    "Hook-load top: the hook load is constant, H = W_s − W0, so W0 is the weight minus the hook load (§2.1, §13.2).",
+    "Bit–rock law of Detournay & Defourny / Richard et al.: cutting W_c = aζεd, T_c = ½a²εd and wearflat friction T_f = ½aγμ(Φ̇_b)·aσℓ (§4, §13.5); d is the depth per revolution, ℓ the total wearflat length (§13.6).",
+    "Regenerative cutting with the state-dependent delay Φ_b(t) − Φ_b(t − τ) = 2π/N, linearized including the delay perturbation (term −r[φ_b − φ_b(t − τ0)], r = V0/Ω) (§6.1).",
+    "Stability by first-order semi-discretization with the trivial multiplier μ = 1 of the hook model removed (§7, §13.9); W0_max by the D-subdivision in the depth of cut, confirmed by the SDM just below and above (§15).",
+    "The constant-top-velocity model is compared at the same steady state (same Ω, V0, d0 and bit WOB) (§9, §13.10).",
+];
+
+/// Runs the whole analysis and writes `report.html` and every figure into `out`.
+pub fn write_paper(
+    params: &Params,
+    out: &Path,
+    options: &PaperOptions,
+    progress: &dyn Fn(&str),
+) -> Result<PaperSummary, PaperError> {
+    std::fs::create_dir_all(out).map_err(|source| PaperError::Io {
+        path: out.to_path_buf(),
+        source,
+    })?;
+    let mut w = Writer {
+        dir: out.to_path_buf(),
+        files: Vec::new(),
+    };
+    let model = DrillingModel::new(params)?;
+    let wearflat = model.bit.wearflat_force();
+    let mut sections: Vec<Section> = Vec::new();
+    let mut findings: Vec<String> = Vec::new();
+
+    progress("threshold speed");
+    let th = threshold_speed(&model)?.ok_or(PaperError::NoThreshold)?;
+    findings.push(format!(
+        "Steady drilling is unstable for every WOB below the threshold speed {}; the instability there is {} (critical frequency {:.2} rad/s = {:.2}·Ω).",
+        speed_text(th.rotary_speed),
+        match th.mechanism {
+            Motion::Axial => "axial (bit bounce)",
+            Motion::Torsional => "torsional (stick-slip)",
+        },
+        th.frequency,
+        th.frequency / th.rotary_speed
+    ));
+    let lo = 0.6 * th.rotary_speed;
+    let hi = (3.3 * th.rotary_speed).max(lo + 1.0);
+    let n = options.curve_points.max(3);
+    let speeds: Vec<f64> = (0..n)
+        .map(|k| lo + (hi - lo) * k as f64 / (n - 1) as f64)
+        .collect();
+
+    // 1. chart
+    progress("stability chart");
+    let spec = ChartSpec {
+        speed: (0.5 * th.rotary_speed, hi),
+        wob: (0.5 * wearflat, 300e3_f64.max(4.0 * wearflat)),
+        coarse_cells: 16,
+        levels: options.chart_levels,
+    };
+    let chart = trace_chart(
+        &spec,
+        &BTreeMap::new(),
+        |s, wob| model.chart_node(s, wob),
+        |_| Ok::<(), ModelError>(()),
+    )?;
+    let mut csv =
+        String::from("speed_rpm,speed_rad_s,wob_kN,growth_rate_1_s,frequency_rad_s,class\n");
+    for nd in &chart.nodes {
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{}",
+            nd.speed * RPM_PER_RAD_S,
+            nd.speed,
+            nd.wob / 1e3,
+            nd.value.growth_rate,
+            nd.value.frequency,
+            nd.value.class.as_str()
+        );
+    }
+    let files = vec![
+        w.text("chart_points.csv", &csv)?,
+        "chart.png".into(),
+        "chart.svg".into(),
+    ];
+    let svg = w.figure("chart", &chart_figure(&chart, None, wearflat))?;
+    sections.push(Section {
+        id: "fig-chart".into(),
+        title: "Stability chart in the (rotary speed, WOB) plane".into(),
+        intro: format!(
+            "<p>Adaptive SDM tracing: {} nodes evaluated (a brute-force grid at the same resolution has {}). Shading: stable, unstable with a mostly axial (bit-bounce type) or torsional (stick-slip type) critical mode, and no cutting below the wearflat load.</p>",
+            chart.evaluations,
+            (spec.finest_cells() + 1).pow(2)
+        ),
+        figures: vec![svg],
+        files,
+        ..Default::default()
+    });
+
+    // 2. damping levels
+    progress("W0_max for three damping levels");
+    let damping: Vec<Curve> = [
+        (1.0, "baseline damping"),
+        (2.0, "damping × 2"),
+        (3.0, "damping × 3"),
+    ]
+    .iter()
+    .map(|&(s, label)| curve(label, &scale_damping(params, s), &speeds))
+    .collect::<Result<_, _>>()?;
+    for c in &damping {
+        findings.push(format!(
+            "With {}, W0_max(Ω) {} over {:.1}–{:.1} rad/s.",
+            c.label,
+            c.shape(),
+            lo,
+            hi
+        ));
+    }
+    let files = vec![
+        w.text("wob_max_damping.csv", &curves_csv(&damping))?,
+        "wob_max_damping.png".into(),
+        "wob_max_damping.svg".into(),
+    ];
+    let svg = w.figure(
+        "wob_max_damping",
+        &curves_figure(
+            "Maximum allowable WOB for three damping levels",
+            &damping,
+            wearflat,
+        ),
+    )?;
+    sections.push(Section {
+        id: "fig-damping".into(),
+        title: "Maximum allowable WOB vs rotary speed for three damping levels".into(),
+        intro: "<p>W0_max(Ω): the first loss of stability along increasing WOB (no marker: unstable at every WOB). Damping × s multiplies ζ_a, ζ_t and c_r (or α_a, α_t).</p>".into(),
+        figures: vec![svg],
+        files,
+        ..Default::default()
+    });
+
+    // 3. hook vs constant velocity
+    progress("hook-load vs constant-top-velocity model");
+    let baseline = &damping[0];
+    let cv = curve(
+        "constant top velocity (same steady state)",
+        &params.with_override("model.top", "constant-velocity")?,
+        &speeds,
+    )?;
+    let hook = Curve {
+        label: "hook load (axial rigid-body dynamics)".into(),
+        limits: baseline.limits.clone(),
+    };
+    let ratios: Vec<f64> = hook
+        .limits
+        .iter()
+        .zip(&cv.limits)
+        .filter_map(|(a, b)| Some((b.wob()? - wearflat) / (a.wob()? - wearflat)))
+        .collect();
+    let area_ratio = cv.stable_area(wearflat) / hook.stable_area(wearflat);
+    if !ratios.is_empty() {
+        let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
+        findings.push(format!(
+            "The constant-top-velocity model, compared at the same steady state, allows on average {:.0} % of the hook-load model's excess WOB W0_max − W_f (range {:.0}–{:.0} %), a stable area {:.0} % as large; its W0_max(Ω) {}.",
+            100.0 * mean,
+            100.0 * ratios.iter().copied().fold(f64::INFINITY, f64::min),
+            100.0 * ratios.iter().copied().fold(0.0, f64::max),
+            100.0 * area_ratio,
+            cv.shape()
+        ));
+    }
+    let pair = [hook, cv];
+    let files = vec![
+        w.text("wob_max_top.csv", &curves_csv(&pair))?,
+        "wob_max_top.png".into(),
+        "wob_max_top.svg".into(),
+    ];
+    let svg = w.figure(
+        "wob_max_top",
+        &curves_figure("Hook-load model vs constant top velocity", &pair, wearflat),
+    )?;
+    sections.push(Section {
+        id: "fig-top".into(),
+        title: "Axial rigid-body dynamics (hook load) vs constant top velocity".into(),
+        figures: vec![svg],
+        files,
+        ..Default::default()
+    });
+
+    // 4. mechanisms
+    progress("velocity weakening, regeneration, state-dependent delay");
+    let mut variants = vec![Curve {
+        label: "full model".into(),
+        limits: baseline.limits.clone(),
+    }];
+    for (key, label) in [
+        ("model.velocity_weakening", "no velocity weakening (μ' = 0)"),
+        (
+            "model.regenerative",
+            "no regeneration (quasi-static depth of cut)",
+        ),
+        ("model.state_dependent_delay", "constant delay (r = 0)"),
+    ] {
+        variants.push(curve(label, &params.with_override(key, "false")?, &speeds)?);
+    }
+    let no_limit = |c: &Curve| {
+        c.limits
+            .iter()
+            .filter(|l| matches!(l.wob_max, WobMax::NoLimitBelow { .. }))
+            .count()
+    };
+    let first_stable = |c: &Curve| {
+        c.limits
+            .iter()
+            .find(|l| !matches!(l.wob_max, WobMax::UnstableAtEveryWob))
+            .map(|l| l.rotary_speed)
+    };
+    let just_above = baseline.limits.iter().position(|l| l.wob().is_some());
+    if let Some(k) = just_above {
+        if let (Some(a), Some(b)) = (baseline.limits[k].wob(), variants[1].limits[k].wob()) {
+            findings.push(format!(
+                "Without velocity weakening W0_max just above the threshold ({:.1} rad/s) is {} instead of {} (× {:.2}); the baseline curve {} while this one {}.",
+                baseline.limits[k].rotary_speed,
+                kn(b),
+                kn(a),
+                (b - wearflat) / (a - wearflat),
+                baseline.shape(),
+                variants[1].shape()
+            ));
+        }
+    }
+    if let (Some(a), Some(b)) = (first_stable(baseline), first_stable(&variants[2])) {
+        findings.push(format!(
+            "Without regeneration the first stable speed of the grid is {:.1} rad/s instead of {:.1} rad/s.",
+            b, a
+        ));
+    }
+    findings.push(format!(
+        "With a constant delay (no state-dependent term, r = 0), {} of the {} speeds above the first stable one have no WOB limit up to the string weight (full model: {}).",
+        no_limit(&variants[3]),
+        variants[3].limits.iter().filter(|l| !matches!(l.wob_max, WobMax::UnstableAtEveryWob)).count(),
+        no_limit(baseline)
+    ));
+    let files = vec![
+        w.text("wob_max_variants.csv", &curves_csv(&variants))?,
+        "wob_max_variants.png".into(),
+        "wob_max_variants.svg".into(),
+    ];
+    let svg = w.figure(
+        "wob_max_variants",
+        &curves_figure(
+            "Effect of velocity weakening, regeneration and the state-dependent delay",
+            &variants,
+            wearflat,
+        ),
+    )?;
+    sections.push(Section {
+        id: "fig-variants".into(),
+        title: "Velocity-weakening friction, regenerative cutting and the state-dependent delay".into(),
+        intro: "<p>Each mechanism switched off in turn (MODEL.md §8). A curve missing at high WOB means no limit up to the string weight.</p>".into(),
+        figures: vec![svg],
+        files,
+        ..Default::default()
+    });
+
+    // 5. parameters
+    progress("parameter studies");
+    let last = params.string.sections.len();
+    let bha_od = params.string.sections[last - 1].outer_diameter;
+    let bha_len_key = format!("string.section.{last}.length");
+    let bha_od_key = format!("string.section.{last}.outer_diameter");
+    let studies: Vec<Study> = vec![
+        Study::new(
+            "rock.intrinsic_specific_energy",
+            "intrinsic specific energy ε",
+            scaled(params.rock.intrinsic_specific_energy, 1e-6, "MPa"),
+        ),
+        Study::new(
+            "rock.contact_strength",
+            "contact strength σ",
+            scaled(params.rock.contact_strength, 1e-6, "MPa"),
+        ),
+        Study::new(
+            "rock.cutting_force_ratio",
+            "cutting-force ratio ζ",
+            scaled(params.rock.cutting_force_ratio, 1.0, ""),
+        ),
+        Study::new(
+            "rock.wearflat_length",
+            "wearflat length ℓ",
+            scaled(params.rock.wearflat_length, 1e3, "mm"),
+        ),
+        Study::new(
+            "string.section.1.length",
+            "drill-pipe length L1",
+            scaled(params.string.sections[0].length, 1.0, "m"),
+        ),
+        Study::new(
+            &bha_len_key,
+            "BHA length",
+            scaled(params.string.sections[last - 1].length, 1.0, "m"),
+        ),
+        Study::new(
+            &bha_od_key,
+            "BHA outer diameter",
+            [0.92, 1.0, 1.08]
+                .iter()
+                .map(|f| (format!("{:.1} mm", f * bha_od * 1e3), f * bha_od))
+                .collect(),
+        ),
+    ];
+    let mut figures = Vec::new();
+    let mut files = Vec::new();
+    let mut rows: Vec<Vec<String>> = Vec::new();
+    for Study { key, name, values } in &studies {
+        let mut cs = Vec::new();
+        for (label, v) in values {
+            let p = params.with_override(key, &format!("{v}"))?;
+            let c = curve(&format!("{name} = {label}"), &p, &speeds)?;
+            let m = DrillingModel::new(&p)?;
+            let t = threshold_speed(&m)?;
+            let peak = c.peak();
+            rows.push(vec![
+                name.clone(),
+                label.clone(),
+                t.map_or("—".into(), |t| format!("{:.2}", t.rotary_speed)),
+                peak.map_or("—".into(), |p| format!("{:.1}", p.1 / 1e3)),
+                peak.map_or("—".into(), |p| format!("{:.1}", p.0)),
+                format!("{:.0}", c.stable_area(m.bit.wearflat_force()) / 1e3),
+            ]);
+            cs.push(c);
+        }
+        let stem = format!("study_{}", key.replace('.', "_"));
+        files.push(w.text(&format!("{stem}.csv"), &curves_csv(&cs))?);
+        files.push(format!("{stem}.png"));
+        figures.push(w.figure(
+            &stem,
+            &curves_figure(&format!("Effect of the {name}"), &cs, wearflat),
+        )?);
+    }
+    sections.push(Section {
+        id: "fig-parameters".into(),
+        title: "Effect of rock and drill-string parameters".into(),
+        intro: "<p>Each parameter at 75 %, 100 % and 125 % of its value (BHA outer diameter ± 8 %), all else fixed. The table gives the threshold speed, the peak of W0_max and the stable area ∫(W0_max − W_f) dΩ over the speed grid (computed with each set's own W_f; the figures show the baseline W_f).</p>".into(),
+        figures,
+        table: html::table(&["parameter", "value", "threshold [rad/s]", "peak W0_max [kN]", "at [rad/s]", "stable area [kN·rad/s]"], &rows),
+        files,
+        ..Default::default()
+    });
+
+    // 6. steady state
+    progress("steady axial speed");
+    let rop_speeds: Vec<f64> = (0..41)
+        .map(|k| hi * (0.02 + 0.98 * k as f64 / 40.0))
+        .collect();
+    let rop_wobs: Vec<f64> = (0..41).map(|k| 300e3 * k as f64 / 40.0).collect();
+    let state = |s: f64, wob: f64| -> SteadyState {
+        model.steady(s, wob).unwrap_or(SteadyState {
+            rotary_speed: s,
+            wob,
+            v0: 0.0,
+            depth_of_cut: 0.0,
+            tau0: 2.0 * std::f64::consts::PI / (model.bit.blades as f64 * s),
+            torque: f64::NAN,
+            wob_bit: wob,
+            feed_per_radian: 0.0,
+        })
+    };
+    let vs_speed: Vec<(String, Vec<SteadyState>)> = [50e3, 100e3, 150e3]
+        .iter()
+        .map(|&wob| {
+            (
+                format!("W0 = {:.0} kN", wob / 1e3),
+                rop_speeds.iter().map(|&s| state(s, wob)).collect(),
+            )
+        })
+        .collect();
+    let vs_wob: Vec<(String, Vec<SteadyState>)> = [
+        th.rotary_speed,
+        2.0 * th.rotary_speed,
+        3.0 * th.rotary_speed,
+    ]
+    .iter()
+    .map(|&s| {
+        (
+            format!("{:.0} rpm", s * RPM_PER_RAD_S),
+            rop_wobs.iter().map(|&wob| state(s, wob)).collect(),
+        )
+    })
+    .collect();
+    let mut rop_csv = String::from("speed_rad_s,wob_kN,rop_m_s,rop_m_h\n");
+    for (_, states) in vs_speed.iter().chain(&vs_wob) {
+        for s in states {
+            let _ = writeln!(
+                rop_csv,
+                "{},{},{},{}",
+                s.rotary_speed,
+                s.wob / 1e3,
+                s.v0,
+                s.v0 * 3600.0
+            );
+        }
+    }
+    let s_ref = state(th.rotary_speed * 2.0, 100e3);
+    findings.push(format!(
+        "The steady axial speed is zero up to the wearflat load ({}) and V0 = Ω(W0 − aσℓ)/(2πaζε + C00Ω) above it: {:.2} m/h at {} and 100 kN (depth of cut {:.2} mm per revolution).",
+        kn(wearflat),
+        s_ref.v0 * 3600.0,
+        speed_text(s_ref.rotary_speed),
+        s_ref.depth_of_cut * 1e3
+    ));
+    let files = vec![
+        w.text("rop.csv", &rop_csv)?,
+        "rop_vs_speed.png".into(),
+        "rop_vs_wob.png".into(),
+    ];
+    let f1 = w.figure(
+        "rop_vs_speed",
+        &rop_figure("Steady axial speed vs rotary speed", &vs_speed, true),
+    )?;
+    let f2 = w.figure(
+        "rop_vs_wob",
+        &rop_figure("Steady axial speed vs WOB", &vs_wob, false),
+    )?;
+    sections.push(Section {
+        id: "fig-rop".into(),
+        title: "Steady-state axial speed (rate of penetration)".into(),
+        figures: vec![f1, f2],
+        files,
+        ..Default::default()
+    });
+
+    // 7. convergence
+    progress("convergence table");
+    let probe = [
+        1.25 * th.rotary_speed,
+        1.65 * th.rotary_speed,
+        2.5 * th.rotary_speed,
+    ];
+    let mut rows = Vec::new();
+    for (na, nt, steps) in [
+        (4, 2, None),
+        (8, 4, None),
+        (12, 6, None),
+        (16, 8, None),
+        (8, 4, Some(2usize)),
+    ] {
+        let mut p = params
+            .with_override("model.axial_modes", &na.to_string())?
+            .with_override("model.torsional_modes", &nt.to_string())?;
+        let m0 = DrillingModel::new(&p)?;
+        if let Some(f) = steps {
+            // twice the automatic number of steps at the slowest probe speed
+            let tau = 2.0 * std::f64::consts::PI / (m0.bit.blades as f64 * probe[0]);
+            let k = (tau / (2.0 * std::f64::consts::PI / m0.structure.omega_max / 20.0))
+                .ceil()
+                .max(30.0) as usize
+                * f;
+            p.analysis.steps_per_delay = Some(k);
+        }
+        let m = DrillingModel::new(&p)?;
+        let lims = wob_limits(&m, &probe, &WobLimitOptions::default())?;
+        let t = threshold_speed(&m)?;
+        let mut row = vec![
+            format!("{na}"),
+            format!("{nt}"),
+            match steps {
+                Some(_) => format!("fixed k = {}", p.analysis.steps_per_delay.unwrap_or(0)),
+                None => "auto".into(),
+            },
+            t.map_or("—".into(), |t| format!("{:.3}", t.rotary_speed)),
+        ];
+        row.extend(
+            lims.iter()
+                .map(|l| l.wob().map_or("none".into(), |x| format!("{:.2}", x / 1e3))),
+        );
+        rows.push(row);
+    }
+    let h1 = format!("W0_max at {:.1} rad/s [kN]", probe[0]);
+    let h2 = format!("W0_max at {:.1} rad/s [kN]", probe[1]);
+    let h3 = format!("W0_max at {:.1} rad/s [kN]", probe[2]);
+    let header = [
+        "axial modes",
+        "torsional modes",
+        "SDM steps per delay",
+        "threshold [rad/s]",
+        h1.as_str(),
+        h2.as_str(),
+        h3.as_str(),
+    ];
+    let mut conv_csv = header.join(",") + "\n";
+    for r in &rows {
+        conv_csv.push_str(&(r.join(",") + "\n"));
+    }
+    let files = vec![w.text("convergence.csv", &conv_csv)?];
+    sections.push(Section {
+        id: "tab-convergence".into(),
+        title: "Convergence in the number of modes and SDM steps".into(),
+        intro: "<p>The threshold speed converges slowly in the number of axial modes (the truncated modes' static bit compliance decays like 1/n_a, MODEL.md §15); W0_max above the threshold converges fast. W0_max values are from the characteristic route, SDM-confirmed.</p>".into(),
+        table: html::table(&header, &rows),
+        files,
+        ..Default::default()
+    });
+
+    // 8. time domain
+    progress("time-domain simulations");
+    let s_sim = 1.65 * th.rotary_speed;
+    let k_sim = speeds.iter().position(|&s| s >= s_sim).unwrap_or(0);
+    let limit_there = baseline.limits.get(k_sim).and_then(|l| l.wob());
+    let mut sim_section = Section {
+        id: "fig-time".into(),
+        title: "Time-domain confirmation (nonlinear simulation)".into(),
+        ..Default::default()
+    };
+    match limit_there {
+        Some(limit) => {
+            let s = baseline.limits[k_sim].rotary_speed;
+            let mut rows = Vec::new();
+            for (label, wob) in [
+                ("stable", wearflat + 0.6 * (limit - wearflat)),
+                ("unstable", wearflat + 1.3 * (limit - wearflat)),
+            ] {
+                let verdict = model.point(s, wob)?;
+                // an unstable point runs until the perturbation has grown ~e^12 times, so
+                // the limit cycle is reached (at most 10 minutes of drilling)
+                let duration = if verdict.stable {
+                    options.sim_duration
+                } else {
+                    (12.0 / verdict.growth_rate.max(1e-9)).clamp(options.sim_duration, 600.0)
+                };
+                let mut opts = SimOptions {
+                    duration,
+                    ..SimOptions::default()
+                };
+                opts.perturbation.bit_speed = 0.5;
+                let r = simulate(&model, s, wob, &opts)?;
+                let stem = format!("sim_{label}");
+                let fig = Figure {
+                    title: format!(
+                        "Bit speed, {:.0} rpm, W0 = {:.0} kN ({label} by the linear analysis)",
+                        s * RPM_PER_RAD_S,
+                        wob / 1e3
+                    ),
+                    x_label: "time [s]".into(),
+                    y_label: "bit speed [rad/s]".into(),
+                    lines: vec![
+                        Line {
+                            label: Some("bit speed".into()),
+                            points: r.samples.iter().map(|x| (x.time, x.bit_speed)).collect(),
+                            colour: PALETTE[0],
+                            width: 1,
+                            markers: false,
+                        },
+                        Line {
+                            label: Some("rotary speed Ω".into()),
+                            points: vec![(0.0, s), (duration, s)],
+                            colour: (120, 120, 120),
+                            width: 1,
+                            markers: false,
+                        },
+                    ],
+                    ..Default::default()
+                };
+                sim_section.figures.push(w.figure(&stem, &fig)?);
+                let mut ts = String::from("t_s,bit_speed_rad_s,wob_bit_N,torque_on_bit_N_m\n");
+                for x in &r.samples {
+                    let _ = writeln!(
+                        ts,
+                        "{},{},{},{}",
+                        x.time, x.bit_speed, x.wob_bit, x.torque_on_bit
+                    );
+                }
+                sim_section.files.push(w.text(&format!("{stem}.csv"), &ts)?);
+                sim_section.files.push(format!("{stem}.png"));
+                rows.push(vec![
+                    label.to_string(),
+                    format!("{:.1}", wob / 1e3),
+                    format!("{:+.4}", verdict.growth_rate),
+                    r.summary.regime.as_str().to_string(),
+                    format!("{:.2}", r.summary.stick_slip_severity),
+                    format!("{:.0} %", 100.0 * r.summary.stuck_fraction),
+                    format!("{:.0} %", 100.0 * r.summary.off_bottom_fraction),
+                ]);
+                findings.push(format!(
+                    "At {} and W0 = {} the linear analysis says {} (growth rate {:+.4} 1/s); the nonlinear simulation over {:.0} s ends in '{}' (stick-slip severity {:.2}).",
+                    speed_text(s),
+                    kn(wob),
+                    label,
+                    verdict.growth_rate,
+                    duration,
+                    r.summary.regime.as_str(),
+                    r.summary.stick_slip_severity
+                ));
+            }
+            sim_section.table = html::table(
+                &[
+                    "point",
+                    "W0 [kN]",
+                    "linear growth rate [1/s]",
+                    "simulated regime",
+                    "stick-slip severity",
+                    "time stuck",
+                    "time off bottom",
+                ],
+                &rows,
+            );
+        }
+        None => {
+            sim_section.missing = Some(
+                "no WOB limit at the simulation speed, so no stable/unstable pair to simulate"
+                    .into(),
+            )
+        }
+    }
+    sections.push(sim_section);
+
+    // the document
+    let mut preamble = String::from("<p>Generated by drillstab from the parameter set below. Every number in the findings is computed from the data of this run.</p>\n<h2 id=\"inputs\">Inputs</h2>\n");
+    preamble.push_str(&inputs_table(params, &model));
+    preamble.push_str("<h2 id=\"assumptions\">Assumptions (MODEL.md choices)</h2>\n<ul>\n");
+    for a in ASSUMPTIONS {
+        preamble.push_str(&format!("<li>{}</li>\n", escape(a)));
+    }
+    preamble.push_str("</ul>\n<h2 id=\"findings\">Findings</h2>\n<ol class=\"findings\">\n");
+    for f in &findings {
+        preamble.push_str(&format!("<li>{}</li>\n", escape(f)));
+    }
+    preamble.push_str("</ol>\n");
+    let doc = html::document(
+        "Stability of rotary drilling with axial rigid-body dynamics",
+        &preamble,
+        &sections,
+    );
+    w.text("report.html", &doc)?;
+    Ok(PaperSummary {
+        findings,
+        files: w.files,
+        threshold: th,
+    })
+}
+
+/// One parameter study: a key path and its values (label, SI value).
+struct Study {
+    key: String,
+    name: String,
+    values: Vec<(String, f64)>,
+}
+
+impl Study {
+    fn new(key: &str, name: &str, values: Vec<(String, f64)>) -> Self {
+        Self {
+            key: key.into(),
+            name: name.into(),
+            values,
+        }
+    }
+}
+
+/// 75 %, 100 %, 125 % of an SI value, labelled in `unit` (`factor` converts SI to it).
+fn scaled(v: f64, factor: f64, unit: &str) -> Vec<(String, f64)> {
+    [0.75, 1.0, 1.25]
+        .iter()
+        .map(|f| {
+            (
+                format!("{} {unit}", fmt_sig(f * v * factor))
+                    .trim()
+                    .to_string(),
+                f * v,
+            )
+        })
+        .collect()
+}
+
+fn fmt_sig(x: f64) -> String {
+    let s = format!("{x:.4}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}

@@ -1,0 +1,86 @@
+//! Issue #6: `drillstab paper` writes a self-contained report with every figure, and the
+//! paper's claim C6 (steady axial speed) from computed numbers.
+
+use drillstab::analysis::DrillingModel;
+use drillstab::params::Params;
+use drillstab::report::paper::{write_paper, PaperOptions};
+
+#[test]
+fn report_has_every_section_with_content() {
+    let dir = std::env::temp_dir().join(format!("drillstab-paper-{}", std::process::id()));
+    let summary = write_paper(&Params::default(), &dir, &PaperOptions::quick(), &|_| {}).unwrap();
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert!(html.starts_with("<!DOCTYPE html>"));
+    // self-contained: no external scripts, styles or images
+    for external in ["<script", "<link", "src=\"http", "<img"] {
+        assert!(!html.contains(external), "report refers to {external}");
+    }
+    let sections = [
+        "fig-chart",
+        "fig-damping",
+        "fig-top",
+        "fig-variants",
+        "fig-parameters",
+        "fig-rop",
+        "tab-convergence",
+        "fig-time",
+    ];
+    for id in sections {
+        let start = html
+            .find(&format!("id=\"{id}\""))
+            .unwrap_or_else(|| panic!("no section {id}"));
+        let end = html[start..].find("</section>").unwrap() + start;
+        let body = &html[start..end];
+        let has_figure = body.contains("<svg") && body.contains("<polyline");
+        let has_table = body.contains("<table") && body.contains("<td>");
+        assert!(has_figure || has_table, "section {id} is empty");
+        assert!(
+            !body.contains("class=\"missing\""),
+            "section {id} says it is missing"
+        );
+    }
+    // 7 parameter studies, 2 time-domain runs
+    let params = &html[html.find("id=\"fig-parameters\"").unwrap()..];
+    let params = &params[..params.find("</section>").unwrap()];
+    assert_eq!(params.matches("<svg").count(), 7);
+    assert!(summary.findings.len() >= 9, "{:?}", summary.findings);
+    assert!(summary.findings[0].contains("threshold speed"));
+    for f in &summary.files {
+        let len = std::fs::metadata(f).unwrap().len();
+        assert!(len > 100, "{}: {len} bytes", f.display());
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn c6_steady_axial_speed() {
+    // V0 = Ω(W0 − W_f)/(2πaζε + c_rΩ): zero for W0 ≤ W_f, ∝ Ω and affine in W0 when c_r = 0
+    let model = DrillingModel::new(&Params::default()).unwrap();
+    let w_f = model.bit.wearflat_force();
+    assert!(model.steady(10.0, w_f).is_err() && model.steady(10.0, 0.5 * w_f).is_err());
+    let v = |s: f64, w: f64| model.steady(s, w).unwrap().v0;
+    for &w in &[40e3, 100e3, 200e3] {
+        // proportional to Ω
+        assert!((v(20.0, w) / v(10.0, w) - 2.0).abs() < 1e-12);
+    }
+    // affine in W0: equal increments, and zero extrapolated at W_f
+    let (a, b, c) = (v(15.0, 50e3), v(15.0, 100e3), v(15.0, 150e3));
+    assert!(((c - b) - (b - a)).abs() < 1e-12 * c);
+    assert!((a - (b - a) * (50e3 - w_f) / 50e3).abs() < 1e-12 * b);
+    // with rigid-body drag it saturates in Ω at (W0 − W_f)/c_r
+    let p = Params::default()
+        .with_override("damping.rigid_body_drag", "2e4 N*s/m")
+        .unwrap();
+    let dragged = DrillingModel::new(&p).unwrap();
+    let limit = (100e3 - w_f) / 2e4;
+    let pi2_azeta_eps = 2.0 * std::f64::consts::PI * model.bit.cutting_wob_per_depth();
+    let exact = |s: f64| limit * 2e4 * s / (pi2_azeta_eps + 2e4 * s);
+    let v_fast = dragged.steady(1e4, 100e3).unwrap().v0;
+    let v_slow = dragged.steady(10.0, 100e3).unwrap().v0;
+    assert!(
+        (v_fast - exact(1e4)).abs() < 1e-12 * limit && (v_slow - exact(10.0)).abs() < 1e-12 * limit
+    );
+    assert!(
+        v_slow < v_fast && v_fast < limit && dragged.steady(1e7, 100e3).unwrap().v0 > 0.999 * limit
+    );
+}
