@@ -21,11 +21,11 @@ fn radius(dde: &LinearDde, order: Order, k: usize) -> f64 {
 }
 
 /// Bisection for the parameter p in [lo, hi] where the SDM spectral radius crosses 1;
-/// `stable_at_lo` tells which side is stable. 60 halvings: far below the digits compared.
+/// 44 halvings of a bracket of width ≤ 20: below 1e-12, far below the digits compared.
 fn critical(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> LinearDde, order: Order, k: usize) -> f64 {
     let stable_lo = radius(&f(lo), order, k) < 1.0;
     assert_ne!(stable_lo, radius(&f(hi), order, k) < 1.0, "not a bracket");
-    for _ in 0..60 {
+    for _ in 0..44 {
         let mid = 0.5 * (lo + hi);
         if (radius(&f(mid), order, k) < 1.0) == stable_lo {
             lo = mid;
