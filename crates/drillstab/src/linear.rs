@@ -111,3 +111,130 @@ pub fn linearize(
         n_q: nq,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::{Params, TopBoundary};
+
+    /// One axial (rigid, mass m) and one torsional (inertia I, stiffness k, damping c)
+    /// coordinate with unit bit participations.
+    fn two_dof(m: f64, i: f64, k: f64, c: f64) -> Structure {
+        Structure {
+            top: TopBoundary::Hook,
+            n_axial: 1,
+            n_torsional: 1,
+            mass: vec![m, i],
+            stiffness: vec![0.0, k],
+            damping: Mat::from_fn(2, 2, |r, s| if r == 1 && s == 1 { c } else { 0.0 }),
+            bit_axial: vec![1.0, 0.0],
+            bit_torsional: vec![0.0, 1.0],
+            top_axial: vec![0.0],
+            torsional_drag_load: vec![0.0],
+            rigid_body_drag: 0.0,
+            total_mass: m,
+            omega_max: (k / i).sqrt(),
+            natural_frequency: vec![0.0, (k / i).sqrt()],
+        }
+    }
+
+    #[test]
+    fn state_space_matrices_match_the_hand_derivation() {
+        // x = [u, φ, u̇, φ̇]; m ü = −k_w(s̃), I φ̈ = −kφ − (c + c_μ)φ̇ − k_T s̃,
+        // s̃ = (u − rφ) − (u − rφ)(t − τ0)  (MODEL.md §6.2–6.3)
+        let bit = BitRock::from_params(&Params::default());
+        let (m, i, k, c) = (5e4, 120.0, 900.0, 15.0);
+        let s = two_dof(m, i, k, c);
+        let steady = crate::steady::steady_state(&bit, 0.0, 15.0, 90e3).unwrap();
+        let lin = linearize(&s, &bit, &steady, Variants::default()).unwrap();
+        let co = bit.linear_coefficients(15.0, steady.wob_bit);
+        let r = steady.feed_per_radian;
+        let a = lin.dde.a();
+        let want_a = [
+            [0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0],
+            [-co.k_w / m, co.k_w * r / m, 0.0, 0.0],
+            [-co.k_t / i, (-k + co.k_t * r) / i, 0.0, -(c + co.c_mu) / i],
+        ];
+        for (row, want) in want_a.iter().enumerate() {
+            for (col, w) in want.iter().enumerate() {
+                assert!(
+                    (a[(row, col)] - w).abs() <= 1e-12 * w.abs().max(1.0),
+                    "A[{row}][{col}] = {} vs {w}",
+                    a[(row, col)]
+                );
+            }
+        }
+        let b = lin.dde.delay_matrix(0);
+        let want_b = [
+            [0.0; 4],
+            [0.0; 4],
+            [co.k_w / m, -co.k_w * r / m, 0.0, 0.0],
+            [co.k_t / i, -co.k_t * r / i, 0.0, 0.0],
+        ];
+        for (row, want) in want_b.iter().enumerate() {
+            for (col, w) in want.iter().enumerate() {
+                assert!(
+                    (b[(row, col)] - w).abs() <= 1e-12 * w.abs().max(1.0),
+                    "B[{row}][{col}]"
+                );
+            }
+        }
+        assert!((lin.tau0 - 2.0 * std::f64::consts::PI / (4.0 * 15.0)).abs() < 1e-15);
+        assert!(lin.has_trivial_root);
+    }
+
+    #[test]
+    fn variants_switch_the_right_terms() {
+        let bit = BitRock::from_params(&Params::default());
+        let s = two_dof(5e4, 120.0, 900.0, 15.0);
+        let steady = crate::steady::steady_state(&bit, 0.0, 15.0, 90e3).unwrap();
+        let full = linearize(&s, &bit, &steady, Variants::default()).unwrap();
+        let constant_delay = linearize(
+            &s,
+            &bit,
+            &steady,
+            Variants {
+                state_dependent_delay: false,
+                ..Variants::default()
+            },
+        )
+        .unwrap();
+        assert_eq!(constant_delay.feed_per_radian, 0.0);
+        assert_eq!(
+            constant_delay.dde.a()[(2, 1)],
+            0.0,
+            "no −r coupling with a constant delay"
+        );
+        let no_vw = linearize(
+            &s,
+            &bit,
+            &steady,
+            Variants {
+                velocity_weakening: false,
+                ..Variants::default()
+            },
+        )
+        .unwrap();
+        assert!((no_vw.dde.a()[(3, 3)] + 15.0 / 120.0).abs() < 1e-15);
+        assert!(
+            full.dde.a()[(3, 3)] > no_vw.dde.a()[(3, 3)],
+            "velocity weakening is negative damping"
+        );
+        // quasi-static depth of cut: no delayed term, τ0 g fᵀ in the damping
+        let qs = linearize(
+            &s,
+            &bit,
+            &steady,
+            Variants {
+                regenerative: false,
+                ..Variants::default()
+            },
+        )
+        .unwrap();
+        assert!(qs.dde.delay_matrix(0).norm_l1() == 0.0);
+        let co = full.coefficients;
+        assert!((qs.dde.a()[(2, 2)] + steady.tau0 * co.k_w / 5e4).abs() < 1e-15);
+        assert_eq!(qs.dde.a()[(2, 0)], 0.0);
+    }
+}

@@ -114,3 +114,26 @@ fn v6_state_dependent_delay_linearization() {
     assert!((root.re + 0.1000).abs() < 5e-4, "{root}");
     assert!((root.im - 3.0610).abs() < 5e-4, "{root}");
 }
+
+#[test]
+fn splitting_a_section_into_identical_halves_changes_no_verdict() {
+    use drillstab::analysis::DrillingModel;
+    let base = Params::default();
+    let mut split = base.clone();
+    let pipe = split.string.sections[0].clone();
+    let mut half = pipe.clone();
+    half.length = pipe.length / 2.0;
+    split.string.sections = vec![half.clone(), half, split.string.sections[1].clone()];
+    let (a, b) = (
+        DrillingModel::new(&base).unwrap(),
+        DrillingModel::new(&split).unwrap(),
+    );
+    for (speed, wob) in [(15.0, 80e3), (20.0, 200e3), (8.0, 60e3)] {
+        let (va, vb) = (a.point(speed, wob).unwrap(), b.point(speed, wob).unwrap());
+        assert_eq!(va.stable, vb.stable);
+        assert!(
+            (va.rightmost_root - vb.rightmost_root).norm() < 1e-8 * va.rightmost_root.norm(),
+            "{speed} {wob}"
+        );
+    }
+}
