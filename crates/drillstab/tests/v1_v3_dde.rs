@@ -228,3 +228,52 @@ fn v3_delayed_oscillator_boundary() {
     );
     assert!((b - b1).abs() < 2e-5, "{b} vs {b1}");
 }
+
+#[test]
+fn trivial_multiplier_is_removed_only_when_present() {
+    // x' = −x + x(t − 1) has the root λ = 0 (μ = 1 exactly); x' = −x − x(t − 1) has not
+    let with_zero = hayes(-1.0, 1.0);
+    let map = Mapping::new(&with_zero, &Method::new(Order::First, 20)).unwrap();
+    let s = map
+        .spectrum(Some(drillstab::dde::TRIVIAL_TOLERANCE))
+        .unwrap();
+    assert!(
+        s.trivial_distance.unwrap() < 1e-12,
+        "{:?}",
+        s.trivial_distance
+    );
+    // the next multiplier: all other roots of λ + 1 − e^{−λ} = 0 lie in Re λ < 0
+    assert!(s.stable(), "{s:?}");
+    // without removal the map is marginal (|μ| = 1 to round-off): not "stable"
+    let all = map.spectrum(None).unwrap();
+    assert!((all.spectral_radius - 1.0).abs() < 1e-12);
+    let missing = Mapping::new(&hayes(-1.0, -1.0), &Method::new(Order::First, 20))
+        .unwrap()
+        .spectrum(Some(drillstab::dde::TRIVIAL_TOLERANCE));
+    assert!(
+        matches!(
+            missing,
+            Err(drillstab::dde::DdeError::TrivialMissing { .. })
+        ),
+        "{missing:?}"
+    );
+}
+
+#[test]
+fn automatic_step_resolves_the_fastest_mode() {
+    // ω_n = 50 rad/s, τ = 2: T_min = 2π/|λ| ≈ 0.1257 s → h ≤ 6.28e-3, k ≥ ⌈2/6.28e-3⌉ = 319
+    let dde = oscillator(0.1, 2500.0, 0.0);
+    let dde = LinearDde::with_delay_matrices(dde.a().clone(), vec![dde.delay_matrix(0)], vec![2.0])
+        .unwrap();
+    let k = Method::default().steps_per_delay(&dde).unwrap();
+    let lam = (2500.0f64 - 0.0025).sqrt().hypot(0.05);
+    let want = (2.0 / (2.0 * std::f64::consts::PI / lam / 20.0)).ceil() as usize;
+    assert_eq!(k, want);
+    // a slow system keeps the minimum of 20 steps
+    assert_eq!(
+        Method::default()
+            .steps_per_delay(&hayes(-0.1, -0.1))
+            .unwrap(),
+        20
+    );
+}
