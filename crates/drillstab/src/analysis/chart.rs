@@ -97,8 +97,8 @@ impl ChartSpec {
     }
 }
 
-/// A leaf cell of the refinement, with the class of most of its corners (ties: unstable
-/// before stable), for shading.
+/// A leaf cell of the refinement with the class of most of its drilling corners, for
+/// shading (a cell that straddles the wearflat load is shaded by its drilling part).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LeafCell {
     pub speed: (f64, f64),
@@ -314,23 +314,25 @@ where
     })
 }
 
+/// The class of a leaf from its corners: the most frequent drilling class (ties: unstable
+/// before stable); "no drilling" only when no corner drills.
 fn majority(classes: [NodeClass; 4]) -> NodeClass {
     let mut counts: BTreeMap<NodeClass, usize> = BTreeMap::new();
     for c in classes {
-        *counts.entry(c).or_default() += 1;
+        if c != NodeClass::NoDrilling {
+            *counts.entry(c).or_default() += 1;
+        }
     }
-    // highest count; ties go to the class listed first among unstable, then stable
     let order = [
         NodeClass::UnstableTorsional,
         NodeClass::UnstableAxial,
         NodeClass::Stable,
-        NodeClass::NoDrilling,
     ];
     let best = counts.values().copied().max().unwrap_or(0);
     order
         .into_iter()
-        .find(|c| counts.get(c).copied() == Some(best))
-        .unwrap_or(NodeClass::Stable)
+        .find(|c| best > 0 && counts.get(c).copied() == Some(best))
+        .unwrap_or(NodeClass::NoDrilling)
 }
 
 /// A point where the zero contour crosses a grid edge, identified by the edge so that

@@ -30,15 +30,30 @@ pub fn chart_figure(chart: &Chart, mark: Option<(f64, f64)>, wearflat: f64) -> F
             chart.spec.speed.1 * RPM_PER_RAD_S,
         )),
         y_range: Some((chart.spec.wob.0 / 1e3, chart.spec.wob.1 / 1e3)),
-        rects: chart
-            .leaves
-            .iter()
-            .map(|l| Rect {
-                x: (l.speed.0 * RPM_PER_RAD_S, l.speed.1 * RPM_PER_RAD_S),
-                y: (l.wob.0 / 1e3, l.wob.1 / 1e3),
-                colour: colour(l.class),
-            })
-            .collect(),
+        // the no-cutting band exactly, then the leaves clipped to W0 ≥ W_f
+        rects: std::iter::once(Rect {
+            x: (
+                chart.spec.speed.0 * RPM_PER_RAD_S,
+                chart.spec.speed.1 * RPM_PER_RAD_S,
+            ),
+            y: (
+                chart.spec.wob.0 / 1e3,
+                wearflat.clamp(chart.spec.wob.0, chart.spec.wob.1) / 1e3,
+            ),
+            colour: NO_DRILLING,
+        })
+        .chain(
+            chart
+                .leaves
+                .iter()
+                .filter(|l| l.class != NodeClass::NoDrilling)
+                .map(|l| Rect {
+                    x: (l.speed.0 * RPM_PER_RAD_S, l.speed.1 * RPM_PER_RAD_S),
+                    y: (l.wob.0.max(wearflat) / 1e3, l.wob.1.max(wearflat) / 1e3),
+                    colour: colour(l.class),
+                }),
+        )
+        .collect(),
         shading_legend: vec![
             ("stable".into(), STABLE),
             ("unstable, axial (bit bounce)".into(), AXIAL),
