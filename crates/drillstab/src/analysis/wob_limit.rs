@@ -30,6 +30,9 @@
 //! for every variant. At d0 → 0⁺ the non-trivial roots are the zeros of A and of B, whose
 //! right-half-plane counts follow from the argument principle along the imaginary axis.
 
+pub mod convergence;
+pub mod study;
+
 use super::{axial_energy_share, DrillingModel, ModelError, Motion, PointVerdict};
 use crate::steady::OperatingPointError;
 use faer::linalg::solvers::Solve;

@@ -1,4 +1,5 @@
 //! Plots and reports.
 
 pub mod figures;
+pub mod limit_figures;
 pub mod plot;
