@@ -1,15 +1,21 @@
-//! `drillstab wob-limit` and `drillstab threshold` (MODEL.md §7.7, §15).
+//! `drillstab wob-limit`, `drillstab threshold` and `drillstab study` (MODEL.md §7.7, §8,
+//! §9, §15).
 
-use crate::common::ParamsArg;
+use crate::common::{progress, ParamsArg};
 use crate::input_error;
 use anyhow::Context;
+use drillstab::analysis::wob_limit::convergence::{check_convergence, ConvergenceCheck};
+use drillstab::analysis::wob_limit::study::{compare, study, Comparison, Curve, StudyError};
 use drillstab::analysis::wob_limit::{
-    threshold_speed, wob_limits, LimitMethod, WobLimit, WobLimitOptions, WobMax,
+    threshold_speed, LimitMethod, WobLimit, WobLimitOptions, WobMax,
 };
 use drillstab::analysis::DrillingModel;
+use drillstab::params::Params;
+use drillstab::report::limit_figures;
 use drillstab::units::{parse_quantity, parse_range, Dimension};
 use serde_json::{json, Value};
 use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
 
 const RPM: f64 = 30.0 / PI;
 
@@ -28,9 +34,23 @@ pub struct WobLimitArgs {
     /// Characteristic route only: skip the SDM confirmation (faster).
     #[arg(long)]
     no_confirm: bool,
-    /// Print a JSON array, one object per speed.
+    /// Print a JSON array, one object per speed (and curve, with --compare).
     #[arg(long)]
     json: bool,
+    /// Add a curve next to the baseline (repeatable): top=constant-velocity (compared at
+    /// the same steady state, MODEL.md §9), no-velocity-weakening, no-regeneration,
+    /// constant-delay, damping=x2 / damping=x3 (ζ_a, ζ_t, c_r or α_a, α_t scaled together),
+    /// or any override KEY=VALUE, e.g. damping.axial_ratio=0.2.
+    #[arg(long, value_name = "SPEC")]
+    compare: Vec<String>,
+    /// Directory for wob_limit.csv, wob_limit.json, wob_limit.png and wob_limit.svg (and
+    /// convergence.csv with --check-convergence).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Recompute with doubled SDM steps and with n_a + 4, n_t + 4 modes; report the largest
+    /// relative change of W0_max and of the threshold speed (baseline curve only).
+    #[arg(long)]
+    check_convergence: bool,
     #[command(flatten)]
     params: ParamsArg,
 }
@@ -40,9 +60,42 @@ pub struct ThresholdArgs {
     /// Print JSON.
     #[arg(long)]
     json: bool,
+    /// Directory for threshold.json.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
     #[command(flatten)]
     params: ParamsArg,
 }
+
+#[derive(clap::Args)]
+pub struct StudyArgs {
+    /// The parameter and its values, KEY=V1,V2,... with units, e.g.
+    /// --vary rock.intrinsic_specific_energy="40 MPa,60 MPa,80 MPa" or
+    /// --vary string.section.BHA.length="100 m,200 m,300 m".
+    #[arg(long, required = true, value_name = "KEY=V1,V2,...")]
+    vary: String,
+    /// Rotary speed range FROM..TO (evenly spaced, see --points).
+    #[arg(long, default_value = "10 rad/s..40 rad/s", value_name = "RANGE")]
+    speed: String,
+    /// Number of speeds in the range (>= 2).
+    #[arg(long, default_value_t = 31)]
+    points: usize,
+    /// Directory for study.csv (summary), wob_limit.csv, wob_limit.json,
+    /// wob_limit.png/svg (and convergence.csv with --check-convergence).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Characteristic route only: skip the SDM confirmation (faster).
+    #[arg(long)]
+    no_confirm: bool,
+    /// Check the convergence of every curve (doubled SDM steps, n_a + 4, n_t + 4).
+    #[arg(long)]
+    check_convergence: bool,
+    #[command(flatten)]
+    params: ParamsArg,
+}
+
+/// Extra modes of --check-convergence.
+const EXTRA_MODES: usize = 4;
 
 fn parse_speed(option: &str, text: &str) -> anyhow::Result<f64> {
     let v = parse_quantity(text, Dimension::AngularVelocity)
@@ -81,74 +134,70 @@ fn speeds(values: &[String], points: usize) -> anyhow::Result<Vec<f64>> {
     Ok(out)
 }
 
-fn status(l: &WobLimit) -> &'static str {
-    match l.wob_max {
-        WobMax::Limit { .. } => "limit",
-        WobMax::UnstableAtEveryWob => "unstable-at-every-wob",
-        WobMax::NoLimitBelow { .. } => "no-limit-below-ceiling",
-    }
-}
-
 fn method_name(m: LimitMethod) -> &'static str {
-    match m {
-        LimitMethod::Characteristic => "characteristic",
-        LimitMethod::Confirmed => "characteristic+sdm",
-        LimitMethod::SdmBisection => "sdm-bisection",
-    }
+    limit_figures::method_name(m)
 }
 
-fn to_json(l: &WobLimit, ceiling: f64) -> Value {
-    json!({
+fn to_json(l: &WobLimit, ceiling: f64, curve: Option<&str>) -> Value {
+    let mut v = json!({
         "speed_rad_s": l.rotary_speed,
         "speed_rpm": l.rotary_speed * RPM,
         "wob_max": l.wob(),
-        "status": status(l),
+        "status": limit_figures::status(&l.wob_max),
         "frequency": l.frequency,
         "dominant": l.dominant.map(|d| d.as_str()),
         "method": method_name(l.method),
         "wob_ceiling": ceiling,
-    })
+    });
+    if let Some(c) = curve {
+        v["curve"] = json!(c);
+    }
+    v
 }
 
-pub fn run_wob_limit(args: WobLimitArgs) -> anyhow::Result<()> {
-    let speeds = speeds(&args.speed, args.points)?;
-    let params = args.params.load()?;
-    let model = DrillingModel::new(&params).context("building the drilling model")?;
-    let ceiling = match &args.ceiling {
-        Some(text) => {
-            let v = parse_quantity(text, Dimension::Force)
-                .map_err(|e| input_error(format!("--ceiling {text:?}: {e}")))?;
-            let w_f = model.bit.wearflat_force();
-            if v <= w_f {
-                return Err(input_error(format!(
-                    "--ceiling {text:?}: must exceed the wearflat load W_f = {:.3} kN (e.g. \"600 kN\")",
-                    w_f / 1e3
-                )));
-            }
-            v
+fn parse_comparisons(values: &[String]) -> anyhow::Result<Vec<Comparison>> {
+    values
+        .iter()
+        .map(|t| Comparison::parse(t).map_err(|e| input_error(format!("--compare {t:?}: {e}"))))
+        .collect()
+}
+
+/// A study/comparison failure: parameter errors are the user's (exit 2).
+fn study_error(option: &str, e: StudyError) -> anyhow::Error {
+    match e {
+        StudyError::Params { .. } | StudyError::Invalid { .. } => {
+            input_error(format!("{option}: {e}"))
         }
-        None => drillstab::analysis::wob_limit::default_wob_ceiling(&model),
-    };
-    let options = WobLimitOptions {
-        confirm: !args.no_confirm,
-        wob_ceiling: Some(ceiling),
-    };
-    let limits = wob_limits(&model, &speeds, &options).context("W0_max computation failed")?;
-    if args.json {
-        let out: Vec<Value> = limits.iter().map(|l| to_json(l, ceiling)).collect();
-        println!("{}", serde_json::to_string_pretty(&out)?);
-        return Ok(());
+        StudyError::Model { .. } => anyhow::Error::new(e).context("W0_max computation failed"),
     }
-    println!(
-        "W0_max (MODEL.md §7.7, §15); W_f = {:.3} kN, search ceiling {:.1} kN",
-        model.bit.wearflat_force() / 1e3,
-        ceiling / 1e3
-    );
+}
+
+fn create_out(dir: &Path) -> anyhow::Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| input_error(format!("--out {}: {e}", dir.display())))
+}
+
+/// wob_limit.{csv,json,png,svg} into `dir`.
+fn write_curves(dir: &Path, curves: &[Curve], title: &str) -> anyhow::Result<()> {
+    std::fs::write(
+        dir.join("wob_limit.csv"),
+        limit_figures::wob_limit_csv(curves),
+    )?;
+    std::fs::write(
+        dir.join("wob_limit.json"),
+        serde_json::to_string_pretty(&limit_figures::wob_limit_json(curves))?,
+    )?;
+    limit_figures::wob_limit_figure(curves, title)
+        .write(&dir.join("wob_limit"))
+        .context("drawing wob_limit.png/svg")?;
+    Ok(())
+}
+
+fn print_table(curve: &Curve) {
     println!(
         "{:>11}  {:>13}  {:>24}  {:>17}  {:>9}  method",
         "speed [rpm]", "speed [rad/s]", "W0_max [kN]", "frequency [rad/s]", "dominant"
     );
-    for l in &limits {
+    for l in &curve.limits {
         let wob = match l.wob_max {
             WobMax::Limit { wob, .. } => format!("{:.3}", wob / 1e3),
             WobMax::UnstableAtEveryWob => "unstable at every WOB".to_string(),
@@ -164,6 +213,285 @@ pub fn run_wob_limit(args: WobLimitArgs) -> anyhow::Result<()> {
             method_name(l.method)
         );
     }
+}
+
+/// Runs the convergence check on each curve, prints the summary and returns the checks.
+fn convergence(
+    curves: &[Curve],
+    speeds: &[f64],
+    options: &WobLimitOptions,
+) -> anyhow::Result<Vec<ConvergenceCheck>> {
+    let pb = progress("convergence check (curves)");
+    let mut out = Vec::new();
+    for c in curves {
+        let check = check_convergence(&c.params, speeds, options, EXTRA_MODES, Some(c))
+            .with_context(|| format!("convergence check of {}", c.label))?;
+        pb.inc(1);
+        out.push(check);
+    }
+    pb.finish_and_clear();
+    println!();
+    println!(
+        "convergence: W0_max and threshold recomputed with doubled SDM steps and with n_a + {EXTRA_MODES}, n_t + {EXTRA_MODES}"
+    );
+    println!("  (the characteristic W0_max does not depend on the SDM step; doubling it re-checks the SDM confirmation and the threshold bisection)");
+    for (c, k) in curves.iter().zip(&out) {
+        let (s_all, m_all) = k.max_changes();
+        let above = k.thresholds[0].map(|t| t + 1.0);
+        let (ts, tm) = k.threshold_changes();
+        let pct = |x: f64| {
+            if x.is_finite() {
+                format!("{:.3} %", 100.0 * x)
+            } else if x.is_nan() {
+                "n/a".to_string()
+            } else {
+                "status changed".to_string()
+            }
+        };
+        println!("  {}:", c.label);
+        println!(
+            "    largest relative change of W0_max: steps x2 {}, modes ({},{}) -> ({},{}) {}",
+            pct(s_all),
+            k.base_modes.0,
+            k.base_modes.1,
+            k.more_modes.0,
+            k.more_modes.1,
+            pct(m_all)
+        );
+        if let Some(from) = above {
+            let (s, m) = k.max_changes_from(from);
+            println!(
+                "    at speeds >= threshold + 1 rad/s ({from:.2} rad/s): steps x2 {}, more modes {}",
+                pct(s),
+                pct(m)
+            );
+        }
+        println!(
+            "    relative change of the threshold speed: steps x2 {}, more modes {}",
+            pct(ts),
+            pct(tm)
+        );
+    }
+    Ok(out)
+}
+
+fn write_convergence(
+    dir: &Path,
+    curves: &[Curve],
+    checks: &[ConvergenceCheck],
+) -> anyhow::Result<()> {
+    let mut text = String::new();
+    for (k, (c, check)) in curves.iter().zip(checks).enumerate() {
+        let csv = limit_figures::convergence_csv(check);
+        if curves.len() == 1 {
+            text = csv;
+            break;
+        }
+        // one block per curve, with the curve as the first column
+        for (i, line) in csv.lines().enumerate() {
+            if i == 0 {
+                if k == 0 {
+                    text.push_str(&format!("curve,{line}\n"));
+                }
+                continue;
+            }
+            text.push_str(&format!("\"{}\",{line}\n", c.label.replace('"', "\"\"")));
+        }
+    }
+    std::fs::write(dir.join("convergence.csv"), text)?;
+    Ok(())
+}
+
+fn print_threshold_line(c: &Curve) {
+    match &c.threshold {
+        Some(t) => println!(
+            "threshold speed {:.4} rad/s ({:.2} rpm), {}",
+            t.rotary_speed,
+            t.rotary_speed * RPM,
+            t.mechanism.as_str()
+        ),
+        None => println!("no threshold speed found"),
+    }
+}
+
+pub fn run_wob_limit(args: WobLimitArgs) -> anyhow::Result<()> {
+    let speeds = speeds(&args.speed, args.points)?;
+    let comparisons = parse_comparisons(&args.compare)?;
+    let params = args.params.load()?;
+    let model = DrillingModel::new(&params).context("building the drilling model")?;
+    let ceiling = match &args.ceiling {
+        Some(text) => {
+            let v = parse_quantity(text, Dimension::Force)
+                .map_err(|e| input_error(format!("--ceiling {text:?}: {e}")))?;
+            let w_f = model.bit.wearflat_force();
+            if v <= w_f {
+                return Err(input_error(format!(
+                    "--ceiling {text:?}: must exceed the wearflat load W_f = {:.3} kN (e.g. \"600 kN\")",
+                    w_f / 1e3
+                )));
+            }
+            Some(v)
+        }
+        None => None,
+    };
+    let shown_ceiling =
+        ceiling.unwrap_or_else(|| drillstab::analysis::wob_limit::default_wob_ceiling(&model));
+    let options = WobLimitOptions {
+        confirm: !args.no_confirm,
+        wob_ceiling: ceiling,
+    };
+    if let Some(dir) = &args.out {
+        create_out(dir)?;
+    }
+    let pb = progress("W0_max curves");
+    let curves = compare(&params, None, &comparisons, &speeds, &options, &mut |_| {
+        pb.inc(1)
+    })
+    .map_err(|e| study_error("--compare", e))?;
+    pb.finish_and_clear();
+    if args.json {
+        let many = curves.len() > 1;
+        let out: Vec<Value> = curves
+            .iter()
+            .flat_map(|c| {
+                c.limits
+                    .iter()
+                    .map(|l| to_json(l, shown_ceiling, many.then_some(c.label.as_str())))
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        println!(
+            "W0_max (MODEL.md §7.7, §15); W_f = {:.3} kN, search ceiling {:.1} kN",
+            model.bit.wearflat_force() / 1e3,
+            shown_ceiling / 1e3
+        );
+        for c in &curves {
+            if curves.len() > 1 {
+                println!();
+                println!("== {} ==", limit_figures::legend(c));
+            }
+            print_table(c);
+            print_threshold_line(c);
+        }
+        if curves.len() > 1 {
+            println!();
+            print!("{}", limit_figures::summary_text(&curves));
+            if curves.iter().any(|c| c.same_steady_state_drag.is_some()) {
+                println!("(a different top boundary is compared at the hook model's steady state: same Ω, V0, d0; MODEL.md §9)");
+            }
+        }
+    }
+    let checks = if args.check_convergence {
+        Some(convergence(&curves[..1], &speeds, &options)?)
+    } else {
+        None
+    };
+    if let Some(dir) = &args.out {
+        write_curves(dir, &curves, "Maximum allowable WOB W0_max")?;
+        if let Some(checks) = &checks {
+            write_convergence(dir, &curves[..1], checks)?;
+        }
+        eprintln!(
+            "wrote {}/wob_limit.{{csv, json, png, svg}}{}",
+            dir.display(),
+            if checks.is_some() {
+                " and convergence.csv"
+            } else {
+                ""
+            }
+        );
+    }
+    Ok(())
+}
+
+/// KEY=V1,V2,... of --vary.
+fn parse_vary(text: &str) -> anyhow::Result<(String, Vec<String>)> {
+    let accepted = "write KEY=V1,V2,... with a parameter key path and values with units, e.g. --vary rock.intrinsic_specific_energy=\"40 MPa,60 MPa,80 MPa\"";
+    let Some((key, values)) = text.split_once('=') else {
+        return Err(input_error(format!("--vary {text:?}: {accepted}")));
+    };
+    let key = key.trim();
+    let values: Vec<String> = values.split(',').map(|v| v.trim().to_string()).collect();
+    if key.is_empty() || !key.contains('.') {
+        return Err(input_error(format!(
+            "--vary {text:?}: {key:?} is not a key path (SECTION.KEY, as in `drillstab params`); {accepted}"
+        )));
+    }
+    if values.iter().any(String::is_empty) {
+        return Err(input_error(format!(
+            "--vary {text:?}: empty value in the list; {accepted}"
+        )));
+    }
+    Ok((key.to_string(), values))
+}
+
+pub fn run_study(args: StudyArgs) -> anyhow::Result<()> {
+    let (key, values) = parse_vary(&args.vary)?;
+    if args.points < 2 {
+        return Err(input_error(format!(
+            "--points {}: a range needs at least 2 points",
+            args.points
+        )));
+    }
+    let (lo, hi) =
+        crate::common::quantity_range("--speed", &args.speed, Dimension::AngularVelocity)?;
+    if lo <= 0.0 {
+        return Err(input_error(format!(
+            "--speed {:?}: rotary speeds must be > 0",
+            args.speed
+        )));
+    }
+    let speeds: Vec<f64> = (0..args.points)
+        .map(|i| lo + (hi - lo) * i as f64 / (args.points - 1) as f64)
+        .collect();
+    let params: Params = args.params.load()?;
+    // validate every value before computing anything
+    for v in &values {
+        params
+            .with_override(&key, v)
+            .map_err(|e| input_error(format!("--vary {key}={v}: {e}")))?;
+    }
+    let options = WobLimitOptions {
+        confirm: !args.no_confirm,
+        wob_ceiling: None,
+    };
+    if let Some(dir) = &args.out {
+        create_out(dir)?;
+    }
+    let pb = progress("study (curves)");
+    let curves = study(&params, &key, &values, &speeds, &options, &mut |_| {
+        pb.inc(1)
+    })
+    .map_err(|e| study_error("--vary", e))?;
+    pb.finish_and_clear();
+    println!(
+        "parameter study of {key} over {:.2}..{:.2} rad/s ({} speeds)",
+        lo, hi, args.points
+    );
+    print!("{}", limit_figures::summary_text(&curves));
+    let checks = if args.check_convergence {
+        Some(convergence(&curves, &speeds, &options)?)
+    } else {
+        None
+    };
+    if let Some(dir) = &args.out {
+        write_curves(dir, &curves, &format!("W0_max: study of {key}"))?;
+        std::fs::write(dir.join("study.csv"), limit_figures::summary_csv(&curves))?;
+        if let Some(checks) = &checks {
+            write_convergence(dir, &curves, checks)?;
+        }
+        eprintln!(
+            "wrote {}/study.csv and wob_limit.{{csv, json, png, svg}}{}",
+            dir.display(),
+            if checks.is_some() {
+                " and convergence.csv"
+            } else {
+                ""
+            }
+        );
+    }
     Ok(())
 }
 
@@ -171,23 +499,16 @@ pub fn run_threshold(args: ThresholdArgs) -> anyhow::Result<()> {
     let params = args.params.load()?;
     let model = DrillingModel::new(&params).context("building the drilling model")?;
     let th = threshold_speed(&model).context("threshold computation failed")?;
+    let out = limit_figures::threshold_json(th.as_ref());
+    if let Some(dir) = &args.out {
+        create_out(dir)?;
+        std::fs::write(
+            dir.join("threshold.json"),
+            serde_json::to_string_pretty(&out)?,
+        )?;
+        eprintln!("wrote {}/threshold.json", dir.display());
+    }
     if args.json {
-        let out = match th {
-            Some(t) => json!({
-                "speed_rad_s": t.rotary_speed,
-                "speed_rpm": t.rotary_speed * RPM,
-                "mechanism": t.mechanism.as_str(),
-                "frequency": t.frequency,
-                "bit_bounce_rad_s": t.bit_bounce,
-                "stick_slip_rad_s": t.stick_slip,
-                "sdm_confirmed": t.sdm_confirmed,
-            }),
-            None => json!({
-                "speed_rad_s": null,
-                "speed_rpm": null,
-                "mechanism": null,
-            }),
-        };
         println!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
     }

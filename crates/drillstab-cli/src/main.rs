@@ -45,6 +45,8 @@ enum Command {
     WobLimit(limit_cmd::WobLimitArgs),
     /// Threshold speed below which drilling is unstable at every WOB (MODEL.md §7.7, §15).
     Threshold(limit_cmd::ThresholdArgs),
+    /// Parameter study: W0_max curves and threshold speeds for several values of one key.
+    Study(limit_cmd::StudyArgs),
 }
 
 /// An error in what the user gave (exit code 2), as opposed to a failure of the
@@ -79,6 +81,7 @@ fn main() -> ExitCode {
         Command::Simulate(args) => simulate_cmd::run(args),
         Command::WobLimit(args) => limit_cmd::run_wob_limit(args),
         Command::Threshold(args) => limit_cmd::run_threshold(args),
+        Command::Study(args) => limit_cmd::run_study(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

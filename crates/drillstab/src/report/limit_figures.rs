@@ -94,8 +94,13 @@ pub fn wob_limit_figure(curves: &[Curve], title: &str) -> Figure {
                     width: 1,
                     markers: false,
                 });
+                let none = if c.limits.iter().all(|l| l.wob().is_none()) {
+                    format!(" - {}: no W0 limit found", c.label)
+                } else {
+                    String::new()
+                };
                 fig.markers.push(Marker {
-                    label: format!("threshold {:.1} rpm ({:.2} rad/s)", x, t.rotary_speed),
+                    label: format!("threshold {:.1} rpm ({:.2} rad/s){none}", x, t.rotary_speed),
                     point: (x, c.wearflat_force / 1e3),
                     colour,
                 });
