@@ -318,6 +318,10 @@ pub fn run_wob_limit(args: WobLimitArgs) -> anyhow::Result<()> {
     let speeds = speeds(&args.speed, args.points)?;
     let comparisons = parse_comparisons(&args.compare)?;
     let params = args.params.load()?;
+    for (c, text) in comparisons.iter().zip(&args.compare) {
+        c.apply(&params)
+            .map_err(|e| input_error(format!("--compare {text:?}: {e}")))?;
+    }
     let model = DrillingModel::new(&params).context("building the drilling model")?;
     let ceiling = match &args.ceiling {
         Some(text) => {

@@ -136,3 +136,180 @@ fn params_file_is_used() {
     assert_eq!(v[0]["status"], "no-limit-below-ceiling");
     assert!(v[0]["wob_max"].is_null());
 }
+
+fn stderr_of_failure(args: &[&str]) -> String {
+    let out = drillstab()
+        .args(args)
+        .assert()
+        .code(2)
+        .get_output()
+        .stderr
+        .clone();
+    String::from_utf8(out).unwrap()
+}
+
+#[test]
+fn wob_limit_out_writes_csv_json_and_figure_with_comparisons() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().to_str().unwrap();
+    drillstab()
+        .args([
+            "wob-limit",
+            "--speed",
+            "10 rad/s..40 rad/s",
+            "--points",
+            "7",
+            "--compare",
+            "top=constant-velocity",
+            "--compare",
+            "damping.axial_ratio=0.2",
+            "--compare",
+            "damping=x2",
+            "--check-convergence",
+            "--out",
+            d,
+        ])
+        .assert()
+        .success();
+    for f in [
+        "wob_limit.csv",
+        "wob_limit.json",
+        "wob_limit.png",
+        "wob_limit.svg",
+        "convergence.csv",
+    ] {
+        assert!(dir.path().join(f).is_file(), "{f}");
+    }
+    let csv = std::fs::read_to_string(dir.path().join("wob_limit.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "speed_rpm,speed_rad_s,wob_max_kN,status,frequency_rad_s,dominant,curve"
+    );
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 4 * 7);
+    // 10 rad/s: unstable at every WOB, the W0_max field is empty
+    assert!(
+        rows[0].starts_with("95.492966,10.000000,,unstable-at-every-wob"),
+        "{}",
+        rows[0]
+    );
+    assert!(csv.contains("same steady state"));
+    let v: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("wob_limit.json")).unwrap())
+            .unwrap();
+    assert_eq!(v.as_array().unwrap().len(), 4);
+    assert_eq!(v[2]["curve"], "damping.axial_ratio = 0.2");
+    assert!(v[0]["threshold"]["speed_rad_s"].as_f64().unwrap() > 11.0);
+    let svg = std::fs::read_to_string(dir.path().join("wob_limit.svg")).unwrap();
+    assert!(svg.contains("threshold"));
+}
+
+#[test]
+fn threshold_out_writes_json() {
+    let dir = tempfile::tempdir().unwrap();
+    drillstab()
+        .args(["threshold", "--out", dir.path().to_str().unwrap()])
+        .assert()
+        .success();
+    let v: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("threshold.json")).unwrap())
+            .unwrap();
+    assert_eq!(v["mechanism"], "axial");
+}
+
+#[test]
+fn study_writes_one_curve_per_value() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = drillstab()
+        .args([
+            "study",
+            "--vary",
+            "string.section.BHA.length=100 m,200 m,300 m",
+            "--speed",
+            "15 rad/s..35 rad/s",
+            "--points",
+            "3",
+            "--out",
+            dir.path().to_str().unwrap(),
+        ])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let text = String::from_utf8(out).unwrap();
+    assert!(text.contains("string.section.BHA.length = 300 m"), "{text}");
+    for f in [
+        "study.csv",
+        "wob_limit.csv",
+        "wob_limit.json",
+        "wob_limit.png",
+        "wob_limit.svg",
+    ] {
+        assert!(dir.path().join(f).is_file(), "{f}");
+    }
+    let study = std::fs::read_to_string(dir.path().join("study.csv")).unwrap();
+    assert_eq!(study.lines().count(), 4, "{study}");
+    let csv = std::fs::read_to_string(dir.path().join("wob_limit.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 3 * 3);
+}
+
+#[test]
+fn bad_compare_and_vary_exit_2_naming_the_option_and_what_is_accepted() {
+    let cases: [(&[&str], &[&str]); 7] = [
+        (
+            &["wob-limit", "--speed", "20", "--compare", "faster"],
+            &[
+                "--compare",
+                "top=constant-velocity",
+                "damping=x2",
+                "KEY=VALUE",
+            ],
+        ),
+        (
+            &["wob-limit", "--speed", "20", "--compare", "damping=3"],
+            &["--compare", "damping=x"],
+        ),
+        (
+            &["wob-limit", "--speed", "20", "--compare", "top=floating"],
+            &["--compare", "constant-velocity"],
+        ),
+        (
+            &[
+                "wob-limit",
+                "--speed",
+                "20",
+                "--compare",
+                "damping.no_such=1",
+            ],
+            &["--compare", "no_such"],
+        ),
+        (
+            &["study", "--vary", "rock.intrinsic_specific_energy"],
+            &["--vary", "KEY=V1,V2"],
+        ),
+        (
+            &[
+                "study",
+                "--vary",
+                "rock.intrinsic_specific_energy=40 MPa,,80 MPa",
+            ],
+            &["--vary", "empty value"],
+        ),
+        (
+            &[
+                "study",
+                "--vary",
+                "rock.intrinsic_specific_energy=40 furlongs",
+            ],
+            &["--vary", "rock.intrinsic_specific_energy"],
+        ),
+    ];
+    for (args, needles) in cases {
+        let err = stderr_of_failure(args);
+        for n in needles {
+            assert!(err.contains(n), "{args:?}: missing {n:?} in {err}");
+        }
+    }
+}
