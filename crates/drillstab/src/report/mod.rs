@@ -1,5 +1,7 @@
 //! Plots and reports.
 
 pub mod figures;
+pub mod html;
 pub mod limit_figures;
+pub mod paper;
 pub mod plot;
