@@ -2,5 +2,6 @@
 
 pub mod figures;
 pub mod html;
+pub mod limit_figures;
 pub mod paper;
 pub mod plot;
