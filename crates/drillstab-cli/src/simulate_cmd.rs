@@ -1,12 +1,14 @@
 //! `drillstab simulate --speed .. --wob .. --duration .. --out DIR`: nonlinear time-domain
-//! simulation (library `drillstab::sim`), writing `timeseries.csv` and `summary.json`.
+//! simulation (library `drillstab::sim`), writing `timeseries.csv`, `summary.json` and the
+//! figures of `drillstab::report::sim_figures` (PNG and SVG).
 
 use crate::common::{quantity, ParamsArg};
 use crate::input_error;
 use anyhow::Context;
 use drillstab::analysis::DrillingModel;
-use drillstab::params::Params;
-use drillstab::sim::{simulate, Perturbation, SimError, SimOptions};
+use drillstab::params::{Params, TopBoundary};
+use drillstab::report::sim_figures;
+use drillstab::sim::{simulate, Perturbation, SimError, SimOptions, SimResult};
 use drillstab::units::Dimension;
 use std::io::Write;
 use std::path::PathBuf;
@@ -45,6 +47,9 @@ pub struct Args {
     /// Upper bound on the integration step, e.g. "0.5 ms" (default: automatic).
     #[arg(long)]
     max_step: Option<String>,
+    /// Do not write the figures (sim_*.png, sim_*.svg).
+    #[arg(long)]
+    no_plots: bool,
 }
 
 fn load_params(args: &Args) -> anyhow::Result<Params> {
@@ -130,14 +135,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let file =
         std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?;
     let mut w = std::io::BufWriter::new(file);
-    let lumped = params.model.top == drillstab::params::TopBoundary::Lumped;
+    let has_top_torque = r.samples.iter().any(|s| s.top_torque.is_finite());
+    let has_hook_load = r.samples.iter().any(|s| s.hook_load.is_finite());
     write!(
         w,
         "t_s,bit_speed_rad_s,bit_speed_rpm,bit_axial_velocity_m_s,depth_of_cut_m,wob_bit_N,\
          torque_on_bit_N_m,delay_s,bit_axial_deviation_m,bit_angle_deviation_rad,stuck,off_bottom"
     )?;
-    if lumped {
+    if has_top_torque {
         write!(w, ",top_torque_N_m")?;
+    }
+    if has_hook_load {
+        write!(w, ",hook_load_N")?;
     }
     writeln!(w)?;
     for s in &r.samples {
@@ -157,8 +166,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             s.stuck as u8,
             s.off_bottom as u8
         )?;
-        if lumped {
+        if has_top_torque {
             write!(w, ",{}", csv_number(s.top_torque))?;
+        }
+        if has_hook_load {
+            write!(w, ",{}", csv_number(s.hook_load))?;
         }
         writeln!(w)?;
     }
@@ -206,6 +218,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "dominant_frequency_rad_s": sm.dominant_frequency,
         "dominant_frequency_hz": sm.dominant_frequency / (2.0 * std::f64::consts::PI),
         "classification": sm.regime.as_str(),
+        "top_loads": top_loads_note(params.model.top, &r),
     });
     let spath = args.out.join("summary.json");
     std::fs::write(&spath, serde_json::to_string_pretty(&summary)? + "\n")
@@ -226,5 +239,47 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         r.samples.len(),
         spath.display()
     );
+    if !args.no_plots {
+        let prefix = format!(
+            "{}, {} top",
+            sim_figures::operating_point_label(&r),
+            params.model.top.as_str()
+        );
+        let figures = sim_figures::sim_figures(&r, &prefix);
+        for (stem, fig) in &figures {
+            fig.write(&args.out.join(stem))
+                .with_context(|| format!("cannot write the figure {stem}"))?;
+        }
+        let stems: Vec<&str> = figures.iter().map(|f| f.0.as_str()).collect();
+        println!(
+            "wrote {}/{{{}}}.{{png,svg}}",
+            args.out.display(),
+            stems.join(",")
+        );
+    }
     Ok(())
+}
+
+/// What the top-load columns of timeseries.csv mean for this top boundary.
+fn top_loads_note(top: TopBoundary, r: &SimResult) -> serde_json::Value {
+    let first = r.samples.first();
+    match top {
+        TopBoundary::Hook => serde_json::json!({
+            "top_torque": "-G1 J1 theta_x(0,t): T_bar + Omega*int(c_t) + modal sum over the \
+                           torsional modes (column top_torque_N_m)",
+            "hook_load": "constant: H = W_s - W0 (column hook_load_N)",
+            "hook_load_N": first.map(|s| s.hook_load),
+        }),
+        TopBoundary::ConstantVelocity => serde_json::json!({
+            "top_torque": "-G1 J1 theta_x(0,t): T_bar + Omega*int(c_t) + modal sum over the \
+                           torsional modes (column top_torque_N_m)",
+            "hook_load": "E1 A1 u_x(0,t): W_s - W_bar - C_drag V0 + modal sum over the axial \
+                          modes (column hook_load_N)",
+        }),
+        _ => serde_json::json!({
+            "top_torque": "spring and dashpot torque T_bar - K_t phi - C_t phi' \
+                           (column top_torque_N_m)",
+            "hook_load": "not defined for the lumped model (no string weight)",
+        }),
+    }
 }

@@ -56,13 +56,28 @@
 //! stored at every step (values and derivatives) and interpolated by cubic Hermite
 //! polynomials (O(h⁴)), so delayed values are as accurate as the integration. At switching
 //! instants (contact, stick) the local error drops to O(h) (events are not located).
+//!
+//! # Loads at the top ([`TopLoads`])
+//!
+//! * Top torque (the torque the rotary table applies). Lumped model: T̄ − K_t φ̃ − C_t φ̃̇ (the
+//!   spring and dashpot). Continuous models: −G₁J₁ θ_x(0, t) = T̄ + Ω∫c_t dx
+//!   − G₁J₁ Σ_k y_k Θ_k'(0) — the exact static value plus the modal sum of the deviations
+//!   (Θ_k'(0) by `ModeSet::slope(k, 0.0)`). The modal sum of a strain at the clamped end
+//!   converges slowly (terms ∝ 1/k), so the dynamic part is an approximation; on the default
+//!   string a static load at the bit reaches the top to 1.5 % with n_t = 4, 0.4 % with
+//!   n_t = 60 (tests/sim_top_loads.rs; the same holds for the hook load).
+//! * Hook load. Hook model: the constant H = W_s − W0 (W_s = m g). Constant-velocity top:
+//!   H = E₁A₁ u_x(0, t) = W_s − W̄ − C_drag V0 + E₁A₁ Σ_j y_j X_j'(0) (C_drag = α_a m for
+//!   mass-proportional damping, 0 for modal). Lumped model: not defined (NaN; the lumped model
+//!   has no string weight).
 
 use crate::analysis::{DrillingModel, ModelError};
 use crate::bit::BitRock;
 use crate::linear::Variants;
-use crate::params::{FrictionActsOn, TopBoundary};
+use crate::modes::{Family, ModeSet, ModesError};
+use crate::params::{Damping, FrictionActsOn, TopBoundary};
 use crate::steady::SteadyState;
-use crate::structure::Structure;
+use crate::structure::{section_props, Structure};
 use std::f64::consts::PI;
 
 /// Errors of the simulation.
@@ -152,8 +167,10 @@ pub struct Sample {
     pub bit_axial_deviation: f64,
     /// φ̃ = Φ_b − Ωt − const [rad]
     pub bit_angle_deviation: f64,
-    /// Torque applied at the top [N·m] (lumped model only; NaN otherwise)
+    /// Torque applied at the top [N·m] (NaN when not known: see [`TopLoads`])
     pub top_torque: f64,
+    /// Hook load H [N] (NaN when not defined: see [`TopLoads`])
+    pub hook_load: f64,
     pub stuck: bool,
     pub off_bottom: bool,
 }
@@ -225,7 +242,8 @@ pub struct SimResult {
     pub max_velocity_deviation: f64,
 }
 
-/// Simulates the drilling model at rotary speed Ω [rad/s] and nominal WOB W0 [N].
+/// Simulates the drilling model at rotary speed Ω [rad/s] and nominal WOB W0 [N], with the
+/// top torque and hook load of [`TopLoads::from_model`].
 pub fn simulate(
     model: &DrillingModel,
     rotary_speed: f64,
@@ -233,13 +251,99 @@ pub fn simulate(
     options: &SimOptions,
 ) -> Result<SimResult, SimError> {
     let steady = model.steady(rotary_speed, wob)?;
-    simulate_structure(
+    let top = TopLoads::from_model(model, &steady).map_err(ModelError::from)?;
+    simulate_with_top(
         &model.structure,
         &model.bit,
         model.variants,
         &steady,
         options,
+        Some(&top),
     )
+}
+
+/// The hook load of a run (see the module documentation).
+#[derive(Debug, Clone, PartialEq)]
+pub enum HookLoad {
+    /// Not defined (lumped model, hand-built structures).
+    None,
+    /// Held constant [N] (hook model: H = W_s − W0).
+    Constant(f64),
+    /// H = base − W̄ + Σ coeff_i y_i (constant-velocity top).
+    Modal { base: f64, coeff: Vec<f64> },
+}
+
+/// How the loads at the top follow from the coordinates of a continuous model: top torque
+/// = T̄ + `torque_offset` + Σ `torque_coeff`_i y_i; the hook load per [`HookLoad`]. The
+/// lumped model's top torque is its spring and dashpot torque whatever this says.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TopLoads {
+    /// Ω∫c_t dx [N·m]: the static drag torque of mass-proportional damping (0 for modal).
+    pub torque_offset: f64,
+    /// −G₁J₁Θ_k'(0) on the torsional coordinates, 0 on the axial ones (length n_q; empty:
+    /// no top torque).
+    pub torque_coeff: Vec<f64>,
+    pub hook: HookLoad,
+}
+
+impl TopLoads {
+    /// From the model's parameters: recomputes the mode sets that `Structure` was built on
+    /// (the same function, so the same modes in the same order).
+    pub fn from_model(model: &DrillingModel, steady: &SteadyState) -> Result<Self, ModesError> {
+        let p = &model.params;
+        let s = &model.structure;
+        let sections = section_props(p);
+        let weight = p.string.gravity * s.total_mass;
+        if s.top == TopBoundary::Lumped {
+            return Ok(Self {
+                torque_offset: 0.0,
+                torque_coeff: Vec::new(),
+                hook: HookLoad::None,
+            });
+        }
+        let first = &sections[0];
+        let nq = s.n_q();
+        let torsion = ModeSet::compute(&sections, Family::TorsionalFixedFree, s.n_torsional)?;
+        let mut torque_coeff = vec![0.0; nq];
+        let gj = first.shear_modulus * first.polar_moment;
+        for k in 0..s.n_torsional {
+            torque_coeff[s.n_axial + k] = -gj * torsion.slope(k, 0.0);
+        }
+        let inertia: f64 = sections
+            .iter()
+            .map(|x| x.density * x.polar_moment * x.length)
+            .sum();
+        let (torque_offset, axial_drag) = match p.damping {
+            Damping::Modal { .. } => (0.0, 0.0),
+            Damping::MassProportional {
+                axial_rate,
+                torsional_rate,
+            } => (
+                torsional_rate * inertia * steady.rotary_speed,
+                axial_rate * s.total_mass,
+            ),
+        };
+        let hook = match s.top {
+            TopBoundary::Hook => HookLoad::Constant(weight - steady.wob),
+            _ => {
+                let axial = ModeSet::compute(&sections, Family::AxialFixedFree, s.n_axial)?;
+                let ea = first.youngs_modulus * first.area;
+                let mut coeff = vec![0.0; nq];
+                for (j, c) in coeff.iter_mut().enumerate().take(s.n_axial) {
+                    *c = ea * axial.slope(j, 0.0);
+                }
+                HookLoad::Modal {
+                    base: weight - axial_drag * steady.v0,
+                    coeff,
+                }
+            }
+        };
+        Ok(Self {
+            torque_offset,
+            torque_coeff,
+            hook,
+        })
+    }
 }
 
 /// History of the bit at the step nodes t_i = (i − i0) h, with the suffix-minimum stack
@@ -554,13 +658,26 @@ impl Sim<'_> {
 }
 
 /// Simulates a given structure and bit about a steady state (the general entry point; the
-/// structure may be built by hand, e.g. the lumped V6 case).
+/// structure may be built by hand, e.g. the lumped V6 case). No loads at the top except the
+/// lumped model's top torque.
 pub fn simulate_structure(
     structure: &Structure,
     bit: &BitRock,
     variants: Variants,
     steady: &SteadyState,
     options: &SimOptions,
+) -> Result<SimResult, SimError> {
+    simulate_with_top(structure, bit, variants, steady, options, None)
+}
+
+/// [`simulate_structure`] with the loads at the top computed as `top` says.
+pub fn simulate_with_top(
+    structure: &Structure,
+    bit: &BitRock,
+    variants: Variants,
+    steady: &SteadyState,
+    options: &SimOptions,
+    top: Option<&TopLoads>,
 ) -> Result<SimResult, SimError> {
     let o = options;
     if !(o.duration.is_finite() && o.duration > 0.0 && o.duration <= 1e6) {
@@ -742,7 +859,19 @@ pub fn simulate_structure(
                 let j = structure.n_axial;
                 t_bar - structure.stiffness[j] * y[j] - structure.damping[(j, j)] * yd[j]
             } else {
-                f64::NAN
+                match top {
+                    Some(tl) if tl.torque_coeff.len() == y.len() => {
+                        t_bar + tl.torque_offset + dot(&tl.torque_coeff, y)
+                    }
+                    _ => f64::NAN,
+                }
+            };
+            let hook_load = match top.map(|tl| &tl.hook) {
+                Some(HookLoad::Constant(h)) if !lumped => *h,
+                Some(HookLoad::Modal { base, coeff }) if !lumped && coeff.len() == y.len() => {
+                    base - w_bar + dot(coeff, y)
+                }
+                _ => f64::NAN,
             };
             samples.push(Sample {
                 time: t,
@@ -755,6 +884,7 @@ pub fn simulate_structure(
                 bit_axial_deviation: dot(ba, y),
                 bit_angle_deviation: dot(bt, y),
                 top_torque,
+                hook_load,
                 stuck,
                 off_bottom: e.depth <= 0.0,
             });

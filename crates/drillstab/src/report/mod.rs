@@ -2,3 +2,4 @@
 
 pub mod figures;
 pub mod plot;
+pub mod sim_figures;
