@@ -14,6 +14,7 @@ pub mod modes;
 pub mod params;
 pub mod report;
 pub mod sim;
+pub mod sim_verify;
 pub mod steady;
 pub mod structure;
 pub mod units;
