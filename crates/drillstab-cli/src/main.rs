@@ -8,6 +8,7 @@ mod limit_cmd;
 mod model_cmd;
 mod rop_cmd;
 mod simulate_cmd;
+mod verify_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -41,6 +42,8 @@ enum Command {
     Rop(rop_cmd::Args),
     /// Nonlinear time-domain simulation (stick-slip, bit bounce) at one operating point.
     Simulate(simulate_cmd::Args),
+    /// Simulated small-perturbation growth vs the linear verdict, at points or across W0_max.
+    Verify(verify_cmd::Args),
     /// Maximum allowable WOB W0_max at one or more rotary speeds (MODEL.md §7.7, §15).
     WobLimit(limit_cmd::WobLimitArgs),
     /// Threshold speed below which drilling is unstable at every WOB (MODEL.md §7.7, §15).
@@ -77,6 +80,7 @@ fn main() -> ExitCode {
         Command::Chart(args) => chart_cmd::run(args),
         Command::Rop(args) => rop_cmd::run(args),
         Command::Simulate(args) => simulate_cmd::run(args),
+        Command::Verify(args) => verify_cmd::run(args),
         Command::WobLimit(args) => limit_cmd::run_wob_limit(args),
         Command::Threshold(args) => limit_cmd::run_threshold(args),
     };
