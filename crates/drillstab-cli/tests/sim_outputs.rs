@@ -32,7 +32,10 @@ fn simulate_writes_the_figures_and_top_loads() {
         assert!(png.len() > 20_000, "{stem}.png: {} bytes", png.len());
         let svg = std::fs::read_to_string(dir.path().join(format!("{stem}.svg"))).unwrap();
         assert!(svg.starts_with("<svg") && svg.len() > 10_000, "{stem}.svg");
-        assert!(svg.contains("W0 = 60 kN") && svg.contains("hook top"), "{stem}");
+        assert!(
+            svg.contains("W0 = 60 kN") && svg.contains("hook top"),
+            "{stem}"
+        );
         assert!(svg.contains("<polyline"), "{stem}");
     }
     let svg = std::fs::read_to_string(dir.path().join("sim_bit_speed.svg")).unwrap();
