@@ -81,10 +81,13 @@ pub fn verify_point(
     options: &VerifyOptions,
 ) -> Result<Verification, SimError> {
     let o = options;
-    if !(o.relative_kick.is_finite() && o.relative_kick > 0.0)
-        || !(o.fit_fraction > 0.0 && o.fit_fraction <= 1.0)
-        || !(o.min_duration > 0.0 && o.max_duration >= o.min_duration)
-    {
+    let valid = o.relative_kick.is_finite()
+        && o.relative_kick > 0.0
+        && o.fit_fraction > 0.0
+        && o.fit_fraction <= 1.0
+        && o.min_duration > 0.0
+        && o.max_duration >= o.min_duration;
+    if !valid {
         return Err(SimError::Invalid {
             name: "verify options",
             value: o.relative_kick,
