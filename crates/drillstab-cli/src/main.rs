@@ -9,6 +9,7 @@ mod model_cmd;
 mod paper_cmd;
 mod rop_cmd;
 mod simulate_cmd;
+mod verify_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -44,6 +45,8 @@ enum Command {
     Paper(paper_cmd::Args),
     /// Nonlinear time-domain simulation (stick-slip, bit bounce) at one operating point.
     Simulate(simulate_cmd::Args),
+    /// Simulated small-perturbation growth vs the linear verdict, at points or across W0_max.
+    Verify(verify_cmd::Args),
     /// Maximum allowable WOB W0_max at one or more rotary speeds (MODEL.md §7.7, §15).
     WobLimit(limit_cmd::WobLimitArgs),
     /// Threshold speed below which drilling is unstable at every WOB (MODEL.md §7.7, §15).
@@ -83,6 +86,7 @@ fn main() -> ExitCode {
         Command::Rop(args) => rop_cmd::run(args),
         Command::Paper(args) => paper_cmd::run(args),
         Command::Simulate(args) => simulate_cmd::run(args),
+        Command::Verify(args) => verify_cmd::run(args),
         Command::WobLimit(args) => limit_cmd::run_wob_limit(args),
         Command::Threshold(args) => limit_cmd::run_threshold(args),
         Command::Study(args) => limit_cmd::run_study(args),

@@ -5,3 +5,4 @@ pub mod html;
 pub mod limit_figures;
 pub mod paper;
 pub mod plot;
+pub mod sim_figures;
