@@ -4,11 +4,13 @@
 
 use super::figures::{chart_figure, rop_figure, RPM_PER_RAD_S};
 use super::html::{self, escape, Section};
-use super::plot::{Figure, Line, PlotError, PALETTE};
+use super::limit_figures::{convergence_table_csv, wob_limit_csv, wob_limit_figure};
+use super::plot::{Figure, PlotError};
+use super::sim_figures::{operating_point_label, sim_figures};
 use crate::analysis::chart::{trace_chart, ChartSpec};
-use crate::analysis::wob_limit::{
-    threshold_speed, wob_limits, Threshold, WobLimit, WobLimitOptions, WobMax,
-};
+use crate::analysis::wob_limit::convergence::convergence_table;
+use crate::analysis::wob_limit::study::{limit_curve, scale_damping, Curve};
+use crate::analysis::wob_limit::{threshold_speed, Threshold, WobLimitOptions, WobMax};
 use crate::analysis::{DrillingModel, ModelError, Motion};
 use crate::params::{Damping, ParamError, Params};
 use crate::sim::{simulate, SimError, SimOptions};
@@ -76,174 +78,53 @@ pub struct PaperSummary {
     pub threshold: Threshold,
 }
 
-/// One W0_max curve.
-#[derive(Debug, Clone)]
-pub struct Curve {
-    pub label: String,
-    pub limits: Vec<WobLimit>,
+/// (Ω, W0_max) where a limit exists.
+fn limit_points(c: &Curve) -> Vec<(f64, f64)> {
+    c.limits
+        .iter()
+        .filter_map(|l| l.wob().map(|w| (l.rotary_speed, w)))
+        .collect()
 }
 
-impl Curve {
-    /// (Ω, W0_max) where a limit exists.
-    fn points(&self) -> Vec<(f64, f64)> {
-        self.limits
-            .iter()
-            .filter_map(|l| l.wob().map(|w| (l.rotary_speed, w)))
-            .collect()
+/// "rises to a peak, then falls" / "decreases monotonically" / ... from the numbers.
+fn shape(c: &Curve) -> String {
+    let p = limit_points(c);
+    if p.len() < 3 {
+        return "has too few stable speeds to describe".into();
     }
-
-    /// Peak (Ω, W0_max).
-    fn peak(&self) -> Option<(f64, f64)> {
-        self.points().into_iter().max_by(|a, b| a.1.total_cmp(&b.1))
+    let k = p
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1 .1.total_cmp(&b.1 .1))
+        .map(|x| x.0)
+        .unwrap_or(0);
+    let rise = (p[k].1 - p[0].1) / p[k].1;
+    let fall = (p[k].1 - p[p.len() - 1].1) / p[k].1;
+    let decreasing = p.windows(2).all(|w| w[1].1 <= w[0].1 * (1.0 + 1e-9));
+    let increasing = p.windows(2).all(|w| w[1].1 >= w[0].1 * (1.0 - 1e-9));
+    if decreasing {
+        "decreases monotonically".into()
+    } else if increasing {
+        "increases monotonically".into()
+    } else if rise > 0.02 && fall > 0.02 {
+        format!(
+            "rises by {:.0} % to a peak of {:.1} kN at {:.1} rad/s, then falls by {:.0} %",
+            100.0 * rise,
+            p[k].1 / 1e3,
+            p[k].0,
+            100.0 * fall
+        )
+    } else {
+        format!(
+            "is nearly flat with a shallow peak ({:.1} % rise, {:.1} % fall)",
+            100.0 * rise,
+            100.0 * fall
+        )
     }
-
-    /// ∫ (W0_max − W_f) dΩ over the speeds with a limit [N·rad/s] (trapezoid).
-    fn stable_area(&self, wearflat: f64) -> f64 {
-        self.points()
-            .windows(2)
-            .map(|p| 0.5 * (p[1].0 - p[0].0) * (p[0].1 + p[1].1 - 2.0 * wearflat))
-            .sum()
-    }
-
-    /// "rises to a peak, then falls" / "decreases monotonically" / ... from the numbers.
-    fn shape(&self) -> String {
-        let p = self.points();
-        if p.len() < 3 {
-            return "has too few stable speeds to describe".into();
-        }
-        let k = p
-            .iter()
-            .enumerate()
-            .max_by(|a, b| a.1 .1.total_cmp(&b.1 .1))
-            .map(|x| x.0)
-            .unwrap_or(0);
-        let rise = (p[k].1 - p[0].1) / p[k].1;
-        let fall = (p[k].1 - p[p.len() - 1].1) / p[k].1;
-        let decreasing = p.windows(2).all(|w| w[1].1 <= w[0].1 * (1.0 + 1e-9));
-        let increasing = p.windows(2).all(|w| w[1].1 >= w[0].1 * (1.0 - 1e-9));
-        if decreasing {
-            "decreases monotonically".into()
-        } else if increasing {
-            "increases monotonically".into()
-        } else if rise > 0.02 && fall > 0.02 {
-            format!(
-                "rises by {:.0} % to a peak of {:.1} kN at {:.1} rad/s, then falls by {:.0} %",
-                100.0 * rise,
-                p[k].1 / 1e3,
-                p[k].0,
-                100.0 * fall
-            )
-        } else {
-            format!(
-                "is nearly flat with a shallow peak ({:.1} % rise, {:.1} % fall)",
-                100.0 * rise,
-                100.0 * fall
-            )
-        }
-    }
-}
-
-/// The set with every damping coefficient multiplied by `s` (MODEL.md §10 "increased damping").
-pub fn scale_damping(p: &Params, s: f64) -> Params {
-    let mut q = p.clone();
-    q.damping = match p.damping {
-        Damping::Modal {
-            axial_ratio,
-            torsional_ratio,
-            rigid_body_drag,
-        } => Damping::Modal {
-            axial_ratio: s * axial_ratio,
-            torsional_ratio: s * torsional_ratio,
-            rigid_body_drag: s * rigid_body_drag,
-        },
-        Damping::MassProportional {
-            axial_rate,
-            torsional_rate,
-        } => Damping::MassProportional {
-            axial_rate: s * axial_rate,
-            torsional_rate: s * torsional_rate,
-        },
-    };
-    q
 }
 
 fn curve(label: &str, p: &Params, speeds: &[f64]) -> Result<Curve, PaperError> {
-    let model = DrillingModel::new(p)?;
-    Ok(Curve {
-        label: label.to_string(),
-        limits: wob_limits(&model, speeds, &WobLimitOptions::default())?,
-    })
-}
-
-fn curves_figure(title: &str, curves: &[Curve], wearflat: f64) -> Figure {
-    let mut lines: Vec<Line> = curves
-        .iter()
-        .enumerate()
-        .map(|(k, c)| Line {
-            label: Some(c.label.clone()),
-            points: c
-                .limits
-                .iter()
-                .map(|l| {
-                    (
-                        l.rotary_speed * RPM_PER_RAD_S,
-                        l.wob().map_or(f64::NAN, |w| w / 1e3),
-                    )
-                })
-                .collect(),
-            colour: PALETTE[k % PALETTE.len()],
-            width: 2,
-            markers: true,
-        })
-        .collect();
-    let xs: Vec<f64> = curves
-        .iter()
-        .flat_map(|c| c.limits.iter().map(|l| l.rotary_speed * RPM_PER_RAD_S))
-        .collect();
-    let (x0, x1) = (
-        xs.iter().copied().fold(f64::INFINITY, f64::min),
-        xs.iter().copied().fold(0.0, f64::max),
-    );
-    lines.push(Line {
-        label: Some(format!("wearflat load {:.1} kN", wearflat / 1e3)),
-        points: vec![(x0, wearflat / 1e3), (x1, wearflat / 1e3)],
-        colour: (120, 120, 120),
-        width: 1,
-        markers: false,
-    });
-    Figure {
-        title: title.into(),
-        x_label: "rotary speed [rpm]".into(),
-        y_label: "maximum allowable WOB W0_max [kN]".into(),
-        lines,
-        ..Default::default()
-    }
-}
-
-fn curves_csv(curves: &[Curve]) -> String {
-    let mut s =
-        String::from("curve,speed_rpm,speed_rad_s,wob_max_kN,status,frequency_rad_s,dominant\n");
-    for c in curves {
-        for l in &c.limits {
-            let (w, status) = match l.wob_max {
-                WobMax::Limit { wob, .. } => (format!("{}", wob / 1e3), "limit"),
-                WobMax::UnstableAtEveryWob => (String::new(), "unstable-at-every-wob"),
-                WobMax::NoLimitBelow { .. } => (String::new(), "no-limit-below-ceiling"),
-            };
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{},{},{}",
-                c.label.replace(',', ";"),
-                l.rotary_speed * RPM_PER_RAD_S,
-                l.rotary_speed,
-                w,
-                status,
-                l.frequency.map_or(String::new(), |f| f.to_string()),
-                l.dominant.map_or("", Motion::as_str)
-            );
-        }
-    }
-    s
+    Ok(limit_curve(label, p, speeds, &WobLimitOptions::default())?)
 }
 
 struct Writer {
@@ -485,29 +366,35 @@ pub fn write_paper(
         (3.0, "damping × 3"),
     ]
     .iter()
-    .map(|&(s, label)| curve(label, &scale_damping(params, s), &speeds))
+    .map(|&(s, label)| {
+        curve(
+            label,
+            &{
+                let mut q = params.clone();
+                q.damping = scale_damping(&params.damping, s);
+                q
+            },
+            &speeds,
+        )
+    })
     .collect::<Result<_, _>>()?;
     for c in &damping {
         findings.push(format!(
             "With {}, W0_max(Ω) {} over {:.1}–{:.1} rad/s.",
             c.label,
-            c.shape(),
+            shape(c),
             lo,
             hi
         ));
     }
     let files = vec![
-        w.text("wob_max_damping.csv", &curves_csv(&damping))?,
+        w.text("wob_max_damping.csv", &wob_limit_csv(&damping))?,
         "wob_max_damping.png".into(),
         "wob_max_damping.svg".into(),
     ];
     let svg = w.figure(
         "wob_max_damping",
-        &curves_figure(
-            "Maximum allowable WOB for three damping levels",
-            &damping,
-            wearflat,
-        ),
+        &wob_limit_figure(&damping, "Maximum allowable WOB for three damping levels"),
     )?;
     sections.push(Section {
         id: "fig-damping".into(),
@@ -522,13 +409,13 @@ pub fn write_paper(
     progress("hook-load vs constant-top-velocity model");
     let baseline = &damping[0];
     let cv = curve(
-        "constant top velocity (same steady state)",
+        "constant top velocity",
         &params.with_override("model.top", "constant-velocity")?,
         &speeds,
     )?;
     let hook = Curve {
         label: "hook load (axial rigid-body dynamics)".into(),
-        limits: baseline.limits.clone(),
+        ..baseline.clone()
     };
     let ratios: Vec<f64> = hook
         .limits
@@ -536,7 +423,7 @@ pub fn write_paper(
         .zip(&cv.limits)
         .filter_map(|(a, b)| Some((b.wob()? - wearflat) / (a.wob()? - wearflat)))
         .collect();
-    let area_ratio = cv.stable_area(wearflat) / hook.stable_area(wearflat);
+    let area_ratio = cv.stable_area() / hook.stable_area();
     if !ratios.is_empty() {
         let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
         findings.push(format!(
@@ -545,18 +432,18 @@ pub fn write_paper(
             100.0 * ratios.iter().copied().fold(f64::INFINITY, f64::min),
             100.0 * ratios.iter().copied().fold(0.0, f64::max),
             100.0 * area_ratio,
-            cv.shape()
+            shape(&cv)
         ));
     }
     let pair = [hook, cv];
     let files = vec![
-        w.text("wob_max_top.csv", &curves_csv(&pair))?,
+        w.text("wob_max_top.csv", &wob_limit_csv(&pair))?,
         "wob_max_top.png".into(),
         "wob_max_top.svg".into(),
     ];
     let svg = w.figure(
         "wob_max_top",
-        &curves_figure("Hook-load model vs constant top velocity", &pair, wearflat),
+        &wob_limit_figure(&pair, "Hook-load model vs constant top velocity"),
     )?;
     sections.push(Section {
         id: "fig-top".into(),
@@ -570,7 +457,7 @@ pub fn write_paper(
     progress("velocity weakening, regeneration, state-dependent delay");
     let mut variants = vec![Curve {
         label: "full model".into(),
-        limits: baseline.limits.clone(),
+        ..baseline.clone()
     }];
     for (key, label) in [
         ("model.velocity_weakening", "no velocity weakening (μ' = 0)"),
@@ -603,8 +490,8 @@ pub fn write_paper(
                 kn(b),
                 kn(a),
                 (b - wearflat) / (a - wearflat),
-                baseline.shape(),
-                variants[1].shape()
+                shape(baseline),
+                shape(&variants[1])
             ));
         }
     }
@@ -621,16 +508,15 @@ pub fn write_paper(
         no_limit(baseline)
     ));
     let files = vec![
-        w.text("wob_max_variants.csv", &curves_csv(&variants))?,
+        w.text("wob_max_variants.csv", &wob_limit_csv(&variants))?,
         "wob_max_variants.png".into(),
         "wob_max_variants.svg".into(),
     ];
     let svg = w.figure(
         "wob_max_variants",
-        &curves_figure(
-            "Effect of velocity weakening, regeneration and the state-dependent delay",
+        &wob_limit_figure(
             &variants,
-            wearflat,
+            "Effect of velocity weakening, regeneration and the state-dependent delay",
         ),
     )?;
     sections.push(Section {
@@ -696,8 +582,7 @@ pub fn write_paper(
         for (label, v) in values {
             let p = params.with_override(key, &format!("{v}"))?;
             let c = curve(&format!("{name} = {label}"), &p, &speeds)?;
-            let m = DrillingModel::new(&p)?;
-            let t = threshold_speed(&m)?;
+            let t = c.threshold;
             let peak = c.peak();
             rows.push(vec![
                 name.clone(),
@@ -705,16 +590,16 @@ pub fn write_paper(
                 t.map_or("—".into(), |t| format!("{:.2}", t.rotary_speed)),
                 peak.map_or("—".into(), |p| format!("{:.1}", p.1 / 1e3)),
                 peak.map_or("—".into(), |p| format!("{:.1}", p.0)),
-                format!("{:.0}", c.stable_area(m.bit.wearflat_force()) / 1e3),
+                format!("{:.0}", c.stable_area() / 1e3),
             ]);
             cs.push(c);
         }
         let stem = format!("study_{}", key.replace('.', "_"));
-        files.push(w.text(&format!("{stem}.csv"), &curves_csv(&cs))?);
+        files.push(w.text(&format!("{stem}.csv"), &wob_limit_csv(&cs))?);
         files.push(format!("{stem}.png"));
         figures.push(w.figure(
             &stem,
-            &curves_figure(&format!("Effect of the {name}"), &cs, wearflat),
+            &wob_limit_figure(&cs, &format!("Effect of the {name}")),
         )?);
     }
     sections.push(Section {
@@ -816,66 +701,40 @@ pub fn write_paper(
         1.65 * th.rotary_speed,
         2.5 * th.rotary_speed,
     ];
-    let mut rows = Vec::new();
-    for (na, nt, steps) in [
-        (4, 2, None),
-        (8, 4, None),
-        (12, 6, None),
-        (16, 8, None),
-        (8, 4, Some(2usize)),
-    ] {
-        let mut p = params
-            .with_override("model.axial_modes", &na.to_string())?
-            .with_override("model.torsional_modes", &nt.to_string())?;
-        let m0 = DrillingModel::new(&p)?;
-        if let Some(f) = steps {
-            // twice the automatic number of steps at the slowest probe speed
-            let tau = 2.0 * std::f64::consts::PI / (m0.bit.blades as f64 * probe[0]);
-            let k = (tau / (2.0 * std::f64::consts::PI / m0.structure.omega_max / 20.0))
-                .ceil()
-                .max(30.0) as usize
-                * f;
-            p.analysis.steps_per_delay = Some(k);
-        }
-        let m = DrillingModel::new(&p)?;
-        let lims = wob_limits(&m, &probe, &WobLimitOptions::default())?;
-        let t = threshold_speed(&m)?;
-        let mut row = vec![
-            format!("{na}"),
-            format!("{nt}"),
-            match steps {
-                Some(_) => format!("fixed k = {}", p.analysis.steps_per_delay.unwrap_or(0)),
-                None => "auto".into(),
-            },
-            t.map_or("—".into(), |t| format!("{:.3}", t.rotary_speed)),
-        ];
-        row.extend(
-            lims.iter()
-                .map(|l| l.wob().map_or("none".into(), |x| format!("{:.2}", x / 1e3))),
-        );
-        rows.push(row);
-    }
-    let h1 = format!("W0_max at {:.1} rad/s [kN]", probe[0]);
-    let h2 = format!("W0_max at {:.1} rad/s [kN]", probe[1]);
-    let h3 = format!("W0_max at {:.1} rad/s [kN]", probe[2]);
-    let header = [
+    let table = convergence_table(params, &probe)?;
+    let rows: Vec<Vec<String>> = table
+        .iter()
+        .map(|r| {
+            let mut row = vec![
+                r.axial_modes.to_string(),
+                r.torsional_modes.to_string(),
+                format!("× {}", r.steps_factor),
+                r.threshold.map_or("—".into(), |t| format!("{t:.3}")),
+            ];
+            row.extend(r.wob_max.iter().map(|w| match w {
+                WobMax::Limit { wob, .. } => format!("{:.2}", wob / 1e3),
+                WobMax::UnstableAtEveryWob => "unstable".into(),
+                WobMax::NoLimitBelow { .. } => "no limit".into(),
+            }));
+            row
+        })
+        .collect();
+    let heads: Vec<String> = probe
+        .iter()
+        .map(|w| format!("W0_max at {w:.1} rad/s [kN]"))
+        .collect();
+    let mut header = vec![
         "axial modes",
         "torsional modes",
-        "SDM steps per delay",
+        "SDM steps (× automatic)",
         "threshold [rad/s]",
-        h1.as_str(),
-        h2.as_str(),
-        h3.as_str(),
     ];
-    let mut conv_csv = header.join(",") + "\n";
-    for r in &rows {
-        conv_csv.push_str(&(r.join(",") + "\n"));
-    }
-    let files = vec![w.text("convergence.csv", &conv_csv)?];
+    header.extend(heads.iter().map(String::as_str));
+    let files = vec![w.text("convergence.csv", &convergence_table_csv(&probe, &table))?];
     sections.push(Section {
         id: "tab-convergence".into(),
         title: "Convergence in the number of modes and SDM steps".into(),
-        intro: "<p>The threshold speed converges slowly in the number of axial modes (the truncated modes' static bit compliance decays like 1/n_a, MODEL.md §15); W0_max above the threshold converges fast. W0_max values are from the characteristic route, SDM-confirmed.</p>".into(),
+        intro: "<p>The threshold speed converges slowly in the number of axial modes (the truncated modes' static bit compliance decays like 1/n_a, MODEL.md §15); W0_max above the threshold converges fast. W0_max comes from the characteristic equation (confirmed by the SDM), so doubling the SDM steps moves only the SDM-bisected threshold.</p>".into(),
         table: html::table(&header, &rows),
         files,
         ..Default::default()
@@ -889,6 +748,7 @@ pub fn write_paper(
     let mut sim_section = Section {
         id: "fig-time".into(),
         title: "Time-domain confirmation (nonlinear simulation)".into(),
+        intro: "<p>The nonlinear reduced model (state-dependent delay solved at every step, loss of contact, stick) started from the steady state with a bit-speed kick of 0.5 rad/s, on each side of the stability boundary. An unstable point runs until the perturbation has grown about e¹² times, so the limit cycle is reached.</p>".into(),
         ..Default::default()
     };
     match limit_there {
@@ -900,8 +760,6 @@ pub fn write_paper(
                 ("unstable", wearflat + 1.3 * (limit - wearflat)),
             ] {
                 let verdict = model.point(s, wob)?;
-                // an unstable point runs until the perturbation has grown ~e^12 times, so
-                // the limit cycle is reached (at most 10 minutes of drilling)
                 let duration = if verdict.stable {
                     options.sim_duration
                 } else {
@@ -913,62 +771,57 @@ pub fn write_paper(
                 };
                 opts.perturbation.bit_speed = 0.5;
                 let r = simulate(&model, s, wob, &opts)?;
-                let stem = format!("sim_{label}");
-                let fig = Figure {
-                    title: format!(
-                        "Bit speed, {:.0} rpm, W0 = {:.0} kN ({label} by the linear analysis)",
-                        s * RPM_PER_RAD_S,
-                        wob / 1e3
-                    ),
-                    x_label: "time [s]".into(),
-                    y_label: "bit speed [rad/s]".into(),
-                    lines: vec![
-                        Line {
-                            label: Some("bit speed".into()),
-                            points: r.samples.iter().map(|x| (x.time, x.bit_speed)).collect(),
-                            colour: PALETTE[0],
-                            width: 1,
-                            markers: false,
-                        },
-                        Line {
-                            label: Some("rotary speed Ω".into()),
-                            points: vec![(0.0, s), (duration, s)],
-                            colour: (120, 120, 120),
-                            width: 1,
-                            markers: false,
-                        },
-                    ],
-                    ..Default::default()
-                };
-                sim_section.figures.push(w.figure(&stem, &fig)?);
-                let mut ts = String::from("t_s,bit_speed_rad_s,wob_bit_N,torque_on_bit_N_m\n");
+                let prefix = format!(
+                    "{} ({label} by the linear analysis)",
+                    operating_point_label(&r)
+                );
+                for (stem, fig) in sim_figures(&r, &prefix) {
+                    // the bit speed, WOB and torque histories and the phase portrait
+                    if ["sim_bit_speed", "sim_wob", "sim_torque", "sim_phase_torque"]
+                        .contains(&stem.as_str())
+                    {
+                        let stem = format!("{stem}_{label}");
+                        sim_section.figures.push(w.figure(&stem, &fig)?);
+                        sim_section.files.push(format!("{stem}.png"));
+                    }
+                }
+                let mut ts = String::from("t_s,bit_speed_rad_s,wob_bit_N,torque_on_bit_N_m,depth_of_cut_m,stuck,off_bottom\n");
                 for x in &r.samples {
                     let _ = writeln!(
                         ts,
-                        "{},{},{},{}",
-                        x.time, x.bit_speed, x.wob_bit, x.torque_on_bit
+                        "{},{},{},{},{},{},{}",
+                        x.time,
+                        x.bit_speed,
+                        x.wob_bit,
+                        x.torque_on_bit,
+                        x.depth_of_cut,
+                        x.stuck,
+                        x.off_bottom
                     );
                 }
-                sim_section.files.push(w.text(&format!("{stem}.csv"), &ts)?);
-                sim_section.files.push(format!("{stem}.png"));
+                sim_section
+                    .files
+                    .push(w.text(&format!("sim_{label}.csv"), &ts)?);
                 rows.push(vec![
                     label.to_string(),
                     format!("{:.1}", wob / 1e3),
                     format!("{:+.4}", verdict.growth_rate),
+                    format!("{duration:.0}"),
                     r.summary.regime.as_str().to_string(),
                     format!("{:.2}", r.summary.stick_slip_severity),
                     format!("{:.0} %", 100.0 * r.summary.stuck_fraction),
                     format!("{:.0} %", 100.0 * r.summary.off_bottom_fraction),
                 ]);
                 findings.push(format!(
-                    "At {} and W0 = {} the linear analysis says {} (growth rate {:+.4} 1/s); the nonlinear simulation over {:.0} s ends in '{}' (stick-slip severity {:.2}).",
+                    "At {} and W0 = {} the linear analysis says {} (growth rate {:+.4} 1/s); the nonlinear simulation over {:.0} s ends in '{}' (stick-slip severity {:.2}, stuck {:.0} % of the time).",
                     speed_text(s),
                     kn(wob),
                     label,
                     verdict.growth_rate,
                     duration,
                     r.summary.regime.as_str(),
-                    r.summary.stick_slip_severity
+                    r.summary.stick_slip_severity,
+                    100.0 * r.summary.stuck_fraction
                 ));
             }
             sim_section.table = html::table(
@@ -976,6 +829,7 @@ pub fn write_paper(
                     "point",
                     "W0 [kN]",
                     "linear growth rate [1/s]",
+                    "simulated [s]",
                     "simulated regime",
                     "stick-slip severity",
                     "time stuck",
