@@ -2,7 +2,9 @@
 //! (9 coupled damped oscillators), one delay, a scalar delayed signal, k = 100.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use drillstab::dde::{analyse, DelayTerm, LinearDde, Mapping, Method, Order};
+use drillstab::analysis::DrillingModel;
+use drillstab::dde::{analyse, DelayTerm, LinearDde, Mapping, Method, Order, TRIVIAL_TOLERANCE};
+use drillstab::params::Params;
 use faer::Mat;
 use std::hint::black_box;
 
@@ -42,6 +44,30 @@ fn bench(c: &mut Criterion) {
     c.bench_function("dense_eigenvalues_118", |bch| {
         bch.iter(|| black_box(&map).multipliers().unwrap())
     });
+
+    // a large map: the default drilling model at Ω = 0.5 rad/s (τ0 = π s, k ≈ 1064)
+    let model = DrillingModel::new(&Params::default()).unwrap();
+    let lin = model.linearize(0.5, 60e3).unwrap();
+    let big = Mapping::new(&lin.dde, &model.method()).unwrap();
+    eprintln!("large map: N = {}", big.dim());
+    let mut group = c.benchmark_group("large_map");
+    group.sample_size(10);
+    group.bench_function("structured_certified", |bch| {
+        bch.iter(|| {
+            black_box(&big)
+                .structured_spectrum(Some(TRIVIAL_TOLERANCE))
+                .unwrap()
+                .unwrap()
+        })
+    });
+    group.bench_function("dense", |bch| {
+        bch.iter(|| {
+            black_box(&big)
+                .dense_spectrum(Some(TRIVIAL_TOLERANCE))
+                .unwrap()
+        })
+    });
+    group.finish();
 }
 
 criterion_group!(benches, bench);

@@ -8,6 +8,7 @@
 
 use super::{expm, DdeError, LinearDde};
 use faer::{c64, Mat};
+use std::sync::OnceLock;
 
 /// How the delayed signal is approximated on each step (MODEL.md §7.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -114,14 +115,36 @@ impl Method {
 /// Largest map the dense eigen-solver is asked to handle.
 pub const DENSE_LIMIT: usize = 4000;
 
+/// Maps larger than this with a single scalar delayed signal take the structured route
+/// ([`super::large`]); smaller ones, and any map the structured route cannot certify, take
+/// dense eigenvalues.
+pub const STRUCTURED_ABOVE: usize = 80;
+
 /// The discrete map z_{i+1} = G z_i of the semi-discretization, with
 /// z_i = [x_i; s_{i−1}; …; s_{i−D}] for each delay term (MODEL.md §7.4).
+///
+/// G is kept in factored form: x_{i+1} = P' x_i + Σ_j Σ_{ℓ≥1} C_{jℓ} s_{j,i−ℓ}, where P'
+/// contains e^{Ah} and the lag-0 samples (s_i = F x_i); the dense G is assembled only when
+/// asked for.
 #[derive(Debug, Clone)]
 pub struct Mapping {
-    g: Mat<f64>,
+    pub(super) p: Mat<f64>,
+    pub(super) terms: Vec<TermMap>,
     h: f64,
     steps_per_delay: usize,
     n: usize,
+    pub(super) dde: LinearDde,
+    pub(super) order: Order,
+    dense: OnceLock<Mat<f64>>,
+}
+
+/// One delay term of a [`Mapping`]: its output matrix, history depth and the coefficient
+/// (n×m) of each delayed sample s_{i−ℓ}, ℓ ≥ 1.
+#[derive(Debug, Clone)]
+pub(super) struct TermMap {
+    pub(super) f: Mat<f64>,
+    pub(super) depth: usize,
+    pub(super) lags: Vec<(usize, Mat<f64>)>,
 }
 
 /// Coefficient of the sample s_{i−lag} in x_{i+1} for one delay term.
@@ -130,7 +153,6 @@ struct LagWeight {
     gamma0: f64,
     gamma1: f64,
 }
-
 /// The weights of the delayed samples for delay τ = (lag + φ) h (MODEL.md §7.3,
 /// generalized to τ not a multiple of h by linear interpolation between samples).
 ///
@@ -242,56 +264,89 @@ impl Mapping {
         let gamma0 = |i: usize, c: usize| e[(i, n + c)];
         let gamma1 = |i: usize, c: usize| e[(i, n + m_total + c)] / h;
 
-        // weights and history depth per term
-        let weights: Vec<Vec<LagWeight>> = terms
-            .iter()
-            .map(|t| lag_weights(order, t.tau / h))
-            .collect();
-        let depths: Vec<usize> = weights
-            .iter()
-            .map(|w| w.iter().map(|x| x.lag).max().unwrap_or(0))
-            .collect();
-        let dim = n + depths
-            .iter()
-            .zip(&widths)
-            .map(|(d, m)| d * m)
-            .sum::<usize>();
-        if dim > DENSE_LIMIT {
+        let mut p = Mat::<f64>::from_fn(n, n, |i, j| e[(i, j)]);
+        let mut maps = Vec::with_capacity(terms.len());
+        let mut bcol = 0; // first column of the current term in B
+        for t in terms {
+            let m = t.b.ncols();
+            let mut lags: Vec<(usize, Mat<f64>)> = Vec::new();
+            for lw in lag_weights(order, t.tau / h) {
+                let coeff = Mat::from_fn(n, m, |i, c| {
+                    lw.gamma0 * gamma0(i, bcol + c) + lw.gamma1 * gamma1(i, bcol + c)
+                });
+                if lw.lag == 0 {
+                    // s_i = F x_i enters through the x columns
+                    p += &coeff * &t.f;
+                } else {
+                    lags.push((lw.lag, coeff));
+                }
+            }
+            let depth = lags.iter().map(|l| l.0).max().unwrap_or(0);
+            maps.push(TermMap {
+                f: t.f.clone(),
+                depth,
+                lags,
+            });
+            bcol += m;
+        }
+        let map = Self {
+            p,
+            terms: maps,
+            h,
+            steps_per_delay,
+            n,
+            dde: dde.clone(),
+            order,
+            dense: OnceLock::new(),
+        };
+        if map.dim() > DENSE_LIMIT && !map.has_scalar_history() {
             return Err(DdeError::TooLarge {
-                size: dim,
+                size: map.dim(),
                 limit: DENSE_LIMIT,
             });
         }
+        Ok(map)
+    }
 
+    /// Size of the augmented state, n + Σ_j D_j m_j.
+    pub fn dim(&self) -> usize {
+        self.n
+            + self
+                .terms
+                .iter()
+                .map(|t| t.depth * t.f.nrows())
+                .sum::<usize>()
+    }
+
+    /// One delay term with a scalar delayed signal (the drilling model's form).
+    pub fn has_scalar_history(&self) -> bool {
+        self.terms.len() == 1 && self.terms[0].f.nrows() == 1
+    }
+
+    /// The dense map matrix G (MODEL.md §7.4), assembled on first use.
+    pub fn matrix(&self) -> &Mat<f64> {
+        self.dense.get_or_init(|| self.assemble())
+    }
+
+    fn assemble(&self) -> Mat<f64> {
+        let (n, dim) = (self.n, self.dim());
         let mut g = Mat::<f64>::zeros(dim, dim);
         for j in 0..n {
             for i in 0..n {
-                g[(i, j)] = e[(i, j)];
+                g[(i, j)] = self.p[(i, j)];
             }
         }
         let mut offset = n; // first history column of the current term
-        let mut bcol = 0; // first column of the current term in B
-        for (t, (w, (&depth, &m))) in terms
-            .iter()
-            .zip(weights.iter().zip(depths.iter().zip(&widths)))
-        {
-            for lw in w {
+        for t in &self.terms {
+            let m = t.f.nrows();
+            for (lag, coeff) in &t.lags {
                 for c in 0..m {
                     for i in 0..n {
-                        let coeff =
-                            lw.gamma0 * gamma0(i, bcol + c) + lw.gamma1 * gamma1(i, bcol + c);
-                        if lw.lag == 0 {
-                            // s_i = F x_i enters through the x columns
-                            for jx in 0..n {
-                                g[(i, jx)] += coeff * t.f[(c, jx)];
-                            }
-                        } else {
-                            g[(i, offset + (lw.lag - 1) * m + c)] += coeff;
-                        }
+                        g[(i, offset + (lag - 1) * m + c)] += coeff[(i, c)];
                     }
                 }
             }
-            if depth > 0 {
+            if t.depth > 0 {
                 // slot 1 receives s_i = F x_i
                 for c in 0..m {
                     for jx in 0..n {
@@ -299,26 +354,15 @@ impl Mapping {
                     }
                 }
                 // slots 2..D copy the slot above (shift register)
-                for slot in 1..depth {
+                for slot in 1..t.depth {
                     for c in 0..m {
                         g[(offset + slot * m + c, offset + (slot - 1) * m + c)] = 1.0;
                     }
                 }
             }
-            offset += depth * m;
-            bcol += m;
+            offset += t.depth * m;
         }
-        Ok(Self {
-            g,
-            h,
-            steps_per_delay,
-            n,
-        })
-    }
-
-    /// The map matrix G.
-    pub fn matrix(&self) -> &Mat<f64> {
-        &self.g
+        g
     }
 
     /// The step h.
@@ -338,16 +382,45 @@ impl Mapping {
 
     /// All multipliers of the one-step map (dense eigenvalues).
     pub fn multipliers(&self) -> Result<Vec<c64>, DdeError> {
-        self.g
+        if self.dim() > DENSE_LIMIT {
+            return Err(DdeError::TooLarge {
+                size: self.dim(),
+                limit: DENSE_LIMIT,
+            });
+        }
+        self.matrix()
             .eigenvalues()
-            .map_err(|_| DdeError::EigenFailed(self.g.nrows()))
+            .map_err(|_| DdeError::EigenFailed(self.dim()))
     }
 
     /// The dominant multiplier μ* and what follows from it (MODEL.md §7.5).
     ///
     /// With `trivial = Some(tol)`, the multiplier nearest to 1 is removed first; it must
     /// lie within `tol` of 1, else [`DdeError::TrivialMissing`].
+    ///
+    /// Maps above [`STRUCTURED_ABOVE`] with a scalar delayed signal use the structured,
+    /// count-certified route of [`super::large`]; when it cannot certify its answer, and
+    /// for every other map, the dense eigenvalues decide.
     pub fn spectrum(&self, trivial: Option<f64>) -> Result<Spectrum, DdeError> {
+        if self.dim() > STRUCTURED_ABOVE && self.has_scalar_history() {
+            if let Some(s) = self.structured_spectrum(trivial)? {
+                return Ok(s);
+            }
+        }
+        self.dense_spectrum(trivial)
+    }
+
+    /// The structured, count-certified route of [`super::large`] alone: None when it cannot
+    /// certify its answer (or the map has no scalar delayed signal).
+    pub fn structured_spectrum(&self, trivial: Option<f64>) -> Result<Option<Spectrum>, DdeError> {
+        if !self.has_scalar_history() {
+            return Ok(None);
+        }
+        super::large::structured_spectrum(self, trivial)
+    }
+
+    /// [`Mapping::spectrum`] from the dense eigenvalues of G.
+    pub fn dense_spectrum(&self, trivial: Option<f64>) -> Result<Spectrum, DdeError> {
         let mut mu = self.multipliers()?;
         let mut trivial_distance = None;
         if let Some(tol) = trivial {
@@ -374,25 +447,24 @@ impl Mapping {
             mu.swap_remove(idx);
             trivial_distance = Some(dist);
         }
-        // largest modulus; of a conjugate pair the one with Im ≥ 0
-        let dominant = mu.iter().copied().fold(c64::new(0.0, 0.0), |best, m| {
-            let (nb, nm) = (best.norm(), m.norm());
-            if nm > nb * (1.0 + 1e-13) || (nm >= nb * (1.0 - 1e-13) && m.im > best.im) {
-                m
-            } else {
-                best
-            }
-        });
-        let radius = dominant.norm();
-        Ok(Spectrum {
-            dominant,
-            spectral_radius: radius,
-            growth_rate: radius.ln() / self.h,
-            frequency: dominant.im.atan2(dominant.re).abs() / self.h,
-            step: self.h,
+        Ok(Spectrum::from_dominant(
+            dominant(&mu),
+            self.h,
             trivial_distance,
-        })
+        ))
     }
+}
+
+/// The multiplier of largest modulus; of a conjugate pair the one with Im ≥ 0.
+pub(super) fn dominant(mu: &[c64]) -> c64 {
+    mu.iter().copied().fold(c64::new(0.0, 0.0), |best, m| {
+        let (nb, nm) = (best.norm(), m.norm());
+        if nm > nb * (1.0 + 1e-13) || (nm >= nb * (1.0 - 1e-13) && m.im > best.im) {
+            m
+        } else {
+            best
+        }
+    })
 }
 
 /// The dominant multiplier of a map and the rates it implies.
@@ -413,6 +485,19 @@ pub struct Spectrum {
 }
 
 impl Spectrum {
+    /// The rates implied by the dominant multiplier μ* of a map with step h.
+    pub fn from_dominant(dominant: c64, h: f64, trivial_distance: Option<f64>) -> Self {
+        let radius = dominant.norm();
+        Spectrum {
+            dominant,
+            spectral_radius: radius,
+            growth_rate: radius.ln() / h,
+            frequency: dominant.im.atan2(dominant.re).abs() / h,
+            step: h,
+            trivial_distance,
+        }
+    }
+
     /// Asymptotically stable ⇔ |μ*| < 1.
     pub fn stable(&self) -> bool {
         self.spectral_radius < 1.0

@@ -1,0 +1,34 @@
+//! Large SDM maps (low rotary speed, long delay): the structured, count-certified
+//! dominant multiplier equals the dense one.
+
+use drillstab::analysis::DrillingModel;
+use drillstab::dde::{Mapping, TRIVIAL_TOLERANCE};
+use drillstab::params::Params;
+
+#[test]
+fn low_speed_drilling_maps_structured_equals_dense() {
+    let model = DrillingModel::new(&Params::default()).unwrap();
+    for (speed, wob) in [(1.0, 60e3), (0.7, 150e3), (0.5, 40e3)] {
+        let lin = model.linearize(speed, wob).unwrap();
+        let map = Mapping::new(&lin.dde, &model.method()).unwrap();
+        assert!(
+            map.dim() > drillstab::dde::sdm::STRUCTURED_ABOVE,
+            "{}",
+            map.dim()
+        );
+        let s = map
+            .structured_spectrum(Some(TRIVIAL_TOLERANCE))
+            .unwrap()
+            .expect("certified");
+        assert_eq!(map.spectrum(Some(TRIVIAL_TOLERANCE)).unwrap(), s);
+        let d = map.dense_spectrum(Some(TRIVIAL_TOLERANCE)).unwrap();
+        assert!(
+            (s.dominant - d.dominant).norm() < 1e-9,
+            "Ω = {speed}, W0 = {wob}, N = {}: {} vs {}",
+            map.dim(),
+            s.dominant,
+            d.dominant
+        );
+        assert_eq!(s.stable(), d.stable());
+    }
+}
