@@ -75,6 +75,9 @@ pub fn input_error(msg: impl Into<String>) -> anyhow::Error {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // parallelism lives in the sweeps (rayon over operating points); faer stays sequential
+    // so that every number is the same whatever the thread count
+    faer::set_global_parallelism(faer::Par::Seq);
     let result = match cli.command {
         Command::Dde(args) => dde_cmd::run(args),
         Command::Params(args) => model_cmd::params(args),
