@@ -45,20 +45,6 @@ fn linspace((a, b): (f64, f64), n: usize) -> Vec<f64> {
         .collect()
 }
 
-/// The steady state, or V0 = 0 when the bit does not cut (W0 ≤ aσℓ, MODEL.md §5).
-fn state(model: &DrillingModel, speed: f64, wob: f64) -> SteadyState {
-    model.steady(speed, wob).unwrap_or(SteadyState {
-        rotary_speed: speed,
-        wob,
-        v0: 0.0,
-        depth_of_cut: 0.0,
-        tau0: 2.0 * std::f64::consts::PI / (model.bit.blades as f64 * speed),
-        torque: f64::NAN,
-        wob_bit: wob,
-        feed_per_radian: 0.0,
-    })
-}
-
 pub fn run(args: Args) -> anyhow::Result<()> {
     let p = args.params.load()?;
     let model = DrillingModel::new(&p)?;
@@ -107,22 +93,27 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let vs_speed: Vec<(String, Vec<SteadyState>)> = wob_levels
         .iter()
-        .map(|&w| {
-            (
+        .map(|&w| -> anyhow::Result<_> {
+            Ok((
                 format!("W0 = {:.0} kN", w / 1e3),
-                speeds.iter().map(|&s| state(&model, s, w)).collect(),
-            )
+                speeds
+                    .iter()
+                    .map(|&s| model.steady_or_idle(s, w))
+                    .collect::<Result<_, _>>()?,
+            ))
         })
-        .collect();
+        .collect::<anyhow::Result<_>>()?;
     let vs_wob: Vec<(String, Vec<SteadyState>)> = speed_levels
         .iter()
-        .map(|&s| {
-            (
+        .map(|&s| -> anyhow::Result<_> {
+            Ok((
                 format!("{:.0} rpm", s * RPM_PER_RAD_S),
-                wobs.iter().map(|&w| state(&model, s, w)).collect(),
-            )
+                wobs.iter()
+                    .map(|&w| model.steady_or_idle(s, w))
+                    .collect::<Result<_, _>>()?,
+            ))
         })
-        .collect();
+        .collect::<anyhow::Result<_>>()?;
     std::fs::write(args.out.join("rop_vs_speed.csv"), rows(&vs_speed))?;
     std::fs::write(args.out.join("rop_vs_wob.csv"), rows(&vs_wob))?;
     rop_figure(

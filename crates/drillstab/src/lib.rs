@@ -11,6 +11,7 @@ pub mod bit;
 pub mod dde;
 pub mod linear;
 pub mod modes;
+pub mod numerics;
 pub mod params;
 pub mod report;
 pub mod sim;

@@ -120,22 +120,7 @@ mod tests {
     /// One axial (rigid, mass m) and one torsional (inertia I, stiffness k, damping c)
     /// coordinate with unit bit participations.
     fn two_dof(m: f64, i: f64, k: f64, c: f64) -> Structure {
-        Structure {
-            top: TopBoundary::Hook,
-            n_axial: 1,
-            n_torsional: 1,
-            mass: vec![m, i],
-            stiffness: vec![0.0, k],
-            damping: Mat::from_fn(2, 2, |r, s| if r == 1 && s == 1 { c } else { 0.0 }),
-            bit_axial: vec![1.0, 0.0],
-            bit_torsional: vec![0.0, 1.0],
-            top_axial: vec![0.0],
-            torsional_drag_load: vec![0.0],
-            rigid_body_drag: 0.0,
-            total_mass: m,
-            omega_max: (k / i).sqrt(),
-            natural_frequency: vec![0.0, (k / i).sqrt()],
-        }
+        Structure::from_lumped(&[(m, 0.0, 0.0)], &[(i, k, c)], TopBoundary::Hook)
     }
 
     #[test]

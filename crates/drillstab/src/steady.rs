@@ -86,6 +86,34 @@ pub fn steady_state(
     })
 }
 
+/// The steady state, or — when the bit does not cut (W0 ≤ aσℓ) — the idle state of
+/// MODEL.md §5: V0 = 0, d0 = 0, the wearflats carry the whole WOB W0 and the torque is
+/// their friction ½aγμ(Ω)W0. For rate-of-penetration curves that run through W_f.
+pub fn steady_or_idle(
+    bit: &BitRock,
+    rigid_body_drag: f64,
+    rotary_speed: f64,
+    wob: f64,
+) -> Result<SteadyState, OperatingPointError> {
+    match steady_state(bit, rigid_body_drag, rotary_speed, wob) {
+        Err(OperatingPointError::NoCutting { .. }) => Ok(SteadyState {
+            rotary_speed,
+            wob,
+            v0: 0.0,
+            depth_of_cut: 0.0,
+            tau0: 2.0 * std::f64::consts::PI / (bit.blades as f64 * rotary_speed),
+            torque: 0.5
+                * bit.radius
+                * bit.bit_constant
+                * bit.friction.coefficient(rotary_speed)
+                * wob.max(0.0),
+            wob_bit: wob,
+            feed_per_radian: 0.0,
+        }),
+        other => other,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -119,5 +147,13 @@ mod tests {
         assert!(e.to_string().contains("does not cut"), "{e}");
         assert!(steady_state(&bit, 0.0, -1.0, 50e3).is_err());
         assert!(steady_state(&bit, 0.0, 10.0, f64::NAN).is_err());
+        // the idle state below W_f: no penetration, wearflat friction only; continuous at W_f
+        let idle = steady_or_idle(&bit, 0.0, 10.0, 20e3).unwrap();
+        assert_eq!((idle.v0, idle.depth_of_cut), (0.0, 0.0));
+        let just_above =
+            steady_state(&bit, 0.0, 10.0, bit.wearflat_force() * (1.0 + 1e-9)).unwrap();
+        let at = steady_or_idle(&bit, 0.0, 10.0, bit.wearflat_force()).unwrap();
+        assert!((at.torque - just_above.torque).abs() < 1e-6 * at.torque);
+        assert!(steady_or_idle(&bit, 0.0, -1.0, 20e3).is_err());
     }
 }

@@ -54,6 +54,35 @@ impl Structure {
         self.n_axial + self.n_torsional
     }
 
+    /// A structure of lumped coordinates, each a (mass or inertia, stiffness, damping)
+    /// triple with unit bit participation: axial coordinates first, then torsional (the
+    /// lumped models of VALIDATION.md V4 and V6).
+    pub fn from_lumped(
+        axial: &[(f64, f64, f64)],
+        torsional: &[(f64, f64, f64)],
+        top: TopBoundary,
+    ) -> Self {
+        let all: Vec<(f64, f64, f64)> = axial.iter().chain(torsional).copied().collect();
+        let (nq, na) = (all.len(), axial.len());
+        let freq: Vec<f64> = all.iter().map(|x| (x.1 / x.0).sqrt()).collect();
+        Self {
+            top,
+            n_axial: na,
+            n_torsional: torsional.len(),
+            mass: all.iter().map(|x| x.0).collect(),
+            stiffness: all.iter().map(|x| x.1).collect(),
+            damping: Mat::from_fn(nq, nq, |i, j| if i == j { all[i].2 } else { 0.0 }),
+            bit_axial: (0..nq).map(|i| if i < na { 1.0 } else { 0.0 }).collect(),
+            bit_torsional: (0..nq).map(|i| if i >= na { 1.0 } else { 0.0 }).collect(),
+            top_axial: vec![0.0; na],
+            torsional_drag_load: vec![0.0; torsional.len()],
+            rigid_body_drag: 0.0,
+            total_mass: axial.iter().map(|x| x.0).sum(),
+            omega_max: freq.iter().copied().fold(0.0, f64::max),
+            natural_frequency: freq,
+        }
+    }
+
     /// Whether coordinate i is axial.
     pub fn is_axial(&self, i: usize) -> bool {
         i < self.n_axial

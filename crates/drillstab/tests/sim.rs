@@ -10,34 +10,14 @@ use drillstab::sim::{
 };
 use drillstab::steady::steady_state;
 use drillstab::structure::Structure;
-use faer::Mat;
 
-/// A hand-built structure: axial coordinates first, then torsional (as in v4_v6_model.rs).
+/// A hand-built structure: axial coordinates first, then torsional.
 fn structure(
     axial: &[(f64, f64, f64)],
     torsional: &[(f64, f64, f64)],
     top: TopBoundary,
 ) -> Structure {
-    let all: Vec<(f64, f64, f64)> = axial.iter().chain(torsional).copied().collect();
-    let nq = all.len();
-    let na = axial.len();
-    let damping = Mat::from_fn(nq, nq, |i, j| if i == j { all[i].2 } else { 0.0 });
-    Structure {
-        top,
-        n_axial: na,
-        n_torsional: torsional.len(),
-        mass: all.iter().map(|x| x.0).collect(),
-        stiffness: all.iter().map(|x| x.1).collect(),
-        damping,
-        bit_axial: (0..nq).map(|i| if i < na { 1.0 } else { 0.0 }).collect(),
-        bit_torsional: (0..nq).map(|i| if i >= na { 1.0 } else { 0.0 }).collect(),
-        top_axial: vec![0.0; na],
-        torsional_drag_load: vec![0.0; torsional.len()],
-        rigid_body_drag: 0.0,
-        total_mass: axial.first().map_or(0.0, |x| x.0),
-        omega_max: 0.0,
-        natural_frequency: vec![0.0; nq],
-    }
+    Structure::from_lumped(axial, torsional, top)
 }
 
 fn every_step(duration: f64, kick: f64) -> SimOptions {

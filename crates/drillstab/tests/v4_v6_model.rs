@@ -6,7 +6,7 @@ use drillstab::linear::{linearize, Variants};
 use drillstab::params::{FrictionLaw, Params, TopBoundary};
 use drillstab::steady::steady_state;
 use drillstab::structure::Structure;
-use faer::{c64, Mat};
+use faer::c64;
 
 /// A hand-built structure: axial coordinates first, then torsional.
 fn structure(
@@ -14,26 +14,7 @@ fn structure(
     torsional: &[(f64, f64, f64)],
     top: TopBoundary,
 ) -> Structure {
-    let all: Vec<(f64, f64, f64)> = axial.iter().chain(torsional).copied().collect();
-    let nq = all.len();
-    let na = axial.len();
-    let damping = Mat::from_fn(nq, nq, |i, j| if i == j { all[i].2 } else { 0.0 });
-    Structure {
-        top,
-        n_axial: na,
-        n_torsional: torsional.len(),
-        mass: all.iter().map(|x| x.0).collect(),
-        stiffness: all.iter().map(|x| x.1).collect(),
-        damping,
-        bit_axial: (0..nq).map(|i| if i < na { 1.0 } else { 0.0 }).collect(),
-        bit_torsional: (0..nq).map(|i| if i >= na { 1.0 } else { 0.0 }).collect(),
-        top_axial: vec![0.0; na],
-        torsional_drag_load: vec![0.0; torsional.len()],
-        rigid_body_drag: 0.0,
-        total_mass: axial.first().map_or(0.0, |x| x.0),
-        omega_max: 0.0,
-        natural_frequency: vec![0.0; nq],
-    }
+    Structure::from_lumped(axial, torsional, top)
 }
 
 /// m ü + k_w[u − u(t−τ0)] = 0 at rotary speed Ω (the bit only cuts: W0 just above W_f).

@@ -96,6 +96,16 @@ impl DrillingModel {
         )?)
     }
 
+    /// [`crate::steady::steady_or_idle`]: V0 = 0 below the wearflat load instead of an error.
+    pub fn steady_or_idle(&self, rotary_speed: f64, wob: f64) -> Result<SteadyState, ModelError> {
+        Ok(crate::steady::steady_or_idle(
+            &self.bit,
+            self.structure.rigid_body_drag,
+            rotary_speed,
+            wob,
+        )?)
+    }
+
     /// The linear DDE at (Ω, W0) (MODEL.md §6).
     pub fn linearize(&self, rotary_speed: f64, wob: f64) -> Result<Linearization, ModelError> {
         let s = self.steady(rotary_speed, wob)?;

@@ -398,76 +398,6 @@ pub struct Crossing {
     pub parameter: f64,
 }
 
-/// Brent's method on [a, b] with f(a), f(b) of opposite signs.
-fn brent(f: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64, tol: f64) -> Option<f64> {
-    let (mut fa, mut fb) = (f(a), f(b));
-    if !(fa.is_finite() && fb.is_finite()) || fa * fb > 0.0 {
-        return None;
-    }
-    let (mut c, mut fc) = (a, fa);
-    let (mut d, mut e) = (b - a, b - a);
-    for _ in 0..200 {
-        if fb * fc > 0.0 {
-            c = a;
-            fc = fa;
-            d = b - a;
-            e = d;
-        }
-        if fc.abs() < fb.abs() {
-            a = b;
-            b = c;
-            c = a;
-            fa = fb;
-            fb = fc;
-            fc = fa;
-        }
-        let tol1 = 2.0 * f64::EPSILON * b.abs() + 0.5 * tol;
-        let xm = 0.5 * (c - b);
-        if xm.abs() <= tol1 || fb == 0.0 {
-            return Some(b);
-        }
-        if e.abs() >= tol1 && fa.abs() > fb.abs() {
-            let s = fb / fa;
-            let (mut p, mut q);
-            if a == c {
-                p = 2.0 * xm * s;
-                q = 1.0 - s;
-            } else {
-                let qq = fa / fc;
-                let r = fb / fc;
-                p = s * (2.0 * xm * qq * (qq - r) - (b - a) * (r - 1.0));
-                q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
-            }
-            if p > 0.0 {
-                q = -q;
-            }
-            p = p.abs();
-            if 2.0 * p < (3.0 * xm * q - (tol1 * q).abs()).min((e * q).abs()) {
-                e = d;
-                d = p / q;
-            } else {
-                d = xm;
-                e = d;
-            }
-        } else {
-            d = xm;
-            e = d;
-        }
-        a = b;
-        fa = fb;
-        b += if d.abs() > tol1 {
-            d
-        } else {
-            tol1 * xm.signum()
-        };
-        fb = f(b);
-        if !fb.is_finite() {
-            return None;
-        }
-    }
-    Some(b)
-}
-
 /// D-subdivision for a parameter entering affinely through a rank-one term,
 /// det Δ(iω; p) ∝ 1 + p h(iω) (matrix-determinant lemma): a root sits on λ = iω exactly
 /// when h(iω) is real, and then p = −1/h(iω).
@@ -495,7 +425,8 @@ pub fn d_subdivision(h: impl Fn(f64) -> c64, grid: &[f64]) -> Vec<Crossing> {
         let w = if sa == 0.0 {
             grid[i]
         } else if sa * sb < 0.0 {
-            match brent(&indicator, grid[i], grid[i + 1], 1e-14 * grid[i + 1]) {
+            match crate::numerics::brent(indicator, grid[i], grid[i + 1], 1e-14 * grid[i + 1], 200)
+            {
                 Some(w) => w,
                 None => continue,
             }
@@ -953,13 +884,6 @@ pub fn threshold_speed_in(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn brent_finds_a_simple_root() {
-        let r = brent(&|x: f64| x * x - 2.0, 0.0, 2.0, 1e-15).unwrap();
-        assert!((r - 2f64.sqrt()).abs() < 1e-14);
-        assert!(brent(&|x: f64| x * x + 1.0, 0.0, 2.0, 1e-15).is_none());
-    }
 
     #[test]
     fn argument_principle_counts_right_half_plane_zeros() {

@@ -618,40 +618,34 @@ pub fn write_paper(
         .map(|k| hi * (0.02 + 0.98 * k as f64 / 40.0))
         .collect();
     let rop_wobs: Vec<f64> = (0..41).map(|k| 300e3 * k as f64 / 40.0).collect();
-    let state = |s: f64, wob: f64| -> SteadyState {
-        model.steady(s, wob).unwrap_or(SteadyState {
-            rotary_speed: s,
-            wob,
-            v0: 0.0,
-            depth_of_cut: 0.0,
-            tau0: 2.0 * std::f64::consts::PI / (model.bit.blades as f64 * s),
-            torque: f64::NAN,
-            wob_bit: wob,
-            feed_per_radian: 0.0,
-        })
-    };
     let vs_speed: Vec<(String, Vec<SteadyState>)> = [50e3, 100e3, 150e3]
         .iter()
-        .map(|&wob| {
-            (
+        .map(|&wob| -> Result<_, ModelError> {
+            Ok((
                 format!("W0 = {:.0} kN", wob / 1e3),
-                rop_speeds.iter().map(|&s| state(s, wob)).collect(),
-            )
+                rop_speeds
+                    .iter()
+                    .map(|&s| model.steady_or_idle(s, wob))
+                    .collect::<Result<_, _>>()?,
+            ))
         })
-        .collect();
+        .collect::<Result<_, _>>()?;
     let vs_wob: Vec<(String, Vec<SteadyState>)> = [
         th.rotary_speed,
         2.0 * th.rotary_speed,
         3.0 * th.rotary_speed,
     ]
     .iter()
-    .map(|&s| {
-        (
+    .map(|&s| -> Result<_, ModelError> {
+        Ok((
             format!("{:.0} rpm", s * RPM_PER_RAD_S),
-            rop_wobs.iter().map(|&wob| state(s, wob)).collect(),
-        )
+            rop_wobs
+                .iter()
+                .map(|&wob| model.steady_or_idle(s, wob))
+                .collect::<Result<_, _>>()?,
+        ))
     })
-    .collect();
+    .collect::<Result<_, _>>()?;
     let mut rop_csv = String::from("speed_rad_s,wob_kN,rop_m_s,rop_m_h\n");
     for (_, states) in vs_speed.iter().chain(&vs_wob) {
         for s in states {
@@ -665,7 +659,7 @@ pub fn write_paper(
             );
         }
     }
-    let s_ref = state(th.rotary_speed * 2.0, 100e3);
+    let s_ref = model.steady_or_idle(th.rotary_speed * 2.0, 100e3)?;
     findings.push(format!(
         "The steady axial speed is zero up to the wearflat load ({}) and V0 = Ω(W0 − aσℓ)/(2πaζε + C00Ω) above it: {:.2} m/h at {} and 100 kN (depth of cut {:.2} mm per revolution).",
         kn(wearflat),
