@@ -132,6 +132,19 @@ impl DrillingModel {
         Method { order, steps }
     }
 
+    /// The SDM spectrum alone at (Ω, W0) — stability, growth rate and frequency without
+    /// the Newton refinement and the mode shape of [`DrillingModel::point`] (for bisections
+    /// and confirmations).
+    pub fn sdm_spectrum(
+        &self,
+        rotary_speed: f64,
+        wob: f64,
+    ) -> Result<crate::dde::Spectrum, ModelError> {
+        let lin = self.linearize(rotary_speed, wob)?;
+        let trivial = lin.has_trivial_root.then_some(TRIVIAL_TOLERANCE);
+        Ok(crate::dde::Mapping::new(&lin.dde, &self.method())?.spectrum(trivial)?)
+    }
+
     /// Stability at (Ω, W0): SDM multiplier with the trivial μ = 1 removed for the hook
     /// model, Newton-refined rightmost root, and the dominant motion of that root's mode.
     pub fn point(&self, rotary_speed: f64, wob: f64) -> Result<PointVerdict, ModelError> {

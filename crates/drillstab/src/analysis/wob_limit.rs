@@ -565,10 +565,12 @@ fn dominant_at(
     }))
 }
 
-/// W0_max at Ω: the D-subdivision in d0 (module documentation), with the SDM checks of
-/// `options.confirm`: stable as d0 → 0⁺ (else [`WobMax::UnstableAtEveryWob`]), stable at
-/// d0(1 − [`CONFIRM_MARGIN`]) and unstable at d0(1 + [`CONFIRM_MARGIN`]) (or stable at the
-/// ceiling). If the SDM disagrees, the result is [`wob_limit_sdm`].
+/// W0_max at Ω: the D-subdivision in d0 (module documentation). Stability as d0 → 0⁺
+/// (else [`WobMax::UnstableAtEveryWob`]) comes from the argument-principle counts of the
+/// factors A and B (the SDM when a count is not clean); with `options.confirm` the SDM
+/// checks stability at d0(1 − [`CONFIRM_MARGIN`]) and instability at
+/// d0(1 + [`CONFIRM_MARGIN`]) (or stability at the ceiling). If the SDM disagrees, the
+/// result is [`wob_limit_sdm`].
 pub fn wob_limit_with(
     model: &DrillingModel,
     rotary_speed: f64,
@@ -585,21 +587,21 @@ pub fn wob_limit_with(
     let (za, zt) = ch.unstable_counts_at_zero(&grid);
     let zero_wob = wob_just_above_wearflat(model, rotary_speed);
     let mut method = LimitMethod::Characteristic;
-    let zero_verdict = if options.confirm {
-        Some(model.point(rotary_speed, zero_wob)?)
-    } else {
-        None
-    };
-    let stable_at_zero = match (&zero_verdict, za, zt) {
-        (Some(v), _, _) => v.stable,
-        (None, Some(a), Some(t)) => a + t == 0,
-        // the count is not clean (a root on the axis): ask the SDM after all
-        _ => model.point(rotary_speed, zero_wob)?.stable,
+    // stability as d0 → 0⁺: the argument-principle counts of A and B are exact; the SDM
+    // decides only when a count is not clean (a root on the axis)
+    let stable_at_zero = match (za, zt) {
+        (Some(a), Some(t)) => a + t == 0,
+        _ => model.sdm_spectrum(rotary_speed, zero_wob)?.stable(),
     };
     if options.confirm {
         method = LimitMethod::Confirmed;
     }
     if !stable_at_zero {
+        let zero_verdict = if options.confirm {
+            Some(model.point(rotary_speed, zero_wob)?)
+        } else {
+            None
+        };
         // The unstable root belongs to the axial factor A (bit bounce) or the torsional
         // factor B (stick-slip). The energy share is no guide here: through k_T a bit-bounce
         // mode drives a torsional motion that carries most of its energy.
@@ -641,7 +643,7 @@ pub fn wob_limit_with(
         .next()
         .filter(|c| ch.wob(c.parameter) <= ceiling);
     let Some(c) = first else {
-        if options.confirm && !model.point(rotary_speed, ceiling)?.stable {
+        if options.confirm && !model.sdm_spectrum(rotary_speed, ceiling)?.stable() {
             return wob_limit_sdm(model, rotary_speed, ceiling);
         }
         return Ok(WobLimit {
@@ -654,9 +656,11 @@ pub fn wob_limit_with(
     };
     let wob = ch.wob(c.parameter);
     if options.confirm {
-        let below = model.point(rotary_speed, ch.wob(c.parameter * (1.0 - CONFIRM_MARGIN)))?;
-        let above = model.point(rotary_speed, ch.wob(c.parameter * (1.0 + CONFIRM_MARGIN)))?;
-        if !below.stable || above.stable {
+        let below =
+            model.sdm_spectrum(rotary_speed, ch.wob(c.parameter * (1.0 - CONFIRM_MARGIN)))?;
+        let above =
+            model.sdm_spectrum(rotary_speed, ch.wob(c.parameter * (1.0 + CONFIRM_MARGIN)))?;
+        if !below.stable() || above.stable() {
             return wob_limit_sdm(model, rotary_speed, ceiling);
         }
     }
@@ -806,7 +810,9 @@ pub fn threshold_speed_in(
 ) -> Result<Option<Threshold>, ModelError> {
     faer::set_global_parallelism(faer::Par::Seq);
     let sdm_unstable = |w: f64| -> Result<bool, ModelError> {
-        Ok(!model.point(w, wob_just_above_wearflat(model, w))?.stable)
+        Ok(!model
+            .sdm_spectrum(w, wob_just_above_wearflat(model, w))?
+            .stable())
     };
     let (bit_bounce, stick_slip) = if DepthOfCutCharacteristic::coupled_damping(model) {
         (None, None)
