@@ -1,5 +1,8 @@
-//! From a parameter set to stability verdicts: the drilling model at an operating point.
+//! From a parameter set to stability verdicts: the drilling model at an operating point
+//! ([`DrillingModel`]), stability charts ([`chart`]), W0_max and the threshold speed,
+//! comparisons and studies ([`wob_limit`]).
 
+pub mod chart;
 pub mod wob_limit;
 
 use crate::bit::BitRock;
@@ -11,8 +14,6 @@ use crate::steady::{steady_state, OperatingPointError, SteadyState};
 use crate::structure::Structure;
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
-
-pub mod chart;
 
 /// Everything that can go wrong between a valid parameter set and a verdict.
 #[derive(Debug, thiserror::Error)]
