@@ -76,7 +76,7 @@ pub struct PointArgs {
 }
 
 impl PointArgs {
-    /// (Ω [rad/s], W0 [N]).
+    /// (Ω [rad/s], W0 \[N\]).
     pub fn parse(&self) -> anyhow::Result<(f64, f64)> {
         let speed = quantity("--speed", &self.speed, Dimension::AngularVelocity)?;
         let wob = quantity("--wob", &self.wob, Dimension::Force)?;

@@ -6,17 +6,17 @@ use crate::params::{Friction, FrictionActsOn, Params};
 /// The bit–rock law of one bit in one rock, SI.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BitRock {
-    /// a [m]
+    /// a \[m\]
     pub radius: f64,
     /// N
     pub blades: u32,
-    /// ε [Pa]
+    /// ε \[Pa\]
     pub intrinsic_specific_energy: f64,
     /// ζ [-]
     pub cutting_force_ratio: f64,
-    /// σ [Pa]
+    /// σ \[Pa\]
     pub contact_strength: f64,
-    /// ℓ [m], total over the blades
+    /// ℓ \[m\], total over the blades
     pub wearflat_length: f64,
     /// γ [-]
     pub bit_constant: f64,
@@ -38,7 +38,7 @@ impl BitRock {
         }
     }
 
-    /// W_f = a σ ℓ [N], the wearflat force while in contact: the WOB below which the bit
+    /// W_f = a σ ℓ \[N\], the wearflat force while in contact: the WOB below which the bit
     /// does not cut.
     pub fn wearflat_force(&self) -> f64 {
         self.radius * self.contact_strength * self.wearflat_length
@@ -106,7 +106,7 @@ impl BitRock {
 pub struct LinearBitCoefficients {
     /// [N/m]
     pub k_w: f64,
-    /// [N] (torque per metre of s̃)
+    /// \[N\] (torque per metre of s̃)
     pub k_t: f64,
     /// [N·m·s/rad], negative under velocity weakening
     pub c_mu: f64,

@@ -21,15 +21,15 @@ use std::f64::consts::{FRAC_PI_2, PI};
 /// One uniform section, SI.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SectionProps {
-    /// Length ℓ [m].
+    /// Length ℓ \[m\].
     pub length: f64,
-    /// Cross-section area A [m²].
+    /// Cross-section area A \[m²\].
     pub area: f64,
-    /// Polar second moment of area J [m⁴].
+    /// Polar second moment of area J \[m⁴\].
     pub polar_moment: f64,
-    /// Young's modulus E [Pa].
+    /// Young's modulus E \[Pa\].
     pub youngs_modulus: f64,
-    /// Shear modulus G [Pa].
+    /// Shear modulus G \[Pa\].
     pub shear_modulus: f64,
     /// Density ρ [kg/m³].
     pub density: f64,
@@ -488,12 +488,12 @@ impl ModeSet {
         }
     }
 
-    /// `L = Σ ℓ_i` [m].
+    /// `L = Σ ℓ_i` \[m\].
     pub fn total_length(&self) -> f64 {
         self.props.iter().map(|s| s.length).sum()
     }
 
-    /// `m = Σ ρ_i A_i ℓ_i` [kg] (the axial mass, whatever the family); the rigid-mode modal mass.
+    /// `m = Σ ρ_i A_i ℓ_i` \[kg\] (the axial mass, whatever the family); the rigid-mode modal mass.
     pub fn total_mass(&self) -> f64 {
         self.props
             .iter()

@@ -55,15 +55,15 @@ pub struct DrillString {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Section {
     pub name: String,
-    /// [m]
+    /// \[m\]
     pub length: f64,
-    /// [m]
+    /// \[m\]
     pub outer_diameter: f64,
-    /// [m]; 0 = solid section.
+    /// \[m\]; 0 = solid section.
     pub inner_diameter: f64,
-    /// E [Pa]
+    /// E \[Pa\]
     pub youngs_modulus: f64,
-    /// G [Pa]
+    /// G \[Pa\]
     pub shear_modulus: f64,
     /// ρ [kg/m³]
     pub density: f64,
@@ -72,7 +72,7 @@ pub struct Section {
 /// The bit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Bit {
-    /// a [m]
+    /// a \[m\]
     pub radius: f64,
     /// N
     pub blades: u32,
@@ -81,13 +81,13 @@ pub struct Bit {
 /// Rock and bit–rock interaction constants (MODEL.md §4.1).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rock {
-    /// ε [Pa]
+    /// ε \[Pa\]
     pub intrinsic_specific_energy: f64,
     /// ζ [-]
     pub cutting_force_ratio: f64,
-    /// σ [Pa]
+    /// σ \[Pa\]
     pub contact_strength: f64,
-    /// ℓ [m], the total over all blades.
+    /// ℓ \[m\], the total over all blades.
     pub wearflat_length: f64,
     /// γ [-]
     pub bit_constant: f64,
@@ -273,17 +273,17 @@ display_as_str!(FrictionLaw, FrictionActsOn, TopBoundary, SdmOrder);
 // ------------------------------------------------------------------------------------------
 
 impl Section {
-    /// Cross-section area A = π/4 (OD² − ID²) [m²].
+    /// Cross-section area A = π/4 (OD² − ID²) \[m²\].
     pub fn area(&self) -> f64 {
         std::f64::consts::FRAC_PI_4 * (self.outer_diameter.powi(2) - self.inner_diameter.powi(2))
     }
 
-    /// Polar second moment of area J = π/32 (OD⁴ − ID⁴) [m⁴].
+    /// Polar second moment of area J = π/32 (OD⁴ − ID⁴) \[m⁴\].
     pub fn polar_moment(&self) -> f64 {
         std::f64::consts::PI / 32.0 * (self.outer_diameter.powi(4) - self.inner_diameter.powi(4))
     }
 
-    /// Mass ρ A L [kg].
+    /// Mass ρ A L \[kg\].
     pub fn mass(&self) -> f64 {
         self.density * self.area() * self.length
     }
@@ -295,19 +295,19 @@ impl Section {
 }
 
 impl DrillString {
-    /// Total length L [m].
+    /// Total length L \[m\].
     pub fn total_length(&self) -> f64 {
         self.sections.iter().map(|s| s.length).sum()
     }
 
-    /// Total mass m [kg].
+    /// Total mass m \[kg\].
     pub fn total_mass(&self) -> f64 {
         self.sections.iter().map(Section::mass).sum()
     }
 }
 
 impl Bit {
-    /// 2a [m]
+    /// 2a \[m\]
     pub fn diameter(&self) -> f64 {
         2.0 * self.radius
     }

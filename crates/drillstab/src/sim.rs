@@ -110,19 +110,19 @@ pub struct Perturbation {
 /// Options of a simulation run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimOptions {
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub duration: f64,
     pub perturbation: Perturbation,
     /// Steps per shortest period (≥ 8; default 40).
     pub points_per_period: f64,
-    /// An upper bound on the step [s] (None: automatic only).
+    /// An upper bound on the step \[s\] (None: automatic only).
     pub max_step: Option<f64>,
     /// Number of output rows wanted (the samples are every ⌈steps/rows⌉ steps; 0 = every
     /// step).
     pub output_rows: usize,
     /// Fraction of the run, at its end, over which the summary is taken (0 < f ≤ 1).
     pub analysis_fraction: f64,
-    /// δ_d [m]: regularisation length of the wearflat contact in the depth of cut.
+    /// δ_d \[m\]: regularisation length of the wearflat contact in the depth of cut.
     pub contact_smoothing: f64,
     /// Rock-surface memory (see the module documentation).
     pub rock_memory: bool,
@@ -149,7 +149,7 @@ impl Default for SimOptions {
 /// One output row.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
-    /// t [s]
+    /// t \[s\]
     pub time: f64,
     /// Φ̇_b [rad/s]
     pub bit_speed: f64,
@@ -157,19 +157,19 @@ pub struct Sample {
     pub bit_axial_velocity: f64,
     /// d [m per revolution] (negative: off bottom)
     pub depth_of_cut: f64,
-    /// W [N]
+    /// W \[N\]
     pub wob_bit: f64,
     /// T [N·m]
     pub torque_on_bit: f64,
-    /// τ [s]
+    /// τ \[s\]
     pub delay: f64,
-    /// ũ = U_b − V0 t − const [m]
+    /// ũ = U_b − V0 t − const \[m\]
     pub bit_axial_deviation: f64,
-    /// φ̃ = Φ_b − Ωt − const [rad]
+    /// φ̃ = Φ_b − Ωt − const \[rad\]
     pub bit_angle_deviation: f64,
     /// Torque applied at the top [N·m] (NaN when not known: see [`TopLoads`])
     pub top_torque: f64,
-    /// Hook load H [N] (NaN when not defined: see [`TopLoads`])
+    /// Hook load H \[N\] (NaN when not defined: see [`TopLoads`])
     pub hook_load: f64,
     pub stuck: bool,
     pub off_bottom: bool,
@@ -204,7 +204,7 @@ impl Regime {
 /// Summary over the analysis window (the last `analysis_fraction` of the run).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Summary {
-    /// Start of the analysis window [s].
+    /// Start of the analysis window \[s\].
     pub window_start: f64,
     /// Mean rate of penetration [m/s] over the window.
     pub mean_rop: f64,
@@ -232,7 +232,7 @@ pub struct SimResult {
     /// W̄, T̄ of the simulation's bit law at the steady state.
     pub wob_bar: f64,
     pub torque_bar: f64,
-    /// Step h [s] and number of steps.
+    /// Step h \[s\] and number of steps.
     pub step: f64,
     pub steps: usize,
     pub samples: Vec<Sample>,
@@ -242,7 +242,7 @@ pub struct SimResult {
     pub max_velocity_deviation: f64,
 }
 
-/// Simulates the drilling model at rotary speed Ω [rad/s] and nominal WOB W0 [N], with the
+/// Simulates the drilling model at rotary speed Ω [rad/s] and nominal WOB W0 \[N\], with the
 /// top torque and hook load of [`TopLoads::from_model`].
 pub fn simulate(
     model: &DrillingModel,
@@ -267,7 +267,7 @@ pub fn simulate(
 pub enum HookLoad {
     /// Not defined (lumped model, hand-built structures).
     None,
-    /// Held constant [N] (hook model: H = W_s − W0).
+    /// Held constant \[N\] (hook model: H = W_s − W0).
     Constant(f64),
     /// H = base − W̄ + Σ coeff_i y_i (constant-velocity top).
     Modal { base: f64, coeff: Vec<f64> },

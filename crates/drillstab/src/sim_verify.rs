@@ -24,7 +24,7 @@ pub struct VerifyOptions {
     pub relative_kick: f64,
     /// Minimum number of periods of the critical mode simulated.
     pub periods: f64,
-    /// Shortest and longest simulated time [s].
+    /// Shortest and longest simulated time \[s\].
     pub min_duration: f64,
     pub max_duration: f64,
     /// Fraction of the run, at its end, over which the envelope is fitted.
@@ -49,11 +49,11 @@ impl Default for VerifyOptions {
 /// The comparison at one operating point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Verification {
-    /// Ω [rad/s], W0 [N]
+    /// Ω [rad/s], W0 \[N\]
     pub rotary_speed: f64,
     pub wob: f64,
     pub linear: PointVerdict,
-    /// Simulated time [s] and the fit window start [s].
+    /// Simulated time \[s\] and the fit window start \[s\].
     pub duration: f64,
     pub fit_from: f64,
     /// Measured growth rate [1/s] and angular frequency [rad/s] (None: fewer than four
@@ -170,9 +170,9 @@ pub fn verify_point(
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BoundaryVerification {
     pub rotary_speed: f64,
-    /// W0_max [N] (`wob_limit`)
+    /// W0_max \[N\] (`wob_limit`)
     pub wob_max: f64,
-    /// W_f = aσℓ [N]
+    /// W_f = aσℓ \[N\]
     pub wearflat: f64,
     /// At W_f + 0.9 (W0_max − W_f): should be stable.
     pub below: Verification,

@@ -24,17 +24,17 @@ pub enum OperatingPointError {
 pub struct SteadyState {
     /// Ω [rad/s]
     pub rotary_speed: f64,
-    /// W0 [N], weight minus hook load
+    /// W0 \[N\], weight minus hook load
     pub wob: f64,
     /// V0 [m/s], the rate of penetration
     pub v0: f64,
     /// d0 = 2πV0/Ω [m per revolution]
     pub depth_of_cut: f64,
-    /// τ0 = 2π/(NΩ) [s]
+    /// τ0 = 2π/(NΩ) \[s\]
     pub tau0: f64,
     /// T̄ [N·m], torque on bit
     pub torque: f64,
-    /// W̄ = W0 − C^a_00 V0 [N], the actual force on the bit
+    /// W̄ = W0 − C^a_00 V0 \[N\], the actual force on the bit
     pub wob_bit: f64,
     /// r = V0/Ω [m/rad], the feed per radian (the state-dependent-delay coefficient)
     pub feed_per_radian: f64,

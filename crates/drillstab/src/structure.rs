@@ -40,7 +40,7 @@ pub struct Structure {
     pub torsional_drag_load: Vec<f64>,
     /// C^a_00, the drag on the rigid-body motion [N·s/m] (hook model; 0 otherwise)
     pub rigid_body_drag: f64,
-    /// Total string mass m [kg]
+    /// Total string mass m \[kg\]
     pub total_mass: f64,
     /// Highest natural frequency retained [rad/s] (sets the SDM step)
     pub omega_max: f64,

@@ -62,7 +62,7 @@ pub struct ChartNode {
     pub j: u32,
     /// [rad/s]
     pub speed: f64,
-    /// [N]
+    /// \[N\]
     pub wob: f64,
     pub value: NodeValue,
 }
@@ -72,7 +72,7 @@ pub struct ChartNode {
 pub struct ChartSpec {
     /// [rad/s], min < max
     pub speed: (f64, f64),
-    /// [N], min < max
+    /// \[N\], min < max
     pub wob: (f64, f64),
     /// Cells per axis of the coarse grid (≥ 2).
     pub coarse_cells: u32,
@@ -112,7 +112,7 @@ pub struct Chart {
     pub spec: ChartSpec,
     /// Every evaluated node, in (i, j) order.
     pub nodes: Vec<ChartNode>,
-    /// Polylines of the stability boundary in (speed [rad/s], wob [N]).
+    /// Polylines of the stability boundary in (speed [rad/s], wob \[N\]).
     pub boundary: Vec<Vec<(f64, f64)>>,
     pub leaves: Vec<LeafCell>,
     /// Nodes evaluated in this run (not taken from `known`).

@@ -87,7 +87,7 @@ impl DrillingModel {
         })
     }
 
-    /// Steady state at rotary speed Ω [rad/s] and nominal WOB W0 [N] (MODEL.md §5).
+    /// Steady state at rotary speed Ω [rad/s] and nominal WOB W0 \[N\] (MODEL.md §5).
     pub fn steady(&self, rotary_speed: f64, wob: f64) -> Result<SteadyState, ModelError> {
         Ok(steady_state(
             &self.bit,

@@ -49,7 +49,7 @@ pub const CONFIRM_MARGIN: f64 = 0.005;
 pub enum WobMax {
     /// Stable for W_f < W0 < `wob`, unstable just above.
     Limit {
-        /// W0_max [N]
+        /// W0_max \[N\]
         wob: f64,
         /// steady depth of cut at W0_max [m per revolution]
         depth_of_cut: f64,
@@ -58,7 +58,7 @@ pub enum WobMax {
     UnstableAtEveryWob,
     /// Stable for every W0 in (W_f, `ceiling`]: no limit found up to the search ceiling.
     NoLimitBelow {
-        /// the search ceiling [N]
+        /// the search ceiling \[N\]
         ceiling: f64,
     },
 }
@@ -103,7 +103,7 @@ pub struct WobLimit {
 }
 
 impl WobLimit {
-    /// W0_max [N] when a limit was found.
+    /// W0_max \[N\] when a limit was found.
     pub fn wob(&self) -> Option<f64> {
         match self.wob_max {
             WobMax::Limit { wob, .. } => Some(wob),
@@ -117,7 +117,7 @@ impl WobLimit {
 pub struct WobLimitOptions {
     /// Check with the SDM (MODEL.md §7) and fall back to SDM bisection on disagreement.
     pub confirm: bool,
-    /// Largest W0 searched [N]; None: the string weight W_s = m g (the hook load cannot
+    /// Largest W0 searched \[N\]; None: the string weight W_s = m g (the hook load cannot
     /// be negative), at least 2 W_f + 100 kN.
     pub wob_ceiling: Option<f64>,
 }
@@ -222,17 +222,17 @@ impl Block {
 pub struct DepthOfCutCharacteristic {
     /// Ω [rad/s]
     pub rotary_speed: f64,
-    /// τ0 = 2π/(NΩ) [s]
+    /// τ0 = 2π/(NΩ) \[s\]
     pub tau0: f64,
     /// k_w [N/m]
     pub k_w: f64,
-    /// k_T [N]
+    /// k_T \[N\]
     pub k_t: f64,
     /// c_μ at d0 = 0 [N·m·s/rad]
     pub c_mu0: f64,
     /// dc_μ/dd0 [N·s/rad] (non-zero only with friction on the total WOB)
     pub c_mu1: f64,
-    /// W_f [N]
+    /// W_f \[N\]
     pub wearflat_force: f64,
     /// dW0/dd0 = aζε + C00 Ω/(2π) [N/m]
     pub wob_per_depth: f64,

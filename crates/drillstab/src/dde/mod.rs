@@ -16,7 +16,7 @@
 //! Newton's method.
 
 mod expm;
-mod large;
+pub mod large;
 pub mod roots;
 pub mod sdm;
 

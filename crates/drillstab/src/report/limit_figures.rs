@@ -41,7 +41,7 @@ pub fn legend(curve: &Curve) -> String {
     }
 }
 
-/// W0_max [kN] vs rotary speed [rpm]: one line per curve (gaps where there is no limit),
+/// W0_max \[kN\] vs rotary speed \[rpm\]: one line per curve (gaps where there is no limit),
 /// the wearflat load W_f as a grey reference line (of the first curve), and each curve's
 /// threshold speed as a cross on W_f plus a thin vertical line in the curve's colour.
 pub fn wob_limit_figure(curves: &[Curve], title: &str) -> Figure {
@@ -329,7 +329,7 @@ pub fn convergence_csv(check: &ConvergenceCheck) -> String {
 }
 
 /// The report's convergence table as CSV: n_a, n_t, steps_factor, W0_max at each speed
-/// [kN] (empty when none), threshold_rad_s.
+/// \[kN\] (empty when none), threshold_rad_s.
 pub fn convergence_table_csv(speeds: &[f64], rows: &[TableRow]) -> String {
     let mut out = String::from("n_a,n_t,steps_factor");
     for w in speeds {

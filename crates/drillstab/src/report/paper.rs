@@ -45,7 +45,7 @@ pub struct PaperOptions {
     pub curve_points: usize,
     /// Chart refinement levels over 16 coarse cells.
     pub chart_levels: u32,
-    /// Simulated time of each time-domain run [s].
+    /// Simulated time of each time-domain run \[s\].
     pub sim_duration: f64,
 }
 

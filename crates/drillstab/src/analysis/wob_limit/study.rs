@@ -6,7 +6,7 @@
 //! # Same steady state for a different top boundary condition
 //!
 //! MODEL.md §9 compares the constant-top-velocity model with the hook-load model at the same
-//! steady state (Ω, V0, d0, W̄). The constant-velocity [`Structure`](crate::structure::Structure)
+//! steady state (Ω, V0, d0, W̄). The constant-velocity [`Structure`]
 //! has no rigid-body coordinate and hence no rigid-body drag, so its own nominal WOB is the
 //! bit WOB W̄. [`limit_curve`] therefore re-expresses every W0_max of a non-hook top in
 //! the hook model's nominal W0 at the same depth of cut,
@@ -32,7 +32,7 @@ pub struct Curve {
     pub limits: Vec<WobLimit>,
     /// Ω_th (None: stable as W0 → W_f⁺ at every speed searched).
     pub threshold: Option<Threshold>,
-    /// W_f = aσℓ [N]
+    /// W_f = aσℓ \[N\]
     pub wearflat_force: f64,
     /// Some(c_r) when the WOB was re-expressed at the hook model's steady state (non-hook
     /// top), with the rigid-body drag used [N·s/m].
@@ -40,7 +40,7 @@ pub struct Curve {
 }
 
 impl Curve {
-    /// The largest W0_max and its speed, (Ω [rad/s], W0 [N]).
+    /// The largest W0_max and its speed, (Ω [rad/s], W0 \[N\]).
     pub fn peak(&self) -> Option<(f64, f64)> {
         self.limits
             .iter()
