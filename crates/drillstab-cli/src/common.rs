@@ -48,8 +48,8 @@ impl ParamsArg {
         match &self.params {
             None => Ok(Params::default()),
             Some(path) => {
-                let (p, warnings) = Params::from_path(path)
-                    .map_err(|e| input_error(format!("--params {}: {e}", path.display())))?;
+                let (p, warnings) =
+                    Params::from_path(path).map_err(|e| input_error(format!("--params: {e}")))?;
                 for w in warnings {
                     eprintln!("warning: {}: {w}", path.display());
                 }

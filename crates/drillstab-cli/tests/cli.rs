@@ -212,7 +212,7 @@ fn operating_point_errors() {
     assert_eq!(code, 2);
     assert!(out.is_empty(), "printed numbers: {out}");
     assert!(
-        err.contains("does not cut") && err.contains("2.268"),
+        err.contains("does not cut") && err.contains("22.680 kN"),
         "{err}"
     );
     assert_input_error(

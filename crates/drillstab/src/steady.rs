@@ -6,9 +6,11 @@ use crate::bit::BitRock;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum OperatingPointError {
     #[error(
-        "wob = {wob:.6e} N is at or below the wearflat load a·σ·ℓ = {wearflat_force:.6e} N: \
-         the bit does not cut (no penetration, no regenerative dynamics); choose a WOB above \
-         {wearflat_force:.6e} N"
+        "wob = {:.3} kN is at or below the wearflat load a·σ·ℓ = {:.3} kN: the bit does not \
+         cut (no penetration, no regenerative dynamics); choose a WOB above {:.3} kN",
+        .wob / 1e3,
+        .wearflat_force / 1e3,
+        .wearflat_force / 1e3
     )]
     NoCutting { wob: f64, wearflat_force: f64 },
     #[error("{name} = {value}: {accepted}")]
