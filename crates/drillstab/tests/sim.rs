@@ -1,24 +1,15 @@
 //! Nonlinear simulation (issue #5) against the linear analysis: VALIDATION.md V6 and the
 //! default continuous model; steady-state exactness; limit cycles; classification.
 
+mod common;
+
+use common::v6_case;
 use drillstab::analysis::DrillingModel;
-use drillstab::bit::BitRock;
 use drillstab::linear::Variants;
-use drillstab::params::{FrictionLaw, Params, TopBoundary};
+use drillstab::params::Params;
 use drillstab::sim::{
     envelope_growth, simulate, simulate_structure, Perturbation, Regime, SimOptions, SimResult,
 };
-use drillstab::steady::steady_state;
-use drillstab::structure::Structure;
-
-/// A hand-built structure: axial coordinates first, then torsional.
-fn structure(
-    axial: &[(f64, f64, f64)],
-    torsional: &[(f64, f64, f64)],
-    top: TopBoundary,
-) -> Structure {
-    Structure::from_lumped(axial, torsional, top)
-}
 
 fn every_step(duration: f64, kick: f64) -> SimOptions {
     SimOptions {
@@ -39,21 +30,6 @@ fn measured(r: &SimResult, t_from: f64, t_to: f64) -> (f64, f64) {
     let t: Vec<f64> = r.samples.iter().map(|s| s.time).collect();
     let x: Vec<f64> = r.samples.iter().map(|s| s.bit_speed - omega).collect();
     envelope_growth(&t, &x, t_from, t_to).expect("enough peaks")
-}
-
-fn v6_case() -> (Structure, BitRock, drillstab::steady::SteadyState) {
-    let mut params = Params::d0();
-    params.friction.law = FrictionLaw::Constant;
-    params.friction.static_coefficient = 0.6;
-    params.friction.kinetic_coefficient = 0.6;
-    let bit = BitRock::from_params(&params);
-    let s = structure(
-        &[(56_680.0, 0.0, 0.0)],
-        &[(100.0, 938.0, 20.0)],
-        TopBoundary::Hook,
-    );
-    let steady = steady_state(&bit, 0.0, 20.0, 100e3).unwrap();
-    (s, bit, steady)
 }
 
 #[test]

@@ -1,25 +1,18 @@
 //! VALIDATION.md V4 and V6: the drilling model's linearization on cases with known answers.
 
+mod common;
+
 use drillstab::bit::BitRock;
 use drillstab::dde::{analyse, Method, Order, TRIVIAL_TOLERANCE};
 use drillstab::linear::{linearize, Variants};
-use drillstab::params::{FrictionLaw, Params, TopBoundary};
+use drillstab::params::{Params, TopBoundary};
 use drillstab::steady::steady_state;
 use drillstab::structure::Structure;
 use faer::c64;
 
-/// A hand-built structure: axial coordinates first, then torsional.
-fn structure(
-    axial: &[(f64, f64, f64)],
-    torsional: &[(f64, f64, f64)],
-    top: TopBoundary,
-) -> Structure {
-    Structure::from_lumped(axial, torsional, top)
-}
-
 /// m ü + k_w[u − u(t−τ0)] = 0 at rotary speed Ω (the bit only cuts: W0 just above W_f).
 fn rigid_body_growth(bit: &BitRock, m: f64, speed: f64, k: usize) -> f64 {
-    let s = structure(&[(m, 0.0, 0.0)], &[], TopBoundary::Hook);
+    let s = Structure::from_lumped(&[(m, 0.0, 0.0)], &[], TopBoundary::Hook);
     let steady = steady_state(bit, 0.0, speed, bit.wearflat_force() * 1.001).unwrap();
     let lin = linearize(&s, bit, &steady, Variants::default()).unwrap();
     analyse(
@@ -56,20 +49,9 @@ fn v4_rigid_body_threshold_speed() {
     }
 }
 
-/// V6 lumped model: rigid axial mass m = 56 680 kg, torsional pendulum I = 100 kg·m²,
-/// K_t = 938 N·m/rad, C_t = 20 N·m·s/rad, C_a = 0, μ = 0.6, Ω = 20 rad/s, W0 = 100 kN, D0 bit.
+/// The V6 lumped model's rightmost root (see `common::v6_case`).
 fn v6_root(variants: Variants) -> c64 {
-    let mut params = Params::d0();
-    params.friction.law = FrictionLaw::Constant;
-    params.friction.static_coefficient = 0.6;
-    params.friction.kinetic_coefficient = 0.6;
-    let bit = BitRock::from_params(&params);
-    let s = structure(
-        &[(56_680.0, 0.0, 0.0)],
-        &[(100.0, 938.0, 20.0)],
-        TopBoundary::Hook,
-    );
-    let steady = steady_state(&bit, 0.0, 20.0, 100e3).unwrap();
+    let (s, bit, steady) = common::v6_case();
     let lin = linearize(&s, &bit, &steady, variants).unwrap();
     let v = analyse(
         &lin.dde,
