@@ -173,11 +173,10 @@ impl DrillingModel {
     }
 }
 
-/// Energy split of the mode at root λ: the null vector v of Δ(λ) by two steps of inverse
-/// iteration, then E_i = m_i|q̇_i|² + k_i|q_i|² summed over axial and torsional coordinates.
-pub fn axial_energy_share(structure: &Structure, lin: &Linearization, lambda: c64) -> f64 {
+/// The mode at root λ: the null vector of Δ(λ) by three steps of inverse iteration,
+/// normalized; None if the iteration breaks down.
+pub fn mode_shape(lin: &Linearization, lambda: c64) -> Option<Mat<c64>> {
     let n = lin.dde.dim();
-    let nq = lin.n_q;
     let mut delta = lin.dde.characteristic_matrix(lambda);
     // a relative shift keeps the factorization finite when λ is a root to round-off
     let scale = (0..n).map(|i| delta[(i, i)].norm()).fold(1.0, f64::max);
@@ -190,12 +189,22 @@ pub fn axial_energy_share(structure: &Structure, lin: &Linearization, lambda: c6
         v = lu.solve(&v);
         let norm = (0..n).map(|i| v[(i, 0)].norm_sqr()).sum::<f64>().sqrt();
         if !(norm.is_finite() && norm > 0.0) {
-            return f64::NAN;
+            return None;
         }
         for i in 0..n {
             v[(i, 0)] /= c64::new(norm, 0.0);
         }
     }
+    Some(v)
+}
+
+/// Energy split of the mode at root λ: E_i = m_i|q̇_i|² + k_i|q_i|² summed over the axial
+/// and the torsional coordinates; the axial share in [0, 1] (NaN if the mode is not found).
+pub fn axial_energy_share(structure: &Structure, lin: &Linearization, lambda: c64) -> f64 {
+    let Some(v) = mode_shape(lin, lambda) else {
+        return f64::NAN;
+    };
+    let nq = lin.n_q;
     let (mut axial, mut torsional) = (0.0, 0.0);
     for i in 0..nq {
         let e = structure.mass[i] * v[(nq + i, 0)].norm_sqr()
