@@ -21,7 +21,8 @@ pub struct Args {
     /// Nominal WOB W0, e.g. "100 kN" (one per --speed).
     #[arg(long)]
     wob: Vec<String>,
-    /// Verify at W_f + 0.9 (W0_max − W_f) and W_f + 1.1 (W0_max − W_f), W0_max at --speed.
+    /// Verify on both sides of the boundary of a chart: at W_f + 0.9 (W0_max − W_f) and
+    /// W_f + 1.1 (W0_max − W_f), W0_max at each --speed.
     #[arg(long, alias = "boundary")]
     across_boundary: bool,
     /// Longest simulated time per point, e.g. "300 s".
@@ -154,9 +155,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .map(|w| quantity("--wob", w, Dimension::Force))
         .collect::<anyhow::Result<Vec<f64>>>()?;
     if args.across_boundary {
-        if speeds.len() != 1 || !wobs.is_empty() {
+        if speeds.is_empty() || !wobs.is_empty() {
             return Err(input_error(
-                "--across-boundary takes exactly one --speed and no --wob",
+                "--across-boundary takes one or more --speed and no --wob",
             ));
         }
     } else if speeds.is_empty() || speeds.len() != wobs.len() {
@@ -181,31 +182,37 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
 
     let mut rows: Vec<(Option<&str>, Verification)> = Vec::new();
-    let mut boundary_json = serde_json::Value::Null;
+    let mut boundaries: Vec<serde_json::Value> = Vec::new();
+    let mut boundaries_agree = true;
     if args.across_boundary {
-        let b = match verify_across_boundary(&model, speeds[0], &options) {
-            Ok(b) => b,
-            Err(BoundaryError::Sim(e)) => return Err(sim_error(e)),
-            Err(BoundaryError::Model(e)) => return Err(model_error(e)),
-            Err(e @ BoundaryError::NoBoundary { .. }) => return Err(input_error(e.to_string())),
-        };
-        boundary_json = serde_json::json!({
-            "rotary_speed_rad_s": b.rotary_speed,
-            "wob_max_N": b.wob_max,
-            "wearflat_N": b.wearflat,
-            "agree": b.agree(),
-        });
-        if !args.json {
-            println!(
-                "W0_max = {:.2} kN at Ω = {:.3} rad/s ({:.1} rpm); W_f = {:.2} kN",
-                b.wob_max / 1e3,
-                b.rotary_speed,
-                b.rotary_speed * RPM_PER_RAD_S,
-                b.wearflat / 1e3
-            );
+        for &speed in &speeds {
+            let b = match verify_across_boundary(&model, speed, &options) {
+                Ok(b) => b,
+                Err(BoundaryError::Sim(e)) => return Err(sim_error(e)),
+                Err(BoundaryError::Model(e)) => return Err(model_error(e)),
+                Err(e @ BoundaryError::NoBoundary { .. }) => {
+                    return Err(input_error(e.to_string()))
+                }
+            };
+            boundaries_agree &= b.agree();
+            boundaries.push(serde_json::json!({
+                "rotary_speed_rad_s": b.rotary_speed,
+                "wob_max_N": b.wob_max,
+                "wearflat_N": b.wearflat,
+                "agree": b.agree(),
+            }));
+            if !args.json {
+                println!(
+                    "W0_max = {:.2} kN at Ω = {:.3} rad/s ({:.1} rpm); W_f = {:.2} kN",
+                    b.wob_max / 1e3,
+                    b.rotary_speed,
+                    b.rotary_speed * RPM_PER_RAD_S,
+                    b.wearflat / 1e3
+                );
+            }
+            rows.push((Some("0.9 (W0_max - W_f) + W_f"), b.below));
+            rows.push((Some("1.1 (W0_max - W_f) + W_f"), b.above));
         }
-        rows.push((Some("0.9 (W0_max - W_f) + W_f"), b.below));
-        rows.push((Some("1.1 (W0_max - W_f) + W_f"), b.above));
     } else {
         for (&s, &w) in speeds.iter().zip(&wobs) {
             rows.push((
@@ -214,13 +221,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             ));
         }
     }
-    let all_agree = rows.iter().all(|r| r.1.agree)
-        && (boundary_json.is_null() || boundary_json["agree"] == serde_json::Value::Bool(true));
+    let all_agree = rows.iter().all(|r| r.1.agree) && boundaries_agree;
     let all_match = rows.iter().all(|r| r.1.growth_matches);
     if args.json {
         let out = serde_json::json!({
             "top": params.model.top.as_str(),
-            "boundary": boundary_json,
+            "boundaries": boundaries,
             "points": rows.iter().map(|(r, v)| json_of(v, *r)).collect::<Vec<_>>(),
             "growth_tolerance": args.tolerance,
             "all_agree": all_agree,

@@ -83,6 +83,33 @@ fn verify_agrees_at_a_point_on_the_default_set() {
 }
 
 #[test]
+fn verify_across_the_chart_boundary_at_several_speeds() {
+    let out = cmd()
+        .args([
+            "verify",
+            "--across-boundary",
+            "--speed",
+            "15 rad/s",
+            "--speed",
+            "30 rad/s",
+            "--json",
+        ])
+        .assert()
+        .success();
+    let v: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    assert_eq!(v["boundaries"].as_array().unwrap().len(), 2, "{v}");
+    assert_eq!(v["all_agree"], true, "{v}");
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), 4);
+    // one stable and one unstable point on each side of every W0_max
+    let stable: Vec<bool> = points
+        .iter()
+        .map(|p| p["simulated"]["stable"].as_bool().unwrap())
+        .collect();
+    assert_eq!(stable, vec![true, false, true, false], "{v}");
+}
+
+#[test]
 fn verify_bad_input_is_exit_code_2() {
     for args in [
         vec!["--speed", "20 rad/s"],
