@@ -3,7 +3,9 @@
 use crate::common::{progress, quantity, quantity_range, ParamsArg, RPM_PER_RAD_S};
 use crate::input_error;
 use anyhow::Context;
-use drillstab::analysis::chart::{trace_chart, Chart, ChartNode, ChartSpec, NodeClass, NodeValue};
+use drillstab::analysis::chart::{
+    trace_chart, Chart, ChartNode, ChartSpec, NodeValue, POINTS_HEADER,
+};
 use drillstab::analysis::DrillingModel;
 use drillstab::report::figures::chart_figure;
 use drillstab::units::Dimension;
@@ -41,40 +43,6 @@ pub struct Args {
     mark_wob: Option<String>,
 }
 
-const HEADER: &str =
-    "speed_rpm,speed_rad_s,wob_kN,growth_rate_1_s,frequency_rad_s,stable,dominant,grid_i,grid_j";
-
-fn class_of(stable: &str, dominant: &str) -> Option<NodeClass> {
-    match (stable, dominant) {
-        ("true", _) => Some(NodeClass::Stable),
-        ("false", "axial") => Some(NodeClass::UnstableAxial),
-        ("false", "torsional") => Some(NodeClass::UnstableTorsional),
-        (_, "no-drilling") => Some(NodeClass::NoDrilling),
-        _ => None,
-    }
-}
-
-fn row(n: &ChartNode) -> String {
-    let (stable, dominant) = match n.value.class {
-        NodeClass::Stable => ("true", "none"),
-        NodeClass::UnstableAxial => ("false", "axial"),
-        NodeClass::UnstableTorsional => ("false", "torsional"),
-        NodeClass::NoDrilling => ("", "no-drilling"),
-    };
-    format!(
-        "{},{},{},{},{},{},{},{},{}",
-        n.speed * RPM_PER_RAD_S,
-        n.speed,
-        n.wob / 1e3,
-        n.value.growth_rate,
-        n.value.frequency,
-        stable,
-        dominant,
-        n.i,
-        n.j
-    )
-}
-
 /// The nodes of an earlier run's points.csv.
 fn read_known(path: &Path) -> anyhow::Result<BTreeMap<(u32, u32), NodeValue>> {
     let file = std::fs::File::open(path)
@@ -83,7 +51,7 @@ fn read_known(path: &Path) -> anyhow::Result<BTreeMap<(u32, u32), NodeValue>> {
     for (k, line) in std::io::BufReader::new(file).lines().enumerate() {
         let line = line?;
         if k == 0 {
-            if line != HEADER {
+            if line != POINTS_HEADER {
                 return Err(input_error(format!(
                     "--resume: {} is not a drillstab points.csv",
                     path.display()
@@ -91,28 +59,11 @@ fn read_known(path: &Path) -> anyhow::Result<BTreeMap<(u32, u32), NodeValue>> {
             }
             continue;
         }
-        let f: Vec<&str> = line.split(',').collect();
         // a line cut short by the interruption is dropped and recomputed
-        if f.len() != 9 {
-            continue;
-        }
-        let (Ok(g), Ok(w), Some(class), Ok(i), Ok(j)) = (
-            f[3].parse::<f64>(),
-            f[4].parse::<f64>(),
-            class_of(f[5], f[6]),
-            f[7].parse(),
-            f[8].parse(),
-        ) else {
+        let Some(n) = ChartNode::from_csv_row(&line) else {
             continue;
         };
-        known.insert(
-            (i, j),
-            NodeValue {
-                growth_rate: g,
-                frequency: w,
-                class,
-            },
-        );
+        known.insert((n.i, n.j), n.value);
     }
     Ok(known)
 }
@@ -178,7 +129,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     std::fs::write(&spec_path, serde_json::to_string_pretty(&spec_json)?)?;
     // rewrite the kept rows (a partial last line is dropped), then append as we go
     let mut out = std::io::BufWriter::new(std::fs::File::create(&points_path)?);
-    writeln!(out, "{HEADER}")?;
+    writeln!(out, "{POINTS_HEADER}")?;
     for (&(i, j), v) in &known {
         let n = ChartNode {
             i,
@@ -187,7 +138,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             wob: spec.wob_at(j),
             value: *v,
         };
-        writeln!(out, "{}", row(&n))?;
+        writeln!(out, "{}", n.csv_row())?;
     }
     out.flush()?;
 
@@ -204,7 +155,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         },
         |batch| -> anyhow::Result<()> {
             for n in batch {
-                writeln!(out, "{}", row(n))?;
+                writeln!(out, "{}", n.csv_row())?;
             }
             out.flush()?;
             Ok(())

@@ -67,6 +67,62 @@ pub struct ChartNode {
     pub value: NodeValue,
 }
 
+/// Header of a chart's `points.csv` (one [`ChartNode::csv_row`] per line).
+pub const POINTS_HEADER: &str =
+    "speed_rpm,speed_rad_s,wob_kN,growth_rate_1_s,frequency_rad_s,stable,dominant,grid_i,grid_j";
+
+impl ChartNode {
+    /// The node as a `points.csv` row: speed \[rpm, rad/s\], WOB \[kN\], growth rate
+    /// \[1/s\], frequency \[rad/s\], stable (empty for no drilling), dominant motion,
+    /// grid indices. Numbers in shortest round-trip form, so a row reads back exactly.
+    pub fn csv_row(&self) -> String {
+        let (stable, dominant) = match self.value.class {
+            NodeClass::Stable => ("true", "none"),
+            NodeClass::UnstableAxial => ("false", "axial"),
+            NodeClass::UnstableTorsional => ("false", "torsional"),
+            NodeClass::NoDrilling => ("", "no-drilling"),
+        };
+        format!(
+            "{},{},{},{},{},{},{},{},{}",
+            self.speed * 60.0 / (2.0 * std::f64::consts::PI),
+            self.speed,
+            self.wob / 1e3,
+            self.value.growth_rate,
+            self.value.frequency,
+            stable,
+            dominant,
+            self.i,
+            self.j
+        )
+    }
+
+    /// Reads a [`ChartNode::csv_row`] back; None for a malformed or truncated row.
+    pub fn from_csv_row(line: &str) -> Option<Self> {
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() != 9 {
+            return None;
+        }
+        let class = match (f[5], f[6]) {
+            ("true", _) => NodeClass::Stable,
+            ("false", "axial") => NodeClass::UnstableAxial,
+            ("false", "torsional") => NodeClass::UnstableTorsional,
+            ("", "no-drilling") => NodeClass::NoDrilling,
+            _ => return None,
+        };
+        Some(Self {
+            i: f[7].parse().ok()?,
+            j: f[8].parse().ok()?,
+            speed: f[1].parse().ok()?,
+            wob: f[2].parse::<f64>().ok()? * 1e3,
+            value: NodeValue {
+                growth_rate: f[3].parse().ok()?,
+                frequency: f[4].parse().ok()?,
+                class,
+            },
+        })
+    }
+}
+
 /// The chart's extent and resolution. Both axes are linear.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ChartSpec {
@@ -528,6 +584,23 @@ mod tests {
         assert_eq!(resumed.evaluations, full.evaluations - known.len());
         assert_eq!(resumed.boundary, full.boundary);
         assert_eq!(resumed.nodes, full.nodes);
+    }
+
+    #[test]
+    fn csv_rows_read_back_exactly_and_truncated_rows_are_refused() {
+        let chart = trace_chart(&spec(), &BTreeMap::new(), circle(0.4, 0.6, 0.2), |_| {
+            Ok::<(), ()>(())
+        })
+        .unwrap();
+        for n in &chart.nodes {
+            let row = n.csv_row();
+            let back = ChartNode::from_csv_row(&row).unwrap();
+            assert_eq!((back.i, back.j, back.value), (n.i, n.j, n.value));
+            assert!(
+                ChartNode::from_csv_row(&row[..row.len() - 4]).is_none() || row.ends_with(",0")
+            );
+        }
+        assert!(ChartNode::from_csv_row("120,12.5,10").is_none());
     }
 
     #[test]

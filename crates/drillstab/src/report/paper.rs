@@ -7,7 +7,7 @@ use super::html::{self, escape, Section};
 use super::limit_figures::{convergence_table_csv, wob_limit_csv, wob_limit_figure};
 use super::plot::{Figure, PlotError};
 use super::sim_figures::{operating_point_label, sim_figures};
-use crate::analysis::chart::{trace_chart, ChartSpec};
+use crate::analysis::chart::{trace_chart, ChartSpec, POINTS_HEADER};
 use crate::analysis::wob_limit::convergence::convergence_table;
 use crate::analysis::wob_limit::study::{limit_curve, scale_damping, Curve};
 use crate::analysis::wob_limit::{threshold_speed, Threshold, WobLimitOptions, WobMax};
@@ -325,19 +325,10 @@ pub fn write_paper(
         |s, wob| model.chart_node(s, wob),
         |_| Ok::<(), ModelError>(()),
     )?;
-    let mut csv =
-        String::from("speed_rpm,speed_rad_s,wob_kN,growth_rate_1_s,frequency_rad_s,class\n");
+    let mut csv = format!("{POINTS_HEADER}\n");
     for nd in &chart.nodes {
-        let _ = writeln!(
-            csv,
-            "{},{},{},{},{},{}",
-            nd.speed * RPM_PER_RAD_S,
-            nd.speed,
-            nd.wob / 1e3,
-            nd.value.growth_rate,
-            nd.value.frequency,
-            nd.value.class.as_str()
-        );
+        csv.push_str(&nd.csv_row());
+        csv.push('\n');
     }
     let files = vec![
         w.text("chart_points.csv", &csv)?,
