@@ -596,8 +596,10 @@ mod tests {
             let row = n.csv_row();
             let back = ChartNode::from_csv_row(&row).unwrap();
             assert_eq!((back.i, back.j, back.value), (n.i, n.j, n.value));
+            // cutting the grid indices off leaves 8 fields
             assert!(
-                ChartNode::from_csv_row(&row[..row.len() - 4]).is_none() || row.ends_with(",0")
+                ChartNode::from_csv_row(&row[..row.len() - 4]).is_none(),
+                "{row}"
             );
         }
         assert!(ChartNode::from_csv_row("120,12.5,10").is_none());
