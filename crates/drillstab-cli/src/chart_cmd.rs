@@ -175,10 +175,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         fine * fine,
         chart.boundary.len()
     );
-    println!(
-        "wrote {}/{{points.csv, boundary.csv, boundary.json, chart.png, chart.svg}}",
+    crate::common::wrote(format!(
+        "{}/{{points.csv, boundary.csv, boundary.json, chart.png, chart.svg}}",
         args.out.display()
-    );
+    ));
     Ok(())
 }
 

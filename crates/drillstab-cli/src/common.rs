@@ -118,13 +118,74 @@ pub fn quantity_range(option: &str, text: &str, dim: Dimension) -> anyhow::Resul
     Ok((lo, hi))
 }
 
-/// A progress bar on a terminal (hidden when stderr is not one).
+static QUIET: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// `--quiet`: no progress bars and no "wrote …" lines (warnings and errors still show).
+pub fn set_quiet(quiet: bool) {
+    QUIET.store(quiet, std::sync::atomic::Ordering::Relaxed);
+}
+
+pub fn quiet() -> bool {
+    QUIET.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+/// A message about files written ("wrote …"): on stderr, so stdout carries only results;
+/// silent with `--quiet`.
+pub fn wrote(message: impl std::fmt::Display) {
+    if !quiet() {
+        eprintln!("wrote {message}");
+    }
+}
+
+/// Progress on stderr, drawn only when stderr is a terminal and `--quiet` is not given.
+fn draw_target() -> indicatif::ProgressDrawTarget {
+    use std::io::IsTerminal;
+    if quiet() || !std::io::stderr().is_terminal() {
+        indicatif::ProgressDrawTarget::hidden()
+    } else {
+        indicatif::ProgressDrawTarget::stderr()
+    }
+}
+
+fn ticking(pb: indicatif::ProgressBar) -> indicatif::ProgressBar {
+    if !pb.is_hidden() {
+        pb.enable_steady_tick(std::time::Duration::from_millis(120));
+    }
+    pb
+}
+
+/// A spinner counting evaluations, for work of unknown length.
 pub fn progress(message: &'static str) -> indicatif::ProgressBar {
-    let pb = indicatif::ProgressBar::new_spinner();
+    let pb = indicatif::ProgressBar::with_draw_target(None, draw_target());
     pb.set_style(
         indicatif::ProgressStyle::with_template("{spinner} {msg}: {pos} evaluated [{elapsed}]")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
     );
     pb.set_message(message);
-    pb
+    ticking(pb)
+}
+
+/// A spinner showing the current stage (its message), for work in named stages.
+pub fn stages(message: &'static str) -> indicatif::ProgressBar {
+    let pb = indicatif::ProgressBar::with_draw_target(None, draw_target());
+    pb.set_style(
+        indicatif::ProgressStyle::with_template("{spinner} {prefix}: {msg} [{elapsed}]")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
+    );
+    pb.set_prefix(message);
+    ticking(pb)
+}
+
+/// A bar of `total` steps.
+pub fn bar(message: &'static str, total: u64) -> indicatif::ProgressBar {
+    let pb = indicatif::ProgressBar::with_draw_target(Some(total), draw_target());
+    pb.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{spinner} {msg} [{bar:30}] {pos}/{len} [{elapsed}, about {eta} left]",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    pb.set_message(message);
+    ticking(pb)
 }

@@ -140,9 +140,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 _ => "did not converge; SDM estimate shown",
             }
         );
+        let order_name = match order {
+            Order::First => "first order",
+            Order::ZerothUpdated => "zeroth order (updated)",
+            Order::ZerothOriginal => "zeroth order (original)",
+        };
         println!(
-            "discretization     {:?}, k = {} steps per delay, h = {:.6e} s",
-            order, v.steps_per_delay, v.spectrum.step
+            "discretization     {order_name}, k = {} steps per delay, h = {:.6e} s",
+            v.steps_per_delay, v.spectrum.step
         );
     }
     Ok(())

@@ -17,10 +17,64 @@ use std::process::ExitCode;
 /// Stability of rotary drilling: where the coupled axial–torsional motion runs smoothly
 /// and where it turns into stick-slip or bit bounce.
 #[derive(Parser)]
-#[command(name = "drillstab", version, about, long_about = None)]
+#[command(
+    name = "drillstab",
+    version,
+    long_about = None,
+    after_help = "Results go to stdout; messages, progress and \"wrote …\" lines to stderr.\n\
+                  The model, every parameter and every output are documented in docs/README.md \
+                  of the drillstab repository."
+)]
 struct Cli {
+    /// No progress bars and no "wrote …" lines on stderr (warnings and errors still show).
+    #[arg(long, short, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
+}
+
+/// Options whose value is a quantity or a number: they take values starting with '-' (e.g.
+/// `--wob "-80 kN"`), so a negative value reaches the validation and gets its message
+/// instead of clap's "unexpected argument".
+const SIGNED_VALUES: &[&str] = &[
+    "speed",
+    "wob",
+    "mark_speed",
+    "mark_wob",
+    "ceiling",
+    "duration",
+    "max_duration",
+    "max_step",
+    "perturb",
+    "perturb_axial",
+    "wob_levels",
+    "speed_levels",
+    "tolerance",
+    "window",
+];
+
+/// The command line, with [`SIGNED_VALUES`] accepting leading hyphens in every subcommand.
+fn command_line() -> clap::Command {
+    use clap::CommandFactory;
+    let mut cmd = Cli::command();
+    let names: Vec<String> = cmd
+        .get_subcommands()
+        .map(|s| s.get_name().to_string())
+        .collect();
+    for name in names {
+        cmd = cmd.mut_subcommand(name, |mut sub| {
+            let ids: Vec<String> = sub
+                .get_arguments()
+                .map(|a| a.get_id().to_string())
+                .filter(|id| SIGNED_VALUES.contains(&id.as_str()))
+                .collect();
+            for id in ids {
+                sub = sub.mut_arg(id, |a| a.allow_hyphen_values(true));
+            }
+            sub
+        });
+    }
+    cmd
 }
 
 #[derive(Subcommand)]
@@ -47,9 +101,11 @@ enum Command {
     Simulate(simulate_cmd::Args),
     /// Simulated small-perturbation growth vs the linear verdict, at points or across W0_max.
     Verify(verify_cmd::Args),
-    /// Maximum allowable WOB W0_max at one or more rotary speeds (MODEL.md §7.7, §15).
+    /// Maximum allowable WOB W0_max at one or more rotary speeds
+    /// (docs/model.md#w0_max-and-the-threshold-speed).
     WobLimit(limit_cmd::WobLimitArgs),
-    /// Threshold speed below which drilling is unstable at every WOB (MODEL.md §7.7, §15).
+    /// Threshold speed below which drilling is unstable at every WOB
+    /// (docs/model.md#w0_max-and-the-threshold-speed).
     Threshold(limit_cmd::ThresholdArgs),
     /// Parameter study: W0_max curves and threshold speeds for several values of one key.
     Study(limit_cmd::StudyArgs),
@@ -74,7 +130,12 @@ pub fn input_error(msg: impl Into<String>) -> anyhow::Error {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = {
+        use clap::FromArgMatches;
+        let matches = command_line().get_matches();
+        Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
+    };
+    common::set_quiet(cli.quiet);
     // parallelism lives in the sweeps (rayon over operating points); faer stays sequential
     // so that every number is the same whatever the thread count
     faer::set_global_parallelism(faer::Par::Seq);

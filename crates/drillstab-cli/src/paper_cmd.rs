@@ -30,7 +30,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             args.out.display()
         )));
     }
-    let pb = crate::common::progress("paper");
+    let pb = crate::common::stages("paper");
     let start = std::time::Instant::now();
     let summary = write_paper(&p, &args.out, &options, &|stage| {
         pb.set_message(stage.to_string())
@@ -40,11 +40,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     for (k, f) in summary.findings.iter().enumerate() {
         println!("{:>2}. {f}", k + 1);
     }
-    println!(
-        "wrote {} ({} files) in {:.1} s",
+    crate::common::wrote(format!(
+        "{} ({} files) in {:.1} s",
         args.out.join("report.html").display(),
         summary.files.len(),
         start.elapsed().as_secs_f64()
-    );
+    ));
     Ok(())
 }

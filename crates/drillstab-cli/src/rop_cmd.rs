@@ -1,4 +1,4 @@
-//! `drillstab rop`: steady rate of penetration vs rotary speed and vs WOB (MODEL.md §5).
+//! `drillstab rop`: steady rate of penetration vs rotary speed and vs WOB (docs/model.md#steady-state).
 
 use crate::common::{quantity, quantity_range, ParamsArg, RPM_PER_RAD_S};
 use crate::input_error;
@@ -128,9 +128,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "wearflat load a*sigma*l = {:.2} kN: no penetration at or below it",
         model.bit.wearflat_force() / 1e3
     );
-    println!(
-        "wrote {}/{{rop_vs_speed, rop_vs_wob}}.{{csv, png, svg}}",
+    crate::common::wrote(format!(
+        "{}/{{rop_vs_speed, rop_vs_wob}}.{{csv, png, svg}}",
         args.out.display()
-    );
+    ));
     Ok(())
 }

@@ -233,12 +233,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         100.0 * sm.off_bottom_fraction,
         sm.dominant_frequency
     );
-    println!(
-        "wrote {} ({} rows) and {}",
+    crate::common::wrote(format!(
+        "{} ({} rows) and {}",
         path.display(),
         r.samples.len(),
         spath.display()
-    );
+    ));
     if !args.no_plots {
         let prefix = format!(
             "{}, {} top",
@@ -251,11 +251,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 .with_context(|| format!("cannot write the figure {stem}"))?;
         }
         let stems: Vec<&str> = figures.iter().map(|f| f.0.as_str()).collect();
-        println!(
-            "wrote {}/{{{}}}.{{png,svg}}",
+        crate::common::wrote(format!(
+            "{}/{{{}}}.{{png,svg}}",
             args.out.display(),
             stems.join(",")
-        );
+        ));
     }
     Ok(())
 }

@@ -8,7 +8,7 @@ use anyhow::Context;
 use drillstab::analysis::DrillingModel;
 use drillstab::sim::SimError;
 use drillstab::sim_verify::{
-    verify_across_boundary, verify_point, BoundaryError, Verification, VerifyOptions,
+    verify_across_boundary_with_progress, verify_point, BoundaryError, Verification, VerifyOptions,
 };
 use drillstab::units::Dimension;
 
@@ -184,9 +184,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut rows: Vec<(Option<&str>, Verification)> = Vec::new();
     let mut boundaries: Vec<serde_json::Value> = Vec::new();
     let mut boundaries_agree = true;
+    let pb = if args.across_boundary {
+        crate::common::bar("verify across the boundary", 3 * speeds.len() as u64)
+    } else {
+        crate::common::bar("verify", speeds.len() as u64)
+    };
     if args.across_boundary {
-        for &speed in &speeds {
-            let b = match verify_across_boundary(&model, speed, &options) {
+        for (k, &speed) in speeds.iter().enumerate() {
+            let progress = |done: usize, _total: usize| pb.set_position((3 * k + done) as u64);
+            let b = match verify_across_boundary_with_progress(&model, speed, &options, &progress) {
                 Ok(b) => b,
                 Err(BoundaryError::Sim(e)) => return Err(sim_error(e)),
                 Err(BoundaryError::Model(e)) => return Err(model_error(e)),
@@ -202,13 +208,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 "agree": b.agree(),
             }));
             if !args.json {
-                println!(
-                    "W0_max = {:.2} kN at Ω = {:.3} rad/s ({:.1} rpm); W_f = {:.2} kN",
-                    b.wob_max / 1e3,
-                    b.rotary_speed,
-                    b.rotary_speed * RPM_PER_RAD_S,
-                    b.wearflat / 1e3
-                );
+                pb.suspend(|| {
+                    println!(
+                        "W0_max = {:.2} kN at Ω = {:.3} rad/s ({:.1} rpm); W_f = {:.2} kN",
+                        b.wob_max / 1e3,
+                        b.rotary_speed,
+                        b.rotary_speed * RPM_PER_RAD_S,
+                        b.wearflat / 1e3
+                    )
+                });
             }
             rows.push((Some("0.9 (W0_max - W_f) + W_f"), b.below));
             rows.push((Some("1.1 (W0_max - W_f) + W_f"), b.above));
@@ -219,8 +227,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 None,
                 verify_point(&model, s, w, &options).map_err(sim_error)?,
             ));
+            pb.inc(1);
         }
     }
+    pb.finish_and_clear();
     let all_agree = rows.iter().all(|r| r.1.agree) && boundaries_agree;
     let all_match = rows.iter().all(|r| r.1.growth_matches);
     if args.json {

@@ -209,7 +209,19 @@ pub fn verify_across_boundary(
     rotary_speed: f64,
     options: &VerifyOptions,
 ) -> Result<BoundaryVerification, BoundaryError> {
+    verify_across_boundary_with_progress(model, rotary_speed, options, &|_, _| {})
+}
+
+/// [`verify_across_boundary`], calling `progress(done, total)` after each of its three
+/// stages (W0_max, the simulation below, the simulation above; total = 3).
+pub fn verify_across_boundary_with_progress(
+    model: &DrillingModel,
+    rotary_speed: f64,
+    options: &VerifyOptions,
+    progress: &dyn Fn(usize, usize),
+) -> Result<BoundaryVerification, BoundaryError> {
     let limit = wob_limit(model, rotary_speed)?;
+    progress(1, 3);
     let wob_max = match limit.wob_max {
         WobMax::Limit { wob, .. } => wob,
         WobMax::UnstableAtEveryWob => {
@@ -227,11 +239,15 @@ pub fn verify_across_boundary(
     };
     let wearflat = model.bit.wearflat_force();
     let at = |f: f64| wearflat + f * (wob_max - wearflat);
+    let below = verify_point(model, rotary_speed, at(0.9), options)?;
+    progress(2, 3);
+    let above = verify_point(model, rotary_speed, at(1.1), options)?;
+    progress(3, 3);
     Ok(BoundaryVerification {
         rotary_speed,
         wob_max,
         wearflat,
-        below: verify_point(model, rotary_speed, at(0.9), options)?,
-        above: verify_point(model, rotary_speed, at(1.1), options)?,
+        below,
+        above,
     })
 }
