@@ -34,7 +34,8 @@ pub struct ModesCmd {
 pub fn modes(args: ModesCmd) -> anyhow::Result<()> {
     let p = args.params.load()?;
     let sections = section_props(&p);
-    let (na, nt) = (p.model.axial_modes, p.model.torsional_modes);
+    let model = drillstab::analysis::DrillingModel::new(&p).map_err(model_error)?;
+    let (na, nt) = (model.structure.axial_modes, model.structure.torsional_modes);
     let axial = ModeSet::compute(&sections, Family::AxialFreeFree, na)?;
     let fixed = ModeSet::compute(&sections, Family::AxialFixedFree, na)?;
     let torsion = ModeSet::compute(&sections, Family::TorsionalFixedFree, nt)?;

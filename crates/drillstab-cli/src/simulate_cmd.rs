@@ -186,8 +186,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "rotary_speed_rpm": speed * 60.0 / (2.0 * std::f64::consts::PI),
             "wob_N": wob,
             "top": params.model.top.as_str(),
-            "axial_modes": params.model.axial_modes,
-            "torsional_modes": params.model.torsional_modes,
+            "axial_modes": model.structure.axial_modes,
+            "torsional_modes": model.structure.torsional_modes,
+            "residual_flexibility_coordinates": model.structure.residual,
         },
         "steady_state": {
             "rop_m_s": st.v0,

@@ -101,6 +101,27 @@ impl BitRock {
     }
 }
 
+impl BitRock {
+    /// How strongly the bit loops amplify the string's receptances, for every steady state
+    /// with a bit WOB up to `wob_ceiling` (the band of the exact route, `receptance`):
+    /// axial 2k_w (|1 − e^{−λτ0}| ≤ 2), torsional 2 r_max k_T with r_max = d0/(2π) at the
+    /// ceiling, friction max |c_μ| over the speeds 10⁻³…10³ rad/s.
+    pub fn loop_gains(&self, wob_ceiling: f64) -> crate::receptance::LoopGains {
+        let d_max = ((wob_ceiling - self.wearflat_force()) / self.cutting_wob_per_depth()).max(0.0);
+        let r_max = d_max / (2.0 * std::f64::consts::PI);
+        let at = |w: f64| self.linear_coefficients(w, wob_ceiling.max(self.wearflat_force()));
+        let friction = (0..=120)
+            .map(|i| at(10f64.powf(-3.0 + 0.05 * i as f64)).c_mu.abs())
+            .fold(0.0, f64::max);
+        let c = at(1.0);
+        crate::receptance::LoopGains {
+            axial: 2.0 * c.k_w,
+            torsional: 2.0 * r_max * c.k_t,
+            friction,
+        }
+    }
+}
+
 /// δW = k_w s̃, δT = k_T s̃ + c_μ φ̇_b (MODEL.md §6.2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LinearBitCoefficients {

@@ -13,6 +13,7 @@ pub mod linear;
 pub mod modes;
 pub mod numerics;
 pub mod params;
+pub mod receptance;
 pub mod report;
 pub mod sim;
 pub mod sim_verify;

@@ -141,6 +141,100 @@ pub enum Damping {
         axial_rate: f64,
         torsional_rate: f64,
     },
+    /// Rayleigh damping with a field equation: mass-proportional rates α [1/s] on the
+    /// absolute velocity plus stiffness-proportional (Kelvin–Voigt) rates β \[s\], i.e.
+    /// ρA u_tt + α ρA u_t − ((1 + β ∂_t) EA u_x)_x = 0 (β alone: stiffness-proportional).
+    Rayleigh {
+        axial_mass_rate: f64,
+        torsional_mass_rate: f64,
+        axial_stiffness_rate: f64,
+        torsional_stiffness_rate: f64,
+    },
+}
+
+/// The damping of a field equation ρA u_tt + α ρA u_t − ((1 + β∂_t) EA u_x)_x = 0 for
+/// one family (axial or torsional).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FieldDamping {
+    /// α [1/s], on the absolute velocity
+    pub mass_rate: f64,
+    /// β \[s\], Kelvin–Voigt
+    pub stiffness_rate: f64,
+}
+
+impl Damping {
+    /// (axial, torsional) field-equation damping, None for modal-ratio damping (which has
+    /// no field equation).
+    pub fn field(&self) -> Option<(FieldDamping, FieldDamping)> {
+        let fd = |mass_rate, stiffness_rate| FieldDamping {
+            mass_rate,
+            stiffness_rate,
+        };
+        match *self {
+            Damping::Modal { .. } => None,
+            Damping::MassProportional {
+                axial_rate,
+                torsional_rate,
+            } => Some((fd(axial_rate, 0.0), fd(torsional_rate, 0.0))),
+            Damping::Rayleigh {
+                axial_mass_rate,
+                torsional_mass_rate,
+                axial_stiffness_rate,
+                torsional_stiffness_rate,
+            } => Some((
+                fd(axial_mass_rate, axial_stiffness_rate),
+                fd(torsional_mass_rate, torsional_stiffness_rate),
+            )),
+        }
+    }
+}
+
+/// A number of trial functions: fixed, or chosen from the frequency band of the answer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ModeCount {
+    /// Every mode below the band where the bit loops can matter, plus one
+    /// residual-flexibility coordinate (see `structure`).
+    Auto,
+    /// Exactly this many modes, no residual coordinate (the plain Galerkin truncation).
+    Fixed(usize),
+}
+
+impl ModeCount {
+    /// The fixed count, None for auto.
+    pub fn fixed(self) -> Option<usize> {
+        match self {
+            ModeCount::Auto => None,
+            ModeCount::Fixed(n) => Some(n),
+        }
+    }
+}
+
+impl std::fmt::Display for ModeCount {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ModeCount::Auto => f.write_str("auto"),
+            ModeCount::Fixed(n) => write!(f, "{n}"),
+        }
+    }
+}
+
+/// How the stability boundary (W0_max, threshold, rightmost roots) is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Route {
+    /// The scalar characteristic function of the bit loop with the bit receptances of the
+    /// continuous string (no mode count).
+    Exact,
+    /// The same function with the receptances of the finite-mode (Galerkin) model.
+    Modal,
+}
+
+impl Route {
+    pub const CHOICES: &'static [(&'static str, Route)] =
+        &[("exact", Route::Exact), ("modal", Route::Modal)];
+    /// The name used in files and on the command line.
+    pub fn as_str(self) -> &'static str {
+        name_of(Self::CHOICES, self)
+    }
 }
 
 /// Top boundary condition (MODEL.md §8.5, §9).
@@ -158,10 +252,10 @@ pub enum TopBoundary {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelOptions {
     pub top: TopBoundary,
-    /// n_a, 0..=200
-    pub axial_modes: usize,
-    /// n_t, 1..=200
-    pub torsional_modes: usize,
+    /// n_a, "auto" or 0..=200
+    pub axial_modes: ModeCount,
+    /// n_t, "auto" or 1..=200
+    pub torsional_modes: ModeCount,
     pub state_dependent_delay: bool,
     pub velocity_weakening: bool,
     pub regenerative: bool,
@@ -181,6 +275,8 @@ pub struct Analysis {
     pub sdm_order: SdmOrder,
     /// k = steps per nominal delay; None = "auto" (MODEL.md §7.6).
     pub steps_per_delay: Option<usize>,
+    /// The route of the stability boundary.
+    pub route: Route,
 }
 
 // ------------------------------------------------------------------------------------------
@@ -245,6 +341,7 @@ impl Damping {
         match self {
             Damping::Modal { .. } => "modal",
             Damping::MassProportional { .. } => "mass-proportional",
+            Damping::Rayleigh { .. } => "rayleigh",
         }
     }
 }
@@ -719,7 +816,15 @@ const ROCK_KEYS: &[&str] = &[
 const FRICTION_KEYS: &[&str] = &["law", "static", "kinetic", "decay", "acts_on"];
 const MODAL_KEYS: &[&str] = &["model", "axial_ratio", "torsional_ratio", "rigid_body_drag"];
 const MASS_PROP_KEYS: &[&str] = &["model", "axial_rate", "torsional_rate"];
-const DAMPING_MODELS: &[(&str, bool)] = &[("modal", true), ("mass-proportional", false)];
+const RAYLEIGH_KEYS: &[&str] = &[
+    "model",
+    "axial_mass_rate",
+    "torsional_mass_rate",
+    "axial_stiffness_rate",
+    "torsional_stiffness_rate",
+];
+/// The damping models of files: 0 modal, 1 mass-proportional, 2 rayleigh.
+const DAMPING_MODELS: &[(&str, usize)] = &[("modal", 0), ("mass-proportional", 1), ("rayleigh", 2)];
 const MODEL_KEYS: &[&str] = &[
     "top",
     "axial_modes",
@@ -728,13 +833,13 @@ const MODEL_KEYS: &[&str] = &[
     "velocity_weakening",
     "regenerative",
 ];
-const ANALYSIS_KEYS: &[&str] = &["sdm_order", "steps_per_delay"];
+const ANALYSIS_KEYS: &[&str] = &["sdm_order", "steps_per_delay", "route"];
 
-fn damping_keys(modal: bool) -> &'static [&'static str] {
-    if modal {
-        MODAL_KEYS
-    } else {
-        MASS_PROP_KEYS
+fn damping_keys(model: usize) -> &'static [&'static str] {
+    match model {
+        0 => MODAL_KEYS,
+        1 => MASS_PROP_KEYS,
+        _ => RAYLEIGH_KEYS,
     }
 }
 
@@ -1049,22 +1154,44 @@ fn parse_friction(t: &Tab<'_>, warnings: &mut Vec<String>) -> Result<Friction> {
 }
 
 fn parse_damping(t: &Tab<'_>) -> Result<Damping> {
-    let modal = t.choice("model", DAMPING_MODELS, "damping model")?;
-    let keys = damping_keys(modal);
+    let model = t.choice("model", DAMPING_MODELS, "damping model")?;
+    let keys = damping_keys(model);
     for k in t.map.keys() {
         if !keys.contains(&k.as_str()) {
             return Err(ParamError::UnknownKey {
                 key: t.key(k),
-                place: format!(
-                    "in [damping] with model = \"{}\"",
-                    if modal { "modal" } else { "mass-proportional" }
-                ),
+                place: format!("in [damping] with model = \"{}\"", DAMPING_MODELS[model].0),
                 accepted: keys.join(", "),
             });
         }
     }
     let nn = Cond::NonNegative;
-    Ok(if modal {
+    if model == 2 {
+        let rate = |k: &str, dim, what: &str| t.quantity(k, dim, nn, what);
+        return Ok(Damping::Rayleigh {
+            axial_mass_rate: rate(
+                "axial_mass_rate",
+                Dimension::Rate,
+                "mass-proportional axial damping rate α_a",
+            )?,
+            torsional_mass_rate: rate(
+                "torsional_mass_rate",
+                Dimension::Rate,
+                "mass-proportional torsional damping rate α_t",
+            )?,
+            axial_stiffness_rate: rate(
+                "axial_stiffness_rate",
+                Dimension::Time,
+                "stiffness-proportional (Kelvin-Voigt) axial damping time β_a",
+            )?,
+            torsional_stiffness_rate: rate(
+                "torsional_stiffness_rate",
+                Dimension::Time,
+                "stiffness-proportional (Kelvin-Voigt) torsional damping time β_t",
+            )?,
+        });
+    }
+    Ok(if model == 0 {
         Damping::Modal {
             axial_ratio: t.quantity(
                 "axial_ratio",
@@ -1108,9 +1235,8 @@ fn parse_model(t: &Tab<'_>) -> Result<ModelOptions> {
     let max = MAX_MODES as i64;
     Ok(ModelOptions {
         top: t.choice("top", TopBoundary::CHOICES, "top boundary condition")?,
-        axial_modes: t.integer("axial_modes", 0, max, "number of elastic axial modes")? as usize,
-        torsional_modes: t.integer("torsional_modes", 1, max, "number of torsional modes")?
-            as usize,
+        axial_modes: mode_count(t, "axial_modes", 0, max, "number of elastic axial modes")?,
+        torsional_modes: mode_count(t, "torsional_modes", 1, max, "number of torsional modes")?,
         state_dependent_delay: t.boolean(
             "state_dependent_delay",
             "keep the state-dependent part of the delay",
@@ -1121,6 +1247,15 @@ fn parse_model(t: &Tab<'_>) -> Result<ModelOptions> {
             "keep the regenerative (delayed) depth of cut",
         )?,
     })
+}
+
+/// "auto" or an integer in [min, max].
+fn mode_count(t: &Tab<'_>, k: &str, min: i64, max: i64, what: &str) -> Result<ModeCount> {
+    let raw = t.req(k, &format!("{what}: \"auto\" or an integer {min}..{max}"))?;
+    match raw {
+        Raw::Str(s) | Raw::Loose(s) if s.trim() == "auto" => Ok(ModeCount::Auto),
+        _ => Ok(ModeCount::Fixed(t.integer(k, min, max, what)? as usize)),
+    }
 }
 
 fn parse_analysis(t: &Tab<'_>) -> Result<Analysis> {
@@ -1149,9 +1284,14 @@ fn parse_analysis(t: &Tab<'_>) -> Result<Analysis> {
         }
         _ => return Err(invalid(&key, raw, format!("expected {what}"))),
     };
+    let route = match t.map.get("route") {
+        None => Route::Exact,
+        Some(_) => t.choice("route", Route::CHOICES, "stability route")?,
+    };
     Ok(Analysis {
         sdm_order,
         steps_per_delay,
+        route,
     })
 }
 
@@ -1201,6 +1341,22 @@ impl Params {
                 ("axial_rate", f(*axial_rate)),
                 ("torsional_rate", f(*torsional_rate)),
             ]),
+            Damping::Rayleigh {
+                axial_mass_rate,
+                torsional_mass_rate,
+                axial_stiffness_rate,
+                torsional_stiffness_rate,
+            } => table_of(vec![
+                ("model", Raw::Str("rayleigh".into())),
+                ("axial_mass_rate", f(*axial_mass_rate)),
+                ("torsional_mass_rate", f(*torsional_mass_rate)),
+                ("axial_stiffness_rate", f(*axial_stiffness_rate)),
+                ("torsional_stiffness_rate", f(*torsional_stiffness_rate)),
+            ]),
+        };
+        let count = |c: ModeCount| match c {
+            ModeCount::Auto => Raw::Str("auto".into()),
+            ModeCount::Fixed(n) => Raw::Int(n as i64),
         };
         let m = &self.model;
         table_of(vec![
@@ -1246,8 +1402,8 @@ impl Params {
                 "model",
                 table_of(vec![
                     ("top", Raw::Str(m.top.as_str().into())),
-                    ("axial_modes", Raw::Int(m.axial_modes as i64)),
-                    ("torsional_modes", Raw::Int(m.torsional_modes as i64)),
+                    ("axial_modes", count(m.axial_modes)),
+                    ("torsional_modes", count(m.torsional_modes)),
                     ("state_dependent_delay", Raw::Bool(m.state_dependent_delay)),
                     ("velocity_weakening", Raw::Bool(m.velocity_weakening)),
                     ("regenerative", Raw::Bool(m.regenerative)),
@@ -1267,6 +1423,7 @@ impl Params {
                             Some(k) => Raw::Int(k as i64),
                         },
                     ),
+                    ("route", Raw::Str(self.analysis.route.as_str().into())),
                 ]),
             ),
         ])
@@ -1397,8 +1554,8 @@ fn set_path(root: &mut Raw, key_path: &str, value: &str) -> Result<()> {
             table.remove("radius");
         }
         ("damping", "model") => {
-            if let Some(&(_, modal)) = DAMPING_MODELS.iter().find(|(n, _)| *n == value) {
-                let keys = damping_keys(modal);
+            if let Some(&(_, model)) = DAMPING_MODELS.iter().find(|(n, _)| *n == value) {
+                let keys = damping_keys(model);
                 table.retain(|k, _| keys.contains(&k.as_str()));
             }
         }
@@ -1464,8 +1621,8 @@ impl Params {
             axial_rate: 0.5,
             torsional_rate: 0.5,
         };
-        p.model.axial_modes = 2;
-        p.model.torsional_modes = 2;
+        p.model.axial_modes = ModeCount::Fixed(2);
+        p.model.torsional_modes = ModeCount::Fixed(2);
         p
     }
 
@@ -1560,6 +1717,10 @@ impl Params {
                     "rigid_body_drag",
                     "axial_rate",
                     "torsional_rate",
+                    "axial_mass_rate",
+                    "torsional_mass_rate",
+                    "axial_stiffness_rate",
+                    "torsional_stiffness_rate",
                 ],
                 "model" => MODEL_KEYS,
                 _ => ANALYSIS_KEYS,
@@ -1647,6 +1808,17 @@ mod tests {
                 axial_rate,
                 torsional_rate,
             } => v.extend([axial_rate, torsional_rate]),
+            Damping::Rayleigh {
+                axial_mass_rate,
+                torsional_mass_rate,
+                axial_stiffness_rate,
+                torsional_stiffness_rate,
+            } => v.extend([
+                axial_mass_rate,
+                torsional_mass_rate,
+                axial_stiffness_rate,
+                torsional_stiffness_rate,
+            ]),
         }
         v
     }
@@ -1693,6 +1865,12 @@ mod tests {
                 Damping::MassProportional { .. } => Damping::MassProportional {
                     axial_rate: 0.0,
                     torsional_rate: 0.0,
+                },
+                Damping::Rayleigh { .. } => Damping::Rayleigh {
+                    axial_mass_rate: 0.0,
+                    torsional_mass_rate: 0.0,
+                    axial_stiffness_rate: 0.0,
+                    torsional_stiffness_rate: 0.0,
                 },
             };
         }
@@ -1773,8 +1951,8 @@ mod tests {
             },
             model: ModelOptions {
                 top: TopBoundary::Hook,
-                axial_modes: 8,
-                torsional_modes: 4,
+                axial_modes: ModeCount::Auto,
+                torsional_modes: ModeCount::Auto,
                 state_dependent_delay: true,
                 velocity_weakening: true,
                 regenerative: true,
@@ -1782,6 +1960,7 @@ mod tests {
             analysis: Analysis {
                 sdm_order: SdmOrder::First,
                 steps_per_delay: None,
+                route: Route::Exact,
             },
         };
         // Exact equality: the unit conversions of the file are exact decimal shifts.
@@ -1888,7 +2067,7 @@ mod tests {
         p.friction.decay = 2.0 / 3.0;
         p.friction.acts_on = FrictionActsOn::TotalWob;
         p.model.top = TopBoundary::ConstantVelocity;
-        p.model.axial_modes = 0;
+        p.model.axial_modes = ModeCount::Fixed(0);
         p.model.regenerative = false;
         p.analysis.sdm_order = SdmOrder::ZerothOriginal;
         p.analysis.steps_per_delay = Some(40);

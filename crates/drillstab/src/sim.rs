@@ -75,7 +75,7 @@ use crate::analysis::{DrillingModel, ModelError};
 use crate::bit::BitRock;
 use crate::linear::Variants;
 use crate::modes::{Family, ModeSet, ModesError};
-use crate::params::{Damping, FrictionActsOn, TopBoundary};
+use crate::params::{FrictionActsOn, TopBoundary};
 use crate::steady::SteadyState;
 use crate::structure::{section_props, Structure};
 use std::f64::consts::PI;
@@ -303,33 +303,30 @@ impl TopLoads {
         }
         let first = &sections[0];
         let nq = s.n_q();
-        let torsion = ModeSet::compute(&sections, Family::TorsionalFixedFree, s.n_torsional)?;
+        let torsion = ModeSet::compute(&sections, Family::TorsionalFixedFree, s.torsional_modes)?;
         let mut torque_coeff = vec![0.0; nq];
         let gj = first.shear_modulus * first.polar_moment;
-        for k in 0..s.n_torsional {
+        for k in 0..s.torsional_modes {
             torque_coeff[s.n_axial + k] = -gj * torsion.slope(k, 0.0);
         }
         let inertia: f64 = sections
             .iter()
             .map(|x| x.density * x.polar_moment * x.length)
             .sum();
-        let (torque_offset, axial_drag) = match p.damping {
-            Damping::Modal { .. } => (0.0, 0.0),
-            Damping::MassProportional {
-                axial_rate,
-                torsional_rate,
-            } => (
-                torsional_rate * inertia * steady.rotary_speed,
-                axial_rate * s.total_mass,
+        let (torque_offset, axial_drag) = match p.damping.field() {
+            None => (0.0, 0.0),
+            Some((a, t)) => (
+                t.mass_rate * inertia * steady.rotary_speed,
+                a.mass_rate * s.total_mass,
             ),
         };
         let hook = match s.top {
             TopBoundary::Hook => HookLoad::Constant(weight - steady.wob),
             _ => {
-                let axial = ModeSet::compute(&sections, Family::AxialFixedFree, s.n_axial)?;
+                let axial = ModeSet::compute(&sections, Family::AxialFixedFree, s.axial_modes)?;
                 let ea = first.youngs_modulus * first.area;
                 let mut coeff = vec![0.0; nq];
-                for (j, c) in coeff.iter_mut().enumerate().take(s.n_axial) {
+                for (j, c) in coeff.iter_mut().enumerate().take(s.axial_modes) {
                     *c = ea * axial.slope(j, 0.0);
                 }
                 HookLoad::Modal {

@@ -11,8 +11,9 @@
 //! Torsional coordinates are always on fixed–free shaft modes (ideal speed source at the
 //! top).
 
-use crate::modes::{Family, ModeSet, ModesError, SectionProps};
-use crate::params::{Damping, Params, TopBoundary};
+use crate::modes::{Family, ModeSet, SectionProps};
+use crate::params::{Damping, ModeCount, Params, TopBoundary};
+use crate::receptance::{self, LoopGains, ReceptanceError, StringDamping};
 use faer::Mat;
 
 /// The reduced structural model M q̈ + C q̇ + K q = forces.
@@ -23,6 +24,13 @@ pub struct Structure {
     pub n_axial: usize,
     /// Number of torsional coordinates.
     pub n_torsional: usize,
+    /// Elastic axial modes used (without U and the residual coordinate).
+    pub axial_modes: usize,
+    /// Torsional modes used (without the residual coordinate).
+    pub torsional_modes: usize,
+    /// Whether the axial and the torsional block end with a residual-flexibility
+    /// coordinate (the static bit flexibility of the modes left out; `"auto"` counts).
+    pub residual: [bool; 2],
     /// diag(M) [kg for axial, kg·m² for torsional coordinates]
     pub mass: Vec<f64>,
     /// diag(K)
@@ -69,6 +77,9 @@ impl Structure {
             top,
             n_axial: na,
             n_torsional: torsional.len(),
+            axial_modes: na,
+            torsional_modes: torsional.len(),
+            residual: [false, false],
             mass: all.iter().map(|x| x.0).collect(),
             stiffness: all.iter().map(|x| x.1).collect(),
             damping: Mat::from_fn(nq, nq, |i, j| if i == j { all[i].2 } else { 0.0 }),
@@ -131,117 +142,223 @@ fn diag(v: &[f64]) -> Vec<Vec<f64>> {
         .collect()
 }
 
-impl Structure {
-    /// Builds the reduced model of MODEL.md §3.6 (hook), §9 (constant velocity, lumped).
-    pub fn from_params(p: &Params) -> Result<Self, ModesError> {
-        let sections = section_props(p);
-        let total_mass: f64 = sections.iter().map(|s| s.density * s.area * s.length).sum();
-        let n_a = p.model.axial_modes;
-        let n_t = p.model.torsional_modes;
-        if p.model.top == TopBoundary::Lumped {
-            return Ok(Self::lumped(p, &sections, total_mass));
-        }
-        let torsion = ModeSet::compute(&sections, Family::TorsionalFixedFree, n_t)?;
-        let axial_family = match p.model.top {
-            TopBoundary::Hook => Family::AxialFreeFree,
-            _ => Family::AxialFixedFree,
-        };
-        let axial = ModeSet::compute(&sections, axial_family, n_a)?;
-        let hook = p.model.top == TopBoundary::Hook;
+/// One family of coordinates (axial or torsional): its elastic modes, and the
+/// residual-flexibility coordinate of the modes left out (with `"auto"` mode counts).
+struct FamilyBlock {
+    modes: ModeSet,
+    count: usize,
+    residual: Option<ResidualCoordinate>,
+}
 
-        let mut mass = Vec::new();
-        let mut stiffness = Vec::new();
-        let mut freq = Vec::new();
-        let mut bit_axial = Vec::new();
-        let mut top_axial = Vec::new();
-        if hook {
-            mass.push(total_mass);
-            stiffness.push(0.0);
-            freq.push(0.0);
-            bit_axial.push(1.0);
-            top_axial.push(0.0);
-        }
-        for m in &axial.modes {
-            mass.push(m.modal_mass);
-            stiffness.push(m.modal_mass * m.omega * m.omega);
-            freq.push(m.omega);
-            bit_axial.push(m.bit);
-            top_axial.push(m.top);
-        }
-        let n_axial = mass.len();
-        for m in &torsion.modes {
-            mass.push(m.modal_mass);
-            stiffness.push(m.modal_mass * m.omega * m.omega);
-            freq.push(m.omega);
-        }
-        let (c_axial, c_torsion, drag_load, rigid_drag) = match p.damping {
+/// A coordinate that carries the static bit flexibility of the modes left out,
+/// G_res = G − Σ_{k≤n} φ_k/ω_k² (G: `receptance::static_flexibility`), as a spring 1/G_res
+/// with unit bit participation and a mass that puts its frequency at
+/// ω_r² = G_res / Σ_{k>n} φ_k/ω_k⁴, so that its receptance G_res(1 + ω²/ω_r² + …) matches
+/// the left-out modes' Σ φ_k/(ω_k² − ω²) to second order in ω.
+#[derive(Debug, Clone, Copy)]
+struct ResidualCoordinate {
+    mass: f64,
+    stiffness: f64,
+    omega: f64,
+}
+
+/// The damping law of one family as the receptances see it.
+fn string_damping(d: &Damping, axial: bool) -> StringDamping {
+    match d.field() {
+        Some((a, t)) => StringDamping::Field(if axial { a } else { t }),
+        None => match *d {
             Damping::Modal {
                 axial_ratio,
                 torsional_ratio,
                 rigid_body_drag,
-            } => {
-                let mut ca: Vec<f64> = Vec::new();
-                if hook {
-                    ca.push(rigid_body_drag);
-                }
-                ca.extend(
-                    axial
-                        .modes
-                        .iter()
-                        .map(|m| 2.0 * axial_ratio * m.omega * m.modal_mass),
-                );
-                let ct: Vec<f64> = torsion
-                    .modes
-                    .iter()
-                    .map(|m| 2.0 * torsional_ratio * m.omega * m.modal_mass)
-                    .collect();
-                (
-                    diag(&ca),
-                    diag(&ct),
-                    vec![0.0; n_t],
-                    if hook { rigid_body_drag } else { 0.0 },
-                )
+            } => StringDamping::ModalRatio {
+                ratio: if axial { axial_ratio } else { torsional_ratio },
+                rigid_body_drag,
+            },
+            _ => unreachable!("field() covers the other models"),
+        },
+    }
+}
+
+impl FamilyBlock {
+    /// The modes of `family`: a fixed count, or (auto) every mode whose resonance peak
+    /// times the loop gain reaches `receptance::AUTO_MODES_GAIN`, plus the residual
+    /// coordinate.
+    fn new(
+        sections: &[SectionProps],
+        family: Family,
+        count: ModeCount,
+        damping: StringDamping,
+        gain: &dyn Fn(f64) -> f64,
+        min: usize,
+    ) -> Result<Self, ReceptanceError> {
+        let n = match count {
+            ModeCount::Fixed(n) => {
+                return Ok(Self {
+                    modes: ModeSet::compute(sections, family, n)?,
+                    count: n,
+                    residual: None,
+                })
             }
-            Damping::MassProportional {
-                axial_rate,
-                torsional_rate,
-            } => {
-                // c_a = α_a ρA, c_t = α_t ρJ: diagonal by orthogonality (MODEL.md §3.5)
-                let ca: Vec<f64> = mass[..n_axial].iter().map(|m| axial_rate * m).collect();
-                let ct: Vec<f64> = mass[n_axial..].iter().map(|m| torsional_rate * m).collect();
-                let load = torsion.load_vector(|i, _| {
-                    torsional_rate * sections[i].density * sections[i].polar_moment
-                });
-                (
-                    diag(&ca),
-                    diag(&ct),
-                    load,
-                    if hook { axial_rate * total_mass } else { 0.0 },
-                )
+            ModeCount::Auto => {
+                let (set, top) = receptance::band_modes(
+                    sections,
+                    family,
+                    damping,
+                    gain,
+                    receptance::AUTO_MODES_GAIN,
+                )?;
+                set.modes.iter().filter(|m| m.omega <= top).count().max(min)
             }
         };
-        let n_q = mass.len();
-        let mut beta_a = vec![0.0; n_q];
-        beta_a[..n_axial].copy_from_slice(&bit_axial);
-        let mut beta_t = vec![0.0; n_q];
-        for (k, m) in torsion.modes.iter().enumerate() {
-            beta_t[n_axial + k] = m.bit;
+        let more = ModeSet::compute(sections, family, (8 * n).max(64))?;
+        let phi = |m: &crate::modes::Mode| m.bit * m.bit / m.modal_mass;
+        let g = receptance::static_flexibility(sections, family);
+        let kept: f64 = more.modes[..n]
+            .iter()
+            .map(|m| phi(m) / (m.omega * m.omega))
+            .sum();
+        let quartic: f64 = more.modes[n..]
+            .iter()
+            .map(|m| phi(m) / m.omega.powi(4))
+            .sum();
+        let g_res = g - kept;
+        let residual = (g_res > 1e-9 * g && quartic > 0.0).then(|| {
+            let omega = (g_res / quartic).sqrt();
+            ResidualCoordinate {
+                mass: 1.0 / (g_res * omega * omega),
+                stiffness: 1.0 / g_res,
+                omega,
+            }
+        });
+        let modes = ModeSet::compute(sections, family, n)?;
+        Ok(Self {
+            modes,
+            count: n,
+            residual,
+        })
+    }
+
+    /// (mass, stiffness, damping, bit participation, top participation, frequency) of every
+    /// coordinate: the modes, then the residual coordinate.
+    fn coordinates(&self, damping: StringDamping) -> Vec<[f64; 6]> {
+        let mut out: Vec<[f64; 6]> = self.modes.modes[..self.count]
+            .iter()
+            .map(|m| {
+                let (mass, w) = (m.modal_mass, m.omega);
+                [
+                    mass,
+                    mass * w * w,
+                    mass * receptance::bandwidth(damping, w),
+                    m.bit,
+                    m.top,
+                    w,
+                ]
+            })
+            .collect();
+        if let Some(r) = self.residual {
+            let c = match damping {
+                StringDamping::ModalRatio { ratio, .. } => 2.0 * ratio * r.omega * r.mass,
+                StringDamping::Field(f) => f.mass_rate * r.mass + f.stiffness_rate * r.stiffness,
+            };
+            out.push([r.mass, r.stiffness, c, 1.0, 0.0, r.omega]);
         }
-        let omega_max = freq.iter().copied().fold(0.0, f64::max);
+        out
+    }
+}
+
+impl Structure {
+    /// Builds the reduced model of MODEL.md §3.6 (hook), §9 (constant velocity, lumped).
+    /// `gains` (the bit's [`LoopGains`]) choose the `"auto"` mode counts.
+    pub fn from_params(p: &Params, gains: &LoopGains) -> Result<Self, ReceptanceError> {
+        let sections = section_props(p);
+        let total_mass: f64 = sections.iter().map(|s| s.density * s.area * s.length).sum();
+        if p.model.top == TopBoundary::Lumped {
+            return Ok(Self::lumped(p, &sections, total_mass));
+        }
+        let hook = p.model.top == TopBoundary::Hook;
+        let axial_family = if hook {
+            Family::AxialFreeFree
+        } else {
+            Family::AxialFixedFree
+        };
+        let (da, dt) = (
+            string_damping(&p.damping, true),
+            string_damping(&p.damping, false),
+        );
+        let axial = FamilyBlock::new(
+            &sections,
+            axial_family,
+            p.model.axial_modes,
+            da,
+            &|_| gains.axial,
+            1,
+        )?;
+        let torsion = FamilyBlock::new(
+            &sections,
+            Family::TorsionalFixedFree,
+            p.model.torsional_modes,
+            dt,
+            &|w| gains.torsional + w * gains.friction,
+            1,
+        )?;
+        let rigid_drag = match (hook, da) {
+            (false, _) => 0.0,
+            (
+                true,
+                StringDamping::ModalRatio {
+                    rigid_body_drag, ..
+                },
+            ) => rigid_body_drag,
+            (true, StringDamping::Field(f)) => f.mass_rate * total_mass,
+        };
+        let mut axial_coords = axial.coordinates(da);
+        if hook {
+            axial_coords.insert(0, [total_mass, 0.0, rigid_drag, 1.0, 0.0, 0.0]);
+        }
+        let torsion_coords = torsion.coordinates(dt);
+        let n_axial = axial_coords.len();
+        let n_torsional = torsion_coords.len();
+        let all: Vec<[f64; 6]> = axial_coords
+            .iter()
+            .chain(&torsion_coords)
+            .copied()
+            .collect();
+        let n_q = all.len();
+        let col = |j: usize| all.iter().map(|c| c[j]).collect::<Vec<f64>>();
+        let mut drag_load = match dt {
+            StringDamping::Field(f) if f.mass_rate > 0.0 => torsion
+                .modes
+                .load_vector(|i, _| f.mass_rate * sections[i].density * sections[i].polar_moment),
+            _ => vec![0.0; torsion.count],
+        };
+        drag_load.resize(n_torsional, 0.0);
+        let bit = col(3);
+        let beta_a: Vec<f64> = (0..n_q)
+            .map(|i| if i < n_axial { bit[i] } else { 0.0 })
+            .collect();
+        let beta_t: Vec<f64> = (0..n_q)
+            .map(|i| if i < n_axial { 0.0 } else { bit[i] })
+            .collect();
+        let freq = col(5);
+        let damping = col(2);
         Ok(Self {
             top: p.model.top,
             n_axial,
-            n_torsional: n_t,
-            mass,
-            stiffness,
-            damping: block_diag(&c_axial, &c_torsion),
+            n_torsional,
+            axial_modes: axial.count,
+            torsional_modes: torsion.count,
+            residual: [axial.residual.is_some(), torsion.residual.is_some()],
+            mass: col(0),
+            stiffness: col(1),
+            damping: Mat::from_fn(n_q, n_q, |i, j| if i == j { damping[i] } else { 0.0 }),
             bit_axial: beta_a,
             bit_torsional: beta_t,
-            top_axial,
+            top_axial: axial_coords.iter().map(|c| c[4]).collect(),
             torsional_drag_load: drag_load,
             rigid_body_drag: rigid_drag,
             total_mass,
-            omega_max,
+            omega_max: freq.iter().copied().fold(0.0, f64::max),
             natural_frequency: freq,
         })
     }
@@ -285,16 +402,22 @@ impl Structure {
                 2.0 * axial_ratio * (k_a * m).sqrt(),
                 2.0 * torsional_ratio * (k_t * i).sqrt(),
             ),
-            Damping::MassProportional {
-                axial_rate,
-                torsional_rate,
-            } => (axial_rate * m, torsional_rate * i),
+            _ => {
+                let (a, t) = p.damping.field().expect("not modal");
+                (
+                    a.mass_rate * m + a.stiffness_rate * k_a,
+                    t.mass_rate * i + t.stiffness_rate * k_t,
+                )
+            }
         };
         let (w_a, w_t) = ((k_a / m).sqrt(), (k_t / i).sqrt());
         Self {
             top: TopBoundary::Lumped,
             n_axial: 1,
             n_torsional: 1,
+            axial_modes: 1,
+            torsional_modes: 1,
+            residual: [false, false],
             mass: vec![m, i],
             stiffness: vec![k_a, k_t],
             damping: block_diag(&diag(&[c_a]), &diag(&[c_t])),

@@ -10,10 +10,85 @@ use crate::dde::{self, DdeError, Method, Order, StepChoice, TRIVIAL_TOLERANCE};
 use crate::linear::{linearize, Linearization, Variants};
 use crate::modes::ModesError;
 use crate::params::{Params, SdmOrder};
+use crate::params::{Route, TopBoundary};
+use crate::receptance::{self, BitReceptance, Coordinates, ReceptanceError};
 use crate::steady::{steady_state, OperatingPointError, SteadyState};
-use crate::structure::Structure;
+use crate::structure::{section_props, Structure};
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
+use std::sync::Arc;
+
+/// The string seen from the bit on one route: the axial receptance R_a(λ) [m/N] and the
+/// torsional R_t(λ) [rad/(N·m)] (`receptance`).
+#[derive(Debug, Clone)]
+pub struct Receptances {
+    pub route: Route,
+    pub axial: BitReceptance,
+    pub torsional: BitReceptance,
+}
+
+impl Receptances {
+    /// The finite-mode model's receptances βᵀ(λ²M + λC + K)⁻¹β, per block.
+    pub fn of_structure(s: &Structure, route: Route) -> Self {
+        let block = |range: std::ops::Range<usize>, beta: &[f64]| {
+            let (lo, n) = (range.start, range.len());
+            BitReceptance::of_coordinates(Coordinates::new(
+                s.mass[range.clone()].to_vec(),
+                s.stiffness[range.clone()].to_vec(),
+                Mat::from_fn(n, n, |i, j| s.damping[(lo + i, lo + j)]),
+                beta[range].to_vec(),
+            ))
+        };
+        Self {
+            route,
+            axial: block(0..s.n_axial, &s.bit_axial),
+            torsional: block(s.n_axial..s.n_q(), &s.bit_torsional),
+        }
+    }
+
+    /// The receptances of the continuous string (the lumped model is its own exact
+    /// receptance).
+    pub fn exact(
+        p: &Params,
+        s: &Structure,
+        gains: &receptance::LoopGains,
+    ) -> Result<Self, ReceptanceError> {
+        use crate::modes::Family;
+        if p.model.top == TopBoundary::Lumped {
+            return Ok(Self::of_structure(s, Route::Exact));
+        }
+        let sections = section_props(p);
+        let axial_family = if p.model.top == TopBoundary::Hook {
+            Family::AxialFreeFree
+        } else {
+            Family::AxialFixedFree
+        };
+        let damping = |axial: bool| match p.damping.field() {
+            Some((a, t)) => receptance::StringDamping::Field(if axial { a } else { t }),
+            None => match p.damping {
+                crate::params::Damping::Modal {
+                    axial_ratio,
+                    torsional_ratio,
+                    rigid_body_drag,
+                } => receptance::StringDamping::ModalRatio {
+                    ratio: if axial { axial_ratio } else { torsional_ratio },
+                    rigid_body_drag,
+                },
+                _ => unreachable!("field() covers the other models"),
+            },
+        };
+        Ok(Self {
+            route: Route::Exact,
+            axial: receptance::exact(&sections, axial_family, damping(true), &|_| gains.axial)?,
+            torsional: receptance::exact(
+                &sections,
+                Family::TorsionalFixedFree,
+                damping(false),
+                &|w| gains.torsional + w * gains.friction,
+            )?,
+        })
+    }
+}
 
 /// Everything that can go wrong between a valid parameter set and a verdict.
 #[derive(Debug, thiserror::Error)]
@@ -22,6 +97,8 @@ pub enum ModelError {
     OperatingPoint(#[from] OperatingPointError),
     #[error("drill-string modes: {0}")]
     Modes(#[from] ModesError),
+    #[error("bit receptances: {0}")]
+    Receptance(#[from] ReceptanceError),
     #[error("stability analysis: {0}")]
     Dde(#[from] DdeError),
 }
@@ -68,23 +145,40 @@ pub struct PointVerdict {
 #[derive(Debug, Clone)]
 pub struct DrillingModel {
     pub params: Params,
+    /// The finite-mode model: SDM verdicts, the simulation, and the modal route.
     pub structure: Structure,
     pub bit: BitRock,
     pub variants: Variants,
+    /// The bit receptances of the route of `params.analysis.route`.
+    pub receptances: Arc<Receptances>,
 }
 
 impl DrillingModel {
     pub fn new(params: &Params) -> Result<Self, ModelError> {
+        let bit = BitRock::from_params(params);
+        let weight = params.string.total_mass() * params.string.gravity;
+        let gains = bit.loop_gains(weight.max(2.0 * bit.wearflat_force() + 1e5));
+        let structure = Structure::from_params(params, &gains)?;
+        let receptances = match params.analysis.route {
+            Route::Modal => Receptances::of_structure(&structure, Route::Modal),
+            Route::Exact => Receptances::exact(params, &structure, &gains)?,
+        };
         Ok(Self {
             params: params.clone(),
-            structure: Structure::from_params(params)?,
-            bit: BitRock::from_params(params),
+            structure,
+            bit,
             variants: Variants {
                 state_dependent_delay: params.model.state_dependent_delay,
                 velocity_weakening: params.model.velocity_weakening,
                 regenerative: params.model.regenerative,
             },
+            receptances: Arc::new(receptances),
         })
+    }
+
+    /// The route of the stability boundary.
+    pub fn route(&self) -> Route {
+        self.receptances.route
     }
 
     /// Steady state at rotary speed Ω [rad/s] and nominal WOB W0 \[N\] (MODEL.md §5).

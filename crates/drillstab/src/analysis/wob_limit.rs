@@ -33,12 +33,12 @@
 pub mod convergence;
 pub mod study;
 
-use super::{axial_energy_share, DrillingModel, ModelError, Motion, PointVerdict};
+use super::{axial_energy_share, DrillingModel, ModelError, Motion, PointVerdict, Receptances};
 use crate::steady::OperatingPointError;
-use faer::linalg::solvers::Solve;
-use faer::{c64, Mat};
+use faer::c64;
 use rayon::prelude::*;
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 /// Relative margin (in the excess WOB W0 − W_f) of the SDM confirmation on each side of
 /// the characteristic W0_max.
@@ -148,75 +148,6 @@ pub struct Threshold {
     pub sdm_confirmed: bool,
 }
 
-/// One structural block (axial or torsional) seen from the bit.
-#[derive(Debug, Clone)]
-struct Block {
-    mass: Vec<f64>,
-    stiffness: Vec<f64>,
-    /// Some(diagonal) when the block's damping is diagonal
-    damping_diag: Option<Vec<f64>>,
-    damping: Mat<f64>,
-    beta: Vec<f64>,
-}
-
-impl Block {
-    fn new(model: &DrillingModel, range: std::ops::Range<usize>, beta: &[f64]) -> Self {
-        let s = &model.structure;
-        let (lo, n) = (range.start, range.len());
-        let damping = Mat::from_fn(n, n, |i, j| s.damping[(lo + i, lo + j)]);
-        let diagonal = (0..n).all(|i| (0..n).all(|j| i == j || damping[(i, j)] == 0.0));
-        Self {
-            mass: s.mass[range.clone()].to_vec(),
-            stiffness: s.stiffness[range.clone()].to_vec(),
-            damping_diag: diagonal.then(|| (0..n).map(|i| damping[(i, i)]).collect()),
-            damping,
-            beta: beta[range].to_vec(),
-        }
-    }
-
-    /// H(λ) = βᵀ(λ²M + λC + K)⁻¹β.
-    fn compliance(&self, lambda: c64) -> c64 {
-        let l2 = lambda * lambda;
-        if let Some(c) = &self.damping_diag {
-            let mut h = c64::new(0.0, 0.0);
-            for (((&b, &m), &k), &ci) in
-                self.beta.iter().zip(&self.mass).zip(&self.stiffness).zip(c)
-            {
-                if b != 0.0 {
-                    h += c64::new(b * b, 0.0) / (l2 * m + lambda * ci + c64::new(k, 0.0));
-                }
-            }
-            return h;
-        }
-        let n = self.mass.len();
-        let d = Mat::<c64>::from_fn(n, n, |i, j| {
-            let mut v = lambda * self.damping[(i, j)];
-            if i == j {
-                v += l2 * self.mass[i] + c64::new(self.stiffness[i], 0.0);
-            }
-            v
-        });
-        let rhs = Mat::<c64>::from_fn(n, 1, |i, _| c64::new(self.beta[i], 0.0));
-        let x = d.partial_piv_lu().solve(&rhs);
-        (0..n).map(|i| x[(i, 0)] * self.beta[i]).sum()
-    }
-
-    /// (natural frequency, half-power bandwidth) of each elastic coordinate.
-    fn resonances(&self) -> Vec<(f64, f64)> {
-        (0..self.mass.len())
-            .filter(|&i| self.stiffness[i] > 0.0 && self.mass[i] > 0.0)
-            .map(|i| {
-                let w = (self.stiffness[i] / self.mass[i]).sqrt();
-                let bw = match &self.damping_diag {
-                    Some(c) => c[i] / self.mass[i],
-                    None => 0.0,
-                };
-                (w, bw.max(1e-4 * w))
-            })
-            .collect()
-    }
-}
-
 /// The characteristic functions A, B, N of the module documentation at one rotary speed.
 #[derive(Debug, Clone)]
 pub struct DepthOfCutCharacteristic {
@@ -236,11 +167,10 @@ pub struct DepthOfCutCharacteristic {
     pub wearflat_force: f64,
     /// dW0/dd0 = aζε + C00 Ω/(2π) [N/m]
     pub wob_per_depth: f64,
-    regenerative: bool,
+    pub regenerative: bool,
     state_dependent_delay: bool,
     blades: f64,
-    axial: Block,
-    torsional: Block,
+    receptances: Arc<Receptances>,
 }
 
 impl DepthOfCutCharacteristic {
@@ -268,8 +198,6 @@ impl DepthOfCutCharacteristic {
         } else {
             (0.0, 0.0)
         };
-        let na = s.n_axial;
-        let nq = s.n_q();
         Ok(Self {
             rotary_speed,
             tau0: 2.0 * PI / (bit.blades as f64 * rotary_speed),
@@ -282,8 +210,7 @@ impl DepthOfCutCharacteristic {
             regenerative: model.variants.regenerative,
             state_dependent_delay: model.variants.state_dependent_delay,
             blades: bit.blades as f64,
-            axial: Block::new(model, 0..na, &s.bit_axial),
-            torsional: Block::new(model, na..nq, &s.bit_torsional),
+            receptances: model.receptances.clone(),
         })
     }
 
@@ -315,19 +242,20 @@ impl DepthOfCutCharacteristic {
 
     /// A(λ) = 1 + E k_w H_a: zero at the roots of the axial block at r = 0.
     pub fn axial_factor(&self, lambda: c64) -> c64 {
-        c64::new(1.0, 0.0) + self.regeneration(lambda) * self.k_w * self.axial.compliance(lambda)
+        c64::new(1.0, 0.0)
+            + self.regeneration(lambda) * self.k_w * self.receptances.axial.at(lambda)
     }
 
     /// B(λ) = 1 + λ c_μ0 H_t: zero at the roots of the torsional block at d0 = 0.
     pub fn torsional_factor(&self, lambda: c64) -> c64 {
-        c64::new(1.0, 0.0) + lambda * self.c_mu0 * self.torsional.compliance(lambda)
+        c64::new(1.0, 0.0) + lambda * self.c_mu0 * self.receptances.torsional.at(lambda)
     }
 
     /// (A, B, N) at λ: det Δ(λ; d0) ∝ A B + d0 N.
     pub fn factors(&self, lambda: c64) -> (c64, c64, c64) {
         let e = self.regeneration(lambda);
-        let h_a = self.axial.compliance(lambda);
-        let h_t = self.torsional.compliance(lambda);
+        let h_a = self.receptances.axial.at(lambda);
+        let h_t = self.receptances.torsional.at(lambda);
         let a = c64::new(1.0, 0.0) + e * self.k_w * h_a;
         let b = c64::new(1.0, 0.0) + lambda * self.c_mu0 * h_t;
         let s = if self.state_dependent_delay { 1.0 } else { 0.0 };
@@ -341,26 +269,33 @@ impl DepthOfCutCharacteristic {
         n / (a * b)
     }
 
-    /// The scan grid on (0, 3ω_max + 2NΩ]: steps ≤ NΩ/48 (E has period NΩ in ω), ≤ ω/4
-    /// near 0, and ≤ max(bandwidth, distance)/4 near every structural resonance.
+    /// The scan grid on (0, Ω_band + 2NΩ], Ω_band the top of the receptances' band
+    /// (3ω_max of the finite-mode model, or where the loops stop mattering on the exact
+    /// route): steps ≤ NΩ/48 (E has period NΩ in ω), ≤ ω/4 near 0, and
+    /// ≤ max(bandwidth, distance)/4 to the nearest structural resonance.
     pub fn frequency_grid(&self) -> Vec<f64> {
         let period = self.blades * self.rotary_speed;
-        let res: Vec<(f64, f64)> = self
-            .axial
-            .resonances()
-            .into_iter()
-            .chain(self.torsional.resonances())
+        let (ra, rt) = (&self.receptances.axial, &self.receptances.torsional);
+        let mut res: Vec<(f64, f64)> = ra
+            .resonances
+            .iter()
+            .chain(&rt.resonances)
+            .map(|r| (r.frequency, r.bandwidth.max(1e-4 * r.frequency)))
             .collect();
-        let w_max = res.iter().map(|r| r.0).fold(0.0, f64::max);
+        res.sort_by(|a, b| a.0.total_cmp(&b.0));
         let w_min = res.iter().map(|r| r.0).fold(period, f64::min);
-        let hi = 3.0 * w_max + 2.0 * period;
+        let hi = ra.band_top.max(rt.band_top) + 2.0 * period;
         let base = period / 48.0;
         let mut w = 1e-3 * w_min;
         let mut grid = Vec::new();
+        let mut next = 0; // first resonance above w
         while w < hi {
             grid.push(w);
+            while next < res.len() && res[next].0 <= w {
+                next += 1;
+            }
             let mut step = base.min(w / 4.0);
-            for &(wj, bw) in &res {
+            for &(wj, bw) in res[next.saturating_sub(1)..(next + 1).min(res.len())].iter() {
                 step = step.min(bw.max((w - wj).abs()) / 4.0);
             }
             w += step;
@@ -789,6 +724,158 @@ fn largest_unstable(
     Ok(None)
 }
 
+/// Rotary speeds in [lo, hi] at which a loop at r → 0⁺ has a root on the imaginary axis
+/// (D-subdivision in Ω), by decreasing speed.
+///
+/// * Axial loop 1 + E(iω) k_w R_a(iω) = 0 with E = 1 − e^{−iωτ0}: with z = −1/(k_w R_a(iω)),
+///   e^{−iωτ0} = 1 − z needs |1 − z| = 1, and then ωτ0 = −arg(1 − z) + 2πj (j = 0, 1, …),
+///   Ω = 2π/(Nτ0). Without regeneration (E = λτ0): τ0 = −1/(iω k_w R_a) must be real and > 0.
+/// * Friction loop 1 + iω c_μ(Ω) R_t(iω) = 0: c* = −1/(iω R_t(iω)) must be real (Re R_t = 0),
+///   and then the speeds with c_μ(Ω) = c* (c_μ at d0 = 0, scanned over a geometric grid of Ω).
+///
+/// The frequency equations do not depend on Ω, so one scan of ω over the receptances' band
+/// (resonances resolved) finds every crossing.
+pub fn loop_crossing_speeds(
+    model: &DrillingModel,
+    axial: bool,
+    lo: f64,
+    hi: f64,
+) -> Result<Vec<f64>, ModelError> {
+    let ch = DepthOfCutCharacteristic::new(model, hi)?;
+    let rec = if axial {
+        &model.receptances.axial
+    } else {
+        &model.receptances.torsional
+    };
+    let grid = resonance_grid(rec);
+    let n = model.bit.blades as f64;
+    let mut speeds = Vec::new();
+    let indicator: Box<dyn Fn(f64) -> f64> = if axial && ch.regenerative {
+        Box::new(|w: f64| {
+            let z = -c64::new(1.0, 0.0) / (rec.at(c64::new(0.0, w)) * ch.k_w);
+            (c64::new(1.0, 0.0) - z).norm() - 1.0
+        })
+    } else {
+        // −1/(iω R) real: Re R(iω) = 0
+        Box::new(|w: f64| rec.at(c64::new(0.0, w)).re)
+    };
+    for pair in grid.windows(2) {
+        let (a, b) = (indicator(pair[0]), indicator(pair[1]));
+        if !(a.is_finite() && b.is_finite()) || a * b > 0.0 {
+            continue;
+        }
+        let Some(w) = crate::numerics::brent(&indicator, pair[0], pair[1], 1e-14 * pair[1], 200)
+        else {
+            continue;
+        };
+        let r = rec.at(c64::new(0.0, w));
+        let iw = c64::new(0.0, w);
+        if axial && ch.regenerative {
+            let z = -c64::new(1.0, 0.0) / (r * ch.k_w);
+            if ((c64::new(1.0, 0.0) - z).norm() - 1.0).abs() > 1e-6 {
+                continue; // a pole of the indicator, not a root
+            }
+            let theta = (-(c64::new(1.0, 0.0) - z).arg()).rem_euclid(2.0 * PI);
+            for j in 0..100_000 {
+                let tau0 = (theta + 2.0 * PI * j as f64) / w;
+                let speed = 2.0 * PI / (n * tau0);
+                if speed < lo {
+                    break;
+                }
+                if speed <= hi {
+                    speeds.push(speed);
+                }
+            }
+        } else if axial {
+            let tau0 = -c64::new(1.0, 0.0) / (iw * ch.k_w * r);
+            if tau0.im.abs() <= 1e-6 * tau0.norm() && tau0.re > 0.0 {
+                let speed = 2.0 * PI / (n * tau0.re);
+                if (lo..=hi).contains(&speed) {
+                    speeds.push(speed);
+                }
+            }
+        } else {
+            let c = -c64::new(1.0, 0.0) / (iw * r);
+            if c.im.abs() <= 1e-6 * c.norm() && c.re < 0.0 {
+                speeds.extend(friction_speeds(model, c.re, lo, hi)?);
+            }
+        }
+    }
+    speeds.sort_by(|a, b| b.total_cmp(a));
+    speeds.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * b.abs());
+    Ok(speeds)
+}
+
+/// Speeds in [lo, hi] where c_μ(Ω) at d0 = 0 equals `target` (400 geometric steps, Brent).
+fn friction_speeds(
+    model: &DrillingModel,
+    target: f64,
+    lo: f64,
+    hi: f64,
+) -> Result<Vec<f64>, ModelError> {
+    let c_mu = |w: f64| -> f64 {
+        DepthOfCutCharacteristic::new(model, w).map_or(f64::NAN, |c| c.c_mu0) - target
+    };
+    let steps = 400;
+    let at = |i: usize| lo * (hi / lo).powf(i as f64 / steps as f64);
+    let mut out = Vec::new();
+    for i in 0..steps {
+        let (a, b) = (at(i), at(i + 1));
+        if c_mu(a) * c_mu(b) <= 0.0 {
+            if let Some(w) = crate::numerics::brent(c_mu, a, b, 1e-13 * b, 200) {
+                out.push(w);
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// A grid of (0, band top] that resolves every resonance of the receptance: steps
+/// ≤ ω/8 near 0 and ≤ max(bandwidth, distance)/8 to the nearest resonance, ≤ band/2000.
+fn resonance_grid(rec: &crate::receptance::BitReceptance) -> Vec<f64> {
+    let res: Vec<(f64, f64)> = rec
+        .resonances
+        .iter()
+        .map(|r| (r.frequency, r.bandwidth.max(1e-4 * r.frequency)))
+        .collect();
+    let hi = rec.band_top.max(res.last().map_or(1.0, |r| 2.0 * r.0));
+    let mut w = 1e-3 * res.first().map_or(1.0, |r| r.0);
+    let mut grid = Vec::new();
+    let mut next = 0;
+    while w < hi {
+        grid.push(w);
+        while next < res.len() && res[next].0 <= w {
+            next += 1;
+        }
+        let mut step = (hi / 2000.0).min(w / 8.0);
+        for &(wj, bw) in res[next.saturating_sub(1)..(next + 1).min(res.len())].iter() {
+            step = step.min(bw.max((w - wj).abs()) / 8.0);
+        }
+        w += step;
+    }
+    grid.push(hi);
+    grid
+}
+
+/// Ω_loop: the largest candidate crossing speed (decreasing order) just below which the
+/// loop is unstable, given that it is stable at `hi`. Some(None): stable at `hi` and below
+/// every candidate... no instability; None: the counts could not decide (unstable at `hi`).
+fn first_unstable_below(
+    unstable: &dyn Fn(f64) -> Result<bool, ModelError>,
+    candidates: &[f64],
+    hi: f64,
+) -> Result<Option<Option<f64>>, ModelError> {
+    if unstable(hi)? {
+        return Ok(None);
+    }
+    for &w in candidates {
+        if unstable(w * (1.0 - 1e-7))? {
+            return Ok(Some(Some(w)));
+        }
+    }
+    Ok(Some(None))
+}
+
 /// Ω_th over [`threshold_search_range`]; see [`threshold_speed_in`].
 pub fn threshold_speed(model: &DrillingModel) -> Result<Option<Threshold>, ModelError> {
     let (lo, hi) = threshold_search_range(model);
@@ -830,10 +917,15 @@ pub fn threshold_speed_in(
                 None => sdm_unstable(w),
             }
         };
-        (
-            largest_unstable(&|w| count(w, true), lo, hi)?,
-            largest_unstable(&|w| count(w, false), lo, hi)?,
-        )
+        let loop_threshold = |axial: bool| -> Result<Option<f64>, ModelError> {
+            let candidates = loop_crossing_speeds(model, axial, lo, hi)?;
+            match first_unstable_below(&|w| count(w, axial), &candidates, hi)? {
+                Some(found) => Ok(found),
+                // the crossing route could not decide: scan the counts
+                None => largest_unstable(&|w| count(w, axial), lo, hi),
+            }
+        };
+        (loop_threshold(true)?, loop_threshold(false)?)
     };
     let characteristic = match (bit_bounce, stick_slip) {
         (Some(a), Some(f)) => Some(a.max(f)),

@@ -234,6 +234,9 @@ fn inputs_table(p: &Params, model: &DrillingModel) -> String {
             Damping::MassProportional { axial_rate, torsional_rate } => {
                 format!("mass-proportional: α_a = {axial_rate} 1/s, α_t = {torsional_rate} 1/s")
             }
+            Damping::Rayleigh { axial_mass_rate, torsional_mass_rate, axial_stiffness_rate, torsional_stiffness_rate } => format!(
+                "Rayleigh: α_a = {axial_mass_rate} 1/s, α_t = {torsional_mass_rate} 1/s, β_a = {axial_stiffness_rate} s, β_t = {torsional_stiffness_rate} s"
+            ),
         },
     );
     add(

@@ -9,7 +9,7 @@
 use super::study::{limit_curve, limits_at_same_steady_state, Curve};
 use super::{WobLimitOptions, WobMax};
 use crate::analysis::{DrillingModel, ModelError};
-use crate::params::Params;
+use crate::params::{ModeCount, Params};
 use rayon::prelude::*;
 
 /// The SDM steps per delay that `params` uses at speed Ω (auto or fixed), at W0 just above
@@ -153,9 +153,17 @@ pub fn check_convergence(
     let hint = base.threshold.map(|t| t.rotary_speed);
     let doubled = curve_with_steps("steps x2", params, speeds, options, 2, hint)?;
     let mut p = params.clone();
-    p.model.axial_modes += extra_modes;
-    p.model.torsional_modes += extra_modes;
+    let add = |c: ModeCount| match c {
+        ModeCount::Fixed(n) => ModeCount::Fixed(n + extra_modes),
+        ModeCount::Auto => ModeCount::Auto,
+    };
+    p.model.axial_modes = add(p.model.axial_modes);
+    p.model.torsional_modes = add(p.model.torsional_modes);
     let more = limit_curve("more modes", &p, speeds, options)?;
+    let counts = |p: &Params| -> Result<(usize, usize), ModelError> {
+        let m = DrillingModel::new(p)?;
+        Ok((m.structure.axial_modes, m.structure.torsional_modes))
+    };
     let rows = base
         .limits
         .iter()
@@ -171,8 +179,8 @@ pub fn check_convergence(
         })
         .collect();
     Ok(ConvergenceCheck {
-        base_modes: (params.model.axial_modes, params.model.torsional_modes),
-        more_modes: (p.model.axial_modes, p.model.torsional_modes),
+        base_modes: counts(params)?,
+        more_modes: counts(&p)?,
         rows,
         thresholds: [
             hint,
@@ -205,8 +213,8 @@ pub fn convergence_table(params: &Params, speeds: &[f64]) -> Result<Vec<TableRow
     let mut rows = Vec::new();
     for (n_a, n_t) in TABLE_MODES {
         let mut p = params.clone();
-        p.model.axial_modes = n_a;
-        p.model.torsional_modes = n_t;
+        p.model.axial_modes = ModeCount::Fixed(n_a);
+        p.model.torsional_modes = ModeCount::Fixed(n_t);
         let mut hint = None;
         for factor in [1, 2] {
             let c = curve_with_steps("table", &p, speeds, &options, factor, hint)?;

@@ -17,7 +17,6 @@
 use super::{threshold_speed, wob_limits, Threshold, WobLimit, WobLimitOptions, WobMax};
 use crate::analysis::{DrillingModel, ModelError};
 use crate::params::{Damping, ParamError, Params, TopBoundary};
-use crate::structure::Structure;
 use std::f64::consts::PI;
 
 /// W0_max(Ω) and Ω_th of one parameter set.
@@ -203,6 +202,17 @@ pub fn scale_damping(d: &Damping, factor: f64) -> Damping {
             axial_rate: axial_rate * factor,
             torsional_rate: torsional_rate * factor,
         },
+        Damping::Rayleigh {
+            axial_mass_rate,
+            torsional_mass_rate,
+            axial_stiffness_rate,
+            torsional_stiffness_rate,
+        } => Damping::Rayleigh {
+            axial_mass_rate: axial_mass_rate * factor,
+            torsional_mass_rate: torsional_mass_rate * factor,
+            axial_stiffness_rate: axial_stiffness_rate * factor,
+            torsional_stiffness_rate: torsional_stiffness_rate * factor,
+        },
     }
 }
 
@@ -210,7 +220,7 @@ pub fn scale_damping(d: &Damping, factor: f64) -> Damping {
 pub fn hook_rigid_body_drag(params: &Params) -> Result<f64, ModelError> {
     let mut p = params.clone();
     p.model.top = TopBoundary::Hook;
-    Ok(Structure::from_params(&p)?.rigid_body_drag)
+    Ok(DrillingModel::new(&p)?.structure.rigid_body_drag)
 }
 
 /// W0_max at `speeds` of one model, with the WOB of a non-hook top re-expressed at the

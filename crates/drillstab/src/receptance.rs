@@ -1,0 +1,743 @@
+//! The drill string seen from the bit: its axial and torsional **receptances**
+//! R_a(λ) [m/N] and R_t(λ) [rad/(N·m)], the bit displacement (rotation) per unit bit force
+//! (torque) acting against the drilling direction, in the Laplace domain.
+//!
+//! The bit–rock loop sees the string only through these two scalars (see
+//! `analysis::wob_limit`), so the stability boundary of the *continuous* string needs no
+//! mode count. Three ways to evaluate them:
+//!
+//! * [`Receptance::Coordinates`]: βᵀ(λ²M + λC + K)⁻¹β of a finite set of generalized
+//!   coordinates: the Galerkin model (`--route modal`) and the lumped 2-DOF model, for which
+//!   it is exact.
+//! * [`Receptance::TransferMatrix`]: the exact receptance of a stepped string whose damping
+//!   has a field equation, ρA u_tt + α ρA u_t − ((1 + β∂_t) EA u_x)_x = 0 (mass-proportional
+//!   α, Kelvin–Voigt β, or both). In the Laplace domain a uniform section of length ℓ carries
+//!   the state [u, N = EA* u_x], EA* = EA(1 + βλ), by
+//!
+//!   ```text
+//!   [u, N]_bottom = [[cosh γℓ, sinh γℓ/(EA*γ)], [EA*γ sinh γℓ, cosh γℓ]] [u, N]_top,
+//!   γ² = λ(λ + α) / (c²(1 + βλ)),  c² = E/ρ.
+//!   ```
+//!
+//!   With a free top (hook load constant: N = 0) the dynamic stiffness y = N/u is carried
+//!   down, y ← (EA*γ tanh γℓ + y)/(1 + y tanh γℓ/(EA*γ)), and R = 1/y at the bit; with a
+//!   fixed top (u = 0: constant top velocity, and torsion always) the flexibility
+//!   w = u/N, w ← (w + tanh γℓ/(EA*γ))/(1 + EA*γ tanh γℓ · w), and R = w. A compressive bit
+//!   force W gives N = −W at the bit, so R = −u_bit/W = u/N there; statically R → 1/(mλ²)
+//!   (free top: the whole string accelerates) or Σ ℓ_i/(E_iA_i) (fixed top). Both updates
+//!   use only tanh(x)/x and x·tanh(x) with x = γℓ, which are even in γ (no branch choice)
+//!   and bounded for large Re x (no overflow). One uniform free–free section gives
+//!   R = coth(γL)/(EAγ), a fixed–free one tanh(γL)/(EAγ) (tests).
+//! * [`Receptance::ModalSum`]: for modal-ratio damping, which has no field equation, the sum
+//!   over the exact modes of the stepped string with the residual-flexibility correction of
+//!   the modes left out,
+//!
+//!   ```text
+//!   R(λ) = [1/(mλ² + c_r λ)] + Σ_{k≤K} φ_k/(λ² + 2ζω_kλ + ω_k²) + (G − Σ_{k≤K} φ_k/ω_k²),
+//!   ```
+//!
+//!   φ_k = X_k(L)²/m_k the normalization-free bit participation, the bracket only with a
+//!   free top, and G the static flexibility at the bit without the rigid-body motion:
+//!   G = (1/m²)∫_0^L μ(x)²/EA dx for the free–free bar (μ(x) the mass above x: the
+//!   inertia-relief flexibility), Σ ℓ_i/(E_iA_i) for a fixed top, Σ ℓ_i/(G_iJ_i) in torsion.
+//!   The correction turns the truncation error from O(1/K) into O(ω/ω_K)/K² on the band;
+//!   K is doubled until R on the band changes by less than [`MODAL_SUM_TOLERANCE`].
+//!
+//! Every receptance also lists its resonances (ω_k, half-power bandwidth) up to the top
+//! of the band where the bit loops can matter ([`LoopGains`]), for the frequency grids of the
+//! root counts.
+
+use crate::modes::{Family, ModeSet, ModesError, SectionProps};
+use crate::params::FieldDamping;
+use faer::linalg::solvers::Solve;
+use faer::{c64, Mat};
+
+/// Relative change of the modal sum on the band below which K stops doubling.
+pub const MODAL_SUM_TOLERANCE: f64 = 1e-7;
+
+/// Largest number of modes of one family that the exact route computes.
+pub const MAX_EXACT_MODES: usize = 16384;
+
+/// A resonance of a receptance: natural frequency and half-power bandwidth [rad/s], and
+/// the normalization-free bit participation φ = X(L)²/m of its mode.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Resonance {
+    pub frequency: f64,
+    pub bandwidth: f64,
+    pub participation: f64,
+}
+
+/// How strongly the bit loops amplify a receptance, to find the band beyond which they
+/// cannot matter: at the resonance of a mode, |loop gain · R| ≈ gain·φ/(bandwidth·ω).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoopGains {
+    /// Axial: 2 k_w [N/m] (|1 − e^{−λτ0}| ≤ 2).
+    pub axial: f64,
+    /// Torsional, frequency independent: 2 r_max k_T [N·m/rad].
+    pub torsional: f64,
+    /// Torsional, per rad/s: max |c_μ| [N·m·s/rad] (the friction term λ c_μ R_t).
+    pub friction: f64,
+}
+
+/// Peak loop gain of a resonance below which a mode is beyond the band of the exact route
+/// (the loops change F by less than this there).
+pub const BAND_GAIN: f64 = 0.05;
+
+/// Peak loop gain below which the finite-mode model with `"auto"` mode counts leaves a mode
+/// to its residual-flexibility coordinate.
+pub const AUTO_MODES_GAIN: f64 = 0.5;
+
+/// Generalized coordinates seen from the bit: βᵀ(λ²M + λC + K)⁻¹β.
+#[derive(Debug, Clone)]
+pub struct Coordinates {
+    mass: Vec<f64>,
+    stiffness: Vec<f64>,
+    /// Some(diagonal) when the damping matrix is diagonal
+    damping_diag: Option<Vec<f64>>,
+    damping: Mat<f64>,
+    beta: Vec<f64>,
+}
+
+impl Coordinates {
+    /// From diagonal M, K, a damping matrix and the bit vector β.
+    pub fn new(mass: Vec<f64>, stiffness: Vec<f64>, damping: Mat<f64>, beta: Vec<f64>) -> Self {
+        let n = mass.len();
+        let diagonal = (0..n).all(|i| (0..n).all(|j| i == j || damping[(i, j)] == 0.0));
+        Self {
+            damping_diag: diagonal.then(|| (0..n).map(|i| damping[(i, i)]).collect()),
+            mass,
+            stiffness,
+            damping,
+            beta,
+        }
+    }
+
+    fn at(&self, lambda: c64) -> c64 {
+        let l2 = lambda * lambda;
+        if let Some(c) = &self.damping_diag {
+            let mut h = c64::new(0.0, 0.0);
+            for (((&b, &m), &k), &ci) in
+                self.beta.iter().zip(&self.mass).zip(&self.stiffness).zip(c)
+            {
+                if b != 0.0 {
+                    h += c64::new(b * b, 0.0) / (l2 * m + lambda * ci + c64::new(k, 0.0));
+                }
+            }
+            return h;
+        }
+        let n = self.mass.len();
+        let d = Mat::<c64>::from_fn(n, n, |i, j| {
+            let mut v = lambda * self.damping[(i, j)];
+            if i == j {
+                v += l2 * self.mass[i] + c64::new(self.stiffness[i], 0.0);
+            }
+            v
+        });
+        let rhs = Mat::<c64>::from_fn(n, 1, |i, _| c64::new(self.beta[i], 0.0));
+        let x = d.partial_piv_lu().solve(&rhs);
+        (0..n).map(|i| x[(i, 0)] * self.beta[i]).sum()
+    }
+
+    fn resonances(&self) -> Vec<Resonance> {
+        (0..self.mass.len())
+            .filter(|&i| self.stiffness[i] > 0.0 && self.mass[i] > 0.0 && self.beta[i] != 0.0)
+            .map(|i| {
+                let w = (self.stiffness[i] / self.mass[i]).sqrt();
+                let bw = match &self.damping_diag {
+                    Some(c) => c[i] / self.mass[i],
+                    None => 0.0,
+                };
+                Resonance {
+                    frequency: w,
+                    bandwidth: bw,
+                    participation: self.beta[i] * self.beta[i] / self.mass[i],
+                }
+            })
+            .collect()
+    }
+}
+
+/// One term φ/(λ² + cλ + ω²) of a modal sum.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ModalTerm {
+    participation: f64,
+    /// 2ζω [1/s]
+    rate: f64,
+    omega: f64,
+}
+
+/// Modal sum with the residual-flexibility correction (module documentation).
+#[derive(Debug, Clone)]
+pub struct ModalSum {
+    /// (m, c_r) of the rigid-body term 1/(mλ² + c_rλ), free top only
+    rigid: Option<(f64, f64)>,
+    terms: Vec<ModalTerm>,
+    /// constant remainder of the residual flexibility not carried by a tail term
+    residual: f64,
+}
+
+impl ModalSum {
+    fn at(&self, lambda: c64) -> c64 {
+        let l2 = lambda * lambda;
+        let mut h = c64::new(self.residual, 0.0);
+        for t in &self.terms {
+            h += c64::new(t.participation, 0.0)
+                / (l2 + lambda * t.rate + c64::new(t.omega * t.omega, 0.0));
+        }
+        if let Some((m, c)) = self.rigid {
+            h += c64::new(1.0, 0.0) / (l2 * m + lambda * c);
+        }
+        h
+    }
+
+    /// Number of modes kept.
+    pub fn modes(&self) -> usize {
+        self.terms.len()
+    }
+}
+
+/// One uniform section of a field-equation string.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct FieldSection {
+    length: f64,
+    /// EA or GJ
+    stiffness: f64,
+    /// c² = E/ρ or G/ρ
+    speed_squared: f64,
+}
+
+/// The exact receptance of a stepped string with field-equation damping.
+#[derive(Debug, Clone)]
+pub struct TransferMatrix {
+    sections: Vec<FieldSection>,
+    top_fixed: bool,
+    damping: FieldDamping,
+}
+
+/// tanh(x)/x, by its series near 0 and by e^{−2|x|} elsewhere (no overflow).
+fn tanh_over_x(x: c64) -> c64 {
+    if x.norm() < 1e-3 {
+        let x2 = x * x;
+        return c64::new(1.0, 0.0) - x2 / 3.0 + x2 * x2 * (2.0 / 15.0);
+    }
+    let one = c64::new(1.0, 0.0);
+    let t = if x.re >= 0.0 {
+        let e = (-2.0 * x).exp();
+        (one - e) / (one + e)
+    } else {
+        let e = (2.0 * x).exp();
+        -(one - e) / (one + e)
+    };
+    t / x
+}
+
+impl TransferMatrix {
+    fn at(&self, lambda: c64) -> c64 {
+        let one = c64::new(1.0, 0.0);
+        let kv = one + lambda * self.damping.stiffness_rate;
+        let g2c2 = lambda * (lambda + self.damping.mass_rate) / kv;
+        let mut y = c64::new(0.0, 0.0); // free top: stiffness N/u; fixed top: flexibility u/N
+        for s in &self.sections {
+            let gamma2 = g2c2 / s.speed_squared;
+            let x = gamma2.sqrt() * s.length;
+            let t = tanh_over_x(x);
+            let z = kv * s.stiffness;
+            let stiff = z * gamma2 * s.length * t; // EA*γ tanh γℓ
+            let flex = t * s.length / z; // tanh γℓ/(EA*γ)
+            y = if self.top_fixed {
+                (y + flex) / (one + stiff * y)
+            } else {
+                (stiff + y) / (one + y * flex)
+            };
+        }
+        if self.top_fixed {
+            y
+        } else {
+            one / y
+        }
+    }
+}
+
+/// A receptance at the bit.
+#[derive(Debug, Clone)]
+pub enum Receptance {
+    Coordinates(Coordinates),
+    ModalSum(ModalSum),
+    TransferMatrix(TransferMatrix),
+}
+
+impl Receptance {
+    /// R(λ).
+    pub fn at(&self, lambda: c64) -> c64 {
+        match self {
+            Receptance::Coordinates(c) => c.at(lambda),
+            Receptance::ModalSum(m) => m.at(lambda),
+            Receptance::TransferMatrix(t) => t.at(lambda),
+        }
+    }
+}
+
+/// A receptance with the resonances of its band.
+#[derive(Debug, Clone)]
+pub struct BitReceptance {
+    pub receptance: Receptance,
+    /// Resonances below the band's top, by increasing frequency.
+    pub resonances: Vec<Resonance>,
+    /// Top of the band where the loops can matter [rad/s].
+    pub band_top: f64,
+}
+
+impl BitReceptance {
+    /// R(λ).
+    pub fn at(&self, lambda: c64) -> c64 {
+        self.receptance.at(lambda)
+    }
+
+    /// The receptance of generalized coordinates (band top: 3 × the highest resonance).
+    pub fn of_coordinates(c: Coordinates) -> Self {
+        let mut resonances = c.resonances();
+        resonances.sort_by(|a, b| a.frequency.total_cmp(&b.frequency));
+        let band_top = 3.0 * resonances.last().map_or(0.0, |r| r.frequency);
+        Self {
+            receptance: Receptance::Coordinates(c),
+            resonances,
+            band_top,
+        }
+    }
+
+    /// Number of modes a modal sum keeps (None for the other kinds).
+    pub fn modal_sum_modes(&self) -> Option<usize> {
+        match &self.receptance {
+            Receptance::ModalSum(m) => Some(m.modes()),
+            _ => None,
+        }
+    }
+}
+
+/// Which receptance: family, and what damps it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StringDamping {
+    /// Modal damping ratio ζ of every elastic mode, and the rigid-body drag c_r.
+    ModalRatio { ratio: f64, rigid_body_drag: f64 },
+    /// A field equation.
+    Field(FieldDamping),
+}
+
+/// Static flexibility at the bit without the rigid-body motion: (1/m²)∫μ²/EA dx for the
+/// free–free bar (μ(x) the mass above x), Σ ℓ/(EA) or Σ ℓ/(GJ) with a fixed top.
+pub fn static_flexibility(sections: &[SectionProps], family: Family) -> f64 {
+    match family {
+        Family::AxialFreeFree => {
+            let m: f64 = sections.iter().map(|s| s.density * s.area * s.length).sum();
+            let mut above = 0.0;
+            let mut integral = 0.0;
+            for s in sections {
+                let (rho_a, l) = (s.density * s.area, s.length);
+                // ∫_0^ℓ (M + ρA s)² ds = M²ℓ + MρAℓ² + (ρA)²ℓ³/3
+                integral +=
+                    (above * above * l + above * rho_a * l * l + rho_a * rho_a * l * l * l / 3.0)
+                        / (s.youngs_modulus * s.area);
+                above += rho_a * l;
+            }
+            integral / (m * m)
+        }
+        Family::AxialFixedFree => sections
+            .iter()
+            .map(|s| s.length / (s.youngs_modulus * s.area))
+            .sum(),
+        Family::TorsionalFixedFree => sections
+            .iter()
+            .map(|s| s.length / (s.shear_modulus * s.polar_moment))
+            .sum(),
+    }
+}
+
+/// Errors of the exact receptances.
+#[derive(Debug, thiserror::Error)]
+pub enum ReceptanceError {
+    #[error(transparent)]
+    Modes(#[from] ModesError),
+    /// The band where the loops matter does not end within [`MAX_EXACT_MODES`] modes.
+    #[error(
+        "the {family} modes stay lightly damped up to {frequency:.0} rad/s ({modes} modes): the \
+         band where the bit loop can matter does not end; add damping (the exact route needs every \
+         mode damped) or use --route modal with fixed mode counts"
+    )]
+    BandTooWide {
+        family: &'static str,
+        frequency: f64,
+        modes: usize,
+    },
+}
+
+fn family_name(family: Family) -> &'static str {
+    match family {
+        Family::AxialFreeFree => "free-free axial",
+        Family::AxialFixedFree => "fixed-free axial",
+        Family::TorsionalFixedFree => "torsional",
+    }
+}
+
+/// Bandwidth 2ζω of mode ω under the damping.
+pub fn bandwidth(damping: StringDamping, omega: f64) -> f64 {
+    match damping {
+        StringDamping::ModalRatio { ratio, .. } => 2.0 * ratio * omega,
+        StringDamping::Field(f) => f.mass_rate + f.stiffness_rate * omega * omega,
+    }
+}
+
+/// The modes of `family` up to the top of the band: computed in doubling batches until a
+/// whole octave of modes has peak loop gain gain(ω)·φ/(bandwidth·ω) below `threshold`.
+/// Returns the modes and the band top (the start of that octave): 1.5 × the last mode whose
+/// peak gain reaches the threshold, at least 2 × the first mode.
+pub fn band_modes(
+    sections: &[SectionProps],
+    family: Family,
+    damping: StringDamping,
+    gain: &dyn Fn(f64) -> f64,
+    threshold: f64,
+) -> Result<(ModeSet, f64), ReceptanceError> {
+    let mut count = 16;
+    loop {
+        let set = ModeSet::compute(sections, family, count)?;
+        let peak = |m: &crate::modes::Mode| {
+            let bw = bandwidth(damping, m.omega).max(1e-6 * m.omega);
+            gain(m.omega) * m.bit * m.bit / m.modal_mass / (bw * m.omega)
+        };
+        // the last mode whose peak gain is not small
+        let last_loud = set.modes.iter().rposition(|m| peak(m) >= threshold);
+        let top = match last_loud {
+            Some(i) => set.modes[i].omega,
+            None => 0.0,
+        };
+        let highest = set.modes.last().map_or(0.0, |m| m.omega);
+        let first = set.modes.first().map_or(0.0, |m| m.omega);
+        let band_top = (1.5 * top).max(2.0 * first);
+        if highest >= 2.0 * band_top {
+            return Ok((set, band_top));
+        }
+        if count >= MAX_EXACT_MODES {
+            return Err(ReceptanceError::BandTooWide {
+                family: family_name(family),
+                frequency: highest,
+                modes: count,
+            });
+        }
+        count = (count * 2).min(MAX_EXACT_MODES);
+    }
+}
+
+fn resonances_of(set: &ModeSet, damping: StringDamping, band_top: f64) -> Vec<Resonance> {
+    set.modes
+        .iter()
+        .filter(|m| m.omega <= band_top)
+        .map(|m| Resonance {
+            frequency: m.omega,
+            bandwidth: bandwidth(damping, m.omega),
+            participation: m.bit * m.bit / m.modal_mass,
+        })
+        .collect()
+}
+
+/// The modal sum of the first `k` modes of `set` and one tail term for the rest,
+/// φ_r/(λ² + c_rλ + ω_r²), matched to the tail's Taylor series at λ = 0:
+/// φ_r/ω_r² = G − Σ_{j≤k} φ_j/ω_j² (the residual flexibility), φ_r/ω_r⁴ = Σ_{j>k} φ_j/ω_j⁴
+/// and φ_r c_r/ω_r⁴ = Σ_{j>k} φ_j c_j/ω_j⁴ (the tail sums over the modes of `set` beyond k,
+/// whose terms fall like j⁻⁴). The constant-only correction leaves an O(λ) error from the
+/// tail's damping; matching it and the λ² term leaves O(λ³/ω_k³).
+fn modal_sum(
+    set: &ModeSet,
+    k: usize,
+    damping: StringDamping,
+    g: f64,
+    rigid: Option<(f64, f64)>,
+) -> ModalSum {
+    let term = |m: &crate::modes::Mode| ModalTerm {
+        participation: m.bit * m.bit / m.modal_mass,
+        rate: bandwidth(damping, m.omega),
+        omega: m.omega,
+    };
+    let mut terms: Vec<ModalTerm> = set.modes[..k].iter().map(term).collect();
+    let kept: f64 = terms
+        .iter()
+        .map(|t| t.participation / (t.omega * t.omega))
+        .sum();
+    let g_res = g - kept;
+    let (mut s4, mut sc) = (0.0, 0.0);
+    for t in set.modes[k..].iter().map(term) {
+        let w4 = t.omega.powi(4);
+        s4 += t.participation / w4;
+        sc += t.participation * t.rate / w4;
+    }
+    let mut residual = g_res;
+    if g_res > 0.0 && s4 > 0.0 {
+        let w2 = g_res / s4;
+        terms.push(ModalTerm {
+            participation: g_res * w2,
+            rate: sc * w2 / g_res,
+            omega: w2.sqrt(),
+        });
+        residual = 0.0;
+    }
+    ModalSum {
+        rigid,
+        terms,
+        residual,
+    }
+}
+
+/// The exact bit receptance of one family of the stepped string `sections` (top to bit).
+///
+/// `gain(ω)` is the loop gain per unit receptance at frequency ω ([`LoopGains`]); the band
+/// ends where every mode's resonance peak times the gain is below [`BAND_GAIN`].
+pub fn exact(
+    sections: &[SectionProps],
+    family: Family,
+    damping: StringDamping,
+    gain: &dyn Fn(f64) -> f64,
+) -> Result<BitReceptance, ReceptanceError> {
+    let (mut set, band_top) = band_modes(sections, family, damping, gain, BAND_GAIN)?;
+    let resonances = resonances_of(&set, damping, band_top);
+    let receptance = match damping {
+        StringDamping::Field(field) => {
+            let axial = !matches!(family, Family::TorsionalFixedFree);
+            Receptance::TransferMatrix(TransferMatrix {
+                sections: sections
+                    .iter()
+                    .map(|s| {
+                        let (stiff, modulus) = if axial {
+                            (s.youngs_modulus * s.area, s.youngs_modulus)
+                        } else {
+                            (s.shear_modulus * s.polar_moment, s.shear_modulus)
+                        };
+                        FieldSection {
+                            length: s.length,
+                            stiffness: stiff,
+                            speed_squared: modulus / s.density,
+                        }
+                    })
+                    .collect(),
+                top_fixed: !matches!(family, Family::AxialFreeFree),
+                damping: field,
+            })
+        }
+        StringDamping::ModalRatio {
+            rigid_body_drag, ..
+        } => {
+            let g = static_flexibility(sections, family);
+            let rigid = matches!(family, Family::AxialFreeFree).then(|| {
+                let m: f64 = sections.iter().map(|s| s.density * s.area * s.length).sum();
+                (m, rigid_body_drag)
+            });
+            Receptance::ModalSum(converged_modal_sum(
+                sections, family, damping, g, rigid, &mut set, band_top,
+            )?)
+        }
+    };
+    Ok(BitReceptance {
+        receptance,
+        resonances,
+        band_top,
+    })
+}
+
+/// Points of the band [0, band_top] where a modal sum is compared: every resonance and the
+/// midpoints between them, plus a uniform set.
+fn band_samples(set: &ModeSet, band_top: f64) -> Vec<c64> {
+    let mut w: Vec<f64> = set
+        .modes
+        .iter()
+        .filter(|m| m.omega <= band_top)
+        .map(|m| m.omega)
+        .collect();
+    let n = w.len();
+    for i in 1..n {
+        w.push(0.5 * (w[i - 1] + w[i]));
+    }
+    w.extend((1..=64).map(|i| band_top * i as f64 / 64.0));
+    w.into_iter().map(|x| c64::new(0.0, x)).collect()
+}
+
+/// The modal sum, K doubled from the modes of the band until R on the band changes by less
+/// than [`MODAL_SUM_TOLERANCE`] (relative to max |R| there).
+fn converged_modal_sum(
+    sections: &[SectionProps],
+    family: Family,
+    damping: StringDamping,
+    g: f64,
+    rigid: Option<(f64, f64)>,
+    set: &mut ModeSet,
+    band_top: f64,
+) -> Result<ModalSum, ReceptanceError> {
+    let samples = band_samples(set, band_top);
+    let elastic_only = |s: &ModalSum, l: c64| {
+        let mut e = s.clone();
+        e.rigid = None;
+        e.at(l)
+    };
+    let mut k = set.modes.len().max(8);
+    loop {
+        if set.modes.len() < 16 * k {
+            *set = ModeSet::compute(sections, family, 16 * k)?;
+        }
+        let coarse = modal_sum(set, k, damping, g, rigid);
+        let fine = modal_sum(set, 2 * k, damping, g, rigid);
+        let (mut diff, mut size) = (0.0f64, 0.0f64);
+        for &l in &samples {
+            let f = elastic_only(&fine, l);
+            diff = diff.max((f - elastic_only(&coarse, l)).norm());
+            size = size.max(f.norm());
+        }
+        if diff <= MODAL_SUM_TOLERANCE * size {
+            return Ok(fine);
+        }
+        if 16 * k >= MAX_EXACT_MODES {
+            return Err(ReceptanceError::BandTooWide {
+                family: family_name(family),
+                frequency: set.modes.last().map_or(0.0, |m| m.omega),
+                modes: 2 * k,
+            });
+        }
+        k *= 2;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pipe(length: f64) -> SectionProps {
+        let (od, id) = (0.127f64, 0.1086f64);
+        let area = std::f64::consts::PI / 4.0 * (od * od - id * id);
+        let polar = std::f64::consts::PI / 32.0 * (od.powi(4) - id.powi(4));
+        SectionProps {
+            length,
+            area,
+            polar_moment: polar,
+            youngs_modulus: 210e9,
+            shear_modulus: 79e9,
+            density: 7850.0,
+        }
+    }
+
+    fn undamped() -> FieldDamping {
+        FieldDamping {
+            mass_rate: 0.0,
+            stiffness_rate: 0.0,
+        }
+    }
+
+    fn rel(a: c64, b: c64) -> f64 {
+        (a - b).norm() / b.norm()
+    }
+
+    fn field(sections: &[SectionProps], top_fixed: bool, d: FieldDamping) -> TransferMatrix {
+        let tm = exact(
+            sections,
+            if top_fixed {
+                Family::AxialFixedFree
+            } else {
+                Family::AxialFreeFree
+            },
+            StringDamping::Field(FieldDamping {
+                mass_rate: 1.0,
+                stiffness_rate: 0.0,
+            }),
+            &|_| 1.0,
+        )
+        .unwrap();
+        match tm.receptance {
+            Receptance::TransferMatrix(mut t) => {
+                t.damping = d;
+                t
+            }
+            _ => unreachable!(),
+        }
+    }
+
+    /// VALIDATION V7: one uniform section, no damping: coth(γL)/(EAγ) with a free top,
+    /// tanh(γL)/(EAγ) with a fixed top, γ = λ/c, to 1e-12 relative.
+    #[test]
+    fn v7_uniform_section_closed_forms() {
+        let s = pipe(1000.0);
+        let ea = s.youngs_modulus * s.area;
+        let c = (s.youngs_modulus / s.density).sqrt();
+        let one = c64::new(1.0, 0.0);
+        for lambda in [c64::new(0.3, 2.0), c64::new(0.0, 5.0)] {
+            let gl = lambda / c * s.length;
+            let tanh = (one - (-2.0 * gl).exp()) / (one + (-2.0 * gl).exp());
+            let free = one / tanh / (lambda / c * ea);
+            let fixed = tanh / (lambda / c * ea);
+            let r_free = field(&[s], false, undamped()).at(lambda);
+            let r_fixed = field(&[s], true, undamped()).at(lambda);
+            assert!(rel(r_free, free) < 1e-12, "{r_free} vs {free}");
+            assert!(rel(r_fixed, fixed) < 1e-12, "{r_fixed} vs {fixed}");
+        }
+    }
+
+    /// Splitting a section in two changes nothing (the transfer matrices compose).
+    #[test]
+    fn split_section_is_the_same_string() {
+        let d = FieldDamping {
+            mass_rate: 0.4,
+            stiffness_rate: 1e-3,
+        };
+        let whole = field(&[pipe(1000.0)], false, d);
+        let split = field(&[pipe(300.0), pipe(700.0)], false, d);
+        for lambda in [c64::new(0.1, 3.0), c64::new(-0.2, 40.0), c64::new(2.0, 0.5)] {
+            assert!(rel(split.at(lambda), whole.at(lambda)) < 1e-12);
+        }
+    }
+
+    /// The static limits: free top R ≈ 1/(mλ² + αmλ) + G_a as λ → 0, fixed top R → L/EA.
+    #[test]
+    fn static_limits_match_the_static_flexibility() {
+        let s = [pipe(1000.0), {
+            let mut b = pipe(200.0);
+            b.area = 1.9078e-2;
+            b
+        }];
+        let m: f64 = s.iter().map(|x| x.density * x.area * x.length).sum();
+        let g = static_flexibility(&s, Family::AxialFreeFree);
+        let lambda = c64::new(1e-4, 0.0);
+        let r = field(&s, false, undamped()).at(lambda);
+        let elastic = r - c64::new(1.0, 0.0) / (lambda * lambda * m);
+        assert!(rel(elastic, c64::new(g, 0.0)) < 1e-6, "{elastic} vs {g}");
+        let fixed = field(&s, true, undamped()).at(lambda);
+        let gf = static_flexibility(&s, Family::AxialFixedFree);
+        assert!(rel(fixed, c64::new(gf, 0.0)) < 1e-6);
+    }
+
+    /// The modal sum converges to the transfer-matrix receptance: like 1/K without the
+    /// residual correction, much faster with it (undamped string, λ off the poles).
+    #[test]
+    fn modal_sum_converges_to_the_transfer_matrix() {
+        let s = [pipe(1000.0)];
+        let exact_r = field(&s, false, undamped());
+        let g = static_flexibility(&s, Family::AxialFreeFree);
+        let m: f64 = s[0].density * s[0].area * s[0].length;
+        let set = ModeSet::compute(&s, Family::AxialFreeFree, 512).unwrap();
+        let none = StringDamping::ModalRatio {
+            ratio: 0.0,
+            rigid_body_drag: 0.0,
+        };
+        let lambda = c64::new(0.3, 2.0);
+        let target = exact_r.at(lambda);
+        let err = |k: usize, corrected: bool| {
+            let mut sum = modal_sum(&set, k, none, g, Some((m, 0.0)));
+            if !corrected {
+                sum.terms.truncate(k);
+                sum.residual = 0.0;
+            }
+            rel(sum.at(lambda), target)
+        };
+        let (e16, e64) = (err(16, false), err(64, false));
+        // O(1/K): quadrupling K divides the error by about 4
+        assert!((e16 / e64 - 4.0).abs() < 0.5, "{e16} {e64}");
+        let (c16, c64_) = (err(16, true), err(64, true));
+        assert!(c16 < e16 / 50.0, "{c16} vs {e16}");
+        // O(1/K³) or faster with the correction (undamped: the ω/ω_K term vanishes)
+        assert!(c16 / c64_ > 16.0, "{c16} {c64_}");
+        assert!(c64_ < 1e-7, "{c64_}");
+    }
+}
