@@ -259,15 +259,28 @@ fn results_do_not_depend_on_the_units_used() {
 
 #[test]
 fn linearize_round_trips_through_dde() {
-    let (code, out, err) = run(&["linearize", "--speed", "20 rad/s", "--wob", "100 kN"]);
+    // a fixed, small finite-mode model: the `dde` command's dense map (full delay matrix) must
+    // stay below its size limit
+    let point = [
+        "--speed",
+        "20 rad/s",
+        "--wob",
+        "100 kN",
+        "--set",
+        "model.axial_modes=8",
+        "--set",
+        "model.torsional_modes=4",
+    ];
+    let (code, out, err) = run(&[&["linearize"][..], &point].concat());
     assert_eq!(code, 0, "{err}");
     let f = file(".json", &out);
-    let (code, dde_out, err) = run(&["dde", f.path().to_str().unwrap(), "--json", "--steps", "30"]);
-    assert_eq!(code, 0, "{err}");
-    let (_, point_out, _) = run(&["point", "--speed", "20 rad/s", "--wob", "100 kN", "--json"]);
-    let d: serde_json::Value = serde_json::from_str(&dde_out).unwrap();
+    let (_, point_out, _) = run(&[&["point", "--json"][..], &point].concat());
     let p: serde_json::Value = serde_json::from_str(&point_out).unwrap();
-    // same DDE, same k = 30: the same growth rate to round-off
+    let k = p["steps_per_delay"].as_u64().unwrap().to_string();
+    let (code, dde_out, err) = run(&["dde", f.path().to_str().unwrap(), "--json", "--steps", &k]);
+    assert_eq!(code, 0, "{err}");
+    let d: serde_json::Value = serde_json::from_str(&dde_out).unwrap();
+    // same DDE, same k: the same growth rate to round-off
     let (gd, gp) = (
         d["growth_rate"].as_f64().unwrap(),
         p["growth_rate"].as_f64().unwrap(),
@@ -277,7 +290,14 @@ fn linearize_round_trips_through_dde() {
 
 #[test]
 fn modes_json_lists_the_three_families() {
-    let (code, out, _) = run(&["modes", "--json"]);
+    let (code, out, _) = run(&[
+        "modes",
+        "--json",
+        "--set",
+        "model.axial_modes=8",
+        "--set",
+        "model.torsional_modes=4",
+    ]);
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["axial"].as_array().unwrap().len(), 8);
