@@ -90,3 +90,15 @@ fn dde_names_the_discretization_in_words() {
     assert!(stdout.contains("zeroth order (updated)"), "{stdout}");
     assert!(!stdout.contains("ZerothUpdated"), "{stdout}");
 }
+
+#[test]
+fn route_is_a_shorthand_for_the_analysis_key() {
+    let point = ["point", "--speed", "20 rad/s", "--wob", "100 kN", "--json"];
+    let (code, by_flag, err) = run(&[&point[..], &["--route", "modal"]].concat());
+    assert_eq!(code, 0, "{err}");
+    let (_, by_key, _) = run(&[&point[..], &["--set", "analysis.route=modal"]].concat());
+    assert_eq!(by_flag, by_key);
+    let (code, _, err) = run(&[&point[..], &["--route", "galerkin"]].concat());
+    assert_eq!(code, 2);
+    assert!(err.contains("--route \"galerkin\"") && err.contains("exact"), "{err}");
+}
