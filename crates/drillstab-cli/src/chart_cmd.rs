@@ -6,7 +6,6 @@ use anyhow::Context;
 use drillstab::analysis::chart::{
     trace_chart, Chart, ChartNode, ChartSpec, NodeValue, POINTS_HEADER,
 };
-use drillstab::analysis::DrillingModel;
 use drillstab::report::figures::chart_figure;
 use drillstab::units::Dimension;
 use std::collections::BTreeMap;
@@ -96,7 +95,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         coarse_cells: args.coarse,
         levels: args.levels,
     };
-    let model = DrillingModel::new(&p)?;
+    let model = crate::common::build_model(&p)?;
     std::fs::create_dir_all(&args.out)
         .map_err(|e| input_error(format!("--out {}: {e}", args.out.display())))?;
 

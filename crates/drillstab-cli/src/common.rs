@@ -15,11 +15,26 @@ pub struct ParamsArg {
     /// (repeatable; applied after --params).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
+    /// Route of the stability boundary: "exact" (the continuous string's bit receptances,
+    /// no mode count; the default) or "modal" (the finite-mode model, with the mode counts
+    /// of the parameter set). Same as --set analysis.route=...
+    #[arg(long, value_name = "exact|modal")]
+    pub route: Option<String>,
 }
 
 impl ParamsArg {
     /// Loads and validates the set; warnings go to stderr.
     pub fn load(&self) -> anyhow::Result<Params> {
+        let p = self.load_sets()?;
+        match &self.route {
+            None => Ok(p),
+            Some(r) => p
+                .with_override("analysis.route", r)
+                .map_err(|_| input_error(format!("--route {r:?}: accepted: exact, modal"))),
+        }
+    }
+
+    fn load_sets(&self) -> anyhow::Result<Params> {
         let base = self.load_file()?;
         if self.set.is_empty() {
             return Ok(base);
@@ -92,12 +107,44 @@ impl PointArgs {
 
 pub const RPM_PER_RAD_S: f64 = 60.0 / (2.0 * std::f64::consts::PI);
 
-/// An analysis failure that comes from the operating point is the user's input.
+/// An analysis failure that comes from the operating point, or from a route that cannot be
+/// combined with the damping, is the user's input.
 pub fn model_error(e: drillstab::analysis::ModelError) -> anyhow::Error {
     use drillstab::analysis::ModelError;
+    use drillstab::receptance::ReceptanceError;
     match e {
-        ModelError::OperatingPoint(_) => input_error(e.to_string()),
+        ModelError::OperatingPoint(_)
+        | ModelError::Receptance(ReceptanceError::Undamped { .. })
+        | ModelError::Receptance(ReceptanceError::BandTooWide { .. }) => input_error(e.to_string()),
         other => anyhow::Error::new(other),
+    }
+}
+
+/// The drilling model of a parameter set (errors as in [`model_error`]).
+pub fn build_model(p: &Params) -> anyhow::Result<drillstab::analysis::DrillingModel> {
+    drillstab::analysis::DrillingModel::new(p).map_err(model_error)
+}
+
+/// One line saying how the boundary is computed and which mode counts the SDM checks use.
+pub fn route_line(model: &drillstab::analysis::DrillingModel) -> String {
+    let s = &model.structure;
+    let count = |n: usize, residual: bool| {
+        if residual {
+            format!("{n} + 1 residual-flexibility coordinate")
+        } else {
+            n.to_string()
+        }
+    };
+    let sdm = format!(
+        "SDM checks on {} axial and {} torsional modes",
+        count(s.axial_modes, s.residual[0]),
+        count(s.torsional_modes, s.residual[1])
+    );
+    match model.route() {
+        drillstab::params::Route::Exact => {
+            format!("route exact (bit receptances of the continuous string, no mode count); {sdm}")
+        }
+        drillstab::params::Route::Modal => format!("route modal (finite-mode model); {sdm}"),
     }
 }
 

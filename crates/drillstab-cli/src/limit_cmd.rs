@@ -9,7 +9,6 @@ use drillstab::analysis::wob_limit::study::{compare, study, Comparison, Curve, S
 use drillstab::analysis::wob_limit::{
     threshold_speed, LimitMethod, WobLimit, WobLimitOptions, WobMax,
 };
-use drillstab::analysis::DrillingModel;
 use drillstab::params::Params;
 use drillstab::report::limit_figures;
 use drillstab::units::{parse_quantity, parse_range, Dimension};
@@ -145,10 +144,18 @@ fn to_json(l: &WobLimit, ceiling: f64, curve: Option<&str>) -> Value {
         "wob_max": l.wob(),
         "status": limit_figures::status(&l.wob_max),
         "frequency": l.frequency,
-        "dominant": l.dominant.map(|d| d.as_str()),
+        "mechanism": l.mechanism.map(|m| m.as_str()),
+        "motion": l.dominant.map(|d| d.as_str()),
         "method": method_name(l.method),
         "wob_ceiling": ceiling,
     });
+    if let Some(sdm) = &l.sdm_wob_max {
+        v["sdm_wob_max"] = json!(match sdm {
+            WobMax::Limit { wob, .. } => Some(*wob),
+            _ => None,
+        });
+        v["sdm_status"] = json!(limit_figures::status(sdm));
+    }
     if let Some(c) = curve {
         v["curve"] = json!(c);
     }
@@ -194,8 +201,8 @@ fn write_curves(dir: &Path, curves: &[Curve], title: &str) -> anyhow::Result<()>
 
 fn print_table(curve: &Curve) {
     println!(
-        "{:>11}  {:>13}  {:>24}  {:>17}  {:>9}  method",
-        "speed [rpm]", "speed [rad/s]", "W0_max [kN]", "frequency [rad/s]", "dominant"
+        "{:>11}  {:>13}  {:>24}  {:>17}  {:>10}  {:>9}  method",
+        "speed [rpm]", "speed [rad/s]", "W0_max [kN]", "frequency [rad/s]", "mechanism", "motion"
     );
     for l in &curve.limits {
         let wob = match l.wob_max {
@@ -203,14 +210,21 @@ fn print_table(curve: &Curve) {
             WobMax::UnstableAtEveryWob => "unstable at every WOB".to_string(),
             WobMax::NoLimitBelow { ceiling } => format!("none below {:.1}", ceiling / 1e3),
         };
+        let sdm = match &l.sdm_wob_max {
+            Some(WobMax::Limit { wob, .. }) => format!(" (SDM: {:.3} kN)", wob / 1e3),
+            Some(other) => format!(" (SDM: {})", limit_figures::status(other)),
+            None => String::new(),
+        };
         println!(
-            "{:>11.2}  {:>13.4}  {:>24}  {:>17}  {:>9}  {}",
+            "{:>11.2}  {:>13.4}  {:>24}  {:>17}  {:>10}  {:>9}  {}{}",
             l.rotary_speed * RPM,
             l.rotary_speed,
             wob,
             l.frequency.map_or("-".to_string(), |f| format!("{f:.4}")),
+            l.mechanism.map_or("-", |m| m.label()),
             l.dominant.map_or("-", |d| d.as_str()),
-            method_name(l.method)
+            method_name(l.method),
+            sdm
         );
     }
 }
@@ -308,7 +322,7 @@ fn print_threshold_line(c: &Curve) {
             "threshold speed {:.4} rad/s ({:.2} rpm), {}",
             t.rotary_speed,
             t.rotary_speed * RPM,
-            t.mechanism.as_str()
+            t.mechanism.label()
         ),
         None => println!("no threshold speed found"),
     }
@@ -322,7 +336,7 @@ pub fn run_wob_limit(args: WobLimitArgs) -> anyhow::Result<()> {
         c.apply(&params)
             .map_err(|e| input_error(format!("--compare {text:?}: {e}")))?;
     }
-    let model = DrillingModel::new(&params).context("building the drilling model")?;
+    let model = crate::common::build_model(&params)?;
     let ceiling = match &args.ceiling {
         Some(text) => {
             let v = parse_quantity(text, Dimension::Force)
@@ -371,6 +385,7 @@ pub fn run_wob_limit(args: WobLimitArgs) -> anyhow::Result<()> {
             model.bit.wearflat_force() / 1e3,
             shown_ceiling / 1e3
         );
+        println!("{}", crate::common::route_line(&model));
         for c in &curves {
             if curves.len() > 1 {
                 println!();
@@ -501,9 +516,15 @@ pub fn run_study(args: StudyArgs) -> anyhow::Result<()> {
 
 pub fn run_threshold(args: ThresholdArgs) -> anyhow::Result<()> {
     let params = args.params.load()?;
-    let model = DrillingModel::new(&params).context("building the drilling model")?;
+    let model = crate::common::build_model(&params)?;
     let th = threshold_speed(&model).context("threshold computation failed")?;
-    let out = limit_figures::threshold_json(th.as_ref());
+    let mut out = limit_figures::threshold_json(th.as_ref());
+    out["route"] = json!(model.route().as_str());
+    out["sdm_modes"] = json!({
+        "axial": model.structure.axial_modes,
+        "torsional": model.structure.torsional_modes,
+        "residual_flexibility_coordinates": model.structure.residual,
+    });
     if let Some(dir) = &args.out {
         create_out(dir)?;
         std::fs::write(
@@ -522,23 +543,30 @@ pub fn run_threshold(args: ThresholdArgs) -> anyhow::Result<()> {
             "no threshold: stable as W0 -> W_f+ at every speed in [{lo} rad/s, {hi:.1} rad/s]"
         ),
         Some(t) => {
+            let exact = model.route() == drillstab::params::Route::Exact;
             println!(
                 "threshold speed    {:.4} rad/s ({:.2} rpm){}",
                 t.rotary_speed,
                 t.rotary_speed * RPM,
-                if t.sdm_confirmed {
-                    "  (SDM bisection)"
-                } else {
-                    "  (characteristic; the SDM did not change sign nearby)"
+                match (exact, t.sdm_confirmed) {
+                    (true, _) => "  (exact route)",
+                    (false, true) => "  (SDM bisection)",
+                    (false, false) => "  (characteristic; the SDM did not change sign nearby)",
                 }
             );
-            println!(
-                "mechanism          {}",
-                match t.mechanism {
-                    drillstab::analysis::Motion::Axial => "axial (bit bounce)",
-                    drillstab::analysis::Motion::Torsional => "torsional (stick-slip)",
+            if exact {
+                match t.sdm_rotary_speed {
+                    Some(w) => println!(
+                        "SDM check          {:.4} rad/s ({:+.3} % from the exact value)",
+                        w,
+                        100.0 * (w / t.rotary_speed - 1.0)
+                    ),
+                    None => {
+                        println!("SDM check          no sign change of the SDM growth rate found")
+                    }
                 }
-            );
+            }
+            println!("mechanism          {}", t.mechanism.label());
             println!("onset frequency    {:.4} rad/s", t.frequency);
             let show = |v: Option<f64>| {
                 v.map_or("none found".to_string(), |w| {

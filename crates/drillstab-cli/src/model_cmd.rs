@@ -1,7 +1,6 @@
 //! `drillstab params | modes | steady | point | linearize`: the model at one operating point.
 
 use crate::common::{model_error, ParamsArg, PointArgs, RPM_PER_RAD_S};
-use drillstab::analysis::DrillingModel;
 use drillstab::modes::{Family, ModeSet};
 use drillstab::params::DEFAULT_TOML;
 use drillstab::structure::section_props;
@@ -34,7 +33,7 @@ pub struct ModesCmd {
 pub fn modes(args: ModesCmd) -> anyhow::Result<()> {
     let p = args.params.load()?;
     let sections = section_props(&p);
-    let model = drillstab::analysis::DrillingModel::new(&p).map_err(model_error)?;
+    let model = crate::common::build_model(&p)?;
     let (na, nt) = (model.structure.axial_modes, model.structure.torsional_modes);
     let axial = ModeSet::compute(&sections, Family::AxialFreeFree, na)?;
     let fixed = ModeSet::compute(&sections, Family::AxialFixedFree, na)?;
@@ -112,7 +111,7 @@ pub struct PointCmd {
 pub fn steady(args: PointCmd) -> anyhow::Result<()> {
     let p = args.params.load()?;
     let (speed, wob) = args.point.parse()?;
-    let model = DrillingModel::new(&p)?;
+    let model = crate::common::build_model(&p)?;
     let s = model.steady(speed, wob).map_err(model_error)?;
     if args.json {
         let out = json!({
@@ -148,24 +147,38 @@ pub fn steady(args: PointCmd) -> anyhow::Result<()> {
 pub fn point(args: PointCmd) -> anyhow::Result<()> {
     let p = args.params.load()?;
     let (speed, wob) = args.point.parse()?;
-    let model = DrillingModel::new(&p)?;
+    let model = crate::common::build_model(&p)?;
     let v = model.point(speed, wob).map_err(model_error)?;
     if args.json {
         let out = json!({
             "stable": v.stable,
             "growth_rate": v.growth_rate,
             "frequency": v.frequency,
-            "dominant": v.dominant.as_str(),
+            "mechanism": v.mechanism.map(|m| m.as_str()),
+            "motion": v.dominant.as_str(),
             "axial_energy_share": v.axial_energy_share,
             "rightmost_root": {"re": v.rightmost_root.re, "im": v.rightmost_root.im},
             "newton_converged": v.newton_converged,
+            "characteristic_root": v.characteristic_root.map(|r| json!({"re": r.re, "im": r.im})),
+            "route": model.route().as_str(),
+            "sdm_modes": {
+                "axial": model.structure.axial_modes,
+                "torsional": model.structure.torsional_modes,
+                "residual_flexibility_coordinates": model.structure.residual,
+            },
             "steps_per_delay": v.steps_per_delay,
         });
         println!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
     }
-    println!("operating point   {:.4} rad/s ({:.2} rpm), W0 = {:.3} kN, model: {} top, {} axial + {} torsional modes",
-        speed, speed * RPM_PER_RAD_S, wob / 1e3, p.model.top.as_str(), p.model.axial_modes, p.model.torsional_modes);
+    println!(
+        "operating point   {:.4} rad/s ({:.2} rpm), W0 = {:.3} kN, {} top",
+        speed,
+        speed * RPM_PER_RAD_S,
+        wob / 1e3,
+        p.model.top.as_str()
+    );
+    println!("model             {}", crate::common::route_line(&model));
     println!(
         "verdict           {}",
         if v.stable {
@@ -180,18 +193,19 @@ pub fn point(args: PointCmd) -> anyhow::Result<()> {
         v.frequency,
         v.frequency / (2.0 * std::f64::consts::PI)
     );
+    if let Some(m) = v.mechanism {
+        println!(
+            "mechanism         {} (the loop the critical root comes from)",
+            m.label()
+        );
+    }
     println!(
-        "critical mode     {} ({:.0} % of its energy axial){}",
+        "critical motion   {} ({:.0} % of the mode's energy axial)",
         v.dominant.as_str(),
         100.0 * v.axial_energy_share,
-        match (v.stable, v.dominant) {
-            (true, _) => "",
-            (false, drillstab::analysis::Motion::Axial) => ": bit-bounce type",
-            (false, drillstab::analysis::Motion::Torsional) => ": stick-slip type",
-        }
     );
     println!(
-        "rightmost root    {:+.6} {:+.6}i 1/s ({})",
+        "rightmost root    {:+.6} {:+.6}i 1/s (SDM model, {})",
         v.rightmost_root.re,
         v.rightmost_root.im,
         if v.newton_converged {
@@ -200,6 +214,14 @@ pub fn point(args: PointCmd) -> anyhow::Result<()> {
             "SDM estimate"
         }
     );
+    if let Some(r) = v.characteristic_root {
+        println!(
+            "                  {:+.6} {:+.6}i 1/s (Newton on the characteristic function, route {})",
+            r.re,
+            r.im,
+            model.route().as_str()
+        );
+    }
     println!(
         "SDM               k = {} steps per delay, h = {:.4e} s",
         v.steps_per_delay, v.step
@@ -210,7 +232,7 @@ pub fn point(args: PointCmd) -> anyhow::Result<()> {
 pub fn linearize(args: PointCmd) -> anyhow::Result<()> {
     let p = args.params.load()?;
     let (speed, wob) = args.point.parse()?;
-    let model = DrillingModel::new(&p)?;
+    let model = crate::common::build_model(&p)?;
     let lin = model.linearize(speed, wob).map_err(model_error)?;
     let n = lin.dde.dim();
     let rows = |m: &faer::Mat<f64>| -> Vec<Vec<f64>> {

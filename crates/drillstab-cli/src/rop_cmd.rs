@@ -2,7 +2,6 @@
 
 use crate::common::{quantity, quantity_range, ParamsArg, RPM_PER_RAD_S};
 use crate::input_error;
-use drillstab::analysis::DrillingModel;
 use drillstab::report::figures::rop_figure;
 use drillstab::steady::SteadyState;
 use drillstab::units::Dimension;
@@ -47,7 +46,7 @@ fn linspace((a, b): (f64, f64), n: usize) -> Vec<f64> {
 
 pub fn run(args: Args) -> anyhow::Result<()> {
     let p = args.params.load()?;
-    let model = DrillingModel::new(&p)?;
+    let model = crate::common::build_model(&p)?;
     if args.points < 2 {
         return Err(input_error("--points must be at least 2"));
     }

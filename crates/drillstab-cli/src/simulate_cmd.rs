@@ -5,7 +5,6 @@
 use crate::common::{quantity, ParamsArg};
 use crate::input_error;
 use anyhow::Context;
-use drillstab::analysis::DrillingModel;
 use drillstab::params::{Params, TopBoundary};
 use drillstab::report::sim_figures;
 use drillstab::sim::{simulate, Perturbation, SimError, SimOptions, SimResult};
@@ -105,7 +104,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         None => None,
     };
     let params = load_params(&args)?;
-    let model = DrillingModel::new(&params).context("building the drilling model")?;
+    let model = crate::common::build_model(&params)?;
     let options = SimOptions {
         duration,
         perturbation: Perturbation {

@@ -4,8 +4,6 @@
 
 use crate::common::{model_error, quantity, ParamsArg, RPM_PER_RAD_S};
 use crate::input_error;
-use anyhow::Context;
-use drillstab::analysis::DrillingModel;
 use drillstab::sim::SimError;
 use drillstab::sim_verify::{
     verify_across_boundary, verify_point, BoundaryError, Verification, VerifyOptions,
@@ -173,7 +171,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         params.set.insert(0, format!("model.top={top}"));
     }
     let params = params.load()?;
-    let model = DrillingModel::new(&params).context("building the drilling model")?;
+    let model = crate::common::build_model(&params)?;
     let options = VerifyOptions {
         max_duration,
         min_duration: VerifyOptions::default().min_duration.min(max_duration),

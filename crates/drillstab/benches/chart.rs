@@ -12,6 +12,7 @@ fn bench(c: &mut Criterion) {
     let params = Params::default()
         .with_override("model.axial_modes", "4")
         .and_then(|p| p.with_override("model.torsional_modes", "4"))
+        .and_then(|p| p.with_override("analysis.route", "modal"))
         .unwrap();
     let model = DrillingModel::new(&params).unwrap();
     let rpm = 2.0 * std::f64::consts::PI / 60.0;

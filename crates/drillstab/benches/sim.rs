@@ -10,8 +10,9 @@ use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
     let mut p = Params::default();
-    p.model.axial_modes = 4;
-    p.model.torsional_modes = 4;
+    p.model.axial_modes = drillstab::params::ModeCount::Fixed(4);
+    p.analysis.route = drillstab::params::Route::Modal;
+    p.model.torsional_modes = drillstab::params::ModeCount::Fixed(4);
     let model = DrillingModel::new(&p).unwrap();
     let opts = SimOptions {
         duration: 60.0,

@@ -12,8 +12,9 @@ use std::time::Duration;
 fn bench(c: &mut Criterion) {
     faer::set_global_parallelism(faer::Par::Seq);
     let mut p = Params::default();
-    p.model.axial_modes = 4;
-    p.model.torsional_modes = 4;
+    p.model.axial_modes = drillstab::params::ModeCount::Fixed(4);
+    p.analysis.route = drillstab::params::Route::Modal;
+    p.model.torsional_modes = drillstab::params::ModeCount::Fixed(4);
     let model = DrillingModel::new(&p).unwrap();
     let speeds: Vec<f64> = (0..300).map(|i| 10.0 + 30.0 * i as f64 / 299.0).collect();
     let fast = WobLimitOptions {

@@ -1626,6 +1626,16 @@ impl Params {
         p
     }
 
+    /// The default set on the finite-mode route with fixed mode counts (n_a, n_t): the
+    /// plain Galerkin truncation (the first round's default was (8, 4)).
+    pub fn truncated(axial_modes: usize, torsional_modes: usize) -> Self {
+        let mut p = Self::default();
+        p.model.axial_modes = ModeCount::Fixed(axial_modes);
+        p.model.torsional_modes = ModeCount::Fixed(torsional_modes);
+        p.analysis.route = Route::Modal;
+        p
+    }
+
     /// Parses and validates a TOML parameter file; returns the parameters and warnings.
     pub fn from_toml_str(text: &str) -> Result<(Params, Vec<String>)> {
         let table: toml::Table = toml::from_str(text).map_err(|e| toml_error(text, &e))?;

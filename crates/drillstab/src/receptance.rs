@@ -357,6 +357,17 @@ pub fn static_flexibility(sections: &[SectionProps], family: Family) -> f64 {
 pub enum ReceptanceError {
     #[error(transparent)]
     Modes(#[from] ModesError),
+    /// Undamped modes: resonance peaks on the imaginary axis, no band end.
+    #[error(
+        "route \"exact\" cannot be combined with undamped {family} modes (damping {damping}): \
+         the bit receptance has poles on the imaginary axis and the band of the bit loops has no \
+         end; accepted: a damping ratio or rate > 0 for every family, or --route modal with fixed \
+         mode counts (model.axial_modes, model.torsional_modes)"
+    )]
+    Undamped {
+        family: &'static str,
+        damping: String,
+    },
     /// The band where the loops matter does not end within [`MAX_EXACT_MODES`] modes.
     #[error(
         "the {family} modes stay lightly damped up to {frequency:.0} rad/s ({modes} modes): the \
@@ -397,6 +408,20 @@ pub fn band_modes(
     gain: &dyn Fn(f64) -> f64,
     threshold: f64,
 ) -> Result<(ModeSet, f64), ReceptanceError> {
+    if bandwidth(damping, 1.0) <= 0.0 && bandwidth(damping, 1e3) <= 0.0 {
+        return Err(ReceptanceError::Undamped {
+            family: family_name(family),
+            damping: match damping {
+                StringDamping::ModalRatio { ratio, .. } => {
+                    format!("model \"modal\", ratio {ratio}")
+                }
+                StringDamping::Field(f) => format!(
+                    "mass rate {} 1/s, stiffness rate {} s",
+                    f.mass_rate, f.stiffness_rate
+                ),
+            },
+        });
+    }
     let mut count = 16;
     loop {
         let set = ModeSet::compute(sections, family, count)?;

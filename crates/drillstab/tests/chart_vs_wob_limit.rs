@@ -24,7 +24,7 @@ fn boundary_wobs_at(boundary: &[Vec<(f64, f64)>], speed: f64) -> Vec<f64> {
 
 #[test]
 fn chart_boundary_matches_wob_limit_within_the_resolution() {
-    let model = DrillingModel::new(&Params::default()).unwrap();
+    let model = DrillingModel::new(&Params::truncated(8, 4)).unwrap();
     let spec = ChartSpec {
         speed: (10.0, 40.0),
         wob: (10e3, 250e3),

@@ -7,7 +7,7 @@ use drillstab::params::Params;
 
 #[test]
 fn low_speed_drilling_maps_structured_equals_dense() {
-    let model = DrillingModel::new(&Params::default()).unwrap();
+    let model = DrillingModel::new(&Params::truncated(8, 4)).unwrap();
     for (speed, wob) in [(1.0, 60e3), (0.7, 150e3), (0.5, 40e3)] {
         let lin = model.linearize(speed, wob).unwrap();
         let map = Mapping::new(&lin.dde, &model.method()).unwrap();
@@ -37,7 +37,7 @@ fn low_speed_drilling_maps_structured_equals_dense() {
 fn maps_beyond_the_dense_limit_are_certified_and_agree_with_newton() {
     // Ω = 0.05 rad/s: τ0 = 31.4 s, k ≈ 10 600, N ≈ 10 650 > DENSE_LIMIT; the SDM estimate
     // of the rightmost root must agree with Newton on the exact characteristic equation
-    let model = DrillingModel::new(&Params::default()).unwrap();
+    let model = DrillingModel::new(&Params::truncated(8, 4)).unwrap();
     let lin = model.linearize(0.05, 50e3).unwrap();
     let map = Mapping::new(&lin.dde, &model.method()).unwrap();
     assert!(

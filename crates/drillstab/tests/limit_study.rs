@@ -54,7 +54,7 @@ fn threshold(c: &Curve) -> f64 {
 #[test]
 fn c4_constant_top_velocity_halves_w0_max_at_the_same_steady_state() {
     let s = speeds(12.5, 40.0, 23);
-    let c = curves(&Params::default(), &["top=constant-velocity"], &s);
+    let c = curves(&Params::truncated(8, 4), &["top=constant-velocity"], &s);
     let (hook, cv) = (&c[0], &c[1]);
     assert_eq!(cv.params.model.top, TopBoundary::ConstantVelocity);
     // the default set has c_r = 0: the same steady state means the same nominal W0
@@ -88,7 +88,7 @@ fn c4_constant_top_velocity_halves_w0_max_at_the_same_steady_state() {
 #[test]
 fn c5_regeneration_velocity_weakening_and_delay_variants() {
     let s = speeds(13.0, 40.0, 10);
-    let base = Params::default();
+    let base = Params::truncated(8, 4);
     let c = curves(
         &base,
         &["no-regeneration", "no-velocity-weakening", "constant-delay"],
@@ -123,7 +123,7 @@ fn c5_regeneration_velocity_weakening_and_delay_variants() {
 /// (C2); `damping=x2` is the transition (a bump of less than 5 %).
 #[test]
 fn c3_damping_x3_shortcut_makes_w0_max_monotone() {
-    let base = Params::default();
+    let base = Params::truncated(8, 4);
     let c = curves(&base, &["damping=x2", "damping=x3"], &[20.0]);
     let th3 = threshold(&c[2]);
     let th2 = threshold(&c[1]);
@@ -159,7 +159,7 @@ fn study_has_one_curve_per_value() {
         .collect();
     let mut seen = 0;
     let c = study(
-        &Params::default(),
+        &Params::truncated(8, 4),
         "rock.intrinsic_specific_energy",
         &values,
         &[25.0, 35.0],
@@ -184,7 +184,7 @@ fn study_has_one_curve_per_value() {
     let csv = limit_figures::wob_limit_csv(&c);
     assert_eq!(csv.lines().count(), 1 + 3 * 2);
     assert!(study(
-        &Params::default(),
+        &Params::truncated(8, 4),
         "rock.no_such_key",
         &values,
         &[25.0],
@@ -204,7 +204,7 @@ fn study_has_one_curve_per_value() {
 #[test]
 fn convergence_table_changes_little_above_the_threshold() {
     let s = [13.0, 14.0, 15.0, 20.0, 30.0, 40.0];
-    let rows = convergence_table(&Params::default(), &s).unwrap();
+    let rows = convergence_table(&Params::truncated(8, 4), &s).unwrap();
     assert_eq!(rows.len(), 2 * TABLE_MODES.len());
     let row = |na, f| {
         rows.iter()
@@ -249,8 +249,14 @@ fn convergence_table_changes_little_above_the_threshold() {
 #[test]
 fn check_convergence_reports_small_changes() {
     let s = speeds(13.0, 40.0, 8);
-    let k =
-        check_convergence(&Params::default(), &s, &WobLimitOptions::default(), 4, None).unwrap();
+    let k = check_convergence(
+        &Params::truncated(8, 4),
+        &s,
+        &WobLimitOptions::default(),
+        4,
+        None,
+    )
+    .unwrap();
     assert_eq!(k.more_modes, (12, 8));
     let from = k.thresholds[0].unwrap() + 1.0;
     let (steps, modes) = k.max_changes_from(from);

@@ -8,7 +8,13 @@ use drillstab::report::paper::{write_paper, PaperOptions};
 #[test]
 fn report_has_every_section_with_content() {
     let dir = std::env::temp_dir().join(format!("drillstab-paper-{}", std::process::id()));
-    let summary = write_paper(&Params::default(), &dir, &PaperOptions::quick(), &|_| {}).unwrap();
+    let summary = write_paper(
+        &Params::truncated(8, 4),
+        &dir,
+        &PaperOptions::quick(),
+        &|_| {},
+    )
+    .unwrap();
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
     assert!(html.starts_with("<!DOCTYPE html>"));
     // self-contained: no external scripts, styles or images
@@ -55,7 +61,7 @@ fn report_has_every_section_with_content() {
 #[test]
 fn c6_steady_axial_speed() {
     // V0 = Ω(W0 − W_f)/(2πaζε + c_rΩ): zero for W0 ≤ W_f, ∝ Ω and affine in W0 when c_r = 0
-    let model = DrillingModel::new(&Params::default()).unwrap();
+    let model = DrillingModel::new(&Params::truncated(8, 4)).unwrap();
     let w_f = model.bit.wearflat_force();
     assert!(model.steady(10.0, w_f).is_err() && model.steady(10.0, 0.5 * w_f).is_err());
     let v = |s: f64, w: f64| model.steady(s, w).unwrap().v0;
@@ -68,7 +74,7 @@ fn c6_steady_axial_speed() {
     assert!(((c - b) - (b - a)).abs() < 1e-12 * c);
     assert!((a - (b - a) * (50e3 - w_f) / 50e3).abs() < 1e-12 * b);
     // with rigid-body drag it saturates in Ω at (W0 − W_f)/c_r
-    let p = Params::default()
+    let p = Params::truncated(8, 4)
         .with_override("damping.rigid_body_drag", "2e4 N*s/m")
         .unwrap();
     let dragged = DrillingModel::new(&p).unwrap();

@@ -61,11 +61,11 @@ fn close(a: f64, b: f64, rel: f64) -> bool {
 
 #[test]
 fn default_model_small_perturbation_growth_matches_linear() {
-    // Params::default() (REC, hook, n_a = 8, n_t = 4) at Ω = 20 rad/s: W0 = 60 kN is stable
+    // Params::truncated(8, 4) (REC, hook, n_a = 8, n_t = 4) at Ω = 20 rad/s: W0 = 60 kN is stable
     // (σ* ≈ −0.0307 1/s), 200 kN unstable (σ* ≈ +0.0134 1/s), both on torsional mode 1.
     // A 1e-6 rad/s kick stays linear over 60 s; the envelope over 20–60 s must give the
     // linear growth rate to 2 % and the frequency to 0.5 %.
-    let model = DrillingModel::new(&Params::default()).unwrap();
+    let model = DrillingModel::new(&Params::truncated(8, 4)).unwrap();
     for (wob, want_stable) in [(60e3, true), (200e3, false)] {
         let lin = model.point(20.0, wob).unwrap();
         assert_eq!(lin.stable, want_stable, "W0 = {wob}: {lin:?}");
@@ -93,7 +93,9 @@ fn unperturbed_simulation_stays_exactly_steady() {
     // no perturbation: y ≡ 0 must be an exact equilibrium (to round-off) for every top,
     // with τ = τ0, d = d0, W = W̄, T = T̄ and U_b advancing at exactly V0, over 10 s
     for top in ["hook", "constant-velocity", "lumped"] {
-        let p = Params::default().with_override("model.top", top).unwrap();
+        let p = Params::truncated(8, 4)
+            .with_override("model.top", top)
+            .unwrap();
         let model = DrillingModel::new(&p).unwrap();
         let r = simulate(&model, 20.0, 100e3, &every_step(10.0, 0.0)).unwrap();
         let st = r.steady;
@@ -129,7 +131,7 @@ fn beyond_the_boundary_the_motion_is_a_bounded_limit_cycle() {
     // Ω = 8 rad/s is below the threshold speed (unstable at every WOB) and W0 = 300 kN at
     // 20 rad/s is above W0_max: the linear growth is positive; the nonlinear motion must
     // saturate (stick, back-spin or bounce) without NaN or blow-up over 60 s.
-    let model = DrillingModel::new(&Params::default()).unwrap();
+    let model = DrillingModel::new(&Params::truncated(8, 4)).unwrap();
     for (omega, wob) in [(8.0, 60e3), (20.0, 300e3)] {
         let lin = model.point(omega, wob).unwrap();
         assert!(!lin.stable, "Ω = {omega}, W0 = {wob}: {lin:?}");
@@ -176,7 +178,7 @@ fn beyond_the_boundary_the_motion_is_a_bounded_limit_cycle() {
 fn classification_of_obvious_cases() {
     // lumped model, Ω = 20 rad/s, W0 = 300 kN: violent torsional stick-slip (the bit stops
     // for a third of the time) with the bit always on bottom
-    let p = Params::default()
+    let p = Params::truncated(8, 4)
         .with_override("model.top", "lumped")
         .unwrap();
     let model = DrillingModel::new(&p).unwrap();
@@ -197,7 +199,7 @@ fn classification_of_obvious_cases() {
         "{sm:?}"
     );
     // hook model at a linearly stable point: a 0.1 rad/s kick dies out → steady
-    let model = DrillingModel::new(&Params::default()).unwrap();
+    let model = DrillingModel::new(&Params::truncated(8, 4)).unwrap();
     assert!(model.point(20.0, 60e3).unwrap().stable);
     let opts = SimOptions {
         duration: 200.0,
@@ -222,7 +224,7 @@ fn classification_of_obvious_cases() {
 
 #[test]
 fn bad_options_are_errors_not_panics() {
-    let model = DrillingModel::new(&Params::default()).unwrap();
+    let model = DrillingModel::new(&Params::truncated(8, 4)).unwrap();
     for opts in [
         SimOptions {
             duration: -1.0,

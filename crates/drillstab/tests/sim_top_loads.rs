@@ -6,9 +6,11 @@ use drillstab::params::Params;
 use drillstab::sim::{simulate, HookLoad, Perturbation, SimOptions, TopLoads};
 
 fn model(top: &str, n: usize) -> DrillingModel {
-    let mut p = Params::default().with_override("model.top", top).unwrap();
-    p.model.axial_modes = n;
-    p.model.torsional_modes = n;
+    let mut p = Params::truncated(8, 4)
+        .with_override("model.top", top)
+        .unwrap();
+    p.model.axial_modes = drillstab::params::ModeCount::Fixed(n);
+    p.model.torsional_modes = drillstab::params::ModeCount::Fixed(n);
     DrillingModel::new(&p).unwrap()
 }
 

@@ -7,7 +7,7 @@ use drillstab::sim_verify::{verify_across_boundary, verify_point, VerifyOptions}
 
 #[test]
 fn verdicts_agree_across_the_boundary_at_20_rad_s() {
-    let model = DrillingModel::new(&Params::default()).unwrap();
+    let model = DrillingModel::new(&Params::truncated(8, 4)).unwrap();
     let b = verify_across_boundary(&model, 20.0, &VerifyOptions::default()).unwrap();
     for v in [&b.below, &b.above] {
         eprintln!(
@@ -35,7 +35,7 @@ fn verdicts_agree_across_the_boundary_at_20_rad_s() {
 
 #[test]
 fn verdicts_agree_far_from_the_boundary() {
-    let model = DrillingModel::new(&Params::default()).unwrap();
+    let model = DrillingModel::new(&Params::truncated(8, 4)).unwrap();
     for wob in [60e3, 200e3] {
         let v = verify_point(&model, 20.0, wob, &VerifyOptions::default()).unwrap();
         assert!(v.agree && v.growth_matches, "{v:?}");

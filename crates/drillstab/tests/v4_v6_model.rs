@@ -81,7 +81,7 @@ fn v6_state_dependent_delay_linearization() {
 #[test]
 fn splitting_a_section_into_identical_halves_changes_no_verdict() {
     use drillstab::analysis::DrillingModel;
-    let base = Params::default();
+    let base = Params::truncated(8, 4);
     let mut split = base.clone();
     let pipe = split.string.sections[0].clone();
     let mut half = pipe.clone();

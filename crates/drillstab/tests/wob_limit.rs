@@ -24,7 +24,7 @@ fn fast() -> WobLimitOptions {
 }
 
 fn scaled_damping(factor: f64) -> Params {
-    let mut p = Params::default();
+    let mut p = Params::truncated(8, 4);
     if let Damping::Modal {
         axial_ratio,
         torsional_ratio,
@@ -39,23 +39,23 @@ fn scaled_damping(factor: f64) -> Params {
 
 /// Every variant the closed form must cover.
 fn variants() -> Vec<(&'static str, Params)> {
-    let mut out = vec![("default", Params::default()), ("D0", Params::d0())];
-    let mut p = Params::default();
+    let mut out = vec![("default", Params::truncated(8, 4)), ("D0", Params::d0())];
+    let mut p = Params::truncated(8, 4);
     p.friction.acts_on = FrictionActsOn::TotalWob;
     out.push(("friction on total WOB", p));
-    let mut p = Params::default();
+    let mut p = Params::truncated(8, 4);
     p.model.state_dependent_delay = false;
     out.push(("constant delay", p));
-    let mut p = Params::default();
+    let mut p = Params::truncated(8, 4);
     p.model.velocity_weakening = false;
     out.push(("no velocity weakening", p));
-    let mut p = Params::default();
+    let mut p = Params::truncated(8, 4);
     p.model.regenerative = false;
     out.push(("no regeneration", p));
-    let mut p = Params::default();
+    let mut p = Params::truncated(8, 4);
     p.model.top = TopBoundary::ConstantVelocity;
     out.push(("constant top velocity", p));
-    let mut p = Params::default();
+    let mut p = Params::truncated(8, 4);
     p.model.top = TopBoundary::Lumped;
     out.push(("lumped 2-DOF", p));
     let mut p = Params {
@@ -64,7 +64,7 @@ fn variants() -> Vec<(&'static str, Params)> {
             torsional_ratio: 0.02,
             rigid_body_drag: 5e3,
         },
-        ..Params::default()
+        ..Params::truncated(8, 4)
     };
     p.friction.acts_on = FrictionActsOn::TotalWob;
     out.push(("rigid-body drag, friction on total WOB", p));
@@ -158,7 +158,7 @@ fn v3_d_subdivision_helper_reproduces_the_exact_boundary() {
 /// Observed: ~5e-6 relative (the SDM's discretization error).
 #[test]
 fn characteristic_w0_max_agrees_with_sdm_bisection() {
-    let m = model(&Params::default());
+    let m = model(&Params::truncated(8, 4));
     let ceiling = default_wob_ceiling(&m);
     for speed in [15.0, 20.0, 30.0] {
         let c = wob_limit_with(&m, speed, &fast()).unwrap();
@@ -186,7 +186,7 @@ fn characteristic_w0_max_agrees_with_sdm_bisection() {
 /// "stable" exactly when the SDM does at W0 = W_f(1 + 1e-6).
 #[test]
 fn zero_depth_root_counts_agree_with_the_sdm() {
-    let m = model(&Params::default());
+    let m = model(&Params::truncated(8, 4));
     for speed in [3.0, 6.0, 9.0, 10.0, 11.0, 12.0, 12.3, 14.0, 25.0, 60.0] {
         let ch = DepthOfCutCharacteristic::new(&m, speed).unwrap();
         let (za, zt) = ch.unstable_counts_at_zero(&ch.frequency_grid());
@@ -204,7 +204,7 @@ fn zero_depth_root_counts_agree_with_the_sdm() {
 /// bounce, with the stick-slip threshold just below.
 #[test]
 fn c1_threshold_speed_is_about_12_rad_s_and_axial() {
-    let m = model(&Params::default());
+    let m = model(&Params::truncated(8, 4));
     let th = threshold_speed(&m).unwrap().expect("a threshold");
     let (a, f) = (th.bit_bounce.unwrap(), th.stick_slip.unwrap());
     println!(
@@ -240,7 +240,7 @@ fn sweep(m: &DrillingModel, from: f64, to: f64, n: usize) -> Vec<WobLimit> {
 /// 170 kN near 20 rad/s) and then falls (VALIDATION says by ~30 % at 40 rad/s).
 #[test]
 fn c2_w0_max_rises_then_falls() {
-    let m = model(&Params::default());
+    let m = model(&Params::truncated(8, 4));
     let limits = sweep(&m, 12.5, 40.0, 56);
     let w: Vec<f64> = limits.iter().map(|l| l.wob().unwrap()).collect();
     let (ipk, peak) = w
@@ -288,7 +288,7 @@ fn c3_tripled_damping_only_falls() {
     );
     assert!(w.windows(2).all(|p| p[1] < p[0]), "{w:?}");
     // and at baseline damping it does not
-    let base = sweep(&model(&Params::default()), 12.5, 40.0, 20);
+    let base = sweep(&model(&Params::truncated(8, 4)), 12.5, 40.0, 20);
     assert!(base.windows(2).any(|p| p[1].wob() > p[0].wob()));
     for s in [limits[0].rotary_speed, 25.0] {
         assert_eq!(wob_limit(&m, s).unwrap().method, LimitMethod::Confirmed);
@@ -300,10 +300,10 @@ fn c3_tripled_damping_only_falls() {
 /// threshold.
 #[test]
 fn c5_velocity_weakening_and_state_dependent_delay_matter() {
-    let base = model(&Params::default());
+    let base = model(&Params::truncated(8, 4));
     let th = threshold_speed(&base).unwrap().unwrap().rotary_speed;
     let just_above = th + 0.5;
-    let mut p = Params::default();
+    let mut p = Params::truncated(8, 4);
     p.model.velocity_weakening = false;
     let no_vw = model(&p);
     let w_base = wob_limit(&base, just_above).unwrap().wob().unwrap();
@@ -318,7 +318,7 @@ fn c5_velocity_weakening_and_state_dependent_delay_matter() {
     );
     assert!(w_no_vw > 1.3 * w_base);
 
-    let mut p = Params::default();
+    let mut p = Params::truncated(8, 4);
     p.model.state_dependent_delay = false;
     let r0 = model(&p);
     for speed in [just_above, 20.0, 30.0, 40.0] {
@@ -356,7 +356,7 @@ fn variants_are_confirmed_by_the_sdm() {
 /// A rayon sweep gives bitwise identical results on 1 and 2 threads.
 #[test]
 fn sweeps_do_not_depend_on_the_thread_count() {
-    let m = model(&Params::default());
+    let m = model(&Params::truncated(8, 4));
     let speeds: Vec<f64> = (0..12).map(|i| 8.0 + 3.0 * i as f64).collect();
     let opts = WobLimitOptions::default();
     let run = |threads: usize| {

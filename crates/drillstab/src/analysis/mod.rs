@@ -121,6 +121,39 @@ impl Motion {
     }
 }
 
+/// What drives an instability: the loop of the bit that its critical root comes from.
+///
+/// At d0 → 0⁺ (r → 0⁺) the characteristic function factors into the axial loop
+/// 1 + E k_w R_a (regenerative axial cutting against the string: **bit bounce**) and the
+/// friction loop 1 + λ c_μ R_t (velocity-weakening torque against the torsional string:
+/// **stick-slip**); the mechanism of a root at d0 > 0 is the factor it comes from when it is
+/// followed continuously to d0 → 0⁺. The energy split of its mode is reported beside it as
+/// the [`Motion`], which is not the same thing (a bit-bounce root drives a torsional motion
+/// through k_T that can carry most of its energy).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mechanism {
+    BitBounce,
+    StickSlip,
+}
+
+impl Mechanism {
+    /// "bit-bounce" or "stick-slip" (the JSON value of `mechanism`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Mechanism::BitBounce => "bit-bounce",
+            Mechanism::StickSlip => "stick-slip",
+        }
+    }
+
+    /// "bit bounce" or "stick-slip", for tables and figures.
+    pub fn label(self) -> &'static str {
+        match self {
+            Mechanism::BitBounce => "bit bounce",
+            Mechanism::StickSlip => "stick-slip",
+        }
+    }
+}
+
 /// The verdict at one operating point (Ω, W0).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PointVerdict {
@@ -136,6 +169,12 @@ pub struct PointVerdict {
     /// Share of the critical mode's energy that is axial, in [0, 1].
     pub axial_energy_share: f64,
     pub dominant: Motion,
+    /// The rightmost root by Newton on the scalar characteristic function F of the model's
+    /// route, started from the SDM estimate (None when Newton fails); on the exact route it
+    /// carries no mode count.
+    pub characteristic_root: Option<c64>,
+    /// The mechanism of the critical root when the point is unstable ([`Mechanism`]).
+    pub mechanism: Option<Mechanism>,
     pub steps_per_delay: usize,
     pub step: f64,
 }
@@ -248,6 +287,14 @@ impl DrillingModel {
         let trivial = lin.has_trivial_root.then_some(TRIVIAL_TOLERANCE);
         let v = dde::analyse(&lin.dde, &self.method(), trivial)?;
         let share = axial_energy_share(&self.structure, &lin, v.rightmost_root);
+        let ch = wob_limit::DepthOfCutCharacteristic::new(self, rotary_speed)?;
+        let characteristic_root = ch.root_near(v.rightmost_root, steady.depth_of_cut);
+        let root = characteristic_root.unwrap_or(v.rightmost_root);
+        let mechanism = if v.stable {
+            None
+        } else {
+            ch.mechanism_of_root(root, steady.depth_of_cut)
+        };
         Ok(PointVerdict {
             steady,
             stable: v.stable,
@@ -261,6 +308,8 @@ impl DrillingModel {
             } else {
                 Motion::Torsional
             },
+            characteristic_root,
+            mechanism,
             steps_per_delay: v.steps_per_delay,
             step: v.spectrum.step,
         })
@@ -321,10 +370,13 @@ impl DrillingModel {
             Ok(v) => Ok(NodeValue {
                 growth_rate: v.growth_rate,
                 frequency: v.frequency,
-                class: match (v.stable, v.dominant) {
-                    (true, _) => NodeClass::Stable,
-                    (false, Motion::Axial) => NodeClass::UnstableAxial,
-                    (false, Motion::Torsional) => NodeClass::UnstableTorsional,
+                class: match (v.stable, v.mechanism, v.dominant) {
+                    (true, _, _) => NodeClass::Stable,
+                    (false, Some(Mechanism::BitBounce), _) => NodeClass::UnstableAxial,
+                    (false, Some(Mechanism::StickSlip), _) => NodeClass::UnstableTorsional,
+                    // the continuation lost the root: fall back on the mode's motion
+                    (false, None, Motion::Axial) => NodeClass::UnstableAxial,
+                    (false, None, Motion::Torsional) => NodeClass::UnstableTorsional,
                 },
             }),
             Err(ModelError::OperatingPoint(OperatingPointError::NoCutting { .. })) => {

@@ -33,7 +33,10 @@
 pub mod convergence;
 pub mod study;
 
-use super::{axial_energy_share, DrillingModel, ModelError, Motion, PointVerdict, Receptances};
+use super::{
+    axial_energy_share, DrillingModel, Mechanism, ModelError, Motion, PointVerdict, Receptances,
+};
+use crate::params::Route;
 use crate::steady::OperatingPointError;
 use faer::c64;
 use rayon::prelude::*;
@@ -72,8 +75,12 @@ pub enum LimitMethod {
     /// unstable just above W0_max (or stable at the ceiling).
     Confirmed,
     /// The SDM disagreed with the D-subdivision; the result is bisection on the SDM
-    /// growth rate.
+    /// growth rate (modal route: both describe the same finite-mode model).
     SdmBisection,
+    /// Exact route: the D-subdivision of the continuous string, and the SDM of the
+    /// finite-mode model disagrees beyond [`CONFIRM_MARGIN`]; its own boundary is in
+    /// [`WobLimit::sdm_wob_max`].
+    SdmDisagrees,
 }
 
 impl LimitMethod {
@@ -82,6 +89,9 @@ impl LimitMethod {
             LimitMethod::Characteristic => "characteristic",
             LimitMethod::Confirmed => "characteristic, SDM-confirmed",
             LimitMethod::SdmBisection => "SDM bisection (characteristic route disagreed)",
+            LimitMethod::SdmDisagrees => {
+                "characteristic; the SDM of the finite-mode model disagrees"
+            }
         }
     }
 }
@@ -99,7 +109,11 @@ pub struct WobLimit {
     /// ([`axial_energy_share`]); when unstable at every WOB, the block the unstable root
     /// belongs to (axial factor A: bit bounce; torsional factor B: stick-slip).
     pub dominant: Option<Motion>,
+    /// The loop the critical root comes from ([`Mechanism`]); None when there is no limit.
+    pub mechanism: Option<Mechanism>,
     pub method: LimitMethod,
+    /// With [`LimitMethod::SdmDisagrees`]: the SDM's own W0_max (bisection).
+    pub sdm_wob_max: Option<WobMax>,
 }
 
 impl WobLimit {
@@ -136,8 +150,11 @@ impl Default for WobLimitOptions {
 pub struct Threshold {
     /// Ω_th [rad/s] (SDM bisection when `sdm_confirmed`, else the characteristic value)
     pub rotary_speed: f64,
-    /// Axial (bit bounce, Ω_a ≥ Ω_f) or torsional (stick-slip, Ω_f > Ω_a).
-    pub mechanism: Motion,
+    /// Bit bounce (Ω_a ≥ Ω_f) or stick-slip (Ω_f > Ω_a).
+    pub mechanism: Mechanism,
+    /// The SDM's threshold (bisection of its growth rate at W0 → W_f⁺), the independent
+    /// check of the exact route; None when the SDM does not change sign near Ω_th.
+    pub sdm_rotary_speed: Option<f64>,
     /// Frequency of the critical root at the threshold [rad/s] (SDM, just below Ω_th).
     pub frequency: f64,
     /// Ω_a, the bit-bounce threshold from the axial factor A [rad/s] (None: none found).
@@ -261,6 +278,58 @@ impl DepthOfCutCharacteristic {
         let s = if self.state_dependent_delay { 1.0 } else { 0.0 };
         let n = h_t * (lambda * self.c_mu1 * a - e * (s * self.k_t / (2.0 * PI)));
         (a, b, n)
+    }
+
+    /// The scalar characteristic function F(λ; d0) = A(λ)B(λ) + d0 N(λ), zero exactly at
+    /// the non-trivial characteristic roots (det Δ = det D · F; the structural poles and
+    /// the hook model's trivial root are divided out).
+    pub fn characteristic(&self, lambda: c64, depth_of_cut: f64) -> c64 {
+        let (a, b, n) = self.factors(lambda);
+        a * b + n * depth_of_cut
+    }
+
+    /// Newton's method on F(·; d0) from λ0 (central-difference derivative), at most 40
+    /// steps; the root when a step falls below 1e-11 |λ|, else None.
+    pub fn root_near(&self, lambda0: c64, depth_of_cut: f64) -> Option<c64> {
+        let mut l = lambda0;
+        for _ in 0..40 {
+            let h = 1e-6 * l.norm().max(1e-3);
+            let f = self.characteristic(l, depth_of_cut);
+            let df = (self.characteristic(l + h, depth_of_cut)
+                - self.characteristic(l - h, depth_of_cut))
+                / (2.0 * h);
+            let step = f / df;
+            if !(step.re.is_finite() && step.im.is_finite()) {
+                return None;
+            }
+            l -= step;
+            if step.norm() <= 1e-11 * l.norm().max(1e-3) {
+                return Some(l);
+            }
+        }
+        None
+    }
+
+    /// The mechanism of a root λ of F(·; d0): the root is followed by Newton continuation
+    /// as d0 goes to 0 (32 even steps down to d0/32, then 24 halvings to ≈ 2·10⁻⁹ d0, so
+    /// that a zero of B lying next to a pole of R_t is approached without jumping). Near
+    /// d0 = 0, F = A·B + d0 N, so the root is a zero of the axial loop A (bit bounce) or of
+    /// the friction loop B (stick-slip), whichever factor is the smaller there.
+    /// None when the continuation loses the root.
+    pub fn mechanism_of_root(&self, lambda: c64, depth_of_cut: f64) -> Option<Mechanism> {
+        let steps = 32;
+        let mut l = lambda;
+        let even = (1..steps).map(|k| depth_of_cut * (1.0 - k as f64 / steps as f64));
+        let halvings = (0..24).map(|j| depth_of_cut / steps as f64 * 0.5f64.powi(j));
+        for d in even.chain(halvings) {
+            l = self.root_near(l, d)?;
+        }
+        let (a, b, _) = self.factors(l);
+        Some(if a.norm() <= b.norm() {
+            Mechanism::BitBounce
+        } else {
+            Mechanism::StickSlip
+        })
     }
 
     /// h(λ) = β_tᵀΔ0⁻¹u = N/(AB): det Δ(λ; d0) = det Δ0(λ)·(1 + d0 h(λ)).
@@ -569,7 +638,12 @@ pub fn wob_limit_with(
             wob_max: WobMax::UnstableAtEveryWob,
             frequency,
             dominant,
+            mechanism: dominant.map(|m| match m {
+                Motion::Axial => Mechanism::BitBounce,
+                Motion::Torsional => Mechanism::StickSlip,
+            }),
             method,
+            sdm_wob_max: None,
         });
     }
     let first = ch
@@ -586,20 +660,13 @@ pub fn wob_limit_with(
             wob_max: WobMax::NoLimitBelow { ceiling },
             frequency: None,
             dominant: None,
+            mechanism: None,
             method,
+            sdm_wob_max: None,
         });
     };
     let wob = ch.wob(c.parameter);
-    if options.confirm {
-        let below =
-            model.sdm_spectrum(rotary_speed, ch.wob(c.parameter * (1.0 - CONFIRM_MARGIN)))?;
-        let above =
-            model.sdm_spectrum(rotary_speed, ch.wob(c.parameter * (1.0 + CONFIRM_MARGIN)))?;
-        if !below.stable() || above.stable() {
-            return wob_limit_sdm(model, rotary_speed, ceiling);
-        }
-    }
-    Ok(WobLimit {
+    let mut limit = WobLimit {
         rotary_speed,
         wob_max: WobMax::Limit {
             wob,
@@ -607,8 +674,24 @@ pub fn wob_limit_with(
         },
         frequency: Some(c.frequency),
         dominant: dominant_at(model, rotary_speed, wob, c.frequency)?,
+        mechanism: ch.mechanism_of_root(c64::new(0.0, c.frequency), c.parameter),
         method,
-    })
+        sdm_wob_max: None,
+    };
+    if options.confirm {
+        let below =
+            model.sdm_spectrum(rotary_speed, ch.wob(c.parameter * (1.0 - CONFIRM_MARGIN)))?;
+        let above =
+            model.sdm_spectrum(rotary_speed, ch.wob(c.parameter * (1.0 + CONFIRM_MARGIN)))?;
+        if !below.stable() || above.stable() {
+            if model.route() == Route::Modal {
+                return wob_limit_sdm(model, rotary_speed, ceiling);
+            }
+            limit.method = LimitMethod::SdmDisagrees;
+            limit.sdm_wob_max = Some(wob_limit_sdm(model, rotary_speed, ceiling)?.wob_max);
+        }
+    }
+    Ok(limit)
 }
 
 /// W0_max at Ω by the SDM alone (MODEL.md §7.7): stability as W0 → W_f⁺, a geometric scan
@@ -626,7 +709,9 @@ pub fn wob_limit_sdm(
         wob_max,
         frequency: v.map(|v| v.frequency),
         dominant: v.map(|v| v.dominant),
+        mechanism: v.and_then(|v| v.mechanism),
         method: LimitMethod::SdmBisection,
+        sdm_wob_max: None,
     };
     if !zero.stable {
         return Ok(result(WobMax::UnstableAtEveryWob, Some(&zero)));
@@ -932,13 +1017,14 @@ pub fn threshold_speed_in(
         (a, f) => a.or(f),
     };
     let mechanism_of = |w: f64| match (bit_bounce, stick_slip) {
-        (Some(a), Some(f)) if f > a => Motion::Torsional,
-        (None, Some(_)) => Motion::Torsional,
-        (Some(_), _) => Motion::Axial,
+        (Some(a), Some(f)) if f > a => Mechanism::StickSlip,
+        (None, Some(_)) => Mechanism::StickSlip,
+        (Some(_), _) => Mechanism::BitBounce,
         (None, None) => model
             .point(w * 0.999, wob_just_above_wearflat(model, w * 0.999))
-            .map(|v| v.dominant)
-            .unwrap_or(Motion::Axial),
+            .ok()
+            .and_then(|v| v.mechanism)
+            .unwrap_or(Mechanism::BitBounce),
     };
     // SDM bisection in a 1 % bracket around the characteristic threshold
     let mut confirmed = false;
@@ -964,6 +1050,11 @@ pub fn threshold_speed_in(
             confirmed = true;
         }
     }
+    let sdm_rotary_speed = speed;
+    // the exact route's answer is its own; the SDM (finite modes) is the check
+    if model.route() == Route::Exact && characteristic.is_some() {
+        speed = characteristic;
+    }
     let Some(w) = speed else {
         return Ok(None);
     };
@@ -971,6 +1062,7 @@ pub fn threshold_speed_in(
     let v = model.point(below, wob_just_above_wearflat(model, below))?;
     Ok(Some(Threshold {
         rotary_speed: w,
+        sdm_rotary_speed,
         mechanism: mechanism_of(w),
         frequency: v.frequency,
         bit_bounce,

@@ -27,6 +27,7 @@ pub fn method_name(m: LimitMethod) -> &'static str {
         LimitMethod::Characteristic => "characteristic",
         LimitMethod::Confirmed => "characteristic+sdm",
         LimitMethod::SdmBisection => "sdm-bisection",
+        LimitMethod::SdmDisagrees => "characteristic, sdm-disagrees",
     }
 }
 

@@ -11,7 +11,7 @@ use crate::analysis::chart::{trace_chart, ChartSpec, POINTS_HEADER};
 use crate::analysis::wob_limit::convergence::convergence_table;
 use crate::analysis::wob_limit::study::{limit_curve, scale_damping, Curve};
 use crate::analysis::wob_limit::{threshold_speed, Threshold, WobLimitOptions, WobMax};
-use crate::analysis::{DrillingModel, ModelError, Motion};
+use crate::analysis::{DrillingModel, ModelError};
 use crate::params::{Damping, ParamError, Params};
 use crate::sim::{simulate, SimError, SimOptions};
 use crate::steady::SteadyState;
@@ -300,10 +300,7 @@ pub fn write_paper(
     findings.push(format!(
         "Steady drilling is unstable for every WOB below the threshold speed {}; the instability there is {} (critical frequency {:.2} rad/s = {:.2}·Ω).",
         speed_text(th.rotary_speed),
-        match th.mechanism {
-            Motion::Axial => "axial (bit bounce)",
-            Motion::Torsional => "torsional (stick-slip)",
-        },
+        th.mechanism.label(),
         th.frequency,
         th.frequency / th.rotary_speed
     ));
