@@ -100,5 +100,8 @@ fn route_is_a_shorthand_for_the_analysis_key() {
     assert_eq!(by_flag, by_key);
     let (code, _, err) = run(&[&point[..], &["--route", "galerkin"]].concat());
     assert_eq!(code, 2);
-    assert!(err.contains("--route \"galerkin\"") && err.contains("exact"), "{err}");
+    assert!(
+        err.contains("--route \"galerkin\"") && err.contains("exact"),
+        "{err}"
+    );
 }
