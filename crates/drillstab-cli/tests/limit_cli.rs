@@ -36,11 +36,13 @@ fn wob_limit_json_has_one_object_per_speed() {
     assert_eq!(a.len(), 4);
     assert!(a[0]["wob_max"].is_null());
     assert_eq!(a[0]["status"], "unstable-at-every-wob");
-    assert_eq!(a[0]["dominant"], "axial");
+    assert_eq!(a[0]["mechanism"], "bit-bounce");
+    assert_eq!(a[0]["motion"], "axial");
     for o in &a[1..] {
         let w = o["wob_max"].as_f64().unwrap();
         assert!((100e3..200e3).contains(&w), "{o}");
-        assert_eq!(o["dominant"], "torsional");
+        assert_eq!(o["mechanism"], "stick-slip");
+        assert_eq!(o["motion"], "torsional");
         assert_eq!(o["method"], "characteristic+sdm");
         assert!(o["frequency"].as_f64().unwrap() > 0.0);
     }
@@ -68,8 +70,10 @@ fn wob_limit_table_shows_units() {
 fn threshold_json_names_the_mechanism() {
     let v = json(&["threshold", "--json"]);
     let w = v["speed_rad_s"].as_f64().unwrap();
-    assert!((11.0..13.0).contains(&w));
-    assert_eq!(v["mechanism"], "axial");
+    // the exact route's continuum value 10.470 rad/s (12.14 with the truncation (8, 4))
+    assert!((10.3..10.7).contains(&w), "{w}");
+    assert_eq!(v["mechanism"], "bit-bounce");
+    assert_eq!(v["route"], "exact");
     let rpm = v["speed_rpm"].as_f64().unwrap();
     assert!((rpm - w * 30.0 / std::f64::consts::PI).abs() < 1e-9);
 }
@@ -200,7 +204,7 @@ fn wob_limit_out_writes_csv_json_and_figure_with_comparisons() {
             .unwrap();
     assert_eq!(v.as_array().unwrap().len(), 4);
     assert_eq!(v[2]["curve"], "damping.axial_ratio = 0.2");
-    assert!(v[0]["threshold"]["speed_rad_s"].as_f64().unwrap() > 11.0);
+    assert!(v[0]["threshold"]["speed_rad_s"].as_f64().unwrap() > 10.0);
     let svg = std::fs::read_to_string(dir.path().join("wob_limit.svg")).unwrap();
     assert!(svg.contains("threshold"));
 }
@@ -215,7 +219,7 @@ fn threshold_out_writes_json() {
     let v: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("threshold.json")).unwrap())
             .unwrap();
-    assert_eq!(v["mechanism"], "axial");
+    assert_eq!(v["mechanism"], "bit-bounce");
 }
 
 #[test]

@@ -216,7 +216,7 @@ fn c1_threshold_speed_is_about_12_rad_s_and_axial() {
         th.frequency / th.rotary_speed
     );
     assert!(th.sdm_confirmed);
-    assert_eq!(th.mechanism, Motion::Axial);
+    assert_eq!(th.mechanism, drillstab::analysis::Mechanism::BitBounce);
     assert!((11.0..13.0).contains(&th.rotary_speed));
     assert!(f < a && f > 0.7 * a, "stick-slip threshold just below");
     assert!((th.rotary_speed - a).abs() < 1e-3 * a);
