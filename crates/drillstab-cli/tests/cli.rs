@@ -264,7 +264,16 @@ fn linearize_round_trips_through_dde() {
     let f = file(".json", &out);
     let (code, dde_out, err) = run(&["dde", f.path().to_str().unwrap(), "--json", "--steps", "30"]);
     assert_eq!(code, 0, "{err}");
-    let (_, point_out, _) = run(&["point", "--speed", "20 rad/s", "--wob", "100 kN", "--json"]);
+    let (_, point_out, _) = run(&[
+        "point",
+        "--speed",
+        "20 rad/s",
+        "--wob",
+        "100 kN",
+        "--json",
+        "--set",
+        "analysis.steps_per_delay=30",
+    ]);
     let d: serde_json::Value = serde_json::from_str(&dde_out).unwrap();
     let p: serde_json::Value = serde_json::from_str(&point_out).unwrap();
     // same DDE, same k = 30: the same growth rate to round-off
@@ -277,7 +286,14 @@ fn linearize_round_trips_through_dde() {
 
 #[test]
 fn modes_json_lists_the_three_families() {
-    let (code, out, _) = run(&["modes", "--json"]);
+    let (code, out, _) = run(&[
+        "modes",
+        "--json",
+        "--set",
+        "model.axial_modes=8",
+        "--set",
+        "model.torsional_modes=4",
+    ]);
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["axial"].as_array().unwrap().len(), 8);

@@ -36,11 +36,13 @@ fn wob_limit_json_has_one_object_per_speed() {
     assert_eq!(a.len(), 4);
     assert!(a[0]["wob_max"].is_null());
     assert_eq!(a[0]["status"], "unstable-at-every-wob");
-    assert_eq!(a[0]["dominant"], "axial");
+    assert_eq!(a[0]["mechanism"], "bit-bounce");
+    assert_eq!(a[0]["motion"], "axial");
     for o in &a[1..] {
         let w = o["wob_max"].as_f64().unwrap();
         assert!((100e3..200e3).contains(&w), "{o}");
-        assert_eq!(o["dominant"], "torsional");
+        assert_eq!(o["mechanism"], "stick-slip");
+        assert_eq!(o["motion"], "torsional");
         assert_eq!(o["method"], "characteristic+sdm");
         assert!(o["frequency"].as_f64().unwrap() > 0.0);
     }
@@ -68,8 +70,24 @@ fn wob_limit_table_shows_units() {
 fn threshold_json_names_the_mechanism() {
     let v = json(&["threshold", "--json"]);
     let w = v["speed_rad_s"].as_f64().unwrap();
-    assert!((11.0..13.0).contains(&w));
-    assert_eq!(v["mechanism"], "axial");
+    // the continuous string (exact route): 10.470 rad/s
+    assert!((w - 10.470).abs() < 1e-3, "{w}");
+    assert_eq!(v["mechanism"], "bit-bounce");
+    assert_eq!(v["route"], "exact");
+    // the first round's finite-mode model (8, 4) on --route modal: 12.14 rad/s
+    let m = json(&[
+        "threshold",
+        "--json",
+        "--route",
+        "modal",
+        "--set",
+        "model.axial_modes=8",
+        "--set",
+        "model.torsional_modes=4",
+    ]);
+    let w = m["speed_rad_s"].as_f64().unwrap();
+    assert!((w - 12.140).abs() < 1e-3, "{w}");
+    assert_eq!(m["mechanism"], "bit-bounce");
     let rpm = v["speed_rpm"].as_f64().unwrap();
     assert!((rpm - w * 30.0 / std::f64::consts::PI).abs() < 1e-9);
 }
@@ -215,7 +233,7 @@ fn threshold_out_writes_json() {
     let v: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("threshold.json")).unwrap())
             .unwrap();
-    assert_eq!(v["mechanism"], "axial");
+    assert_eq!(v["mechanism"], "bit-bounce");
 }
 
 #[test]

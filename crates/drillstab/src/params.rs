@@ -1611,7 +1611,7 @@ impl Default for Params {
 
 impl Params {
     /// The earlier set D0 of MODEL.md §10: REC with ℓ = 1.2 mm, μ_s = 0.8, γ_v = 0.9 s/rad,
-    /// mass-proportional damping α_a = α_t = 0.5 1/s and n_a = n_t = 2.
+    /// mass-proportional damping α_a = α_t = 0.5 1/s and n_a = n_t = 2, on the modal route.
     pub fn d0() -> Self {
         let mut p = Params::default();
         p.rock.wearflat_length = 1.2e-3;
@@ -1623,6 +1623,9 @@ impl Params {
         };
         p.model.axial_modes = ModeCount::Fixed(2);
         p.model.torsional_modes = ModeCount::Fixed(2);
+        // its mass-proportional damping leaves the high modes within reach of the bit
+        // loops, so the exact route has no band limit: D0 is a finite-mode set
+        p.analysis.route = Route::Modal;
         p
     }
 
@@ -2028,13 +2031,17 @@ mod tests {
                 torsional_rate: 0.5
             }
         );
-        assert_eq!((d.model.axial_modes, d.model.torsional_modes), (2, 2));
+        assert_eq!(
+            (d.model.axial_modes, d.model.torsional_modes),
+            (ModeCount::Fixed(2), ModeCount::Fixed(2))
+        );
         // Everything else is REC.
         let mut back = d.clone();
         back.rock.wearflat_length = rec.rock.wearflat_length;
         back.friction = rec.friction.clone();
         back.damping = rec.damping.clone();
         back.model = rec.model.clone();
+        back.analysis.route = rec.analysis.route;
         assert_eq!(back, rec);
         // And D0 is a valid parameter set.
         let (again, w) = Params::from_toml_str(&d.to_toml_string()).unwrap();
@@ -2065,8 +2072,8 @@ mod tests {
             );
         }
         // 1 gravity + 2 × 7 section keys + 2 bit + 5 rock + 5 friction + 4 damping + 6 model
-        // + 2 analysis.
-        assert_eq!(keys, 39);
+        // + 3 analysis.
+        assert_eq!(keys, 40);
     }
 
     #[test]
@@ -2132,7 +2139,7 @@ mod tests {
                        "decay": "0.15 s/rad", "acts_on": "wearflat"},
           "damping": {"model": "modal", "axial_ratio": 0.1, "torsional_ratio": "2 %",
                       "rigid_body_drag": 0},
-          "model": {"top": "hook", "axial_modes": 8, "torsional_modes": 4,
+          "model": {"top": "hook", "axial_modes": "auto", "torsional_modes": "auto",
                     "state_dependent_delay": true, "velocity_weakening": true,
                     "regenerative": true},
           "analysis": {"sdm_order": "first", "steps_per_delay": "auto"}
@@ -2186,14 +2193,15 @@ torsional_ratio = 0.02
 rigid_body_drag = "0 kN*s/m"
 [model]
 top = "hook"
-axial_modes = 8
-torsional_modes = 4
+axial_modes = "auto"
+torsional_modes = "auto"
 state_dependent_delay = true
 velocity_weakening = true
 regenerative = true
 [analysis]
 sdm_order = 1
 steps_per_delay = "auto"
+route = "exact"
 "#;
         let (a, _) = Params::from_toml_str(&si).unwrap();
         let (b, _) = Params::from_toml_str(field).unwrap();
@@ -2414,7 +2422,7 @@ steps_per_delay = "auto"
                 "acts_on = \"total_wob\"",
                 "friction.acts_on",
             ),
-            ("model = \"modal\"", "model = \"rayleigh\"", "damping.model"),
+            ("model = \"modal\"", "model = \"coulomb\"", "damping.model"),
             ("top = \"hook\"", "top = \"free\"", "model.top"),
             (
                 "regenerative = true",
@@ -2427,8 +2435,8 @@ steps_per_delay = "auto"
                 "model.regenerative",
             ),
             (
-                "axial_modes = 8",
-                "axial_modes = \"8\"",
+                "axial_modes = \"auto\"",
+                "axial_modes = \"many\"",
                 "model.axial_modes",
             ),
             ("sdm_order = 1", "sdm_order = 2", "analysis.sdm_order"),
@@ -2617,15 +2625,23 @@ steps_per_delay = "auto"
                 .unwrap()
                 .model
                 .axial_modes,
-            0
+            ModeCount::Fixed(0)
         );
         assert_eq!(
             p.with_override("model.axial_modes", "200")
                 .unwrap()
                 .model
                 .axial_modes,
-            200
+            ModeCount::Fixed(200)
         );
+        assert_eq!(
+            p.with_override("model.axial_modes", "auto")
+                .unwrap()
+                .model
+                .axial_modes,
+            ModeCount::Auto
+        );
+        assert!(err_of("analysis.route", "fast").contains("exact"));
         let e = err_of("analysis.steps_per_delay", "1");
         assert!(
             e.starts_with("analysis.steps_per_delay = \"1\": must be an integer >= 2"),
@@ -2852,6 +2868,7 @@ steps_per_delay = "auto"
                 ("friction.decay", "0.9 s/rad"),
                 ("model.axial_modes", "2"),
                 ("model.torsional_modes", "2"),
+                ("analysis.route", "modal"),
             ])
             .unwrap();
         assert_eq!(q, Params::d0());
@@ -2865,11 +2882,11 @@ steps_per_delay = "auto"
             .unwrap();
         assert_eq!(back.damping, p.damping);
         let e = p
-            .with_override("damping.model", "rayleigh")
+            .with_override("damping.model", "coulomb")
             .unwrap_err()
             .to_string();
         assert!(
-            e.starts_with("damping.model = \"rayleigh\": unknown damping model"),
+            e.starts_with("damping.model = \"coulomb\": unknown damping model"),
             "{e}"
         );
     }

@@ -56,7 +56,7 @@ use faer::{c64, Mat};
 pub const MODAL_SUM_TOLERANCE: f64 = 1e-7;
 
 /// Largest number of modes of one family that the exact route computes.
-pub const MAX_EXACT_MODES: usize = 16384;
+pub const MAX_EXACT_MODES: usize = 8192;
 
 /// A resonance of a receptance: natural frequency and half-power bandwidth [rad/s], and
 /// the normalization-free bit participation φ = X(L)²/m of its mode.
@@ -79,9 +79,20 @@ pub struct LoopGains {
     pub friction: f64,
 }
 
+impl LoopGains {
+    /// The torsional gain per unit receptance at ω that decides the band: 2 r_max k_T plus
+    /// a quarter of the friction term ω max|c_μ|. The friction term does not decay with
+    /// frequency under mass-proportional damping (peak ω c_μ φ/(α ω) = c_μ φ/α); while its
+    /// resonance circles stay below 1 they cannot wind around the origin, so it extends the
+    /// band only where its peak exceeds 4 × [`BAND_GAIN`].
+    pub fn torsional_band_gain(&self, omega: f64) -> f64 {
+        self.torsional + 0.25 * omega * self.friction
+    }
+}
+
 /// Peak loop gain of a resonance below which a mode is beyond the band of the exact route
 /// (the loops change F by less than this there).
-pub const BAND_GAIN: f64 = 0.05;
+pub const BAND_GAIN: f64 = 0.2;
 
 /// Peak loop gain below which the finite-mode model with `"auto"` mode counts leaves a mode
 /// to its residual-flexibility coordinate.
@@ -370,9 +381,12 @@ pub enum ReceptanceError {
     },
     /// The band where the loops matter does not end within [`MAX_EXACT_MODES`] modes.
     #[error(
-        "the {family} modes stay lightly damped up to {frequency:.0} rad/s ({modes} modes): the \
-         band where the bit loop can matter does not end; add damping (the exact route needs every \
-         mode damped) or use --route modal with fixed mode counts"
+        "route \"exact\": the {family} modes stay within reach of the bit loops up to \
+         {frequency:.0} rad/s ({modes} modes computed) — with damping that falls off with frequency \
+         (mass-proportional: ratio α/(2ω)) the velocity-weakening and cutting gains keep every \
+         high mode near instability, so the continuous string has no band limit; accepted: add \
+         stiffness-proportional damping (damping.model = \"rayleigh\" with a stiffness rate > 0), \
+         modal damping ratios, or --route modal with fixed mode counts"
     )]
     BandTooWide {
         family: &'static str,
@@ -761,8 +775,7 @@ mod tests {
         assert!((e16 / e64 - 4.0).abs() < 0.5, "{e16} {e64}");
         let (c16, c64_) = (err(16, true), err(64, true));
         assert!(c16 < e16 / 50.0, "{c16} vs {e16}");
-        // O(1/K³) or faster with the correction (undamped: the ω/ω_K term vanishes)
-        assert!(c16 / c64_ > 16.0, "{c16} {c64_}");
-        assert!(c64_ < 1e-7, "{c64_}");
+        // with the matched tail term: at round-off already from K = 16 here
+        assert!(c16 < 1e-9 && c64_ < 1e-9, "{c16} {c64_}");
     }
 }

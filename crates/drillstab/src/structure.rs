@@ -299,7 +299,7 @@ impl Structure {
             Family::TorsionalFixedFree,
             p.model.torsional_modes,
             dt,
-            &|w| gains.torsional + w * gains.friction,
+            &|w| gains.torsional_band_gain(w),
             1,
         )?;
         let rigid_drag = match (hook, da) {

@@ -7,6 +7,7 @@ use drillstab::analysis::wob_limit::convergence::{
 };
 use drillstab::analysis::wob_limit::study::{compare, study, Comparison, Curve};
 use drillstab::analysis::wob_limit::{WobLimitOptions, WobMax};
+use drillstab::params::Route;
 use drillstab::params::{Params, TopBoundary};
 use drillstab::report::limit_figures;
 
@@ -205,13 +206,15 @@ fn study_has_one_curve_per_value() {
 fn convergence_table_changes_little_above_the_threshold() {
     let s = [13.0, 14.0, 15.0, 20.0, 30.0, 40.0];
     let rows = convergence_table(&Params::truncated(8, 4), &s).unwrap();
-    assert_eq!(rows.len(), 2 * TABLE_MODES.len());
+    assert_eq!(rows.len(), 2 * TABLE_MODES.len() + 1);
+    let exact = rows.last().unwrap();
+    assert_eq!(exact.route, Route::Exact);
     let row = |na, f| {
         rows.iter()
-            .find(|r| r.axial_modes == na && r.steps_factor == f)
+            .find(|r| r.route == Route::Modal && r.axial_modes == na && r.steps_factor == f)
             .unwrap()
     };
-    for r in &rows {
+    for r in &rows[..rows.len() - 1] {
         let ref_row = row(r.axial_modes, 1);
         for (a, b) in r.wob_max.iter().zip(&ref_row.wob_max) {
             if let (WobMax::Limit { wob: a, .. }, WobMax::Limit { wob: b, .. }) = (a, b) {
@@ -240,7 +243,12 @@ fn convergence_table_changes_little_above_the_threshold() {
         .collect();
     println!("thresholds {ths:.4?}");
     assert!(ths.windows(2).all(|p| p[1] < p[0]));
-    assert!(ths[1..].iter().all(|t| (11.0..12.5).contains(t)));
+    assert!(ths[1..].iter().all(|t| (10.5..12.5).contains(t)));
+    // the modal thresholds approach the exact one from above (continuum 10.470 rad/s)
+    let t_exact = exact.threshold.unwrap();
+    assert!((t_exact - 10.470).abs() < 2e-3, "{t_exact}");
+    assert!(ths.iter().all(|t| *t > t_exact));
+    assert!(ths[ths.len() - 1] - t_exact < 0.06 * t_exact);
 }
 
 /// `--check-convergence` on the baseline: above Ω_th + 1 rad/s W0_max changes by < 0.5 %

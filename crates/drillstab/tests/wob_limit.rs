@@ -7,7 +7,7 @@ use drillstab::analysis::wob_limit::{
     wob_limit_sdm, wob_limit_with, wob_limits, DepthOfCutCharacteristic, LimitMethod, WobLimit,
     WobLimitOptions, WobMax,
 };
-use drillstab::analysis::{DrillingModel, Motion};
+use drillstab::analysis::{DrillingModel, Mechanism, Motion};
 use drillstab::params::{Damping, FrictionActsOn, Params, TopBoundary};
 use faer::c64;
 use std::f64::consts::PI;
@@ -216,7 +216,7 @@ fn c1_threshold_speed_is_about_12_rad_s_and_axial() {
         th.frequency / th.rotary_speed
     );
     assert!(th.sdm_confirmed);
-    assert_eq!(th.mechanism, Motion::Axial);
+    assert_eq!(th.mechanism, Mechanism::BitBounce);
     assert!((11.0..13.0).contains(&th.rotary_speed));
     assert!(f < a && f > 0.7 * a, "stick-slip threshold just below");
     assert!((th.rotary_speed - a).abs() < 1e-3 * a);
@@ -225,6 +225,7 @@ fn c1_threshold_speed_is_about_12_rad_s_and_axial() {
     assert_eq!(below.wob_max, WobMax::UnstableAtEveryWob);
     assert_eq!(below.method, LimitMethod::Confirmed);
     assert_eq!(below.dominant, Some(Motion::Axial), "bit bounce below Ω_th");
+    assert_eq!(below.mechanism, Some(Mechanism::BitBounce));
     let above = wob_limit(&m, 1.03 * th.rotary_speed).unwrap();
     assert!(above.wob().is_some());
 }

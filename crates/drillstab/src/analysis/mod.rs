@@ -84,7 +84,7 @@ impl Receptances {
                 &sections,
                 Family::TorsionalFixedFree,
                 damping(false),
-                &|w| gains.torsional + w * gains.friction,
+                &|w| gains.torsional_band_gain(w),
             )?,
         })
     }

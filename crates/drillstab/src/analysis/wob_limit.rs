@@ -961,6 +961,50 @@ fn first_unstable_below(
     Ok(Some(None))
 }
 
+/// The loop thresholds (Ω_a, Ω_f) in [lo, hi]: the largest speeds at which the axial loop A
+/// (bit bounce), resp. the friction loop B (stick-slip), has a zero in the right half-plane
+/// as d0 → 0⁺. Candidates come from [`loop_crossing_speeds`]; each is checked by the
+/// argument-principle count just below it (the SDM decides where a count is not clean), and
+/// if none is found so, the counts are scanned down from `hi` by 1 % steps.
+pub fn loop_thresholds(
+    model: &DrillingModel,
+    lo: f64,
+    hi: f64,
+) -> Result<(Option<f64>, Option<f64>), ModelError> {
+    let sdm_unstable = |w: f64| -> Result<bool, ModelError> {
+        Ok(!model
+            .sdm_spectrum(w, wob_just_above_wearflat(model, w))?
+            .stable())
+    };
+    if DepthOfCutCharacteristic::coupled_damping(model) {
+        return Ok((None, None));
+    }
+    {
+        let count = |w: f64, axial: bool| -> Result<bool, ModelError> {
+            let ch = DepthOfCutCharacteristic::new(model, w)?;
+            let grid = ch.frequency_grid();
+            let z = if axial {
+                rhp_zeros(|l| ch.axial_factor(l), &grid)
+            } else {
+                rhp_zeros(|l| ch.torsional_factor(l), &grid)
+            };
+            match z {
+                Some(z) => Ok(z > 0),
+                None => sdm_unstable(w),
+            }
+        };
+        let loop_threshold = |axial: bool| -> Result<Option<f64>, ModelError> {
+            let candidates = loop_crossing_speeds(model, axial, lo, hi)?;
+            match first_unstable_below(&|w| count(w, axial), &candidates, hi)? {
+                Some(found) => Ok(found),
+                // the crossing route could not decide: scan the counts
+                None => largest_unstable(&|w| count(w, axial), lo, hi),
+            }
+        };
+        Ok((loop_threshold(true)?, loop_threshold(false)?))
+    }
+}
+
 /// Ω_th over [`threshold_search_range`]; see [`threshold_speed_in`].
 pub fn threshold_speed(model: &DrillingModel) -> Result<Option<Threshold>, ModelError> {
     let (lo, hi) = threshold_search_range(model);
@@ -986,32 +1030,7 @@ pub fn threshold_speed_in(
             .sdm_spectrum(w, wob_just_above_wearflat(model, w))?
             .stable())
     };
-    let (bit_bounce, stick_slip) = if DepthOfCutCharacteristic::coupled_damping(model) {
-        (None, None)
-    } else {
-        let count = |w: f64, axial: bool| -> Result<bool, ModelError> {
-            let ch = DepthOfCutCharacteristic::new(model, w)?;
-            let grid = ch.frequency_grid();
-            let z = if axial {
-                rhp_zeros(|l| ch.axial_factor(l), &grid)
-            } else {
-                rhp_zeros(|l| ch.torsional_factor(l), &grid)
-            };
-            match z {
-                Some(z) => Ok(z > 0),
-                None => sdm_unstable(w),
-            }
-        };
-        let loop_threshold = |axial: bool| -> Result<Option<f64>, ModelError> {
-            let candidates = loop_crossing_speeds(model, axial, lo, hi)?;
-            match first_unstable_below(&|w| count(w, axial), &candidates, hi)? {
-                Some(found) => Ok(found),
-                // the crossing route could not decide: scan the counts
-                None => largest_unstable(&|w| count(w, axial), lo, hi),
-            }
-        };
-        (loop_threshold(true)?, loop_threshold(false)?)
-    };
+    let (bit_bounce, stick_slip) = loop_thresholds(model, lo, hi)?;
     let characteristic = match (bit_bounce, stick_slip) {
         (Some(a), Some(f)) => Some(a.max(f)),
         (a, f) => a.or(f),

@@ -332,17 +332,20 @@ pub fn convergence_csv(check: &ConvergenceCheck) -> String {
 /// The report's convergence table as CSV: n_a, n_t, steps_factor, W0_max at each speed
 /// \[kN\] (empty when none), threshold_rad_s.
 pub fn convergence_table_csv(speeds: &[f64], rows: &[TableRow]) -> String {
-    let mut out = String::from("n_a,n_t,steps_factor");
+    let mut out = String::from("route,n_a,n_t,steps_factor");
     for w in speeds {
         let _ = write!(out, ",wob_max_kN_at_{w}_rad_s");
     }
     out.push_str(",threshold_rad_s\n");
     for r in rows {
-        let _ = write!(
-            out,
-            "{},{},{}",
-            r.axial_modes, r.torsional_modes, r.steps_factor
-        );
+        let _ = match r.route {
+            crate::params::Route::Modal => write!(
+                out,
+                "modal,{},{},{}",
+                r.axial_modes, r.torsional_modes, r.steps_factor
+            ),
+            crate::params::Route::Exact => write!(out, "exact,,,{}", r.steps_factor),
+        };
         for w in &r.wob_max {
             let _ = write!(out, ",{}", wob_cell(w));
         }

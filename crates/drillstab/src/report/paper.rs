@@ -690,10 +690,23 @@ pub fn write_paper(
     let rows: Vec<Vec<String>> = table
         .iter()
         .map(|r| {
+            let exact = r.route == crate::params::Route::Exact;
             let mut row = vec![
-                r.axial_modes.to_string(),
-                r.torsional_modes.to_string(),
-                format!("× {}", r.steps_factor),
+                if exact {
+                    "exact: continuous string".to_string()
+                } else {
+                    r.axial_modes.to_string()
+                },
+                if exact {
+                    "—".to_string()
+                } else {
+                    r.torsional_modes.to_string()
+                },
+                if exact {
+                    "—".to_string()
+                } else {
+                    format!("× {}", r.steps_factor)
+                },
                 r.threshold.map_or("—".into(), |t| format!("{t:.3}")),
             ];
             row.extend(r.wob_max.iter().map(|w| match w {
@@ -719,7 +732,7 @@ pub fn write_paper(
     sections.push(Section {
         id: "tab-convergence".into(),
         title: "Convergence in the number of modes and SDM steps".into(),
-        intro: "<p>The threshold speed converges slowly in the number of axial modes (the truncated modes' static bit compliance decays like 1/n_a, MODEL.md §15); W0_max above the threshold converges fast. W0_max comes from the characteristic equation (confirmed by the SDM), so doubling the SDM steps moves only the SDM-bisected threshold.</p>".into(),
+        intro: "<p>Every other number of this report is computed on the exact route: the bit receptances of the continuous string, with no mode count (last row). The rows above are the finite-mode (Galerkin) model at fixed mode counts, for comparison: its threshold speed converges slowly to the exact one, like 1/n_a (the truncated modes' static bit compliance is missing), while W0_max above the threshold converges fast. On the modal rows W0_max comes from the same characteristic equation with the finite-mode receptances (confirmed by the SDM), so doubling the SDM steps moves only the SDM-bisected threshold.</p>".into(),
         table: html::table(&header, &rows),
         files,
         ..Default::default()

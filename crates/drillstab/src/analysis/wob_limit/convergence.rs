@@ -9,7 +9,7 @@
 use super::study::{limit_curve, limits_at_same_steady_state, Curve};
 use super::{WobLimitOptions, WobMax};
 use crate::analysis::{DrillingModel, ModelError};
-use crate::params::{ModeCount, Params};
+use crate::params::{ModeCount, Params, Route};
 use rayon::prelude::*;
 
 /// The SDM steps per delay that `params` uses at speed Ω (auto or fixed), at W0 just above
@@ -191,11 +191,14 @@ pub fn check_convergence(
 }
 
 /// The mode counts of the report's convergence table.
-pub const TABLE_MODES: [(usize, usize); 4] = [(4, 2), (8, 4), (12, 6), (16, 8)];
+pub const TABLE_MODES: [(usize, usize); 5] = [(4, 2), (8, 4), (12, 6), (16, 8), (32, 16)];
 
 /// One row of [`convergence_table`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct TableRow {
+    /// Modal rows: the finite-mode model at the row's counts; the exact row: the continuous
+    /// string (the counts are those of its SDM checks).
+    pub route: Route,
     pub axial_modes: usize,
     pub torsional_modes: usize,
     /// SDM steps factor (1 or 2) over the automatic choice.
@@ -206,13 +209,15 @@ pub struct TableRow {
     pub threshold: Option<f64>,
 }
 
-/// W0_max at `speeds` and Ω_th for (n_a, n_t) ∈ [`TABLE_MODES`] and SDM steps × 1, × 2
-/// (rows in that order), with the SDM-confirmed characteristic route.
+/// W0_max at `speeds` and Ω_th on the modal route for (n_a, n_t) ∈ [`TABLE_MODES`] and SDM
+/// steps × 1, × 2 (rows in that order), with the SDM-confirmed characteristic route; then one
+/// row of the exact route (the continuous string; SDM steps × 1).
 pub fn convergence_table(params: &Params, speeds: &[f64]) -> Result<Vec<TableRow>, ModelError> {
     let options = WobLimitOptions::default();
     let mut rows = Vec::new();
     for (n_a, n_t) in TABLE_MODES {
         let mut p = params.clone();
+        p.analysis.route = Route::Modal;
         p.model.axial_modes = ModeCount::Fixed(n_a);
         p.model.torsional_modes = ModeCount::Fixed(n_t);
         let mut hint = None;
@@ -223,6 +228,7 @@ pub fn convergence_table(params: &Params, speeds: &[f64]) -> Result<Vec<TableRow
                 hint = threshold;
             }
             rows.push(TableRow {
+                route: Route::Modal,
                 axial_modes: n_a,
                 torsional_modes: n_t,
                 steps_factor: factor,
@@ -231,5 +237,17 @@ pub fn convergence_table(params: &Params, speeds: &[f64]) -> Result<Vec<TableRow
             });
         }
     }
+    let mut p = params.clone();
+    p.analysis.route = Route::Exact;
+    let c = limit_curve("exact", &p, speeds, &options)?;
+    let m = DrillingModel::new(&p)?;
+    rows.push(TableRow {
+        route: Route::Exact,
+        axial_modes: m.structure.axial_modes,
+        torsional_modes: m.structure.torsional_modes,
+        steps_factor: 1,
+        wob_max: c.limits.iter().map(|l| l.wob_max).collect(),
+        threshold: c.threshold.map(|t| t.rotary_speed),
+    });
     Ok(rows)
 }
