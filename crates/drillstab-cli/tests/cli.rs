@@ -259,28 +259,24 @@ fn results_do_not_depend_on_the_units_used() {
 
 #[test]
 fn linearize_round_trips_through_dde() {
-    // a fixed, small finite-mode model: the `dde` command's dense map (full delay matrix) must
-    // stay below its size limit
-    let point = [
+    let (code, out, err) = run(&["linearize", "--speed", "20 rad/s", "--wob", "100 kN"]);
+    assert_eq!(code, 0, "{err}");
+    let f = file(".json", &out);
+    let (code, dde_out, err) = run(&["dde", f.path().to_str().unwrap(), "--json", "--steps", "30"]);
+    assert_eq!(code, 0, "{err}");
+    let (_, point_out, _) = run(&[
+        "point",
         "--speed",
         "20 rad/s",
         "--wob",
         "100 kN",
+        "--json",
         "--set",
-        "model.axial_modes=8",
-        "--set",
-        "model.torsional_modes=4",
-    ];
-    let (code, out, err) = run(&[&["linearize"][..], &point].concat());
-    assert_eq!(code, 0, "{err}");
-    let f = file(".json", &out);
-    let (_, point_out, _) = run(&[&["point", "--json"][..], &point].concat());
-    let p: serde_json::Value = serde_json::from_str(&point_out).unwrap();
-    let k = p["steps_per_delay"].as_u64().unwrap().to_string();
-    let (code, dde_out, err) = run(&["dde", f.path().to_str().unwrap(), "--json", "--steps", &k]);
-    assert_eq!(code, 0, "{err}");
+        "analysis.steps_per_delay=30",
+    ]);
     let d: serde_json::Value = serde_json::from_str(&dde_out).unwrap();
-    // same DDE, same k: the same growth rate to round-off
+    let p: serde_json::Value = serde_json::from_str(&point_out).unwrap();
+    // same DDE, same k = 30: the same growth rate to round-off
     let (gd, gp) = (
         d["growth_rate"].as_f64().unwrap(),
         p["growth_rate"].as_f64().unwrap(),

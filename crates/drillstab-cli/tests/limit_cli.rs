@@ -70,10 +70,24 @@ fn wob_limit_table_shows_units() {
 fn threshold_json_names_the_mechanism() {
     let v = json(&["threshold", "--json"]);
     let w = v["speed_rad_s"].as_f64().unwrap();
-    // the exact route's continuum value 10.470 rad/s (12.14 with the truncation (8, 4))
-    assert!((10.3..10.7).contains(&w), "{w}");
+    // the continuous string (exact route): 10.470 rad/s
+    assert!((w - 10.470).abs() < 1e-3, "{w}");
     assert_eq!(v["mechanism"], "bit-bounce");
     assert_eq!(v["route"], "exact");
+    // the first round's finite-mode model (8, 4) on --route modal: 12.14 rad/s
+    let m = json(&[
+        "threshold",
+        "--json",
+        "--route",
+        "modal",
+        "--set",
+        "model.axial_modes=8",
+        "--set",
+        "model.torsional_modes=4",
+    ]);
+    let w = m["speed_rad_s"].as_f64().unwrap();
+    assert!((w - 12.140).abs() < 1e-3, "{w}");
+    assert_eq!(m["mechanism"], "bit-bounce");
     let rpm = v["speed_rpm"].as_f64().unwrap();
     assert!((rpm - w * 30.0 / std::f64::consts::PI).abs() < 1e-9);
 }
@@ -204,7 +218,7 @@ fn wob_limit_out_writes_csv_json_and_figure_with_comparisons() {
             .unwrap();
     assert_eq!(v.as_array().unwrap().len(), 4);
     assert_eq!(v[2]["curve"], "damping.axial_ratio = 0.2");
-    assert!(v[0]["threshold"]["speed_rad_s"].as_f64().unwrap() > 10.0);
+    assert!(v[0]["threshold"]["speed_rad_s"].as_f64().unwrap() > 11.0);
     let svg = std::fs::read_to_string(dir.path().join("wob_limit.svg")).unwrap();
     assert!(svg.contains("threshold"));
 }
