@@ -85,8 +85,8 @@ fn threshold_json_names_the_mechanism() {
         "--set",
         "model.torsional_modes=4",
     ]);
-    let w = m["speed_rad_s"].as_f64().unwrap();
-    assert!((w - 12.140).abs() < 1e-3, "{w}");
+    let w_modal = m["speed_rad_s"].as_f64().unwrap();
+    assert!((w_modal - 12.140).abs() < 1e-3, "{w_modal}");
     assert_eq!(m["mechanism"], "bit-bounce");
     let rpm = v["speed_rpm"].as_f64().unwrap();
     assert!((rpm - w * 30.0 / std::f64::consts::PI).abs() < 1e-9);
@@ -218,7 +218,8 @@ fn wob_limit_out_writes_csv_json_and_figure_with_comparisons() {
             .unwrap();
     assert_eq!(v.as_array().unwrap().len(), 4);
     assert_eq!(v[2]["curve"], "damping.axial_ratio = 0.2");
-    assert!(v[0]["threshold"]["speed_rad_s"].as_f64().unwrap() > 11.0);
+    // the exact route: 10.470 rad/s
+    assert!((v[0]["threshold"]["speed_rad_s"].as_f64().unwrap() - 10.470).abs() < 1e-3);
     let svg = std::fs::read_to_string(dir.path().join("wob_limit.svg")).unwrap();
     assert!(svg.contains("threshold"));
 }

@@ -206,7 +206,7 @@ impl FamilyBlock {
                     family,
                     damping,
                     gain,
-                    receptance::AUTO_MODES_GAIN,
+                    receptance::AUTO_MODES_GAIN[usize::from(family == Family::TorsionalFixedFree)],
                 )?;
                 set.modes.iter().filter(|m| m.omega <= top).count().max(min)
             }

@@ -18,9 +18,9 @@ use std::collections::{BTreeMap, BTreeSet};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum NodeClass {
     Stable,
-    /// Unstable, critical mode mostly axial (bit-bounce type).
+    /// Unstable by bit bounce (the critical root comes from the axial loop).
     UnstableAxial,
-    /// Unstable, critical mode mostly torsional (stick-slip type).
+    /// Unstable by stick-slip (the critical root comes from the friction loop).
     UnstableTorsional,
     /// W0 at or below the wearflat load: the bit does not cut.
     NoDrilling,

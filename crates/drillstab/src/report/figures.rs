@@ -56,14 +56,8 @@ pub fn chart_figure(chart: &Chart, mark: Option<(f64, f64)>, wearflat: f64) -> F
         .collect(),
         shading_legend: vec![
             ("stable".into(), STABLE),
-            (
-                "unstable, mode mostly axial (bit-bounce type)".into(),
-                AXIAL,
-            ),
-            (
-                "unstable, mode mostly torsional (stick-slip type)".into(),
-                TORSIONAL,
-            ),
+            ("unstable: bit bounce (axial loop)".into(), AXIAL),
+            ("unstable: stick-slip (friction loop)".into(), TORSIONAL),
             ("no cutting (W0 <= a*sigma*l)".into(), NO_DRILLING),
         ],
         ..Default::default()

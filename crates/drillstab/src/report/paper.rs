@@ -340,7 +340,7 @@ pub fn write_paper(
         id: "fig-chart".into(),
         title: "Stability chart in the (rotary speed, WOB) plane".into(),
         intro: format!(
-            "<p>Adaptive SDM tracing: {} nodes evaluated (a brute-force grid at the same resolution has {}). Shading: stable, unstable with a mostly axial (bit-bounce type) or torsional (stick-slip type) critical mode, and no cutting below the wearflat load.</p>",
+            "<p>Adaptive SDM tracing: {} nodes evaluated (a brute-force grid at the same resolution has {}). Shading: stable; unstable by bit bounce or by stick-slip (the loop the rightmost root comes from, followed to a vanishing depth of cut); no cutting below the wearflat load.</p>",
             chart.evaluations,
             (spec.finest_cells() + 1).pow(2)
         ),
