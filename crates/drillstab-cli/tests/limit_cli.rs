@@ -218,8 +218,8 @@ fn wob_limit_out_writes_csv_json_and_figure_with_comparisons() {
             .unwrap();
     assert_eq!(v.as_array().unwrap().len(), 4);
     assert_eq!(v[2]["curve"], "damping.axial_ratio = 0.2");
-    // the exact route's threshold, 10.470 rad/s
-    assert!(v[0]["threshold"]["speed_rad_s"].as_f64().unwrap() > 10.0);
+    // the exact route: 10.470 rad/s
+    assert!((v[0]["threshold"]["speed_rad_s"].as_f64().unwrap() - 10.470).abs() < 1e-3);
     let svg = std::fs::read_to_string(dir.path().join("wob_limit.svg")).unwrap();
     assert!(svg.contains("threshold"));
 }
