@@ -192,6 +192,9 @@ pub struct ModalSum {
 
 impl ModalSum {
     fn at(&self, lambda: c64) -> c64 {
+        if lambda.re == 0.0 {
+            return self.on_axis(lambda.im);
+        }
         let l2 = lambda * lambda;
         let mut h = c64::new(self.residual, 0.0);
         for t in &self.terms {
@@ -200,6 +203,26 @@ impl ModalSum {
         }
         if let Some((m, c)) = self.rigid {
             h += c64::new(1.0, 0.0) / (l2 * m + lambda * c);
+        }
+        h
+    }
+
+    /// R(iω) in real arithmetic: φ(ω_k² − ω² − i c ω)/((ω_k² − ω²)² + c²ω²) per term (the
+    /// scans along the imaginary axis are most of the work).
+    fn on_axis(&self, omega: f64) -> c64 {
+        let w2 = omega * omega;
+        let (mut re, mut im) = (self.residual, 0.0);
+        for t in &self.terms {
+            let a = t.omega * t.omega - w2;
+            let b = t.rate * omega;
+            let s = t.participation / (a * a + b * b);
+            re += s * a;
+            im -= s * b;
+        }
+        let mut h = c64::new(re, im);
+        if let Some((m, c)) = self.rigid {
+            let l = c64::new(0.0, omega);
+            h += c64::new(1.0, 0.0) / (l * l * m + l * c);
         }
         h
     }
@@ -714,6 +737,29 @@ mod tests {
             let r_fixed = field(&[s], true, undamped()).at(lambda);
             assert!(rel(r_free, free) < 1e-12, "{r_free} vs {free}");
             assert!(rel(r_fixed, fixed) < 1e-12, "{r_fixed} vs {fixed}");
+        }
+    }
+
+    /// The real-arithmetic path on the imaginary axis equals the complex sum.
+    #[test]
+    fn modal_sum_on_the_axis_equals_the_complex_sum() {
+        let s = [pipe(1000.0)];
+        let set = ModeSet::compute(&s, Family::AxialFreeFree, 64).unwrap();
+        let d = StringDamping::ModalRatio {
+            ratio: 0.1,
+            rigid_body_drag: 50.0,
+        };
+        let g = static_flexibility(&s, Family::AxialFreeFree);
+        let sum = modal_sum(&set, 16, d, g, Some((1e4, 50.0)));
+        for w in [0.3, 7.0, 55.5, 400.0] {
+            let l = c64::new(0.0, w);
+            let mut complex =
+                c64::new(sum.residual, 0.0) + c64::new(1.0, 0.0) / (l * l * 1e4 + l * 50.0);
+            for t in &sum.terms {
+                complex += c64::new(t.participation, 0.0)
+                    / (l * l + l * t.rate + c64::new(t.omega * t.omega, 0.0));
+            }
+            assert!(rel(sum.at(l), complex) < 1e-13);
         }
     }
 
