@@ -189,6 +189,16 @@ fn one_mechanism_label_for_the_same_point() {
     let l = wob_limit(&model, 8.0).unwrap();
     assert_eq!(l.wob_max, WobMax::UnstableAtEveryWob);
     assert_eq!(l.mechanism, Some(Mechanism::BitBounce));
+    // without velocity weakening the friction loop is B ≡ 1: the torsional root then tends to
+    // a torsional mode of the string, still stick-slip
+    let no_vw = DrillingModel::new(
+        &Params::default()
+            .with_override("model.velocity_weakening", "false")
+            .unwrap(),
+    )
+    .unwrap();
+    let l = wob_limit(&no_vw, 20.0).unwrap();
+    assert_eq!(l.mechanism, Some(Mechanism::StickSlip));
     // the characteristic root of the exact route agrees with the SDM's to 1 %
     let r = v.characteristic_root.unwrap();
     assert!((r - v.rightmost_root).norm() < 0.01 * r.norm());

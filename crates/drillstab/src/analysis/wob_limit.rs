@@ -291,41 +291,33 @@ impl DepthOfCutCharacteristic {
     /// Newton's method on F(·; d0) from λ0 (central-difference derivative), at most 40
     /// steps; the root when a step falls below 1e-11 |λ|, else None.
     pub fn root_near(&self, lambda0: c64, depth_of_cut: f64) -> Option<c64> {
-        let mut l = lambda0;
-        for _ in 0..40 {
-            let h = 1e-6 * l.norm().max(1e-3);
-            let f = self.characteristic(l, depth_of_cut);
-            let df = (self.characteristic(l + h, depth_of_cut)
-                - self.characteristic(l - h, depth_of_cut))
-                / (2.0 * h);
-            let step = f / df;
-            if !(step.re.is_finite() && step.im.is_finite()) {
-                return None;
-            }
-            l -= step;
-            if step.norm() <= 1e-11 * l.norm().max(1e-3) {
-                return Some(l);
-            }
-        }
-        None
+        newton(&|l| self.characteristic(l, depth_of_cut), lambda0)
+    }
+
+    /// F/R_t = A(1/R_t + λc_μ0) + d0[λc_μ1 A − sEk_T/(2π)]: the same roots as F, but no pole
+    /// at the torsional modes (where the roots of F go as d0 → 0 when c_μ = 0).
+    fn torsion_regularized(&self, lambda: c64, depth_of_cut: f64) -> c64 {
+        self.characteristic(lambda, depth_of_cut) / self.receptances.torsional.at(lambda)
     }
 
     /// The mechanism of a root λ of F(·; d0): the root is followed by Newton continuation
-    /// as d0 goes to 0 (32 even steps down to d0/32, then 24 halvings to ≈ 2·10⁻⁹ d0, so
-    /// that a zero of B lying next to a pole of R_t is approached without jumping). Near
-    /// d0 = 0, F = A·B + d0 N, so the root is a zero of the axial loop A (bit bounce) or of
-    /// the friction loop B (stick-slip), whichever factor is the smaller there.
-    /// None when the continuation loses the root.
+    /// on F/R_t (no pole at the torsional modes) as d0 goes to 0 (32 even steps down to
+    /// d0/32, then 24 halvings to ≈ 2·10⁻⁹ d0). Near d0 = 0, F = A·B + d0 N, so the root
+    /// tends either to a zero of the axial loop A (bit bounce) or to the torsional side: a
+    /// zero of the friction loop B, which is a torsional mode of the string when c_μ = 0
+    /// (stick-slip). It is bit bounce when it is a zero of A there: |A(λ)| below 10⁻³ of
+    /// |A| a relative distance 10⁻³ away. None when the continuation loses the root.
     pub fn mechanism_of_root(&self, lambda: c64, depth_of_cut: f64) -> Option<Mechanism> {
         let steps = 32;
         let mut l = lambda;
         let even = (1..steps).map(|k| depth_of_cut * (1.0 - k as f64 / steps as f64));
         let halvings = (0..24).map(|j| depth_of_cut / steps as f64 * 0.5f64.powi(j));
         for d in even.chain(halvings) {
-            l = self.root_near(l, d)?;
+            l = newton(&|x| self.torsion_regularized(x, d), l)?;
         }
-        let (a, b, _) = self.factors(l);
-        Some(if a.norm() <= b.norm() {
+        let a = self.axial_factor(l).norm();
+        let nearby = self.axial_factor(l * c64::new(1.0, 1e-3)).norm();
+        Some(if a < 1e-3 * nearby {
             Mechanism::BitBounce
         } else {
             Mechanism::StickSlip
@@ -391,6 +383,25 @@ impl DepthOfCutCharacteristic {
             rhp_zeros(|l| self.torsional_factor(l), grid),
         )
     }
+}
+
+/// Newton's method on f from λ0 (central-difference derivative), at most 40 steps; the
+/// root when a step falls below 1e-11 |λ|, else None.
+fn newton(f: &dyn Fn(c64) -> c64, lambda0: c64) -> Option<c64> {
+    let mut l = lambda0;
+    for _ in 0..40 {
+        let h = 1e-6 * l.norm().max(1e-3);
+        let df = (f(l + h) - f(l - h)) / (2.0 * h);
+        let step = f(l) / df;
+        if !(step.re.is_finite() && step.im.is_finite()) {
+            return None;
+        }
+        l -= step;
+        if step.norm() <= 1e-11 * l.norm().max(1e-3) {
+            return Some(l);
+        }
+    }
+    None
 }
 
 /// A point where a parameter p entering Δ(λ) = Δ0(λ) + p·(rank one) puts a root on λ = iω.
