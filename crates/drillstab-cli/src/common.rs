@@ -115,6 +115,7 @@ pub fn model_error(e: drillstab::analysis::ModelError) -> anyhow::Error {
     match e {
         ModelError::OperatingPoint(_)
         | ModelError::Receptance(ReceptanceError::Undamped { .. })
+        | ModelError::Receptance(ReceptanceError::QuasiStatic)
         | ModelError::Receptance(ReceptanceError::BandTooWide { .. }) => input_error(e.to_string()),
         other => anyhow::Error::new(other),
     }

@@ -405,6 +405,16 @@ pub enum ReceptanceError {
         family: &'static str,
         damping: String,
     },
+    /// The quasi-static depth of cut with the continuous string.
+    #[error(
+        "route \"exact\" cannot be combined with model.regenerative = false: with the \
+         quasi-static depth of cut the loop gain grows with frequency (E = λτ0), and the cut's \
+         negative torsional damping −r τ0 k_T meets every high mode of the continuous string with \
+         the same strength, so the band of the bit loops has no end; accepted: \
+         model.regenerative = true, or --route modal (the finite-mode model, whose answer then \
+         depends on its mode count)"
+    )]
+    QuasiStatic,
     /// The band where the loops matter does not end within [`MAX_EXACT_MODES`] modes.
     #[error(
         "route \"exact\": the {family} modes stay within reach of the bit loops up to \

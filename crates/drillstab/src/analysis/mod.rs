@@ -200,6 +200,9 @@ impl DrillingModel {
         let structure = Structure::from_params(params, &gains)?;
         let receptances = match params.analysis.route {
             Route::Modal => Receptances::of_structure(&structure, Route::Modal),
+            Route::Exact if !params.model.regenerative => {
+                return Err(ReceptanceError::QuasiStatic.into())
+            }
             Route::Exact => Receptances::exact(params, &structure, &gains)?,
         };
         Ok(Self {

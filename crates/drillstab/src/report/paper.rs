@@ -458,7 +458,14 @@ pub fn write_paper(
         ),
         ("model.state_dependent_delay", "constant delay (r = 0)"),
     ] {
-        variants.push(curve(label, &params.with_override(key, "false")?, &speeds)?);
+        let mut p = params.with_override(key, "false")?;
+        let mut label = label.to_string();
+        if key == "model.regenerative" && p.analysis.route == crate::params::Route::Exact {
+            // the quasi-static cut has no exact route (its loop gain grows with frequency)
+            p.analysis.route = crate::params::Route::Modal;
+            label = "no regeneration (quasi-static depth of cut; finite-mode model)".into();
+        }
+        variants.push(curve(&label, &p, &speeds)?);
     }
     let no_limit = |c: &Curve| {
         c.limits

@@ -161,7 +161,9 @@ impl Comparison {
             Self::Top(TopBoundary::Lumped) => "lumped 2-DOF (same steady state)".into(),
             Self::Top(TopBoundary::Hook) => "hook load".into(),
             Self::NoVelocityWeakening => "no velocity weakening (mu' = 0)".into(),
-            Self::NoRegeneration => "no regeneration (quasi-static depth of cut)".into(),
+            Self::NoRegeneration => {
+                "no regeneration (quasi-static depth of cut; finite-mode model)".into()
+            }
             Self::ConstantDelay => "constant delay (r = 0)".into(),
             Self::DampingScale(s) => format!("damping x{s}"),
             Self::Override { key, value } => format!("{key} = {value}"),
@@ -174,7 +176,12 @@ impl Comparison {
         match self {
             Self::Top(t) => p.model.top = *t,
             Self::NoVelocityWeakening => p.model.velocity_weakening = false,
-            Self::NoRegeneration => p.model.regenerative = false,
+            // the quasi-static cut has no exact route (its loop gain grows with frequency):
+            // it is always the finite-mode model
+            Self::NoRegeneration => {
+                p.model.regenerative = false;
+                p.analysis.route = crate::params::Route::Modal;
+            }
             Self::ConstantDelay => p.model.state_dependent_delay = false,
             Self::DampingScale(s) => p.damping = scale_damping(&p.damping, *s),
             Self::Override { key, value } => return base.with_override(key, value),
