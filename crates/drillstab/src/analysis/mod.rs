@@ -279,7 +279,28 @@ impl DrillingModel {
     ) -> Result<crate::dde::Spectrum, ModelError> {
         let lin = self.linearize(rotary_speed, wob)?;
         let trivial = lin.has_trivial_root.then_some(TRIVIAL_TOLERANCE);
+        if !self.variants.regenerative {
+            return Ok(crate::dde::ode::ode_spectrum(lin.dde.a(), trivial)?);
+        }
         Ok(crate::dde::Mapping::new(&lin.dde, &self.method())?.spectrum(trivial)?)
+    }
+
+    /// The verdict of the linear model: the SDM (with Newton on the DDE), or, for the
+    /// delay-free quasi-static model (no regeneration), the eigenvalues of its state matrix.
+    fn verdict(&self, lin: &Linearization) -> Result<dde::Verdict, ModelError> {
+        let trivial = lin.has_trivial_root.then_some(TRIVIAL_TOLERANCE);
+        if !self.variants.regenerative {
+            let spectrum = crate::dde::ode::ode_spectrum(lin.dde.a(), trivial)?;
+            return Ok(dde::Verdict {
+                stable: spectrum.stable(),
+                rightmost_root: spectrum.root_estimate(),
+                spectrum,
+                steps_per_delay: 0,
+                newton_converged: true,
+                newton_agrees: true,
+            });
+        }
+        Ok(dde::analyse(&lin.dde, &self.method(), trivial)?)
     }
 
     /// Stability at (Ω, W0): SDM multiplier with the trivial μ = 1 removed for the hook
@@ -287,8 +308,7 @@ impl DrillingModel {
     pub fn point(&self, rotary_speed: f64, wob: f64) -> Result<PointVerdict, ModelError> {
         let lin = self.linearize(rotary_speed, wob)?;
         let steady = self.steady(rotary_speed, wob)?;
-        let trivial = lin.has_trivial_root.then_some(TRIVIAL_TOLERANCE);
-        let v = dde::analyse(&lin.dde, &self.method(), trivial)?;
+        let v = self.verdict(&lin)?;
         let share = axial_energy_share(&self.structure, &lin, v.rightmost_root);
         let ch = wob_limit::DepthOfCutCharacteristic::new(self, rotary_speed)?;
         let characteristic_root = ch.root_near(v.rightmost_root, steady.depth_of_cut);

@@ -17,6 +17,7 @@
 
 mod expm;
 pub mod large;
+pub mod ode;
 pub mod roots;
 pub mod sdm;
 
