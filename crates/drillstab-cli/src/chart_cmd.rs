@@ -1,17 +1,23 @@
 //! `drillstab chart`: the stability chart in the (rotary speed, WOB) plane.
 
-use crate::common::{progress, quantity, quantity_range, ParamsArg, RPM_PER_RAD_S};
+use crate::common::{
+    check_speed, check_wob, progress, quantity, quantity_range, write_atomic, write_staged,
+    OutLock, ParamsArg, RPM_PER_RAD_S,
+};
 use crate::input_error;
 use anyhow::Context;
 use drillstab::analysis::chart::{
-    trace_chart, Chart, ChartNode, ChartSpec, NodeValue, POINTS_HEADER,
+    chart_key, trace_chart, Chart, ChartNode, ChartSpec, NodeValue, POINTS_HEADER,
 };
 use drillstab::analysis::DrillingModel;
+use drillstab::params::TopBoundary;
 use drillstab::report::figures::chart_figure;
 use drillstab::units::Dimension;
 use std::collections::BTreeMap;
 use std::io::{BufRead, Write};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -43,93 +49,166 @@ pub struct Args {
     mark_wob: Option<String>,
 }
 
-/// The nodes of an earlier run's points.csv.
-fn read_known(path: &Path) -> anyhow::Result<BTreeMap<(u32, u32), NodeValue>> {
+/// Stopped by SIGINT or SIGTERM at a resumable state (exit 130).
+#[derive(Debug)]
+pub struct Interrupted(pub String);
+
+impl std::fmt::Display for Interrupted {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for Interrupted {}
+
+/// Set by the first SIGINT or SIGTERM; a second one ends the process at once.
+fn stop_flag() -> anyhow::Result<Arc<AtomicBool>> {
+    let flag = Arc::new(AtomicBool::new(false));
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register_conditional_shutdown(sig, 130, Arc::clone(&flag))?;
+        signal_hook::flag::register(sig, Arc::clone(&flag))?;
+    }
+    Ok(flag)
+}
+
+/// The nodes of an earlier run's points.csv that verify: the check field matches this
+/// chart's `key` (so rows cut short, altered or written for another chart are dropped and
+/// recomputed), and the node lies on this chart's grid. The first row of a node wins.
+fn read_known(
+    path: &Path,
+    spec: &ChartSpec,
+    key: u32,
+) -> anyhow::Result<(BTreeMap<(u32, u32), NodeValue>, usize)> {
     let file = std::fs::File::open(path)
         .map_err(|e| input_error(format!("--resume: cannot read {}: {e}", path.display())))?;
     let mut known = BTreeMap::new();
-    for (k, line) in std::io::BufReader::new(file).lines().enumerate() {
-        let line = line?;
+    let mut dropped = 0;
+    for (k, line) in std::io::BufReader::new(file).split(b'\n').enumerate() {
+        let line = String::from_utf8(line?).unwrap_or_default();
         if k == 0 {
             if line != POINTS_HEADER {
                 return Err(input_error(format!(
-                    "--resume: {} is not a drillstab points.csv",
+                    "--resume: {} is not a points.csv of this drillstab version; use another \
+                     --out or drop --resume",
                     path.display()
                 )));
             }
             continue;
         }
-        // a line cut short by the interruption is dropped and recomputed
-        let Some(n) = ChartNode::from_csv_row(&line) else {
-            continue;
-        };
-        known.insert((n.i, n.j), n.value);
+        match ChartNode::from_csv_row_keyed(&line, key) {
+            Some(n) if spec.holds(&n) => {
+                known.entry((n.i, n.j)).or_insert(n.value);
+            }
+            _ => dropped += 1,
+        }
     }
-    Ok(known)
+    Ok((known, dropped))
 }
+
+/// Checks a chart range: speeds by [`check_speed`], WOBs by [`check_wob`] and, with a hook
+/// or constant-velocity top, at most the string weight.
+fn check_ranges(
+    args: &Args,
+    model: &DrillingModel,
+    speed: (f64, f64),
+    wob: (f64, f64),
+) -> anyhow::Result<()> {
+    check_speed("--speed", &args.speed, speed.0)?;
+    check_speed("--speed", &args.speed, speed.1)?;
+    check_wob("--wob", &args.wob, wob.0)?;
+    check_wob("--wob", &args.wob, wob.1)?;
+    let weight = model.params.string.gravity * model.structure.total_mass;
+    if model.structure.top != TopBoundary::Lumped && weight > 0.0 && wob.1 > weight {
+        return Err(input_error(format!(
+            "--wob {:?}: the upper end is above the string weight m·g = {:.3} kN (the hook \
+             load would be negative); choose an upper end up to {:.3} kN",
+            args.wob,
+            weight / 1e3,
+            weight / 1e3
+        )));
+    }
+    Ok(())
+}
+
+/// The marked point, which must lie inside the chart.
+fn parse_mark(
+    args: &Args,
+    speed: (f64, f64),
+    wob: (f64, f64),
+) -> anyhow::Result<Option<(f64, f64)>> {
+    let (Some(s), Some(w)) = (&args.mark_speed, &args.mark_wob) else {
+        return Ok(None);
+    };
+    let ms = quantity("--mark-speed", s, Dimension::AngularVelocity)?;
+    let mw = quantity("--mark-wob", w, Dimension::Force)?;
+    if !(speed.0..=speed.1).contains(&ms) {
+        return Err(input_error(format!(
+            "--mark-speed {s:?}: outside the chart's --speed {:?}; mark a point inside it",
+            args.speed
+        )));
+    }
+    if !(wob.0..=wob.1).contains(&mw) {
+        return Err(input_error(format!(
+            "--mark-wob {w:?}: outside the chart's --wob {:?}; mark a point inside it",
+            args.wob
+        )));
+    }
+    Ok(Some((ms, mw)))
+}
+
+/// Bytes per node of the chart held in memory (map entry, row, leaf).
+const BYTES_PER_NODE: f64 = 160.0;
 
 pub fn run(args: Args) -> anyhow::Result<()> {
     let p = args.params.load()?;
     let speed = quantity_range("--speed", &args.speed, Dimension::AngularVelocity)?;
     let wob = quantity_range("--wob", &args.wob, Dimension::Force)?;
-    if speed.0 <= 0.0 {
+    if !(2..=256).contains(&args.coarse) || args.levels > 8 {
         return Err(input_error(format!(
-            "--speed {:?}: rotary speeds must be > 0",
-            args.speed
+            "--coarse {} --levels {}: --coarse must be in 2..=256 and --levels in 0..=8",
+            args.coarse, args.levels
         )));
     }
-    if !(2..=256).contains(&args.coarse) || args.levels > 8 {
-        return Err(input_error(
-            "--coarse must be in 2..=256 and --levels in 0..=8",
-        ));
-    }
-    let mark = match (&args.mark_speed, &args.mark_wob) {
-        (Some(s), Some(w)) => Some((
-            quantity("--mark-speed", s, Dimension::AngularVelocity)?,
-            quantity("--mark-wob", w, Dimension::Force)?,
-        )),
-        _ => None,
-    };
+    let model = DrillingModel::new(&p)?;
+    check_ranges(&args, &model, speed, wob)?;
+    let mark = parse_mark(&args, speed, wob)?;
     let spec = ChartSpec {
         speed,
         wob,
         coarse_cells: args.coarse,
         levels: args.levels,
     };
-    let model = DrillingModel::new(&p)?;
-    std::fs::create_dir_all(&args.out)
-        .map_err(|e| input_error(format!("--out {}: {e}", args.out.display())))?;
+    let fine = f64::from(spec.finest_cells()) + 1.0;
+    drillstab::budget::check(
+        fine * fine * BYTES_PER_NODE,
+        || {
+            format!(
+                "a chart of up to {fine}x{fine} nodes (--coarse {} --levels {})",
+                args.coarse, args.levels
+            )
+        },
+        || "use fewer --levels or a smaller --coarse".to_string(),
+    )?;
+    let _lock = OutLock::acquire("--out", &args.out, "chart")?;
 
-    // the spec is stored beside the points so a resume can check it is the same chart
+    // the spec is stored beside the points; its CRC keys every row, so rows of another
+    // chart never pass as this one's
     let spec_path = args.out.join("chart_spec.json");
     let spec_json = serde_json::json!({
         "speed_rad_s": [speed.0, speed.1], "wob_N": [wob.0, wob.1],
         "coarse": args.coarse, "levels": args.levels, "params": p.to_json_value(),
     });
+    let spec_text = serde_json::to_string_pretty(&spec_json)?;
+    let key = chart_key(&spec_text);
     let points_path = args.out.join("points.csv");
     let known = if args.resume && points_path.exists() {
-        let old: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(&spec_path).unwrap_or_default())
-                .map_err(|_| {
-                    input_error(format!(
-                        "--resume: {} is missing or unreadable",
-                        spec_path.display()
-                    ))
-                })?;
-        if old != spec_json {
-            return Err(input_error(format!(
-                "--resume: {} was made with other ranges, resolution or parameters; use another --out or drop --resume",
-                args.out.display()
-            )));
-        }
-        read_known(&points_path)?
+        resume_known(&spec_path, &spec_json, &points_path, &spec, key)?
     } else {
         BTreeMap::new()
     };
-    std::fs::write(&spec_path, serde_json::to_string_pretty(&spec_json)?)?;
-    // rewrite the kept rows (a partial last line is dropped), then append as we go
-    let mut out = std::io::BufWriter::new(std::fs::File::create(&points_path)?);
-    writeln!(out, "{POINTS_HEADER}")?;
+    write_atomic(&spec_path, spec_text.as_bytes())?;
+    // the kept rows, replaced atomically; then rows are appended as they are computed
+    let mut text = format!("{POINTS_HEADER}\n");
     for (&(i, j), v) in &known {
         let n = ChartNode {
             i,
@@ -138,35 +217,61 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             wob: spec.wob_at(j),
             value: *v,
         };
-        writeln!(out, "{}", n.csv_row())?;
+        text.push_str(&n.csv_row_keyed(key));
+        text.push('\n');
     }
-    out.flush()?;
+    write_atomic(&points_path, text.as_bytes())?;
+    let mut out = std::io::BufWriter::new(
+        std::fs::OpenOptions::new()
+            .append(true)
+            .open(&points_path)
+            .with_context(|| format!("cannot append to {}", points_path.display()))?,
+    );
 
+    let stop = stop_flag()?;
     faer::set_global_parallelism(faer::Par::Seq);
     let pb = progress("stability chart");
     pb.set_position(0);
-    let chart = trace_chart(
+    let saved = std::cell::Cell::new(known.len());
+    let traced = trace_chart(
         &spec,
         &known,
         |s, w| {
+            if stop.load(Ordering::Relaxed) {
+                return Err(anyhow::Error::new(Interrupted(String::new())));
+            }
             let r = model.chart_node(s, w).map_err(anyhow::Error::from);
             pb.inc(1);
             r
         },
         |batch| -> anyhow::Result<()> {
             for n in batch {
-                writeln!(out, "{}", n.csv_row())?;
+                writeln!(out, "{}", n.csv_row_keyed(key))?;
             }
             out.flush()?;
+            saved.set(saved.get() + batch.len());
             Ok(())
         },
-    )
-    .context("stability chart")?;
+    );
     pb.finish_and_clear();
     drop(out);
+    let chart = match traced {
+        Ok(c) => c,
+        Err(e) if stop.load(Ordering::Relaxed) => {
+            drop(e);
+            return Err(Interrupted(format!(
+                "interrupted: {} nodes are saved in {}; continue with the same command and --resume",
+                saved.get(),
+                points_path.display()
+            ))
+            .into());
+        }
+        Err(e) => return Err(e.context("stability chart")),
+    };
 
     write_boundary(&args.out, &chart)?;
-    chart_figure(&chart, mark, model.bit.wearflat_force()).write(&args.out.join("chart"))?;
+    let figure = chart_figure(&chart, mark, model.bit.wearflat_force());
+    write_staged(&args.out, |stage| Ok(figure.write(&stage.join("chart"))?))?;
     let fine = spec.finest_cells() + 1;
     println!(
         "chart: {} nodes ({} computed now) against {} of a brute-force {fine}x{fine} grid; {} boundary polylines",
@@ -182,6 +287,35 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The verified rows of an earlier run for `--resume`. A chart_spec.json that names another
+/// chart is refused; a missing one is not needed (the rows carry their own check).
+fn resume_known(
+    spec_path: &Path,
+    spec_json: &serde_json::Value,
+    points_path: &Path,
+    spec: &ChartSpec,
+    key: u32,
+) -> anyhow::Result<BTreeMap<(u32, u32), NodeValue>> {
+    let old: Option<serde_json::Value> = std::fs::read_to_string(spec_path)
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok());
+    if old.as_ref().is_some_and(|o| o != spec_json) {
+        return Err(input_error(format!(
+            "--resume: {} was made with other ranges, resolution or parameters; use another --out or drop --resume",
+            spec_path.parent().unwrap_or(Path::new(".")).display()
+        )));
+    }
+    let (known, dropped) = read_known(points_path, spec, key)?;
+    if dropped > 0 {
+        eprintln!(
+            "note: --resume: {dropped} rows of {} did not verify (cut short, altered or of \
+             another chart) and are recomputed",
+            points_path.display()
+        );
+    }
+    Ok(known)
+}
+
 fn write_boundary(dir: &Path, chart: &Chart) -> anyhow::Result<()> {
     let mut csv = String::from("polyline,speed_rpm,speed_rad_s,wob_kN\n");
     let mut json = Vec::new();
@@ -194,12 +328,13 @@ fn write_boundary(dir: &Path, chart: &Chart) -> anyhow::Result<()> {
             "wob_N": line.iter().map(|p| p.1).collect::<Vec<_>>(),
         }));
     }
-    std::fs::write(dir.join("boundary.csv"), csv)?;
-    std::fs::write(
-        dir.join("boundary.json"),
+    write_atomic(&dir.join("boundary.csv"), csv.as_bytes())?;
+    write_atomic(
+        &dir.join("boundary.json"),
         serde_json::to_string_pretty(
             &serde_json::json!({"units": {"speed": "rad/s", "wob": "N"}, "polylines": json}),
-        )?,
+        )?
+        .as_bytes(),
     )?;
     Ok(())
 }

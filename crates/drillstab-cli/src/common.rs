@@ -1,9 +1,10 @@
 //! What every drilling command shares: the parameter set and quantities with units.
 
 use crate::input_error;
+use anyhow::Context;
 use drillstab::params::Params;
 use drillstab::units::{parse_quantity, Dimension};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// `--params FILE` (TOML or JSON); the embedded default set when absent.
 #[derive(clap::Args, Clone, Debug)]
@@ -76,16 +77,12 @@ pub struct PointArgs {
 }
 
 impl PointArgs {
-    /// (Ω [rad/s], W0 \[N\]).
+    /// (Ω [rad/s], W0 \[N\]), checked by [`check_speed`] and [`check_wob`].
     pub fn parse(&self) -> anyhow::Result<(f64, f64)> {
         let speed = quantity("--speed", &self.speed, Dimension::AngularVelocity)?;
         let wob = quantity("--wob", &self.wob, Dimension::Force)?;
-        if speed <= 0.0 {
-            return Err(input_error(format!(
-                "--speed {:?}: the rotary speed must be > 0",
-                self.speed
-            )));
-        }
+        let speed = check_speed("--speed", &self.speed, speed)?;
+        let wob = check_wob("--wob", &self.wob, wob)?;
         Ok((speed, wob))
     }
 }
@@ -127,4 +124,172 @@ pub fn progress(message: &'static str) -> indicatif::ProgressBar {
     );
     pb.set_message(message);
     pb
+}
+
+/// Rotary speeds the model is meant for, 0.1 rpm to 1000 rpm, in rad/s: a drill string
+/// turns at tens to hundreds of rpm, and far outside this range the delay (2π/(NΩ)) or the
+/// step make the numbers meaningless.
+pub const SPEED_RANGE: (f64, f64) = (0.1 / RPM_PER_RAD_S, 1000.0 / RPM_PER_RAD_S);
+
+/// Largest |WOB| accepted anywhere, 100 MN (a hundred times a heavy rig's hook load).
+pub const WOB_LIMIT: f64 = 1e8;
+
+/// Checks a rotary speed \[rad/s\] given as `text` to `option` against [`SPEED_RANGE`].
+pub fn check_speed(option: &str, text: &str, speed: f64) -> anyhow::Result<f64> {
+    if speed.is_finite() && (SPEED_RANGE.0..=SPEED_RANGE.1).contains(&speed) {
+        return Ok(speed);
+    }
+    Err(input_error(format!(
+        "{option} {text:?}: the rotary speed must be from 0.1 rpm to 1000 rpm ({:.4} to \
+         {:.1} rad/s), the range the model is meant for",
+        SPEED_RANGE.0, SPEED_RANGE.1
+    )))
+}
+
+/// Checks a WOB \[N\] given as `text` to `option`: finite and |W| ≤ [`WOB_LIMIT`] (the
+/// string weight is checked where the model is known).
+pub fn check_wob(option: &str, text: &str, wob: f64) -> anyhow::Result<f64> {
+    if wob.is_finite() && wob.abs() <= WOB_LIMIT {
+        return Ok(wob);
+    }
+    Err(input_error(format!(
+        "{option} {text:?}: a WOB must be finite and at most 100 MN in magnitude (typical: \
+         10 kN to 500 kN)"
+    )))
+}
+
+/// Checks `n` given to `option` against `accepted` (inclusive), naming both.
+pub fn check_count(
+    option: &str,
+    n: usize,
+    accepted: std::ops::RangeInclusive<usize>,
+) -> anyhow::Result<usize> {
+    if accepted.contains(&n) {
+        return Ok(n);
+    }
+    Err(input_error(format!(
+        "{option} {n}: accepted is {} to {}",
+        accepted.start(),
+        accepted.end()
+    )))
+}
+
+/// Most speeds of one `wob-limit` or `study` run (each is a W0_max search).
+pub const MAX_SPEEDS: usize = 2000;
+
+/// A size in bytes for `--max-memory`: "2 GiB", "512 MiB", "1.5 GB", "100000000".
+pub fn parse_bytes(text: &str) -> anyhow::Result<u64> {
+    let t = text.trim();
+    let split = t
+        .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == 'E'))
+        .unwrap_or(t.len());
+    let (num, unit) = t.split_at(split);
+    let factor = match unit.trim().to_ascii_lowercase().as_str() {
+        "" | "b" => 1.0,
+        "k" | "kb" => 1e3,
+        "kib" => 1024.0,
+        "m" | "mb" => 1e6,
+        "mib" => 1024.0 * 1024.0,
+        "g" | "gb" => 1e9,
+        "gib" => 1024.0 * 1024.0 * 1024.0,
+        "t" | "tb" => 1e12,
+        "tib" => 1024f64.powi(4),
+        _ => f64::NAN,
+    };
+    let v = num.parse::<f64>().unwrap_or(f64::NAN) * factor;
+    if v.is_finite() && (1024.0 * 1024.0..=1e18).contains(&v) {
+        return Ok(v as u64);
+    }
+    Err(input_error(format!(
+        "--max-memory {text:?}: expected a size from 1 MiB to 1 EB, e.g. \"2 GiB\", \"512 MiB\", \
+         \"4 GB\""
+    )))
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same directory, flushed,
+/// synced, then renamed over `path`, so a reader (or a crash) sees the old file or the new
+/// one, never a part.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    use std::io::Write;
+    let dir = parent_dir(path);
+    let mut tmp = tempfile::NamedTempFile::new_in(dir)
+        .with_context(|| format!("cannot write in {}", dir.display()))?;
+    tmp.write_all(bytes)
+        .and_then(|_| tmp.as_file().sync_all())
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    tmp.persist(path)
+        .map_err(|e| anyhow::Error::new(e.error))
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}
+
+fn parent_dir(path: &Path) -> &Path {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    }
+}
+
+/// Writes files through `write` into a staging directory inside `dir`, then renames each
+/// into `dir` (one atomic rename per file): for writers that take a path, like the
+/// figures. Returns what `write` returns.
+pub fn write_staged<T>(
+    dir: &Path,
+    write: impl FnOnce(&Path) -> anyhow::Result<T>,
+) -> anyhow::Result<T> {
+    let stage = tempfile::Builder::new()
+        .prefix(".staging")
+        .tempdir_in(dir)
+        .with_context(|| format!("cannot write in {}", dir.display()))?;
+    let out = write(stage.path())?;
+    for entry in std::fs::read_dir(stage.path())? {
+        let entry = entry?;
+        let target = dir.join(entry.file_name());
+        std::fs::rename(entry.path(), &target)
+            .with_context(|| format!("cannot write {}", target.display()))?;
+    }
+    Ok(out)
+}
+
+/// An exclusive lock on an output directory, held while a command writes into it: a
+/// second writer is refused (exit 2) with the holder's process id and command. The lock
+/// is `DIR/.drillstab.lock` (an advisory `flock`, released when the process ends, however
+/// it ends).
+pub struct OutLock {
+    _file: std::fs::File,
+}
+
+impl OutLock {
+    /// Creates `dir` if needed and locks it for `command`.
+    pub fn acquire(option: &str, dir: &Path, command: &str) -> anyhow::Result<Self> {
+        use std::io::{Read, Seek, Write};
+        std::fs::create_dir_all(dir)
+            .map_err(|e| input_error(format!("{option} {}: {e}", dir.display())))?;
+        let path = dir.join(".drillstab.lock");
+        let mut file = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path)
+            .map_err(|e| input_error(format!("{option} {}: {e}", dir.display())))?;
+        if file.try_lock().is_err() {
+            let mut holder = String::new();
+            let _ = file.read_to_string(&mut holder);
+            return Err(input_error(format!(
+                "{option} {}: another drillstab is writing there ({}); wait for it to finish \
+                 or choose another {option}",
+                dir.display(),
+                match holder.trim() {
+                    "" => "holder unknown",
+                    h => h,
+                }
+            )));
+        }
+        file.set_len(0)?;
+        file.rewind()?;
+        write!(file, "pid {}, drillstab {command}", std::process::id())?;
+        file.flush()?;
+        Ok(Self { _file: file })
+    }
 }

@@ -105,7 +105,7 @@ fn parse_speed(option: &str, text: &str) -> anyhow::Result<f64> {
             "{option} {text:?}: a rotary speed must be > 0 (e.g. \"20 rad/s\", \"120 rpm\")"
         )));
     }
-    Ok(v)
+    crate::common::check_speed(option, text, v)
 }
 
 /// The speeds of all --speed values, in the order given [rad/s].
@@ -124,12 +124,18 @@ fn speeds(values: &[String], points: usize) -> anyhow::Result<Vec<f64>> {
                 "--points {points}: a range needs at least 2 points"
             )));
         }
+        crate::common::check_count("--points", points, 2..=crate::common::MAX_SPEEDS)?;
         if hi <= lo {
             return Err(input_error(format!(
                 "--speed {text:?}: the upper end must exceed the lower end (FROM..TO, e.g. \"10 rpm..300 rpm\")"
             )));
         }
         out.extend((0..points).map(|i| lo + (hi - lo) * i as f64 / (points - 1) as f64));
+        crate::common::check_count(
+            "speeds in all --speed",
+            out.len(),
+            1..=crate::common::MAX_SPEEDS,
+        )?;
     }
     Ok(out)
 }
@@ -447,6 +453,9 @@ pub fn run_study(args: StudyArgs) -> anyhow::Result<()> {
             args.speed
         )));
     }
+    crate::common::check_speed("--speed", &args.speed, lo)?;
+    crate::common::check_speed("--speed", &args.speed, hi)?;
+    crate::common::check_count("--points", args.points, 2..=crate::common::MAX_SPEEDS)?;
     let speeds: Vec<f64> = (0..args.points)
         .map(|i| lo + (hi - lo) * i as f64 / (args.points - 1) as f64)
         .collect();

@@ -19,6 +19,10 @@ use std::process::ExitCode;
 #[derive(Parser)]
 #[command(name = "drillstab", version, about, long_about = None)]
 struct Cli {
+    /// Memory budget: sizes that follow from the input (maps, histories, grids) are
+    /// checked against it before any work, e.g. "4 GiB".
+    #[arg(long, global = true, value_name = "SIZE", default_value = "2 GiB")]
+    max_memory: String,
     #[command(subcommand)]
     command: Command,
 }
@@ -73,8 +77,78 @@ pub fn input_error(msg: impl Into<String>) -> anyhow::Error {
     InputError(msg.into()).into()
 }
 
+/// A panic is a bug: one line naming the command and asking for a report, no backtrace.
+fn install_panic_hook(command: String) {
+    std::panic::set_hook(Box::new(move |info| {
+        let what = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_default();
+        let at = info
+            .location()
+            .map(|l| format!(" at {}:{}", l.file(), l.line()))
+            .unwrap_or_default();
+        eprintln!(
+            "error: internal error in `drillstab {command}` ({what}{at}); this is a bug, \
+             please report it with the command line and input files"
+        );
+    }));
+}
+
+/// A closed stdout (`drillstab modes | head`) ends the program quietly, as other Unix
+/// tools do: SIGPIPE gets its default action back (Rust ignores it, turning every later
+/// print into a panic).
+fn restore_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to the default before any thread is started.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
+/// Exit code 2 for what the user gave (an [`InputError`], or an input too large for the
+/// budget or the engine, anywhere in the chain), 1 for a failure of the computation.
+fn exit_code(e: &anyhow::Error) -> u8 {
+    let input = e.chain().any(|c| {
+        c.is::<InputError>()
+            || c.is::<drillstab::budget::OverBudget>()
+            || c.downcast_ref::<drillstab::dde::DdeError>()
+                .is_some_and(|d| d.is_input_size())
+    });
+    if input {
+        2
+    } else {
+        1
+    }
+}
+
+/// The chain of messages, each once (a wrapper that already shows its source's message is
+/// not followed by it again).
+fn message(e: &anyhow::Error) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    for c in e.chain() {
+        let m = c.to_string();
+        if !parts.last().is_some_and(|p| p.contains(&m)) {
+            parts.push(m);
+        }
+    }
+    parts.join(": ")
+}
+
 fn main() -> ExitCode {
+    restore_sigpipe();
     let cli = Cli::parse();
+    let name = std::env::args().nth(1).unwrap_or_default();
+    install_panic_hook(name);
+    match common::parse_bytes(&cli.max_memory) {
+        Ok(b) => drillstab::budget::set_max_memory(b),
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    }
     // parallelism lives in the sweeps (rayon over operating points); faer stays sequential
     // so that every number is the same whatever the thread count
     faer::set_global_parallelism(faer::Par::Seq);
@@ -96,13 +170,13 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.is::<chart_cmd::Interrupted>() => {
+            eprintln!("{e}");
+            ExitCode::from(130)
+        }
         Err(e) => {
-            eprintln!("error: {e:#}");
-            if e.downcast_ref::<InputError>().is_some() {
-                ExitCode::from(2)
-            } else {
-                ExitCode::from(1)
-            }
+            eprintln!("error: {}", message(&e));
+            ExitCode::from(exit_code(&e))
         }
     }
 }

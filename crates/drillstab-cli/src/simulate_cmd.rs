@@ -2,7 +2,9 @@
 //! simulation (library `drillstab::sim`), writing `timeseries.csv`, `summary.json` and the
 //! figures of `drillstab::report::sim_figures` (PNG and SVG).
 
-use crate::common::{quantity, ParamsArg};
+use crate::common::{
+    check_speed, check_wob, quantity, write_atomic, write_staged, OutLock, ParamsArg,
+};
 use crate::input_error;
 use anyhow::Context;
 use drillstab::analysis::DrillingModel;
@@ -70,13 +72,9 @@ fn csv_number(x: f64) -> String {
 
 pub fn run(args: Args) -> anyhow::Result<()> {
     let speed = quantity("--speed", &args.speed, Dimension::AngularVelocity)?;
-    if speed <= 0.0 {
-        return Err(input_error(format!(
-            "--speed {:?}: the rotary speed must be > 0 (e.g. \"120 rpm\")",
-            args.speed
-        )));
-    }
+    let speed = check_speed("--speed", &args.speed, speed)?;
     let wob = quantity("--wob", &args.wob, Dimension::Force)?;
+    let wob = check_wob("--wob", &args.wob, wob)?;
     let duration = quantity("--duration", &args.duration, Dimension::Time)?;
     if !(duration > 0.0 && duration <= 1e6) {
         return Err(input_error(format!(
@@ -122,18 +120,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Err(SimError::Model(drillstab::analysis::ModelError::OperatingPoint(e))) => {
             return Err(input_error(format!("--speed/--wob: {e}")))
         }
-        Err(e @ (SimError::Invalid { .. } | SimError::Unsupported(_))) => {
-            return Err(input_error(e.to_string()))
-        }
+        Err(
+            e @ (SimError::Invalid { .. } | SimError::Unsupported(_) | SimError::OverBudget(_)),
+        ) => return Err(input_error(e.to_string())),
         Err(e) => return Err(anyhow::Error::new(e).context("simulation failed")),
     };
-    std::fs::create_dir_all(&args.out)
-        .map_err(|e| input_error(format!("--out {}: {e}", args.out.display())))?;
+    let _lock = OutLock::acquire("--out", &args.out, "simulate")?;
 
-    // timeseries.csv
+    // timeseries.csv, written to a temporary file and renamed into place
     let path = args.out.join("timeseries.csv");
-    let file =
-        std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?;
+    let file = tempfile::NamedTempFile::new_in(&args.out)
+        .with_context(|| format!("cannot write in {}", args.out.display()))?;
     let mut w = std::io::BufWriter::new(file);
     let has_top_torque = r.samples.iter().any(|s| s.top_torque.is_finite());
     let has_hook_load = r.samples.iter().any(|s| s.hook_load.is_finite());
@@ -174,7 +171,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
         writeln!(w)?;
     }
-    w.flush()?;
+    w.into_inner()
+        .map_err(|e| anyhow::Error::new(e.into_error()))?
+        .persist(&path)
+        .map_err(|e| anyhow::Error::new(e.error))
+        .with_context(|| format!("cannot write {}", path.display()))?;
 
     // summary.json
     let sm = &r.summary;
@@ -221,8 +222,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "top_loads": top_loads_note(params.model.top, &r),
     });
     let spath = args.out.join("summary.json");
-    std::fs::write(&spath, serde_json::to_string_pretty(&summary)? + "\n")
-        .with_context(|| format!("cannot write {}", spath.display()))?;
+    write_atomic(
+        &spath,
+        (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
+    )?;
     println!(
         "{}: mean ROP {:.2} m/h, stick-slip severity {:.3}, stuck {:.1} %, off bottom {:.1} %, \
          dominant frequency {:.3} rad/s",
@@ -246,10 +249,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             params.model.top.as_str()
         );
         let figures = sim_figures::sim_figures(&r, &prefix);
-        for (stem, fig) in &figures {
-            fig.write(&args.out.join(stem))
-                .with_context(|| format!("cannot write the figure {stem}"))?;
-        }
+        write_staged(&args.out, |stage| {
+            for (stem, fig) in &figures {
+                fig.write(&stage.join(stem))
+                    .with_context(|| format!("cannot write the figure {stem}"))?;
+            }
+            Ok(())
+        })?;
         let stems: Vec<&str> = figures.iter().map(|f| f.0.as_str()).collect();
         println!(
             "wrote {}/{{{}}}.{{png,svg}}",

@@ -146,13 +146,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             if v <= 0.0 {
                 return Err(input_error(format!("--speed {s:?}: must be > 0")));
             }
-            Ok(v)
+            crate::common::check_speed("--speed", s, v)
         })
         .collect::<anyhow::Result<Vec<f64>>>()?;
     let wobs = args
         .wob
         .iter()
-        .map(|w| quantity("--wob", w, Dimension::Force))
+        .map(|w| crate::common::check_wob("--wob", w, quantity("--wob", w, Dimension::Force)?))
         .collect::<anyhow::Result<Vec<f64>>>()?;
     if args.across_boundary {
         if speeds.is_empty() || !wobs.is_empty() {

@@ -8,6 +8,7 @@
 
 pub mod analysis;
 pub mod bit;
+pub mod budget;
 pub mod dde;
 pub mod linear;
 pub mod modes;

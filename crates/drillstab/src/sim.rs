@@ -95,6 +95,60 @@ pub enum SimError {
     Unsupported(&'static str),
     #[error("the simulation diverged at t = {time} s (non-finite state)")]
     Diverged { time: f64 },
+    /// Refused before any work: the run does not fit the memory budget.
+    #[error("{0}")]
+    OverBudget(#[from] crate::budget::OverBudget),
+}
+
+/// Most steps of one run (about ten minutes of work).
+pub const MAX_STEPS: f64 = 2e8;
+
+/// The sizes of a run with automatic step `h_auto`, checked before anything is allocated:
+/// (steps, history nodes before t = 0, history nodes kept). The step is the duration over
+/// the steps, so a duration shorter than one automatic step shrinks it and lengthens the
+/// delay history (4τ0/h nodes) in proportion; every size is computed in `f64` and must fit
+/// [`MAX_STEPS`] and the memory budget.
+fn run_sizes(o: &SimOptions, h_auto: f64, tau0: f64) -> Result<(usize, usize, usize), SimError> {
+    let steps = (o.duration / h_auto).ceil().max(1.0);
+    if !(steps <= MAX_STEPS) {
+        return Err(SimError::Invalid {
+            name: "duration",
+            value: o.duration,
+            accepted: "needs more than 2e8 steps at the step the model requires; shorten it",
+        });
+    }
+    let h = o.duration / steps;
+    let pre = (4.0 * tau0 / h).ceil() + 2.0;
+    let keep = (30.0f64.max(200.0 * tau0) / h).ceil() + pre;
+    let nodes = (2.0 * keep).min(steps + pre + 1.0);
+    let rows = if o.output_rows == 0 {
+        steps
+    } else {
+        (o.output_rows as f64).min(steps)
+    } + 2.0;
+    // a node is 6 values plus its stack entry, doubled for the reallocation; a row a Sample
+    let bytes = nodes * 2.0 * (6.0 * 8.0 + 16.0) + rows * std::mem::size_of::<Sample>() as f64;
+    crate::budget::check(
+        bytes,
+        || {
+            format!(
+                "a run of {steps:.0} steps of h = {h:.3e} s with a delay history of \
+                 {nodes:.3e} nodes"
+            )
+        },
+        || {
+            if o.duration < h_auto {
+                format!(
+                    "the duration {:e} s is shorter than one step of the model ({h_auto:.3e} \
+                     s) and shrinks the step with it; give --duration of at least {h_auto:.3e} s",
+                    o.duration
+                )
+            } else {
+                "give a larger --max-step, fewer --rows or a shorter --duration".to_string()
+            }
+        },
+    )?;
+    Ok((steps as usize, pre as usize, keep as usize))
 }
 
 /// The initial disturbance of the steady state at t = 0 (the history for t < 0 is steady).
@@ -795,19 +849,8 @@ pub fn simulate_with_top(
     if let Some(m) = o.max_step {
         h = h.min(m);
     }
-    let steps = (o.duration / h).ceil().max(1.0) as usize;
-    if steps > 200_000_000 {
-        return Err(SimError::Invalid {
-            name: "duration",
-            value: o.duration,
-            accepted: "needs more than 2e8 steps at the step the model requires; shorten it",
-        });
-    }
+    let (steps, pre, keep) = run_sizes(o, h, tau0)?;
     let h = o.duration / steps as f64;
-
-    // history: steady for t ≤ 0
-    let pre = (4.0 * tau0 / h).ceil() as usize + 2;
-    let keep = ((30.0f64.max(200.0 * tau0)) / h).ceil() as usize + pre;
     let mut hist = History {
         h,
         base: 0,

@@ -13,6 +13,14 @@ pub enum OperatingPointError {
         .wearflat_force / 1e3
     )]
     NoCutting { wob: f64, wearflat_force: f64 },
+    #[error(
+        "wob = {:.3} kN is above the string weight m·g = {:.3} kN: the hook load would be \
+         negative (the top would push the string down); choose a WOB up to {:.3} kN",
+        .wob / 1e3,
+        .weight / 1e3,
+        .weight / 1e3
+    )]
+    AboveWeight { wob: f64, weight: f64 },
     #[error("{name} = {value}: {accepted}")]
     Invalid {
         name: &'static str,

@@ -68,21 +68,28 @@ pub struct ChartNode {
 }
 
 /// Header of a chart's `points.csv` (one [`ChartNode::csv_row`] per line).
-pub const POINTS_HEADER: &str =
-    "speed_rpm,speed_rad_s,wob_kN,growth_rate_1_s,frequency_rad_s,stable,dominant,grid_i,grid_j";
+pub const POINTS_HEADER: &str = "speed_rpm,speed_rad_s,wob_kN,growth_rate_1_s,frequency_rad_s,stable,dominant,grid_i,grid_j,check";
 
 impl ChartNode {
     /// The node as a `points.csv` row: speed \[rpm, rad/s\], WOB \[kN\], growth rate
     /// \[1/s\], frequency \[rad/s\], stable (empty for no drilling), dominant motion,
-    /// grid indices. Numbers in shortest round-trip form, so a row reads back exactly.
+    /// grid indices, and a check field. Numbers in shortest round-trip form, so a row reads
+    /// back exactly. See [`ChartNode::csv_row_keyed`].
     pub fn csv_row(&self) -> String {
+        self.csv_row_keyed(0)
+    }
+
+    /// [`ChartNode::csv_row`] whose last field is the CRC-32 (8 hex digits) of `key` and
+    /// the row before it: a row cut short, changed or written for another chart (another
+    /// key, e.g. the CRC of the chart's specification) fails the check on read-back.
+    pub fn csv_row_keyed(&self, key: u32) -> String {
         let (stable, dominant) = match self.value.class {
             NodeClass::Stable => ("true", "none"),
             NodeClass::UnstableAxial => ("false", "axial"),
             NodeClass::UnstableTorsional => ("false", "torsional"),
             NodeClass::NoDrilling => ("", "no-drilling"),
         };
-        format!(
+        let body = format!(
             "{},{},{},{},{},{},{},{},{}",
             self.speed * 60.0 / (2.0 * std::f64::consts::PI),
             self.speed,
@@ -93,34 +100,65 @@ impl ChartNode {
             dominant,
             self.i,
             self.j
-        )
+        );
+        format!("{body},{:08x}", row_check(key, &body))
     }
 
-    /// Reads a [`ChartNode::csv_row`] back; None for a malformed or truncated row.
+    /// Reads a [`ChartNode::csv_row`] back; None for a malformed, truncated or altered row.
     pub fn from_csv_row(line: &str) -> Option<Self> {
-        let f: Vec<&str> = line.split(',').collect();
+        Self::from_csv_row_keyed(line, 0)
+    }
+
+    /// Reads a [`ChartNode::csv_row_keyed`] row back: None unless the check field matches
+    /// `key` and the row, every field parses, and the numbers fit the class (finite growth
+    /// rate and frequency for a drilling node, NaN for no drilling).
+    pub fn from_csv_row_keyed(line: &str, key: u32) -> Option<Self> {
+        let (body, check) = line.rsplit_once(',')?;
+        if check.len() != 8 || u32::from_str_radix(check, 16).ok()? != row_check(key, body) {
+            return None;
+        }
+        let f: Vec<&str> = body.split(',').collect();
         if f.len() != 9 {
             return None;
         }
         let class = match (f[5], f[6]) {
-            ("true", _) => NodeClass::Stable,
+            ("true", "none") => NodeClass::Stable,
             ("false", "axial") => NodeClass::UnstableAxial,
             ("false", "torsional") => NodeClass::UnstableTorsional,
             ("", "no-drilling") => NodeClass::NoDrilling,
             _ => return None,
         };
+        let value = NodeValue {
+            growth_rate: f[3].parse().ok()?,
+            frequency: f[4].parse().ok()?,
+            class,
+        };
+        let finite = value.growth_rate.is_finite() && value.frequency.is_finite();
+        if finite == (class == NodeClass::NoDrilling) {
+            return None;
+        }
         Some(Self {
             i: f[7].parse().ok()?,
             j: f[8].parse().ok()?,
             speed: f[1].parse().ok()?,
             wob: f[2].parse::<f64>().ok()? * 1e3,
-            value: NodeValue {
-                growth_rate: f[3].parse().ok()?,
-                frequency: f[4].parse().ok()?,
-                class,
-            },
+            value,
         })
     }
+}
+
+/// The key of a chart's rows ([`ChartNode::csv_row_keyed`]): the CRC-32 of a text that
+/// describes the chart completely (ranges, resolution, parameters).
+pub fn chart_key(description: &str) -> u32 {
+    crc32fast::hash(description.as_bytes())
+}
+
+/// CRC-32 of `key` (little-endian) followed by `body`.
+fn row_check(key: u32, body: &str) -> u32 {
+    let mut h = crc32fast::Hasher::new();
+    h.update(&key.to_le_bytes());
+    h.update(body.as_bytes());
+    h.finalize()
 }
 
 /// The chart's extent and resolution. Both axes are linear.
@@ -151,7 +189,21 @@ impl ChartSpec {
         let t = j as f64 / self.finest_cells() as f64;
         self.wob.0 + t * (self.wob.1 - self.wob.0)
     }
+
+    /// The node belongs to this chart: its indices on the finest grid and its speed and
+    /// WOB exactly those of the grid point (a row read back from another chart fails).
+    pub fn holds(&self, n: &ChartNode) -> bool {
+        let fine = self.finest_cells();
+        n.i <= fine
+            && n.j <= fine
+            && n.speed == self.speed_at(n.i)
+            && (n.wob - self.wob_at(n.j)).abs() <= 1e-12 * self.wob_at(n.j).abs().max(1.0)
+    }
 }
+
+/// Nodes evaluated between two calls of `on_batch` at most (with [`trace_chart`]): an
+/// interruption loses at most this many.
+pub const BATCH_NODES: usize = 16;
 
 /// A leaf cell of the refinement with the class of most of its drilling corners, for
 /// shading (a cell that straddles the wearflat load is shaded by its drilling part).
@@ -248,25 +300,41 @@ where
             .into_iter()
             .filter(|k| !values.contains_key(k))
             .collect();
-        let results: Vec<Result<ChartNode, E>> = todo
-            .par_iter()
-            .map(|&(i, j)| {
-                let (speed, wob) = (spec.speed_at(i), spec.wob_at(j));
-                evaluate(speed, wob).map(|value| ChartNode {
-                    i,
-                    j,
-                    speed,
-                    wob,
-                    value,
+        // in batches, so rows reach `on_batch` as they are computed; a failed node still
+        // lets the others of its batch through first
+        let batch_size = BATCH_NODES.max(rayon::current_num_threads());
+        for chunk in todo.chunks(batch_size) {
+            let results: Vec<Result<ChartNode, E>> = chunk
+                .par_iter()
+                .map(|&(i, j)| {
+                    let (speed, wob) = (spec.speed_at(i), spec.wob_at(j));
+                    evaluate(speed, wob).map(|value| ChartNode {
+                        i,
+                        j,
+                        speed,
+                        wob,
+                        value,
+                    })
                 })
-            })
-            .collect();
-        let batch = results.into_iter().collect::<Result<Vec<_>, E>>()?;
-        evaluations += batch.len();
-        for n in &batch {
-            values.insert((n.i, n.j), n.value);
+                .collect();
+            let mut batch = Vec::with_capacity(results.len());
+            let mut failure = None;
+            for r in results {
+                match r {
+                    Ok(n) => batch.push(n),
+                    Err(e) => failure = failure.or(Some(e)),
+                }
+            }
+            evaluations += batch.len();
+            for n in &batch {
+                values.insert((n.i, n.j), n.value);
+            }
+            on_batch(&batch)?;
+            if let Some(e) = failure {
+                return Err(e);
+            }
         }
-        on_batch(&batch)
+        Ok(())
     };
 
     let mut cells: Vec<Cell> = Vec::new();

@@ -88,7 +88,14 @@ impl DrillingModel {
     }
 
     /// Steady state at rotary speed Ω [rad/s] and nominal WOB W0 \[N\] (MODEL.md §5).
+    /// With a hook or constant-velocity top, W0 above the string weight m·g (a negative
+    /// hook load) is refused.
     pub fn steady(&self, rotary_speed: f64, wob: f64) -> Result<SteadyState, ModelError> {
+        let weight = self.params.string.gravity * self.structure.total_mass;
+        if self.structure.top != crate::params::TopBoundary::Lumped && weight > 0.0 && wob > weight
+        {
+            return Err(OperatingPointError::AboveWeight { wob, weight }.into());
+        }
         Ok(steady_state(
             &self.bit,
             self.structure.rigid_body_drag,

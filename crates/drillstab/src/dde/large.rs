@@ -33,6 +33,9 @@ use std::f64::consts::PI;
 /// Size of the coarse map whose multipliers seed the Newton refinement.
 pub const COARSE_SIZE: usize = 300;
 
+/// Evaluations of the winding count per initial sample, at most (then uncertified).
+const MAX_REFINEMENTS: usize = 16;
+
 /// Number of coarse multipliers refined (the largest by modulus).
 const CANDIDATES: usize = 24;
 
@@ -118,10 +121,21 @@ impl Characteristic {
     /// Winding number of q around 0 along |μ| = ρ, by adaptive sampling (every step turns
     /// the phase by less than π/4); None if the contour runs (numerically) through a zero
     /// or a pole.
+    ///
+    /// At most [`MAX_REFINEMENTS`] × the initial samples are evaluated (a contour that
+    /// grazes a zero would otherwise halve its arcs without end): beyond, None.
     fn winding(&self, rho: f64, initial: usize) -> Option<i64> {
-        let at = |t: f64| self.eval(c64::from_polar(rho, t)).0;
-        let mut total = 0.0;
         let m = initial.max(64);
+        let left = std::cell::Cell::new(m.saturating_mul(MAX_REFINEMENTS));
+        let at = |t: f64| {
+            if left.get() == 0 {
+                // NaN ends every arc: the count is not certified
+                return c64::new(f64::NAN, f64::NAN);
+            }
+            left.set(left.get() - 1);
+            self.eval(c64::from_polar(rho, t)).0
+        };
+        let mut total = 0.0;
         let mut prev_t = 0.0;
         let mut prev_q = at(0.0);
         for k in 1..=m {

@@ -67,8 +67,29 @@ pub enum DdeError {
     },
     #[error("eigenvalue computation did not converge for a {0}×{0} map")]
     EigenFailed(usize),
-    #[error("map of size {size} exceeds the dense limit {limit}; use fewer steps per delay")]
+    /// Refused before any work: the map would be larger than the engine handles.
+    #[error(
+        "the semi-discretized map would have size {}, above the largest accepted \
+         ({limit}); use fewer steps per delay, shorter delays (a higher rotary speed) or \
+         coefficients of a smaller scale",
+        if *.size == usize::MAX { "beyond any bound".to_string() } else { size.to_string() }
+    )]
     TooLarge { size: usize, limit: usize },
+    /// Refused before any work: the problem does not fit the memory budget.
+    #[error("{0}")]
+    OverBudget(#[from] crate::budget::OverBudget),
+    /// The engine cannot decide stability at this discretization: the verdict would be a
+    /// guess, so none is given.
+    #[error("unresolved: {0}")]
+    Unresolved(String),
+}
+
+impl DdeError {
+    /// The error is about the size of the input (refused before the work started), not a
+    /// failure of the computation.
+    pub fn is_input_size(&self) -> bool {
+        matches!(self, DdeError::TooLarge { .. } | DdeError::OverBudget(_))
+    }
 }
 
 /// One delayed term `b s(t − τ)`, `s = F x`.

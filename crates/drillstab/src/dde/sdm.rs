@@ -68,16 +68,19 @@ impl Method {
     }
 
     /// The number of steps k over the largest delay this method uses on `dde`.
+    ///
+    /// Computed in `f64` and checked before any conversion: a k that would give a map
+    /// above [`STRUCTURED_LIMIT`] (delays far apart, or a delay far longer than the
+    /// shortest period) is [`DdeError::TooLarge`], before any eigenvalue is computed.
     pub fn steps_per_delay(&self, dde: &LinearDde) -> Result<usize, DdeError> {
         let tau = dde.max_delay();
-        let delay_bound = (tau / dde.min_delay() - 1e-9).ceil().max(1.0) as usize;
-        match self.steps {
+        let delay_bound = (tau / dde.min_delay() - 1e-9).ceil().max(1.0);
+        let k = match self.steps {
             StepChoice::StepsPerDelay(k) => {
                 if k == 0 {
-                    Err(DdeError::BadSteps(k))
-                } else {
-                    Ok(k)
+                    return Err(DdeError::BadSteps(k));
                 }
+                k as f64
             }
             StepChoice::Auto {
                 min_steps,
@@ -86,34 +89,85 @@ impl Method {
             } => {
                 let t_min = match t_min {
                     Some(t) => t,
-                    None => {
-                        let fastest = dde
-                            .a()
-                            .eigenvalues()
-                            .map_err(|_| DdeError::EigenFailed(dde.dim()))?
-                            .iter()
-                            .map(|l| l.norm())
-                            .fold(0.0, f64::max);
-                        if fastest > 0.0 {
-                            2.0 * std::f64::consts::PI / fastest
-                        } else {
-                            f64::INFINITY
-                        }
-                    }
+                    None => fastest_period(dde)?,
                 };
                 let by_period = if t_min.is_finite() && t_min > 0.0 {
-                    (tau / (t_min / points_per_period)).ceil() as usize
+                    (tau / (t_min / points_per_period)).ceil()
                 } else {
-                    0
+                    0.0
                 };
-                Ok(min_steps.max(by_period).max(delay_bound).max(1))
+                (min_steps as f64).max(by_period).max(delay_bound).max(1.0)
             }
+        };
+        // the history of the largest delay alone holds k samples of its signal
+        let width = dde.terms().iter().map(|t| t.b.ncols()).max().unwrap_or(1) as f64;
+        let size = dde.dim() as f64 + k * width;
+        if !(size.is_finite() && size <= STRUCTURED_LIMIT as f64) {
+            return Err(DdeError::TooLarge {
+                size: saturating_usize(size),
+                limit: STRUCTURED_LIMIT,
+            });
         }
+        Ok(k as usize)
+    }
+}
+
+/// 2π / max |λ(A)|, the shortest period of the ODE part (∞ when A is nilpotent); A is
+/// refused above [`DENSE_LIMIT`] before its eigenvalues are asked for.
+fn fastest_period(dde: &LinearDde) -> Result<f64, DdeError> {
+    let n = dde.dim();
+    if n > DENSE_LIMIT {
+        return Err(DdeError::TooLarge {
+            size: n,
+            limit: DENSE_LIMIT,
+        });
+    }
+    let fastest = dde
+        .a()
+        .eigenvalues()
+        .map_err(|_| DdeError::EigenFailed(n))?
+        .iter()
+        .map(|l| l.norm())
+        .fold(0.0, f64::max);
+    Ok(if fastest > 0.0 && fastest.is_finite() {
+        2.0 * std::f64::consts::PI / fastest
+    } else {
+        f64::INFINITY
+    })
+}
+
+/// Every entry is zero.
+fn is_zero(m: &Mat<f64>) -> bool {
+    (0..m.ncols()).all(|j| (0..m.nrows()).all(|i| m[(i, j)] == 0.0))
+}
+
+/// `x as usize` for a size already known to be large: NaN and overflow give usize::MAX.
+fn saturating_usize(x: f64) -> usize {
+    if x.is_finite() && x >= 0.0 && x < usize::MAX as f64 {
+        x as usize
+    } else {
+        usize::MAX
     }
 }
 
 /// Largest map the dense eigen-solver is asked to handle.
 pub const DENSE_LIMIT: usize = 4000;
+
+/// Largest map with a single scalar delayed signal (structured route only): the winding
+/// count costs about 8·N evaluations of the characteristic function, about a second here.
+pub const STRUCTURED_LIMIT: usize = 200_000;
+
+/// Bytes per entry of the dense work: G itself and the eigen-solver's copies of it.
+const DENSE_BYTES_PER_ENTRY: f64 = 8.0 * 6.0;
+
+/// Bytes per entry of the Van Loan block matrix: its exponential takes about 12 matrices
+/// of that size.
+const EXPM_BYTES_PER_ENTRY: f64 = 8.0 * 12.0;
+
+/// The largest h·|λ| of the dominant root estimate for which the verdict is trusted: the
+/// step must resolve the motion it reports (at 2 the multiplier turns by more than 110°
+/// per step and its growth per step is e²; such a map aliases roots the step cannot see).
+pub const RESOLVED_STEP_SCALE: f64 = 2.0;
 
 /// Maps larger than this with a single scalar delayed signal take the structured route
 /// ([`super::large`]); smaller ones, and any map the structured route cannot certify, take
@@ -215,6 +269,49 @@ fn lag_weights(order: Order, tau_steps: f64) -> Vec<LagWeight> {
     out
 }
 
+/// Checks, before anything is allocated, that the map of `dde` with step h fits: its size
+/// n + Σ_j D_j m_j (D_j ≈ τ_j/h) within [`DENSE_LIMIT`] (or [`STRUCTURED_LIMIT`] for one
+/// scalar delayed signal), the Van Loan exponential and the dense eigenvalues within the
+/// memory budget. All sizes in `f64`, so nothing overflows.
+fn check_size(dde: &LinearDde, h: f64) -> Result<(), DdeError> {
+    let n = dde.dim() as f64;
+    let terms = dde.terms();
+    let m_total: f64 = terms.iter().map(|t| t.b.ncols() as f64).sum();
+    let history: f64 = terms
+        .iter()
+        .filter(|t| !is_zero(&t.b))
+        .map(|t| ((t.tau / h).ceil() + 2.0) * t.b.ncols() as f64)
+        .sum();
+    let size = n + history;
+    let scalar = terms.len() == 1 && terms[0].b.ncols() == 1;
+    let limit = if scalar {
+        STRUCTURED_LIMIT
+    } else {
+        DENSE_LIMIT
+    };
+    if !(size.is_finite() && size <= limit as f64) {
+        return Err(DdeError::TooLarge {
+            size: saturating_usize(size),
+            limit,
+        });
+    }
+    let van_loan = n + 2.0 * m_total;
+    crate::budget::check(
+        EXPM_BYTES_PER_ENTRY * van_loan * van_loan,
+        || {
+            format!("the exponential of the {van_loan}×{van_loan} Van Loan matrix (n = {n}, {m_total} delayed signals)")
+        },
+        || "use fewer delays or a smaller system".to_string(),
+    )?;
+    let dense = size.min(DENSE_LIMIT as f64);
+    crate::budget::check(
+        DENSE_BYTES_PER_ENTRY * dense * dense,
+        || format!("the dense eigenvalues of the map of size {dense}"),
+        || "use fewer steps per delay or raise --max-memory".to_string(),
+    )?;
+    Ok(())
+}
+
 impl Mapping {
     /// Builds the one-step map. All exponential integrals come from one exponential of
     /// the Van Loan block matrix [[A, B, 0], [0, 0, I], [0, 0, 0]] (MODEL.md §7.2), with
@@ -235,6 +332,7 @@ impl Mapping {
         if !(h.is_finite() && h > 0.0) {
             return Err(DdeError::BadStep { h });
         }
+        check_size(dde, h)?;
         let n = dde.dim();
         let terms = dde.terms();
         let widths: Vec<usize> = terms.iter().map(|t| t.b.ncols()).collect();
@@ -270,7 +368,14 @@ impl Mapping {
         for t in terms {
             let m = t.b.ncols();
             let mut lags: Vec<(usize, Mat<f64>)> = Vec::new();
-            for lw in lag_weights(order, t.tau / h) {
+            // a term with b = 0 (e.g. a switched-off delay) needs no history: its shift
+            // register would only add a nilpotent block, which the eigen-solver handles
+            // badly, and no multiplier
+            let silent = is_zero(&t.b);
+            for lw in lag_weights(order, t.tau / h)
+                .into_iter()
+                .filter(|_| !silent)
+            {
                 let coeff = Mat::from_fn(n, m, |i, c| {
                     lw.gamma0 * gamma0(i, bcol + c) + lw.gamma1 * gamma1(i, bcol + c)
                 });
@@ -299,12 +404,6 @@ impl Mapping {
             order,
             dense: OnceLock::new(),
         };
-        if map.dim() > DENSE_LIMIT && !map.has_scalar_history() {
-            return Err(DdeError::TooLarge {
-                size: map.dim(),
-                limit: DENSE_LIMIT,
-            });
-        }
         Ok(map)
     }
 
@@ -401,13 +500,52 @@ impl Mapping {
     /// Maps above [`STRUCTURED_ABOVE`] with a scalar delayed signal use the structured,
     /// count-certified route of [`super::large`]; when it cannot certify its answer, and
     /// for every other map, the dense eigenvalues decide.
+    ///
+    /// Every spectrum returned is resolved: finite, with h·|λ̂| ≤ [`RESOLVED_STEP_SCALE`];
+    /// otherwise, and when a map above [`DENSE_LIMIT`] cannot be certified,
+    /// [`DdeError::Unresolved`] says what to change.
     pub fn spectrum(&self, trivial: Option<f64>) -> Result<Spectrum, DdeError> {
-        if self.dim() > STRUCTURED_ABOVE && self.has_scalar_history() {
-            if let Some(s) = self.structured_spectrum(trivial)? {
-                return Ok(s);
+        let s = if self.dim() > STRUCTURED_ABOVE && self.has_scalar_history() {
+            match self.structured_spectrum(trivial)? {
+                Some(s) => s,
+                None if self.dim() > DENSE_LIMIT => {
+                    return Err(DdeError::Unresolved(format!(
+                        "the dominant multiplier of the map of size {} (k = {} steps per \
+                         delay) could not be certified, and the map is above the dense \
+                         limit {DENSE_LIMIT}; use fewer steps per delay or a shorter delay",
+                        self.dim(),
+                        self.steps_per_delay
+                    )))
+                }
+                None => self.dense_spectrum(trivial)?,
             }
+        } else {
+            self.dense_spectrum(trivial)?
+        };
+        self.resolved(s)
+    }
+
+    /// The spectrum if the step resolves it (see [`Mapping::spectrum`]).
+    fn resolved(&self, s: Spectrum) -> Result<Spectrum, DdeError> {
+        let scale = self.h * s.root_estimate().norm();
+        if s.growth_rate.is_finite() && s.frequency.is_finite() && scale <= RESOLVED_STEP_SCALE {
+            return Ok(s);
         }
-        self.dense_spectrum(trivial)
+        let k = self.steps_per_delay as f64;
+        let wanted = if scale.is_finite() {
+            format!(
+                "at least {:.0} steps per delay (--steps or analysis.steps_per_delay)",
+                (k * scale / (0.25 * RESOLVED_STEP_SCALE)).ceil()
+            )
+        } else {
+            "far more steps per delay, or coefficients of a smaller scale".to_string()
+        };
+        Err(DdeError::Unresolved(format!(
+            "the coefficients are too large for the step h = {:e} s (k = {} steps per \
+             delay): the dominant multiplier {:e} {:+e}i gives h·|λ| = {scale:.3e} > \
+             {RESOLVED_STEP_SCALE}, so stability cannot be judged; use {wanted}",
+            self.h, self.steps_per_delay, s.dominant.re, s.dominant.im
+        )))
     }
 
     /// The structured, count-certified route of [`super::large`] alone: None when it cannot
