@@ -769,18 +769,117 @@ fn parse_root(root: &Raw) -> Result<(Params, Vec<String>)> {
     let damping = parse_damping(&top.table("damping", "table [damping]: structural damping")?)?;
     let model = parse_model(&top.table("model", "table [model]: model options")?)?;
     let analysis = parse_analysis(&top.table("analysis", "table [analysis]: SDM settings")?)?;
-    Ok((
-        Params {
-            string,
-            bit,
-            rock,
-            friction,
-            damping,
-            model,
-            analysis,
-        },
-        warnings,
-    ))
+    let params = Params {
+        string,
+        bit,
+        rock,
+        friction,
+        damping,
+        model,
+        analysis,
+    };
+    check_derived(&params)?;
+    Ok((params, warnings))
+}
+
+/// The scale of derived quantities the model computes with, in SI: every one must be
+/// finite and within 1e-100..1e100 in magnitude (valid inputs can still overflow or
+/// underflow in a product, e.g. OD = 1e300 m or G = 5e-324 Pa).
+const DERIVED_RANGE: (f64, f64) = (1e-100, 1e100);
+
+/// Refuses a set whose derived quantities (section area, moments, stiffnesses, wave
+/// speeds, the string weight, the bit–rock constants) leave [`DERIVED_RANGE`], naming the
+/// key and the inputs to check.
+fn check_derived(p: &Params) -> Result<()> {
+    let ok = |v: f64| v.is_finite() && (DERIVED_RANGE.0..=DERIVED_RANGE.1).contains(&v.abs());
+    let refuse = |key: String, what: &str, v: f64, inputs: &str| ParamError::Invalid {
+        key,
+        reason: format!(
+            "the derived {what} = {v:e} is outside the range the model computes with (1e-100 \
+             to 1e100 in SI); check {inputs}"
+        ),
+    };
+    for (i, s) in p.string.sections.iter().enumerate() {
+        let key = format!("string.section.{}", i + 1);
+        let dia = "outer_diameter and inner_diameter";
+        for (what, v, inputs) in [
+            ("area A", s.area(), dia),
+            ("polar moment J", s.polar_moment(), dia),
+            ("mass ρAL", s.mass(), "density, length and the diameters"),
+            (
+                "stiffness EA",
+                s.youngs_modulus * s.area(),
+                "youngs_modulus and the diameters",
+            ),
+            (
+                "stiffness GJ",
+                s.shear_modulus * s.polar_moment(),
+                "shear_modulus and the diameters",
+            ),
+            (
+                "wave speed √(E/ρ)",
+                (s.youngs_modulus / s.density).sqrt(),
+                "youngs_modulus and density",
+            ),
+            (
+                "wave speed √(G/ρ)",
+                (s.shear_modulus / s.density).sqrt(),
+                "shear_modulus and density",
+            ),
+        ] {
+            if !ok(v) {
+                return Err(refuse(key, what, v, inputs));
+            }
+        }
+    }
+    let weight = p.string.total_mass() * p.string.gravity;
+    if !(weight.is_finite() && weight <= DERIVED_RANGE.1) {
+        return Err(refuse(
+            "string".into(),
+            "weight m·g",
+            weight,
+            "gravity and the sections",
+        ));
+    }
+    let (a, r) = (p.bit.radius, &p.rock);
+    let load = weight.max(1e6);
+    for (key, what, v) in [
+        (
+            "rock.wearflat_length",
+            "wearflat load aσℓ",
+            a * r.contact_strength * r.wearflat_length,
+        ),
+        (
+            "rock.cutting_force_ratio",
+            "cutting stiffness Naζε",
+            f64::from(p.bit.blades) * a * r.cutting_force_ratio * r.intrinsic_specific_energy,
+        ),
+        (
+            "rock.intrinsic_specific_energy",
+            "cutting torque per depth ½a²ε",
+            0.5 * a * a * r.intrinsic_specific_energy,
+        ),
+        (
+            "rock.bit_constant",
+            "friction torque ½aγμ_s·W (W = max(m·g, 1 MN))",
+            0.5 * a
+                * r.bit_constant
+                * p.friction
+                    .static_coefficient
+                    .max(p.friction.kinetic_coefficient)
+                * load,
+        ),
+    ] {
+        if !ok(v) && v != 0.0 {
+            return Err(refuse(
+                key.into(),
+                what,
+                v,
+                "bit.radius and the [rock] and [friction] values",
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn parse_string(t: &Tab<'_>, warnings: &mut Vec<String>) -> Result<DrillString> {
