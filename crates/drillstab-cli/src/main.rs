@@ -108,6 +108,56 @@ fn restore_sigpipe() {
     }
 }
 
+/// Address space each worker thread may reserve: its stack, and faer's matrix-product
+/// buffers (private-gemm-x86 keeps 2 × the L3 size per thread, reserved, mostly untouched).
+fn per_thread_reservation() -> u64 {
+    let l3 = std::fs::read_to_string("/sys/devices/system/cpu/cpu0/cache/index3/size")
+        .ok()
+        .and_then(|t| {
+            let t = t.trim();
+            let (num, mul) = match t.chars().last() {
+                Some('K') => (&t[..t.len() - 1], 1u64 << 10),
+                Some('M') => (&t[..t.len() - 1], 1u64 << 20),
+                Some('G') => (&t[..t.len() - 1], 1u64 << 30),
+                _ => (t, 1),
+            };
+            num.parse::<u64>().ok().map(|v| v * mul)
+        })
+        .unwrap_or(32 << 20);
+    2 * l3 + WORKER_STACK as u64
+}
+
+/// Stack of a worker thread.
+const WORKER_STACK: usize = 8 << 20;
+
+/// The worker pool: RAYON_NUM_THREADS (or the available cores), but no more threads than
+/// fit in half of an address-space limit (`ulimit -v`) at [`per_thread_reservation`] each,
+/// so a limited machine gets fewer threads instead of an abort. Results do not depend on
+/// the thread count.
+fn configure_threads() {
+    let wanted = std::env::var("RAYON_NUM_THREADS")
+        .ok()
+        .and_then(|v| v.parse::<usize>().ok())
+        .filter(|&n| n > 0)
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let mut limit = libc::rlimit {
+        rlim_cur: 0,
+        rlim_max: 0,
+    };
+    // SAFETY: getrlimit writes into the struct it is given.
+    let known = unsafe { libc::getrlimit(libc::RLIMIT_AS, &mut limit) } == 0;
+    let threads = if known && limit.rlim_cur != libc::RLIM_INFINITY {
+        let fit = (limit.rlim_cur / 2) / per_thread_reservation();
+        wanted.min(fit.max(1) as usize)
+    } else {
+        wanted
+    };
+    let _ = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .stack_size(WORKER_STACK)
+        .build_global();
+}
+
 /// Exit code 2 for what the user gave (an [`InputError`], or an input too large for the
 /// budget or the engine, anywhere in the chain), 1 for a failure of the computation.
 fn exit_code(e: &anyhow::Error) -> u8 {
@@ -142,6 +192,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let name = std::env::args().nth(1).unwrap_or_default();
     install_panic_hook(name);
+    configure_threads();
     match common::parse_bytes(&cli.max_memory) {
         Ok(b) => drillstab::budget::set_max_memory(b),
         Err(e) => {

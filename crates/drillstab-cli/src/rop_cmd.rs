@@ -48,9 +48,7 @@ fn linspace((a, b): (f64, f64), n: usize) -> Vec<f64> {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let p = args.params.load()?;
     let model = DrillingModel::new(&p)?;
-    if args.points < 2 {
-        return Err(input_error("--points must be at least 2"));
-    }
+    crate::common::check_count("--points", args.points, 2..=100_000)?;
     let speeds = linspace(
         quantity_range("--speed", &args.speed, Dimension::AngularVelocity)?,
         args.points,
@@ -68,8 +66,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if speeds[0] <= 0.0 || speed_levels.iter().any(|&s| s <= 0.0) {
         return Err(input_error("rotary speeds must be > 0"));
     }
-    std::fs::create_dir_all(&args.out)
-        .map_err(|e| input_error(format!("--out {}: {e}", args.out.display())))?;
+    for &s in speeds
+        .iter()
+        .take(1)
+        .chain(speeds.last())
+        .chain(&speed_levels)
+    {
+        crate::common::check_speed("--speed/--speed-levels", &format!("{s} rad/s"), s)?;
+    }
+    let _lock = crate::common::OutLock::acquire("--out", &args.out, "rop")?;
 
     let header = "speed_rpm,speed_rad_s,wob_kN,rop_m_s,rop_m_h,rop_ft_h,depth_of_cut_mm_per_rev\n";
     let rows = |curves: &[(String, Vec<SteadyState>)]| {
@@ -114,16 +119,22 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             ))
         })
         .collect::<anyhow::Result<_>>()?;
-    std::fs::write(args.out.join("rop_vs_speed.csv"), rows(&vs_speed))?;
-    std::fs::write(args.out.join("rop_vs_wob.csv"), rows(&vs_wob))?;
-    rop_figure(
-        "Steady rate of penetration vs rotary speed",
-        &vs_speed,
-        true,
-    )
-    .write(&args.out.join("rop_vs_speed"))?;
-    rop_figure("Steady rate of penetration vs WOB", &vs_wob, false)
-        .write(&args.out.join("rop_vs_wob"))?;
+    crate::common::write_atomic(
+        &args.out.join("rop_vs_speed.csv"),
+        rows(&vs_speed).as_bytes(),
+    )?;
+    crate::common::write_atomic(&args.out.join("rop_vs_wob.csv"), rows(&vs_wob).as_bytes())?;
+    crate::common::write_staged(&args.out, |stage| {
+        rop_figure(
+            "Steady rate of penetration vs rotary speed",
+            &vs_speed,
+            true,
+        )
+        .write(&stage.join("rop_vs_speed"))?;
+        rop_figure("Steady rate of penetration vs WOB", &vs_wob, false)
+            .write(&stage.join("rop_vs_wob"))?;
+        Ok(())
+    })?;
     println!(
         "wearflat load a*sigma*l = {:.2} kN: no penetration at or below it",
         model.bit.wearflat_force() / 1e3

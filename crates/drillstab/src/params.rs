@@ -843,21 +843,25 @@ fn check_derived(p: &Params) -> Result<()> {
     }
     let (a, r) = (p.bit.radius, &p.rock);
     let load = weight.max(1e6);
-    for (key, what, v) in [
+    // (key, quantity, value, may it be 0: ℓ, γ and μ may be zero, ε and ζ may not)
+    for (key, what, v, zero_ok) in [
         (
             "rock.wearflat_length",
             "wearflat load aσℓ",
             a * r.contact_strength * r.wearflat_length,
+            true,
         ),
         (
             "rock.cutting_force_ratio",
             "cutting stiffness Naζε",
             f64::from(p.bit.blades) * a * r.cutting_force_ratio * r.intrinsic_specific_energy,
+            false,
         ),
         (
             "rock.intrinsic_specific_energy",
             "cutting torque per depth ½a²ε",
             0.5 * a * a * r.intrinsic_specific_energy,
+            false,
         ),
         (
             "rock.bit_constant",
@@ -868,9 +872,10 @@ fn check_derived(p: &Params) -> Result<()> {
                     .static_coefficient
                     .max(p.friction.kinetic_coefficient)
                 * load,
+            true,
         ),
     ] {
-        if !ok(v) && v != 0.0 {
+        if !ok(v) && !(zero_ok && v == 0.0) {
             return Err(refuse(
                 key.into(),
                 what,

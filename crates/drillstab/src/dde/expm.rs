@@ -69,7 +69,8 @@ pub fn norm1(a: MatRef<'_, f64>) -> f64 {
 /// the matrix is scaled by 2^{-s} and the result squared s times. The relative
 /// backward error is at the unit round-off (Higham 2005, Thm 2.1).
 ///
-/// `A` must be square and finite; a non-finite entry gives a non-finite result.
+/// `A` must be square and finite; a non-finite entry, or a 1-norm that overflows, gives a
+/// NaN result at once.
 pub fn expm(a: MatRef<'_, f64>) -> Mat<f64> {
     let n = a.nrows();
     assert_eq!(n, a.ncols(), "expm: matrix must be square");
@@ -77,6 +78,10 @@ pub fn expm(a: MatRef<'_, f64>) -> Mat<f64> {
         return Mat::zeros(0, 0);
     }
     let norm = norm1(a);
+    if !norm.is_finite() {
+        // no finite scaling exists (and ⌈log2 ∞⌉ squarings would never end)
+        return Mat::from_fn(n, n, |_, _| f64::NAN);
+    }
     let eye = Mat::<f64>::identity(n, n);
     let a2 = a * a;
     for &(m, theta) in &THETA[..4] {

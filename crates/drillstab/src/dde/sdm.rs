@@ -93,6 +93,8 @@ impl Method {
                 };
                 let by_period = if t_min.is_finite() && t_min > 0.0 {
                     (tau / (t_min / points_per_period)).ceil()
+                } else if t_min == 0.0 {
+                    f64::INFINITY
                 } else {
                     0.0
                 };
@@ -112,7 +114,8 @@ impl Method {
     }
 }
 
-/// 2π / max |λ(A)|, the shortest period of the ODE part (∞ when A is nilpotent); A is
+/// 2π / max |λ(A)|, the shortest period of the ODE part (∞ when A is nilpotent, 0 when an
+/// eigenvalue overflows); A is
 /// refused above [`DENSE_LIMIT`] before its eigenvalues are asked for.
 fn fastest_period(dde: &LinearDde) -> Result<f64, DdeError> {
     let n = dde.dim();
@@ -131,9 +134,17 @@ fn fastest_period(dde: &LinearDde) -> Result<f64, DdeError> {
         .fold(0.0, f64::max);
     Ok(if fastest > 0.0 && fastest.is_finite() {
         2.0 * std::f64::consts::PI / fastest
-    } else {
+    } else if fastest == 0.0 {
         f64::INFINITY
+    } else {
+        // an overflowing (or NaN) eigenvalue: no step resolves it
+        0.0
     })
+}
+
+/// Every entry is finite.
+fn is_finite(m: &Mat<f64>) -> bool {
+    (0..m.ncols()).all(|j| (0..m.nrows()).all(|i| m[(i, j)].is_finite()))
 }
 
 /// Every entry is zero.
@@ -358,6 +369,12 @@ impl Mapping {
             big[(n + c, n + m_total + c)] = h;
         }
         let e = expm(big.as_ref());
+        if !is_finite(&e) {
+            return Err(DdeError::Unresolved(format!(
+                "the exponential of the step matrix (coefficients × h, h = {h:e} s) overflows; \
+                 use more steps per delay or coefficients of a smaller scale"
+            )));
+        }
         // Γ0 columns: n..n+M ; h·Γ1 columns: n+M..n+2M
         let gamma0 = |i: usize, c: usize| e[(i, n + c)];
         let gamma1 = |i: usize, c: usize| e[(i, n + m_total + c)] / h;
