@@ -71,14 +71,13 @@ fn stop_flag() -> anyhow::Result<Arc<AtomicBool>> {
     Ok(flag)
 }
 
+/// Nodes of an earlier run by grid index.
+type Known = BTreeMap<(u32, u32), NodeValue>;
+
 /// The nodes of an earlier run's points.csv that verify: the check field matches this
 /// chart's `key` (so rows cut short, altered or written for another chart are dropped and
 /// recomputed), and the node lies on this chart's grid. The first row of a node wins.
-fn read_known(
-    path: &Path,
-    spec: &ChartSpec,
-    key: u32,
-) -> anyhow::Result<(BTreeMap<(u32, u32), NodeValue>, usize)> {
+fn read_known(path: &Path, spec: &ChartSpec, key: u32) -> anyhow::Result<(Known, usize)> {
     let file = std::fs::File::open(path)
         .map_err(|e| input_error(format!("--resume: cannot read {}: {e}", path.display())))?;
     let mut known = BTreeMap::new();
@@ -295,7 +294,7 @@ fn resume_known(
     points_path: &Path,
     spec: &ChartSpec,
     key: u32,
-) -> anyhow::Result<BTreeMap<(u32, u32), NodeValue>> {
+) -> anyhow::Result<Known> {
     let old: Option<serde_json::Value> = std::fs::read_to_string(spec_path)
         .ok()
         .and_then(|t| serde_json::from_str(&t).ok());

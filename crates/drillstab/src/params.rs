@@ -875,7 +875,7 @@ fn check_derived(p: &Params) -> Result<()> {
             true,
         ),
     ] {
-        if !ok(v) && !(zero_ok && v == 0.0) {
+        if !(ok(v) || (zero_ok && v == 0.0)) {
             return Err(refuse(
                 key.into(),
                 what,

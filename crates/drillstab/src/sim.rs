@@ -110,7 +110,7 @@ pub const MAX_STEPS: f64 = 2e8;
 /// [`MAX_STEPS`] and the memory budget.
 fn run_sizes(o: &SimOptions, h_auto: f64, tau0: f64) -> Result<(usize, usize, usize), SimError> {
     let steps = (o.duration / h_auto).ceil().max(1.0);
-    if !(steps <= MAX_STEPS) {
+    if steps.is_nan() || steps > MAX_STEPS {
         return Err(SimError::Invalid {
             name: "duration",
             value: o.duration,

@@ -168,6 +168,10 @@ pub const DENSE_LIMIT: usize = 4000;
 /// count costs about 8·N evaluations of the characteristic function, about a second here.
 pub const STRUCTURED_LIMIT: usize = 200_000;
 
+/// The largest h·(‖A‖₁ + Σ_j ‖b_j‖₁‖F_j‖₁) a map is built for (see [`Mapping::with_step`]);
+/// resolved problems stay far below (x' = −x − 1e10 x(t − 1) with h = 0.05: 5e8).
+pub const COEFFICIENT_STEP_LIMIT: f64 = 1e10;
+
 /// Bytes per entry of the dense work: G itself and the eigen-solver's copies of it.
 const DENSE_BYTES_PER_ENTRY: f64 = 8.0 * 6.0;
 
@@ -305,6 +309,21 @@ fn check_size(dde: &LinearDde, h: f64) -> Result<(), DdeError> {
             size: saturating_usize(size),
             limit,
         });
+    }
+    // coefficients against the step: beyond this the exponential and the eigenvalues of
+    // the map only see round-off (and the eigen-solver can take minutes on such a matrix)
+    let scale = h
+        * (super::expm::norm1(dde.a().as_ref())
+            + terms
+                .iter()
+                .map(|t| super::expm::norm1(t.b.as_ref()) * super::expm::norm1(t.f.as_ref()))
+                .sum::<f64>());
+    if scale.is_nan() || scale > COEFFICIENT_STEP_LIMIT {
+        return Err(DdeError::Unresolved(format!(
+            "the coefficients are too large for the step: h·(‖A‖ + Σ‖B_j‖) = {scale:e} with \
+             h = {h:e} s (above {COEFFICIENT_STEP_LIMIT:e}); use more steps per delay or \
+             coefficients of a smaller scale"
+        )));
     }
     let van_loan = n + 2.0 * m_total;
     crate::budget::check(
