@@ -140,7 +140,7 @@ pub fn check_speed(option: &str, text: &str, speed: f64) -> anyhow::Result<f64> 
         return Ok(speed);
     }
     Err(input_error(format!(
-        "{option} {text:?}: the rotary speed must be from 0.1 rpm to 1000 rpm ({:.4} to \
+        "{option} {text:?}: the rotary speed must be > 0, from 0.1 rpm to 1000 rpm ({:.4} to \
          {:.1} rad/s), the range the model is meant for",
         SPEED_RANGE.0, SPEED_RANGE.1
     )))

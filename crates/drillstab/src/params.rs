@@ -843,7 +843,7 @@ fn check_derived(p: &Params) -> Result<()> {
     }
     let (a, r) = (p.bit.radius, &p.rock);
     let load = weight.max(1e6);
-    // (key, quantity, value, may it be 0: ℓ, γ and μ may be zero, ε and ζ may not)
+    // (key, quantity, value, may it be 0 or tiny: ℓ, γ and μ may, ε and ζ may not)
     for (key, what, v, zero_ok) in [
         (
             "rock.wearflat_length",
@@ -875,7 +875,9 @@ fn check_derived(p: &Params) -> Result<()> {
             true,
         ),
     ] {
-        if !(ok(v) || (zero_ok && v == 0.0)) {
+        // a quantity that may be zero may also be tiny (it acts as zero); never huge
+        let small_ok = zero_ok && v.is_finite() && v.abs() <= DERIVED_RANGE.1;
+        if !(ok(v) || small_ok) {
             return Err(refuse(
                 key.into(),
                 what,
