@@ -168,7 +168,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             args.coarse, args.levels
         )));
     }
-    let model = DrillingModel::new(&p)?;
+    let model = crate::common::build_model(&p)?;
     check_ranges(&args, &model, speed, wob)?;
     let mark = parse_mark(&args, speed, wob)?;
     let spec = ChartSpec {
@@ -279,10 +279,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         fine * fine,
         chart.boundary.len()
     );
-    println!(
-        "wrote {}/{{points.csv, boundary.csv, boundary.json, chart.png, chart.svg}}",
+    crate::common::wrote(format!(
+        "{}/{{points.csv, boundary.csv, boundary.json, chart.png, chart.svg}}",
         args.out.display()
-    );
+    ));
     Ok(())
 }
 

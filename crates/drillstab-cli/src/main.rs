@@ -17,14 +17,68 @@ use std::process::ExitCode;
 /// Stability of rotary drilling: where the coupled axial–torsional motion runs smoothly
 /// and where it turns into stick-slip or bit bounce.
 #[derive(Parser)]
-#[command(name = "drillstab", version, about, long_about = None)]
+#[command(
+    name = "drillstab",
+    version,
+    long_about = None,
+    after_help = "Results go to stdout; messages, progress and \"wrote …\" lines to stderr.\n\
+                  The model, every parameter and every output are documented in docs/README.md \
+                  of the drillstab repository."
+)]
 struct Cli {
     /// Memory budget: sizes that follow from the input (maps, histories, grids) are
     /// checked against it before any work, e.g. "4 GiB".
     #[arg(long, global = true, value_name = "SIZE", default_value = "2 GiB")]
     max_memory: String,
+    /// No progress bars and no "wrote …" lines on stderr (warnings and errors still show).
+    #[arg(long, short, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
+}
+
+/// Options whose value is a quantity or a number: they take values starting with '-' (e.g.
+/// `--wob "-80 kN"`), so a negative value reaches the validation and gets its message
+/// instead of clap's "unexpected argument".
+const SIGNED_VALUES: &[&str] = &[
+    "speed",
+    "wob",
+    "mark_speed",
+    "mark_wob",
+    "ceiling",
+    "duration",
+    "max_duration",
+    "max_step",
+    "perturb",
+    "perturb_axial",
+    "wob_levels",
+    "speed_levels",
+    "tolerance",
+    "window",
+];
+
+/// The command line, with [`SIGNED_VALUES`] accepting leading hyphens in every subcommand.
+fn command_line() -> clap::Command {
+    use clap::CommandFactory;
+    let mut cmd = Cli::command();
+    let names: Vec<String> = cmd
+        .get_subcommands()
+        .map(|s| s.get_name().to_string())
+        .collect();
+    for name in names {
+        cmd = cmd.mut_subcommand(name, |mut sub| {
+            let ids: Vec<String> = sub
+                .get_arguments()
+                .map(|a| a.get_id().to_string())
+                .filter(|id| SIGNED_VALUES.contains(&id.as_str()))
+                .collect();
+            for id in ids {
+                sub = sub.mut_arg(id, |a| a.allow_hyphen_values(true));
+            }
+            sub
+        });
+    }
+    cmd
 }
 
 #[derive(Subcommand)]
@@ -51,9 +105,11 @@ enum Command {
     Simulate(simulate_cmd::Args),
     /// Simulated small-perturbation growth vs the linear verdict, at points or across W0_max.
     Verify(verify_cmd::Args),
-    /// Maximum allowable WOB W0_max at one or more rotary speeds (MODEL.md §7.7, §15).
+    /// Maximum allowable WOB W0_max at one or more rotary speeds
+    /// (docs/model.md#w0_max-and-the-threshold-speed).
     WobLimit(limit_cmd::WobLimitArgs),
-    /// Threshold speed below which drilling is unstable at every WOB (MODEL.md §7.7, §15).
+    /// Threshold speed below which drilling is unstable at every WOB
+    /// (docs/model.md#w0_max-and-the-threshold-speed).
     Threshold(limit_cmd::ThresholdArgs),
     /// Parameter study: W0_max curves and threshold speeds for several values of one key.
     Study(limit_cmd::StudyArgs),
@@ -189,7 +245,12 @@ fn message(e: &anyhow::Error) -> String {
 
 fn main() -> ExitCode {
     restore_sigpipe();
-    let cli = Cli::parse();
+    let cli = {
+        use clap::FromArgMatches;
+        let matches = command_line().get_matches();
+        Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
+    };
+    common::set_quiet(cli.quiet);
     let name = std::env::args().nth(1).unwrap_or_default();
     install_panic_hook(name);
     configure_threads();

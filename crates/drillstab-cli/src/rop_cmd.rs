@@ -1,8 +1,7 @@
-//! `drillstab rop`: steady rate of penetration vs rotary speed and vs WOB (MODEL.md §5).
+//! `drillstab rop`: steady rate of penetration vs rotary speed and vs WOB (docs/model.md#steady-state).
 
 use crate::common::{quantity, quantity_range, ParamsArg, RPM_PER_RAD_S};
 use crate::input_error;
-use drillstab::analysis::DrillingModel;
 use drillstab::report::figures::rop_figure;
 use drillstab::steady::SteadyState;
 use drillstab::units::Dimension;
@@ -47,7 +46,7 @@ fn linspace((a, b): (f64, f64), n: usize) -> Vec<f64> {
 
 pub fn run(args: Args) -> anyhow::Result<()> {
     let p = args.params.load()?;
-    let model = DrillingModel::new(&p)?;
+    let model = crate::common::build_model(&p)?;
     crate::common::check_count("--points", args.points, 2..=100_000)?;
     let speeds = linspace(
         quantity_range("--speed", &args.speed, Dimension::AngularVelocity)?,
@@ -139,9 +138,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "wearflat load a*sigma*l = {:.2} kN: no penetration at or below it",
         model.bit.wearflat_force() / 1e3
     );
-    println!(
-        "wrote {}/{{rop_vs_speed, rop_vs_wob}}.{{csv, png, svg}}",
+    crate::common::wrote(format!(
+        "{}/{{rop_vs_speed, rop_vs_wob}}.{{csv, png, svg}}",
         args.out.display()
-    );
+    ));
     Ok(())
 }

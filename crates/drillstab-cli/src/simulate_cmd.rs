@@ -7,7 +7,6 @@ use crate::common::{
 };
 use crate::input_error;
 use anyhow::Context;
-use drillstab::analysis::DrillingModel;
 use drillstab::params::{Params, TopBoundary};
 use drillstab::report::sim_figures;
 use drillstab::sim::{simulate, Perturbation, SimError, SimOptions, SimResult};
@@ -103,7 +102,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         None => None,
     };
     let params = load_params(&args)?;
-    let model = DrillingModel::new(&params).context("building the drilling model")?;
+    let model = crate::common::build_model(&params)?;
     let options = SimOptions {
         duration,
         perturbation: Perturbation {
@@ -187,8 +186,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "rotary_speed_rpm": speed * 60.0 / (2.0 * std::f64::consts::PI),
             "wob_N": wob,
             "top": params.model.top.as_str(),
-            "axial_modes": params.model.axial_modes,
-            "torsional_modes": params.model.torsional_modes,
+            "axial_modes": model.structure.axial_modes,
+            "torsional_modes": model.structure.torsional_modes,
+            "residual_flexibility_coordinates": model.structure.residual,
         },
         "steady_state": {
             "rop_m_s": st.v0,
@@ -236,12 +236,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         100.0 * sm.off_bottom_fraction,
         sm.dominant_frequency
     );
-    println!(
-        "wrote {} ({} rows) and {}",
+    crate::common::wrote(format!(
+        "{} ({} rows) and {}",
         path.display(),
         r.samples.len(),
         spath.display()
-    );
+    ));
     if !args.no_plots {
         let prefix = format!(
             "{}, {} top",
@@ -257,11 +257,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             Ok(())
         })?;
         let stems: Vec<&str> = figures.iter().map(|f| f.0.as_str()).collect();
-        println!(
-            "wrote {}/{{{}}}.{{png,svg}}",
+        crate::common::wrote(format!(
+            "{}/{{{}}}.{{png,svg}}",
             args.out.display(),
             stems.join(",")
-        );
+        ));
     }
     Ok(())
 }

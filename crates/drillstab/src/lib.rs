@@ -14,6 +14,7 @@ pub mod linear;
 pub mod modes;
 pub mod numerics;
 pub mod params;
+pub mod receptance;
 pub mod report;
 pub mod sim;
 pub mod sim_verify;

@@ -10,10 +10,85 @@ use crate::dde::{self, DdeError, Method, Order, StepChoice, TRIVIAL_TOLERANCE};
 use crate::linear::{linearize, Linearization, Variants};
 use crate::modes::ModesError;
 use crate::params::{Params, SdmOrder};
+use crate::params::{Route, TopBoundary};
+use crate::receptance::{self, BitReceptance, Coordinates, ReceptanceError};
 use crate::steady::{steady_state, OperatingPointError, SteadyState};
-use crate::structure::Structure;
+use crate::structure::{section_props, Structure};
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
+use std::sync::Arc;
+
+/// The string seen from the bit on one route: the axial receptance R_a(λ) [m/N] and the
+/// torsional R_t(λ) [rad/(N·m)] (`receptance`).
+#[derive(Debug, Clone)]
+pub struct Receptances {
+    pub route: Route,
+    pub axial: BitReceptance,
+    pub torsional: BitReceptance,
+}
+
+impl Receptances {
+    /// The finite-mode model's receptances βᵀ(λ²M + λC + K)⁻¹β, per block.
+    pub fn of_structure(s: &Structure, route: Route) -> Self {
+        let block = |range: std::ops::Range<usize>, beta: &[f64]| {
+            let (lo, n) = (range.start, range.len());
+            BitReceptance::of_coordinates(Coordinates::new(
+                s.mass[range.clone()].to_vec(),
+                s.stiffness[range.clone()].to_vec(),
+                Mat::from_fn(n, n, |i, j| s.damping[(lo + i, lo + j)]),
+                beta[range].to_vec(),
+            ))
+        };
+        Self {
+            route,
+            axial: block(0..s.n_axial, &s.bit_axial),
+            torsional: block(s.n_axial..s.n_q(), &s.bit_torsional),
+        }
+    }
+
+    /// The receptances of the continuous string (the lumped model is its own exact
+    /// receptance).
+    pub fn exact(
+        p: &Params,
+        s: &Structure,
+        gains: &receptance::LoopGains,
+    ) -> Result<Self, ReceptanceError> {
+        use crate::modes::Family;
+        if p.model.top == TopBoundary::Lumped {
+            return Ok(Self::of_structure(s, Route::Exact));
+        }
+        let sections = section_props(p);
+        let axial_family = if p.model.top == TopBoundary::Hook {
+            Family::AxialFreeFree
+        } else {
+            Family::AxialFixedFree
+        };
+        let damping = |axial: bool| match p.damping.field() {
+            Some((a, t)) => receptance::StringDamping::Field(if axial { a } else { t }),
+            None => match p.damping {
+                crate::params::Damping::Modal {
+                    axial_ratio,
+                    torsional_ratio,
+                    rigid_body_drag,
+                } => receptance::StringDamping::ModalRatio {
+                    ratio: if axial { axial_ratio } else { torsional_ratio },
+                    rigid_body_drag,
+                },
+                _ => unreachable!("field() covers the other models"),
+            },
+        };
+        Ok(Self {
+            route: Route::Exact,
+            axial: receptance::exact(&sections, axial_family, damping(true), &|_| gains.axial)?,
+            torsional: receptance::exact(
+                &sections,
+                Family::TorsionalFixedFree,
+                damping(false),
+                &|w| gains.torsional_band_gain(w),
+            )?,
+        })
+    }
+}
 
 /// Everything that can go wrong between a valid parameter set and a verdict.
 #[derive(Debug, thiserror::Error)]
@@ -22,6 +97,8 @@ pub enum ModelError {
     OperatingPoint(#[from] OperatingPointError),
     #[error("drill-string modes: {0}")]
     Modes(#[from] ModesError),
+    #[error("bit receptances: {0}")]
+    Receptance(#[from] ReceptanceError),
     #[error("stability analysis: {0}")]
     Dde(#[from] DdeError),
 }
@@ -44,6 +121,39 @@ impl Motion {
     }
 }
 
+/// What drives an instability: the loop of the bit that its critical root comes from.
+///
+/// At d0 → 0⁺ (r → 0⁺) the characteristic function factors into the axial loop
+/// 1 + E k_w R_a (regenerative axial cutting against the string: **bit bounce**) and the
+/// friction loop 1 + λ c_μ R_t (velocity-weakening torque against the torsional string:
+/// **stick-slip**); the mechanism of a root at d0 > 0 is the factor it comes from when it is
+/// followed continuously to d0 → 0⁺. The energy split of its mode is reported beside it as
+/// the [`Motion`], which is not the same thing (a bit-bounce root drives a torsional motion
+/// through k_T that can carry most of its energy).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mechanism {
+    BitBounce,
+    StickSlip,
+}
+
+impl Mechanism {
+    /// "bit-bounce" or "stick-slip" (the JSON value of `mechanism`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Mechanism::BitBounce => "bit-bounce",
+            Mechanism::StickSlip => "stick-slip",
+        }
+    }
+
+    /// "bit bounce" or "stick-slip", for tables and figures.
+    pub fn label(self) -> &'static str {
+        match self {
+            Mechanism::BitBounce => "bit bounce",
+            Mechanism::StickSlip => "stick-slip",
+        }
+    }
+}
+
 /// The verdict at one operating point (Ω, W0).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PointVerdict {
@@ -59,6 +169,12 @@ pub struct PointVerdict {
     /// Share of the critical mode's energy that is axial, in [0, 1].
     pub axial_energy_share: f64,
     pub dominant: Motion,
+    /// The rightmost root by Newton on the scalar characteristic function F of the model's
+    /// route, started from the SDM estimate (None when Newton fails); on the exact route it
+    /// carries no mode count.
+    pub characteristic_root: Option<c64>,
+    /// The mechanism of the critical root when the point is unstable ([`Mechanism`]).
+    pub mechanism: Option<Mechanism>,
     pub steps_per_delay: usize,
     pub step: f64,
 }
@@ -68,23 +184,40 @@ pub struct PointVerdict {
 #[derive(Debug, Clone)]
 pub struct DrillingModel {
     pub params: Params,
+    /// The finite-mode model: SDM verdicts, the simulation, and the modal route.
     pub structure: Structure,
     pub bit: BitRock,
     pub variants: Variants,
+    /// The bit receptances of the route of `params.analysis.route`.
+    pub receptances: Arc<Receptances>,
 }
 
 impl DrillingModel {
     pub fn new(params: &Params) -> Result<Self, ModelError> {
+        let bit = BitRock::from_params(params);
+        let weight = params.string.total_mass() * params.string.gravity;
+        let gains = bit.loop_gains(weight.max(2.0 * bit.wearflat_force() + 1e5));
+        let structure = Structure::from_params(params, &gains)?;
+        let receptances = match params.analysis.route {
+            Route::Modal => Receptances::of_structure(&structure, Route::Modal),
+            Route::Exact => Receptances::exact(params, &structure, &gains)?,
+        };
         Ok(Self {
             params: params.clone(),
-            structure: Structure::from_params(params)?,
-            bit: BitRock::from_params(params),
+            structure,
+            bit,
             variants: Variants {
                 state_dependent_delay: params.model.state_dependent_delay,
                 velocity_weakening: params.model.velocity_weakening,
                 regenerative: params.model.regenerative,
             },
+            receptances: Arc::new(receptances),
         })
+    }
+
+    /// The route of the stability boundary.
+    pub fn route(&self) -> Route {
+        self.receptances.route
     }
 
     /// Steady state at rotary speed Ω [rad/s] and nominal WOB W0 \[N\] (MODEL.md §5).
@@ -161,6 +294,14 @@ impl DrillingModel {
         let trivial = lin.has_trivial_root.then_some(TRIVIAL_TOLERANCE);
         let v = dde::analyse(&lin.dde, &self.method(), trivial)?;
         let share = axial_energy_share(&self.structure, &lin, v.rightmost_root);
+        let ch = wob_limit::DepthOfCutCharacteristic::new(self, rotary_speed)?;
+        let characteristic_root = ch.root_near(v.rightmost_root, steady.depth_of_cut);
+        let root = characteristic_root.unwrap_or(v.rightmost_root);
+        let mechanism = if v.stable {
+            None
+        } else {
+            ch.mechanism_of_root(root, steady.depth_of_cut)
+        };
         Ok(PointVerdict {
             steady,
             stable: v.stable,
@@ -174,6 +315,8 @@ impl DrillingModel {
             } else {
                 Motion::Torsional
             },
+            characteristic_root,
+            mechanism,
             steps_per_delay: v.steps_per_delay,
             step: v.spectrum.step,
         })
@@ -234,10 +377,13 @@ impl DrillingModel {
             Ok(v) => Ok(NodeValue {
                 growth_rate: v.growth_rate,
                 frequency: v.frequency,
-                class: match (v.stable, v.dominant) {
-                    (true, _) => NodeClass::Stable,
-                    (false, Motion::Axial) => NodeClass::UnstableAxial,
-                    (false, Motion::Torsional) => NodeClass::UnstableTorsional,
+                class: match (v.stable, v.mechanism, v.dominant) {
+                    (true, _, _) => NodeClass::Stable,
+                    (false, Some(Mechanism::BitBounce), _) => NodeClass::UnstableAxial,
+                    (false, Some(Mechanism::StickSlip), _) => NodeClass::UnstableTorsional,
+                    // the continuation lost the root: fall back on the mode's motion
+                    (false, None, Motion::Axial) => NodeClass::UnstableAxial,
+                    (false, None, Motion::Torsional) => NodeClass::UnstableTorsional,
                 },
             }),
             Err(ModelError::OperatingPoint(OperatingPointError::NoCutting { .. })) => {

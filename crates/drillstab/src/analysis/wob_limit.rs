@@ -33,12 +33,15 @@
 pub mod convergence;
 pub mod study;
 
-use super::{axial_energy_share, DrillingModel, ModelError, Motion, PointVerdict};
+use super::{
+    axial_energy_share, DrillingModel, Mechanism, ModelError, Motion, PointVerdict, Receptances,
+};
+use crate::params::Route;
 use crate::steady::OperatingPointError;
-use faer::linalg::solvers::Solve;
-use faer::{c64, Mat};
+use faer::c64;
 use rayon::prelude::*;
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 /// Relative margin (in the excess WOB W0 − W_f) of the SDM confirmation on each side of
 /// the characteristic W0_max.
@@ -72,8 +75,12 @@ pub enum LimitMethod {
     /// unstable just above W0_max (or stable at the ceiling).
     Confirmed,
     /// The SDM disagreed with the D-subdivision; the result is bisection on the SDM
-    /// growth rate.
+    /// growth rate (modal route: both describe the same finite-mode model).
     SdmBisection,
+    /// Exact route: the D-subdivision of the continuous string, and the SDM of the
+    /// finite-mode model disagrees beyond [`CONFIRM_MARGIN`]; its own boundary is in
+    /// [`WobLimit::sdm_wob_max`].
+    SdmDisagrees,
 }
 
 impl LimitMethod {
@@ -82,6 +89,9 @@ impl LimitMethod {
             LimitMethod::Characteristic => "characteristic",
             LimitMethod::Confirmed => "characteristic, SDM-confirmed",
             LimitMethod::SdmBisection => "SDM bisection (characteristic route disagreed)",
+            LimitMethod::SdmDisagrees => {
+                "characteristic; the SDM of the finite-mode model disagrees"
+            }
         }
     }
 }
@@ -99,7 +109,11 @@ pub struct WobLimit {
     /// ([`axial_energy_share`]); when unstable at every WOB, the block the unstable root
     /// belongs to (axial factor A: bit bounce; torsional factor B: stick-slip).
     pub dominant: Option<Motion>,
+    /// The loop the critical root comes from ([`Mechanism`]); None when there is no limit.
+    pub mechanism: Option<Mechanism>,
     pub method: LimitMethod,
+    /// With [`LimitMethod::SdmDisagrees`]: the SDM's own W0_max (bisection).
+    pub sdm_wob_max: Option<WobMax>,
 }
 
 impl WobLimit {
@@ -136,8 +150,11 @@ impl Default for WobLimitOptions {
 pub struct Threshold {
     /// Ω_th [rad/s] (SDM bisection when `sdm_confirmed`, else the characteristic value)
     pub rotary_speed: f64,
-    /// Axial (bit bounce, Ω_a ≥ Ω_f) or torsional (stick-slip, Ω_f > Ω_a).
-    pub mechanism: Motion,
+    /// Bit bounce (Ω_a ≥ Ω_f) or stick-slip (Ω_f > Ω_a).
+    pub mechanism: Mechanism,
+    /// The SDM's threshold (bisection of its growth rate at W0 → W_f⁺), the independent
+    /// check of the exact route; None when the SDM does not change sign near Ω_th.
+    pub sdm_rotary_speed: Option<f64>,
     /// Frequency of the critical root at the threshold [rad/s] (SDM, just below Ω_th).
     pub frequency: f64,
     /// Ω_a, the bit-bounce threshold from the axial factor A [rad/s] (None: none found).
@@ -146,75 +163,6 @@ pub struct Threshold {
     pub stick_slip: Option<f64>,
     /// The SDM growth rate changes sign at the characteristic threshold (and was bisected).
     pub sdm_confirmed: bool,
-}
-
-/// One structural block (axial or torsional) seen from the bit.
-#[derive(Debug, Clone)]
-struct Block {
-    mass: Vec<f64>,
-    stiffness: Vec<f64>,
-    /// Some(diagonal) when the block's damping is diagonal
-    damping_diag: Option<Vec<f64>>,
-    damping: Mat<f64>,
-    beta: Vec<f64>,
-}
-
-impl Block {
-    fn new(model: &DrillingModel, range: std::ops::Range<usize>, beta: &[f64]) -> Self {
-        let s = &model.structure;
-        let (lo, n) = (range.start, range.len());
-        let damping = Mat::from_fn(n, n, |i, j| s.damping[(lo + i, lo + j)]);
-        let diagonal = (0..n).all(|i| (0..n).all(|j| i == j || damping[(i, j)] == 0.0));
-        Self {
-            mass: s.mass[range.clone()].to_vec(),
-            stiffness: s.stiffness[range.clone()].to_vec(),
-            damping_diag: diagonal.then(|| (0..n).map(|i| damping[(i, i)]).collect()),
-            damping,
-            beta: beta[range].to_vec(),
-        }
-    }
-
-    /// H(λ) = βᵀ(λ²M + λC + K)⁻¹β.
-    fn compliance(&self, lambda: c64) -> c64 {
-        let l2 = lambda * lambda;
-        if let Some(c) = &self.damping_diag {
-            let mut h = c64::new(0.0, 0.0);
-            for (((&b, &m), &k), &ci) in
-                self.beta.iter().zip(&self.mass).zip(&self.stiffness).zip(c)
-            {
-                if b != 0.0 {
-                    h += c64::new(b * b, 0.0) / (l2 * m + lambda * ci + c64::new(k, 0.0));
-                }
-            }
-            return h;
-        }
-        let n = self.mass.len();
-        let d = Mat::<c64>::from_fn(n, n, |i, j| {
-            let mut v = lambda * self.damping[(i, j)];
-            if i == j {
-                v += l2 * self.mass[i] + c64::new(self.stiffness[i], 0.0);
-            }
-            v
-        });
-        let rhs = Mat::<c64>::from_fn(n, 1, |i, _| c64::new(self.beta[i], 0.0));
-        let x = d.partial_piv_lu().solve(&rhs);
-        (0..n).map(|i| x[(i, 0)] * self.beta[i]).sum()
-    }
-
-    /// (natural frequency, half-power bandwidth) of each elastic coordinate.
-    fn resonances(&self) -> Vec<(f64, f64)> {
-        (0..self.mass.len())
-            .filter(|&i| self.stiffness[i] > 0.0 && self.mass[i] > 0.0)
-            .map(|i| {
-                let w = (self.stiffness[i] / self.mass[i]).sqrt();
-                let bw = match &self.damping_diag {
-                    Some(c) => c[i] / self.mass[i],
-                    None => 0.0,
-                };
-                (w, bw.max(1e-4 * w))
-            })
-            .collect()
-    }
 }
 
 /// The characteristic functions A, B, N of the module documentation at one rotary speed.
@@ -236,11 +184,10 @@ pub struct DepthOfCutCharacteristic {
     pub wearflat_force: f64,
     /// dW0/dd0 = aζε + C00 Ω/(2π) [N/m]
     pub wob_per_depth: f64,
-    regenerative: bool,
+    pub regenerative: bool,
     state_dependent_delay: bool,
     blades: f64,
-    axial: Block,
-    torsional: Block,
+    receptances: Arc<Receptances>,
 }
 
 impl DepthOfCutCharacteristic {
@@ -268,8 +215,6 @@ impl DepthOfCutCharacteristic {
         } else {
             (0.0, 0.0)
         };
-        let na = s.n_axial;
-        let nq = s.n_q();
         Ok(Self {
             rotary_speed,
             tau0: 2.0 * PI / (bit.blades as f64 * rotary_speed),
@@ -282,8 +227,7 @@ impl DepthOfCutCharacteristic {
             regenerative: model.variants.regenerative,
             state_dependent_delay: model.variants.state_dependent_delay,
             blades: bit.blades as f64,
-            axial: Block::new(model, 0..na, &s.bit_axial),
-            torsional: Block::new(model, na..nq, &s.bit_torsional),
+            receptances: model.receptances.clone(),
         })
     }
 
@@ -315,24 +259,77 @@ impl DepthOfCutCharacteristic {
 
     /// A(λ) = 1 + E k_w H_a: zero at the roots of the axial block at r = 0.
     pub fn axial_factor(&self, lambda: c64) -> c64 {
-        c64::new(1.0, 0.0) + self.regeneration(lambda) * self.k_w * self.axial.compliance(lambda)
+        c64::new(1.0, 0.0)
+            + self.regeneration(lambda) * self.k_w * self.receptances.axial.at(lambda)
     }
 
     /// B(λ) = 1 + λ c_μ0 H_t: zero at the roots of the torsional block at d0 = 0.
     pub fn torsional_factor(&self, lambda: c64) -> c64 {
-        c64::new(1.0, 0.0) + lambda * self.c_mu0 * self.torsional.compliance(lambda)
+        c64::new(1.0, 0.0) + lambda * self.c_mu0 * self.receptances.torsional.at(lambda)
     }
 
     /// (A, B, N) at λ: det Δ(λ; d0) ∝ A B + d0 N.
     pub fn factors(&self, lambda: c64) -> (c64, c64, c64) {
         let e = self.regeneration(lambda);
-        let h_a = self.axial.compliance(lambda);
-        let h_t = self.torsional.compliance(lambda);
+        let h_a = self.receptances.axial.at(lambda);
+        let h_t = self.receptances.torsional.at(lambda);
         let a = c64::new(1.0, 0.0) + e * self.k_w * h_a;
         let b = c64::new(1.0, 0.0) + lambda * self.c_mu0 * h_t;
         let s = if self.state_dependent_delay { 1.0 } else { 0.0 };
         let n = h_t * (lambda * self.c_mu1 * a - e * (s * self.k_t / (2.0 * PI)));
         (a, b, n)
+    }
+
+    /// The scalar characteristic function F(λ; d0) = A(λ)B(λ) + d0 N(λ), zero exactly at
+    /// the non-trivial characteristic roots (det Δ = det D · F; the structural poles and
+    /// the hook model's trivial root are divided out).
+    pub fn characteristic(&self, lambda: c64, depth_of_cut: f64) -> c64 {
+        let (a, b, n) = self.factors(lambda);
+        a * b + n * depth_of_cut
+    }
+
+    /// Newton's method on F(·; d0) from λ0 (central-difference derivative), at most 40
+    /// steps; the root when a step falls below 1e-11 |λ|, else None.
+    pub fn root_near(&self, lambda0: c64, depth_of_cut: f64) -> Option<c64> {
+        let mut l = lambda0;
+        for _ in 0..40 {
+            let h = 1e-6 * l.norm().max(1e-3);
+            let f = self.characteristic(l, depth_of_cut);
+            let df = (self.characteristic(l + h, depth_of_cut)
+                - self.characteristic(l - h, depth_of_cut))
+                / (2.0 * h);
+            let step = f / df;
+            if !(step.re.is_finite() && step.im.is_finite()) {
+                return None;
+            }
+            l -= step;
+            if step.norm() <= 1e-11 * l.norm().max(1e-3) {
+                return Some(l);
+            }
+        }
+        None
+    }
+
+    /// The mechanism of a root λ of F(·; d0): the root is followed by Newton continuation
+    /// as d0 goes to 0 (32 even steps down to d0/32, then 24 halvings to ≈ 2·10⁻⁹ d0, so
+    /// that a zero of B lying next to a pole of R_t is approached without jumping). Near
+    /// d0 = 0, F = A·B + d0 N, so the root is a zero of the axial loop A (bit bounce) or of
+    /// the friction loop B (stick-slip), whichever factor is the smaller there.
+    /// None when the continuation loses the root.
+    pub fn mechanism_of_root(&self, lambda: c64, depth_of_cut: f64) -> Option<Mechanism> {
+        let steps = 32;
+        let mut l = lambda;
+        let even = (1..steps).map(|k| depth_of_cut * (1.0 - k as f64 / steps as f64));
+        let halvings = (0..24).map(|j| depth_of_cut / steps as f64 * 0.5f64.powi(j));
+        for d in even.chain(halvings) {
+            l = self.root_near(l, d)?;
+        }
+        let (a, b, _) = self.factors(l);
+        Some(if a.norm() <= b.norm() {
+            Mechanism::BitBounce
+        } else {
+            Mechanism::StickSlip
+        })
     }
 
     /// h(λ) = β_tᵀΔ0⁻¹u = N/(AB): det Δ(λ; d0) = det Δ0(λ)·(1 + d0 h(λ)).
@@ -341,26 +338,33 @@ impl DepthOfCutCharacteristic {
         n / (a * b)
     }
 
-    /// The scan grid on (0, 3ω_max + 2NΩ]: steps ≤ NΩ/48 (E has period NΩ in ω), ≤ ω/4
-    /// near 0, and ≤ max(bandwidth, distance)/4 near every structural resonance.
+    /// The scan grid on (0, Ω_band + 2NΩ], Ω_band the top of the receptances' band
+    /// (3ω_max of the finite-mode model, or where the loops stop mattering on the exact
+    /// route): steps ≤ NΩ/48 (E has period NΩ in ω), ≤ ω/4 near 0, and
+    /// ≤ max(bandwidth, distance)/4 to the nearest structural resonance.
     pub fn frequency_grid(&self) -> Vec<f64> {
         let period = self.blades * self.rotary_speed;
-        let res: Vec<(f64, f64)> = self
-            .axial
-            .resonances()
-            .into_iter()
-            .chain(self.torsional.resonances())
+        let (ra, rt) = (&self.receptances.axial, &self.receptances.torsional);
+        let mut res: Vec<(f64, f64)> = ra
+            .resonances
+            .iter()
+            .chain(&rt.resonances)
+            .map(|r| (r.frequency, r.bandwidth.max(1e-4 * r.frequency)))
             .collect();
-        let w_max = res.iter().map(|r| r.0).fold(0.0, f64::max);
+        res.sort_by(|a, b| a.0.total_cmp(&b.0));
         let w_min = res.iter().map(|r| r.0).fold(period, f64::min);
-        let hi = 3.0 * w_max + 2.0 * period;
+        let hi = ra.band_top.max(rt.band_top) + 2.0 * period;
         let base = period / 48.0;
         let mut w = 1e-3 * w_min;
         let mut grid = Vec::new();
+        let mut next = 0; // first resonance above w
         while w < hi {
             grid.push(w);
+            while next < res.len() && res[next].0 <= w {
+                next += 1;
+            }
             let mut step = base.min(w / 4.0);
-            for &(wj, bw) in &res {
+            for &(wj, bw) in res[next.saturating_sub(1)..(next + 1).min(res.len())].iter() {
                 step = step.min(bw.max((w - wj).abs()) / 4.0);
             }
             w += step;
@@ -634,7 +638,12 @@ pub fn wob_limit_with(
             wob_max: WobMax::UnstableAtEveryWob,
             frequency,
             dominant,
+            mechanism: dominant.map(|m| match m {
+                Motion::Axial => Mechanism::BitBounce,
+                Motion::Torsional => Mechanism::StickSlip,
+            }),
             method,
+            sdm_wob_max: None,
         });
     }
     let first = ch
@@ -651,20 +660,13 @@ pub fn wob_limit_with(
             wob_max: WobMax::NoLimitBelow { ceiling },
             frequency: None,
             dominant: None,
+            mechanism: None,
             method,
+            sdm_wob_max: None,
         });
     };
     let wob = ch.wob(c.parameter);
-    if options.confirm {
-        let below =
-            model.sdm_spectrum(rotary_speed, ch.wob(c.parameter * (1.0 - CONFIRM_MARGIN)))?;
-        let above =
-            model.sdm_spectrum(rotary_speed, ch.wob(c.parameter * (1.0 + CONFIRM_MARGIN)))?;
-        if !below.stable() || above.stable() {
-            return wob_limit_sdm(model, rotary_speed, ceiling);
-        }
-    }
-    Ok(WobLimit {
+    let mut limit = WobLimit {
         rotary_speed,
         wob_max: WobMax::Limit {
             wob,
@@ -672,8 +674,24 @@ pub fn wob_limit_with(
         },
         frequency: Some(c.frequency),
         dominant: dominant_at(model, rotary_speed, wob, c.frequency)?,
+        mechanism: ch.mechanism_of_root(c64::new(0.0, c.frequency), c.parameter),
         method,
-    })
+        sdm_wob_max: None,
+    };
+    if options.confirm {
+        let below =
+            model.sdm_spectrum(rotary_speed, ch.wob(c.parameter * (1.0 - CONFIRM_MARGIN)))?;
+        let above =
+            model.sdm_spectrum(rotary_speed, ch.wob(c.parameter * (1.0 + CONFIRM_MARGIN)))?;
+        if !below.stable() || above.stable() {
+            if model.route() == Route::Modal {
+                return wob_limit_sdm(model, rotary_speed, ceiling);
+            }
+            limit.method = LimitMethod::SdmDisagrees;
+            limit.sdm_wob_max = Some(wob_limit_sdm(model, rotary_speed, ceiling)?.wob_max);
+        }
+    }
+    Ok(limit)
 }
 
 /// W0_max at Ω by the SDM alone (MODEL.md §7.7): stability as W0 → W_f⁺, a geometric scan
@@ -691,7 +709,9 @@ pub fn wob_limit_sdm(
         wob_max,
         frequency: v.map(|v| v.frequency),
         dominant: v.map(|v| v.dominant),
+        mechanism: v.and_then(|v| v.mechanism),
         method: LimitMethod::SdmBisection,
+        sdm_wob_max: None,
     };
     if !zero.stable {
         return Ok(result(WobMax::UnstableAtEveryWob, Some(&zero)));
@@ -789,6 +809,202 @@ fn largest_unstable(
     Ok(None)
 }
 
+/// Rotary speeds in [lo, hi] at which a loop at r → 0⁺ has a root on the imaginary axis
+/// (D-subdivision in Ω), by decreasing speed.
+///
+/// * Axial loop 1 + E(iω) k_w R_a(iω) = 0 with E = 1 − e^{−iωτ0}: with z = −1/(k_w R_a(iω)),
+///   e^{−iωτ0} = 1 − z needs |1 − z| = 1, and then ωτ0 = −arg(1 − z) + 2πj (j = 0, 1, …),
+///   Ω = 2π/(Nτ0). Without regeneration (E = λτ0): τ0 = −1/(iω k_w R_a) must be real and > 0.
+/// * Friction loop 1 + iω c_μ(Ω) R_t(iω) = 0: c* = −1/(iω R_t(iω)) must be real (Re R_t = 0),
+///   and then the speeds with c_μ(Ω) = c* (c_μ at d0 = 0, scanned over a geometric grid of Ω).
+///
+/// The frequency equations do not depend on Ω, so one scan of ω over the receptances' band
+/// (resonances resolved) finds every crossing.
+pub fn loop_crossing_speeds(
+    model: &DrillingModel,
+    axial: bool,
+    lo: f64,
+    hi: f64,
+) -> Result<Vec<f64>, ModelError> {
+    let ch = DepthOfCutCharacteristic::new(model, hi)?;
+    let rec = if axial {
+        &model.receptances.axial
+    } else {
+        &model.receptances.torsional
+    };
+    let grid = resonance_grid(rec);
+    let n = model.bit.blades as f64;
+    let mut speeds = Vec::new();
+    let indicator: Box<dyn Fn(f64) -> f64> = if axial && ch.regenerative {
+        Box::new(|w: f64| {
+            let z = -c64::new(1.0, 0.0) / (rec.at(c64::new(0.0, w)) * ch.k_w);
+            (c64::new(1.0, 0.0) - z).norm() - 1.0
+        })
+    } else {
+        // −1/(iω R) real: Re R(iω) = 0
+        Box::new(|w: f64| rec.at(c64::new(0.0, w)).re)
+    };
+    for pair in grid.windows(2) {
+        let (a, b) = (indicator(pair[0]), indicator(pair[1]));
+        if !(a.is_finite() && b.is_finite()) || a * b > 0.0 {
+            continue;
+        }
+        let Some(w) = crate::numerics::brent(&indicator, pair[0], pair[1], 1e-14 * pair[1], 200)
+        else {
+            continue;
+        };
+        let r = rec.at(c64::new(0.0, w));
+        let iw = c64::new(0.0, w);
+        if axial && ch.regenerative {
+            let z = -c64::new(1.0, 0.0) / (r * ch.k_w);
+            if ((c64::new(1.0, 0.0) - z).norm() - 1.0).abs() > 1e-6 {
+                continue; // a pole of the indicator, not a root
+            }
+            let theta = (-(c64::new(1.0, 0.0) - z).arg()).rem_euclid(2.0 * PI);
+            for j in 0..100_000 {
+                let tau0 = (theta + 2.0 * PI * j as f64) / w;
+                let speed = 2.0 * PI / (n * tau0);
+                if speed < lo {
+                    break;
+                }
+                if speed <= hi {
+                    speeds.push(speed);
+                }
+            }
+        } else if axial {
+            let tau0 = -c64::new(1.0, 0.0) / (iw * ch.k_w * r);
+            if tau0.im.abs() <= 1e-6 * tau0.norm() && tau0.re > 0.0 {
+                let speed = 2.0 * PI / (n * tau0.re);
+                if (lo..=hi).contains(&speed) {
+                    speeds.push(speed);
+                }
+            }
+        } else {
+            let c = -c64::new(1.0, 0.0) / (iw * r);
+            if c.im.abs() <= 1e-6 * c.norm() && c.re < 0.0 {
+                speeds.extend(friction_speeds(model, c.re, lo, hi)?);
+            }
+        }
+    }
+    speeds.sort_by(|a, b| b.total_cmp(a));
+    speeds.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * b.abs());
+    Ok(speeds)
+}
+
+/// Speeds in [lo, hi] where c_μ(Ω) at d0 = 0 equals `target` (400 geometric steps, Brent).
+fn friction_speeds(
+    model: &DrillingModel,
+    target: f64,
+    lo: f64,
+    hi: f64,
+) -> Result<Vec<f64>, ModelError> {
+    let c_mu = |w: f64| -> f64 {
+        DepthOfCutCharacteristic::new(model, w).map_or(f64::NAN, |c| c.c_mu0) - target
+    };
+    let steps = 400;
+    let at = |i: usize| lo * (hi / lo).powf(i as f64 / steps as f64);
+    let mut out = Vec::new();
+    for i in 0..steps {
+        let (a, b) = (at(i), at(i + 1));
+        if c_mu(a) * c_mu(b) <= 0.0 {
+            if let Some(w) = crate::numerics::brent(c_mu, a, b, 1e-13 * b, 200) {
+                out.push(w);
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// A grid of (0, band top] that resolves every resonance of the receptance: steps
+/// ≤ ω/8 near 0 and ≤ max(bandwidth, distance)/8 to the nearest resonance, ≤ band/2000.
+fn resonance_grid(rec: &crate::receptance::BitReceptance) -> Vec<f64> {
+    let res: Vec<(f64, f64)> = rec
+        .resonances
+        .iter()
+        .map(|r| (r.frequency, r.bandwidth.max(1e-4 * r.frequency)))
+        .collect();
+    let hi = rec.band_top.max(res.last().map_or(1.0, |r| 2.0 * r.0));
+    let mut w = 1e-3 * res.first().map_or(1.0, |r| r.0);
+    let mut grid = Vec::new();
+    let mut next = 0;
+    while w < hi {
+        grid.push(w);
+        while next < res.len() && res[next].0 <= w {
+            next += 1;
+        }
+        let mut step = (hi / 2000.0).min(w / 8.0);
+        for &(wj, bw) in res[next.saturating_sub(1)..(next + 1).min(res.len())].iter() {
+            step = step.min(bw.max((w - wj).abs()) / 8.0);
+        }
+        w += step;
+    }
+    grid.push(hi);
+    grid
+}
+
+/// Ω_loop: the largest candidate crossing speed (decreasing order) just below which the
+/// loop is unstable, given that it is stable at `hi`. Some(None): stable at `hi` and below
+/// every candidate... no instability; None: the counts could not decide (unstable at `hi`).
+fn first_unstable_below(
+    unstable: &dyn Fn(f64) -> Result<bool, ModelError>,
+    candidates: &[f64],
+    hi: f64,
+) -> Result<Option<Option<f64>>, ModelError> {
+    if unstable(hi)? {
+        return Ok(None);
+    }
+    for &w in candidates {
+        if unstable(w * (1.0 - 1e-7))? {
+            return Ok(Some(Some(w)));
+        }
+    }
+    Ok(Some(None))
+}
+
+/// The loop thresholds (Ω_a, Ω_f) in [lo, hi]: the largest speeds at which the axial loop A
+/// (bit bounce), resp. the friction loop B (stick-slip), has a zero in the right half-plane
+/// as d0 → 0⁺. Candidates come from [`loop_crossing_speeds`]; each is checked by the
+/// argument-principle count just below it (the SDM decides where a count is not clean), and
+/// if none is found so, the counts are scanned down from `hi` by 1 % steps.
+pub fn loop_thresholds(
+    model: &DrillingModel,
+    lo: f64,
+    hi: f64,
+) -> Result<(Option<f64>, Option<f64>), ModelError> {
+    let sdm_unstable = |w: f64| -> Result<bool, ModelError> {
+        Ok(!model
+            .sdm_spectrum(w, wob_just_above_wearflat(model, w))?
+            .stable())
+    };
+    if DepthOfCutCharacteristic::coupled_damping(model) {
+        return Ok((None, None));
+    }
+    {
+        let count = |w: f64, axial: bool| -> Result<bool, ModelError> {
+            let ch = DepthOfCutCharacteristic::new(model, w)?;
+            let grid = ch.frequency_grid();
+            let z = if axial {
+                rhp_zeros(|l| ch.axial_factor(l), &grid)
+            } else {
+                rhp_zeros(|l| ch.torsional_factor(l), &grid)
+            };
+            match z {
+                Some(z) => Ok(z > 0),
+                None => sdm_unstable(w),
+            }
+        };
+        let loop_threshold = |axial: bool| -> Result<Option<f64>, ModelError> {
+            let candidates = loop_crossing_speeds(model, axial, lo, hi)?;
+            match first_unstable_below(&|w| count(w, axial), &candidates, hi)? {
+                Some(found) => Ok(found),
+                // the crossing route could not decide: scan the counts
+                None => largest_unstable(&|w| count(w, axial), lo, hi),
+            }
+        };
+        Ok((loop_threshold(true)?, loop_threshold(false)?))
+    }
+}
+
 /// Ω_th over [`threshold_search_range`]; see [`threshold_speed_in`].
 pub fn threshold_speed(model: &DrillingModel) -> Result<Option<Threshold>, ModelError> {
     let (lo, hi) = threshold_search_range(model);
@@ -814,39 +1030,20 @@ pub fn threshold_speed_in(
             .sdm_spectrum(w, wob_just_above_wearflat(model, w))?
             .stable())
     };
-    let (bit_bounce, stick_slip) = if DepthOfCutCharacteristic::coupled_damping(model) {
-        (None, None)
-    } else {
-        let count = |w: f64, axial: bool| -> Result<bool, ModelError> {
-            let ch = DepthOfCutCharacteristic::new(model, w)?;
-            let grid = ch.frequency_grid();
-            let z = if axial {
-                rhp_zeros(|l| ch.axial_factor(l), &grid)
-            } else {
-                rhp_zeros(|l| ch.torsional_factor(l), &grid)
-            };
-            match z {
-                Some(z) => Ok(z > 0),
-                None => sdm_unstable(w),
-            }
-        };
-        (
-            largest_unstable(&|w| count(w, true), lo, hi)?,
-            largest_unstable(&|w| count(w, false), lo, hi)?,
-        )
-    };
+    let (bit_bounce, stick_slip) = loop_thresholds(model, lo, hi)?;
     let characteristic = match (bit_bounce, stick_slip) {
         (Some(a), Some(f)) => Some(a.max(f)),
         (a, f) => a.or(f),
     };
     let mechanism_of = |w: f64| match (bit_bounce, stick_slip) {
-        (Some(a), Some(f)) if f > a => Motion::Torsional,
-        (None, Some(_)) => Motion::Torsional,
-        (Some(_), _) => Motion::Axial,
+        (Some(a), Some(f)) if f > a => Mechanism::StickSlip,
+        (None, Some(_)) => Mechanism::StickSlip,
+        (Some(_), _) => Mechanism::BitBounce,
         (None, None) => model
             .point(w * 0.999, wob_just_above_wearflat(model, w * 0.999))
-            .map(|v| v.dominant)
-            .unwrap_or(Motion::Axial),
+            .ok()
+            .and_then(|v| v.mechanism)
+            .unwrap_or(Mechanism::BitBounce),
     };
     // SDM bisection in a 1 % bracket around the characteristic threshold
     let mut confirmed = false;
@@ -872,6 +1069,11 @@ pub fn threshold_speed_in(
             confirmed = true;
         }
     }
+    let sdm_rotary_speed = speed;
+    // the exact route's answer is its own; the SDM (finite modes) is the check
+    if model.route() == Route::Exact && characteristic.is_some() {
+        speed = characteristic;
+    }
     let Some(w) = speed else {
         return Ok(None);
     };
@@ -879,6 +1081,7 @@ pub fn threshold_speed_in(
     let v = model.point(below, wob_just_above_wearflat(model, below))?;
     Ok(Some(Threshold {
         rotary_speed: w,
+        sdm_rotary_speed,
         mechanism: mechanism_of(w),
         frequency: v.frequency,
         bit_bounce,

@@ -11,7 +11,7 @@ use crate::analysis::chart::{trace_chart, ChartSpec, POINTS_HEADER};
 use crate::analysis::wob_limit::convergence::convergence_table;
 use crate::analysis::wob_limit::study::{limit_curve, scale_damping, Curve};
 use crate::analysis::wob_limit::{threshold_speed, Threshold, WobLimitOptions, WobMax};
-use crate::analysis::{DrillingModel, ModelError, Motion};
+use crate::analysis::{DrillingModel, ModelError};
 use crate::params::{Damping, ParamError, Params};
 use crate::sim::{simulate, SimError, SimOptions};
 use crate::steady::SteadyState;
@@ -234,6 +234,9 @@ fn inputs_table(p: &Params, model: &DrillingModel) -> String {
             Damping::MassProportional { axial_rate, torsional_rate } => {
                 format!("mass-proportional: α_a = {axial_rate} 1/s, α_t = {torsional_rate} 1/s")
             }
+            Damping::Rayleigh { axial_mass_rate, torsional_mass_rate, axial_stiffness_rate, torsional_stiffness_rate } => format!(
+                "Rayleigh: α_a = {axial_mass_rate} 1/s, α_t = {torsional_mass_rate} 1/s, β_a = {axial_stiffness_rate} s, β_t = {torsional_stiffness_rate} s"
+            ),
         },
     );
     add(
@@ -297,10 +300,7 @@ pub fn write_paper(
     findings.push(format!(
         "Steady drilling is unstable for every WOB below the threshold speed {}; the instability there is {} (critical frequency {:.2} rad/s = {:.2}·Ω).",
         speed_text(th.rotary_speed),
-        match th.mechanism {
-            Motion::Axial => "axial (bit bounce)",
-            Motion::Torsional => "torsional (stick-slip)",
-        },
+        th.mechanism.label(),
         th.frequency,
         th.frequency / th.rotary_speed
     ));
@@ -340,7 +340,7 @@ pub fn write_paper(
         id: "fig-chart".into(),
         title: "Stability chart in the (rotary speed, WOB) plane".into(),
         intro: format!(
-            "<p>Adaptive SDM tracing: {} nodes evaluated (a brute-force grid at the same resolution has {}). Shading: stable, unstable with a mostly axial (bit-bounce type) or torsional (stick-slip type) critical mode, and no cutting below the wearflat load.</p>",
+            "<p>Adaptive SDM tracing: {} nodes evaluated (a brute-force grid at the same resolution has {}). Shading: stable; unstable by bit bounce or by stick-slip (the loop the rightmost root comes from, followed to a vanishing depth of cut); no cutting below the wearflat load.</p>",
             chart.evaluations,
             (spec.finest_cells() + 1).pow(2)
         ),
@@ -690,10 +690,23 @@ pub fn write_paper(
     let rows: Vec<Vec<String>> = table
         .iter()
         .map(|r| {
+            let exact = r.route == crate::params::Route::Exact;
             let mut row = vec![
-                r.axial_modes.to_string(),
-                r.torsional_modes.to_string(),
-                format!("× {}", r.steps_factor),
+                if exact {
+                    "exact: continuous string".to_string()
+                } else {
+                    r.axial_modes.to_string()
+                },
+                if exact {
+                    "—".to_string()
+                } else {
+                    r.torsional_modes.to_string()
+                },
+                if exact {
+                    "—".to_string()
+                } else {
+                    format!("× {}", r.steps_factor)
+                },
                 r.threshold.map_or("—".into(), |t| format!("{t:.3}")),
             ];
             row.extend(r.wob_max.iter().map(|w| match w {
@@ -719,7 +732,7 @@ pub fn write_paper(
     sections.push(Section {
         id: "tab-convergence".into(),
         title: "Convergence in the number of modes and SDM steps".into(),
-        intro: "<p>The threshold speed converges slowly in the number of axial modes (the truncated modes' static bit compliance decays like 1/n_a, MODEL.md §15); W0_max above the threshold converges fast. W0_max comes from the characteristic equation (confirmed by the SDM), so doubling the SDM steps moves only the SDM-bisected threshold.</p>".into(),
+        intro: "<p>Every other number of this report is computed on the exact route: the bit receptances of the continuous string, with no mode count (last row). The rows above are the finite-mode (Galerkin) model at fixed mode counts, for comparison: its threshold speed converges slowly to the exact one, like 1/n_a (the truncated modes' static bit compliance is missing), while W0_max above the threshold converges fast. On the modal rows W0_max comes from the same characteristic equation with the finite-mode receptances (confirmed by the SDM), so doubling the SDM steps moves only the SDM-bisected threshold.</p>".into(),
         table: html::table(&header, &rows),
         files,
         ..Default::default()

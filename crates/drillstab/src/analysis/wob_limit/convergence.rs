@@ -9,7 +9,7 @@
 use super::study::{limit_curve, limits_at_same_steady_state, Curve};
 use super::{WobLimitOptions, WobMax};
 use crate::analysis::{DrillingModel, ModelError};
-use crate::params::Params;
+use crate::params::{ModeCount, Params, Route};
 use rayon::prelude::*;
 
 /// The SDM steps per delay that `params` uses at speed Ω (auto or fixed), at W0 just above
@@ -153,9 +153,17 @@ pub fn check_convergence(
     let hint = base.threshold.map(|t| t.rotary_speed);
     let doubled = curve_with_steps("steps x2", params, speeds, options, 2, hint)?;
     let mut p = params.clone();
-    p.model.axial_modes += extra_modes;
-    p.model.torsional_modes += extra_modes;
+    let add = |c: ModeCount| match c {
+        ModeCount::Fixed(n) => ModeCount::Fixed(n + extra_modes),
+        ModeCount::Auto => ModeCount::Auto,
+    };
+    p.model.axial_modes = add(p.model.axial_modes);
+    p.model.torsional_modes = add(p.model.torsional_modes);
     let more = limit_curve("more modes", &p, speeds, options)?;
+    let counts = |p: &Params| -> Result<(usize, usize), ModelError> {
+        let m = DrillingModel::new(p)?;
+        Ok((m.structure.axial_modes, m.structure.torsional_modes))
+    };
     let rows = base
         .limits
         .iter()
@@ -171,8 +179,8 @@ pub fn check_convergence(
         })
         .collect();
     Ok(ConvergenceCheck {
-        base_modes: (params.model.axial_modes, params.model.torsional_modes),
-        more_modes: (p.model.axial_modes, p.model.torsional_modes),
+        base_modes: counts(params)?,
+        more_modes: counts(&p)?,
         rows,
         thresholds: [
             hint,
@@ -183,11 +191,14 @@ pub fn check_convergence(
 }
 
 /// The mode counts of the report's convergence table.
-pub const TABLE_MODES: [(usize, usize); 4] = [(4, 2), (8, 4), (12, 6), (16, 8)];
+pub const TABLE_MODES: [(usize, usize); 5] = [(4, 2), (8, 4), (12, 6), (16, 8), (32, 16)];
 
 /// One row of [`convergence_table`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct TableRow {
+    /// Modal rows: the finite-mode model at the row's counts; the exact row: the continuous
+    /// string (the counts are those of its SDM checks).
+    pub route: Route,
     pub axial_modes: usize,
     pub torsional_modes: usize,
     /// SDM steps factor (1 or 2) over the automatic choice.
@@ -198,15 +209,17 @@ pub struct TableRow {
     pub threshold: Option<f64>,
 }
 
-/// W0_max at `speeds` and Ω_th for (n_a, n_t) ∈ [`TABLE_MODES`] and SDM steps × 1, × 2
-/// (rows in that order), with the SDM-confirmed characteristic route.
+/// W0_max at `speeds` and Ω_th on the modal route for (n_a, n_t) ∈ [`TABLE_MODES`] and SDM
+/// steps × 1, × 2 (rows in that order), with the SDM-confirmed characteristic route; then one
+/// row of the exact route (the continuous string; SDM steps × 1).
 pub fn convergence_table(params: &Params, speeds: &[f64]) -> Result<Vec<TableRow>, ModelError> {
     let options = WobLimitOptions::default();
     let mut rows = Vec::new();
     for (n_a, n_t) in TABLE_MODES {
         let mut p = params.clone();
-        p.model.axial_modes = n_a;
-        p.model.torsional_modes = n_t;
+        p.analysis.route = Route::Modal;
+        p.model.axial_modes = ModeCount::Fixed(n_a);
+        p.model.torsional_modes = ModeCount::Fixed(n_t);
         let mut hint = None;
         for factor in [1, 2] {
             let c = curve_with_steps("table", &p, speeds, &options, factor, hint)?;
@@ -215,6 +228,7 @@ pub fn convergence_table(params: &Params, speeds: &[f64]) -> Result<Vec<TableRow
                 hint = threshold;
             }
             rows.push(TableRow {
+                route: Route::Modal,
                 axial_modes: n_a,
                 torsional_modes: n_t,
                 steps_factor: factor,
@@ -223,5 +237,17 @@ pub fn convergence_table(params: &Params, speeds: &[f64]) -> Result<Vec<TableRow
             });
         }
     }
+    let mut p = params.clone();
+    p.analysis.route = Route::Exact;
+    let c = limit_curve("exact", &p, speeds, &options)?;
+    let m = DrillingModel::new(&p)?;
+    rows.push(TableRow {
+        route: Route::Exact,
+        axial_modes: m.structure.axial_modes,
+        torsional_modes: m.structure.torsional_modes,
+        steps_factor: 1,
+        wob_max: c.limits.iter().map(|l| l.wob_max).collect(),
+        threshold: c.threshold.map(|t| t.rotary_speed),
+    });
     Ok(rows)
 }
