@@ -70,8 +70,9 @@ fn assert_sane(args: &[&str], o: &Outcome) {
         o.stderr
     );
     if o.code != 0 {
+        // warnings may come first
         assert!(
-            o.stderr.starts_with("error: "),
+            o.stderr.starts_with("error: ") || o.stderr.contains("\nerror: "),
             "no message for {args:?}: {}",
             o.stderr
         );
