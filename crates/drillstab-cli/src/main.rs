@@ -26,6 +26,10 @@ use std::process::ExitCode;
                   of the drillstab repository."
 )]
 struct Cli {
+    /// Memory budget: sizes that follow from the input (maps, histories, grids) are
+    /// checked against it before any work, e.g. "4 GiB".
+    #[arg(long, global = true, value_name = "SIZE", default_value = "2 GiB")]
+    max_memory: String,
     /// No progress bars and no "wrote …" lines on stderr (warnings and errors still show).
     #[arg(long, short, global = true)]
     quiet: bool,
@@ -129,13 +133,134 @@ pub fn input_error(msg: impl Into<String>) -> anyhow::Error {
     InputError(msg.into()).into()
 }
 
+/// A panic is a bug: one line naming the command and asking for a report, no backtrace.
+fn install_panic_hook(command: String) {
+    std::panic::set_hook(Box::new(move |info| {
+        let what = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_default();
+        let at = info
+            .location()
+            .map(|l| format!(" at {}:{}", l.file(), l.line()))
+            .unwrap_or_default();
+        eprintln!(
+            "error: internal error in `drillstab {command}` ({what}{at}); this is a bug, \
+             please report it with the command line and input files"
+        );
+    }));
+}
+
+/// A closed stdout (`drillstab modes | head`) ends the program quietly, as other Unix
+/// tools do: SIGPIPE gets its default action back (Rust ignores it, turning every later
+/// print into a panic).
+fn restore_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to the default before any thread is started.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
+/// Address space each worker thread may reserve: its stack, and faer's matrix-product
+/// buffers (private-gemm-x86 keeps 2 × the L3 size per thread, reserved, mostly untouched).
+fn per_thread_reservation() -> u64 {
+    let l3 = std::fs::read_to_string("/sys/devices/system/cpu/cpu0/cache/index3/size")
+        .ok()
+        .and_then(|t| {
+            let t = t.trim();
+            let (num, mul) = match t.chars().last() {
+                Some('K') => (&t[..t.len() - 1], 1u64 << 10),
+                Some('M') => (&t[..t.len() - 1], 1u64 << 20),
+                Some('G') => (&t[..t.len() - 1], 1u64 << 30),
+                _ => (t, 1),
+            };
+            num.parse::<u64>().ok().map(|v| v * mul)
+        })
+        .unwrap_or(32 << 20);
+    2 * l3 + WORKER_STACK as u64
+}
+
+/// Stack of a worker thread.
+const WORKER_STACK: usize = 8 << 20;
+
+/// The worker pool: RAYON_NUM_THREADS (or the available cores), but no more threads than
+/// fit in half of an address-space limit (`ulimit -v`) at [`per_thread_reservation`] each,
+/// so a limited machine gets fewer threads instead of an abort. Results do not depend on
+/// the thread count.
+fn configure_threads() {
+    let wanted = std::env::var("RAYON_NUM_THREADS")
+        .ok()
+        .and_then(|v| v.parse::<usize>().ok())
+        .filter(|&n| n > 0)
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let mut limit = libc::rlimit {
+        rlim_cur: 0,
+        rlim_max: 0,
+    };
+    // SAFETY: getrlimit writes into the struct it is given.
+    let known = unsafe { libc::getrlimit(libc::RLIMIT_AS, &mut limit) } == 0;
+    let threads = if known && limit.rlim_cur != libc::RLIM_INFINITY {
+        let fit = (limit.rlim_cur / 2) / per_thread_reservation();
+        wanted.min(fit.max(1) as usize)
+    } else {
+        wanted
+    };
+    let _ = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .stack_size(WORKER_STACK)
+        .build_global();
+}
+
+/// Exit code 2 for what the user gave (an [`InputError`], or an input too large for the
+/// budget or the engine, anywhere in the chain), 1 for a failure of the computation.
+fn exit_code(e: &anyhow::Error) -> u8 {
+    let input = e.chain().any(|c| {
+        c.is::<InputError>()
+            || c.is::<drillstab::budget::OverBudget>()
+            || c.downcast_ref::<drillstab::dde::DdeError>()
+                .is_some_and(|d| d.is_input_size())
+    });
+    if input {
+        2
+    } else {
+        1
+    }
+}
+
+/// The chain of messages, each once (a wrapper that already shows its source's message is
+/// not followed by it again).
+fn message(e: &anyhow::Error) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    for c in e.chain() {
+        let m = c.to_string();
+        if !parts.last().is_some_and(|p| p.contains(&m)) {
+            parts.push(m);
+        }
+    }
+    parts.join(": ")
+}
+
 fn main() -> ExitCode {
+    restore_sigpipe();
     let cli = {
         use clap::FromArgMatches;
         let matches = command_line().get_matches();
         Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
     };
     common::set_quiet(cli.quiet);
+    let name = std::env::args().nth(1).unwrap_or_default();
+    install_panic_hook(name);
+    configure_threads();
+    match common::parse_bytes(&cli.max_memory) {
+        Ok(b) => drillstab::budget::set_max_memory(b),
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    }
     // parallelism lives in the sweeps (rayon over operating points); faer stays sequential
     // so that every number is the same whatever the thread count
     faer::set_global_parallelism(faer::Par::Seq);
@@ -157,13 +282,13 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.is::<chart_cmd::Interrupted>() => {
+            eprintln!("{e}");
+            ExitCode::from(130)
+        }
         Err(e) => {
-            eprintln!("error: {e:#}");
-            if e.downcast_ref::<InputError>().is_some() {
-                ExitCode::from(2)
-            } else {
-                ExitCode::from(1)
-            }
+            eprintln!("error: {}", message(&e));
+            ExitCode::from(exit_code(&e))
         }
     }
 }
