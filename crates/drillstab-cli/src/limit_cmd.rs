@@ -1,5 +1,5 @@
-//! `drillstab wob-limit`, `drillstab threshold` and `drillstab study` (MODEL.md §7.7, §8,
-//! §9, §15).
+//! `drillstab wob-limit`, `drillstab threshold` and `drillstab study` (docs/model.md#w0_max-and-the-threshold-speed,
+//! docs/model.md#top-boundary-conditions, docs/model.md#why-the-defaults-are-what-they-are).
 
 use crate::common::{progress, ParamsArg};
 use crate::input_error;
@@ -37,7 +37,7 @@ pub struct WobLimitArgs {
     #[arg(long)]
     json: bool,
     /// Add a curve next to the baseline (repeatable): top=constant-velocity (compared at
-    /// the same steady state, MODEL.md §9), no-velocity-weakening, no-regeneration,
+    /// the same steady state, docs/model.md#top-boundary-conditions), no-velocity-weakening, no-regeneration,
     /// constant-delay, damping=x2 / damping=x3 (ζ_a, ζ_t, c_r or α_a, α_t scaled together),
     /// or any override KEY=VALUE, e.g. damping.axial_ratio=0.2.
     #[arg(long, value_name = "SPEC")]
@@ -74,7 +74,7 @@ pub struct StudyArgs {
     #[arg(long, required = true, value_name = "KEY=V1,V2,...")]
     vary: String,
     /// Rotary speed range FROM..TO (evenly spaced, see --points).
-    #[arg(long, default_value = "10 rad/s..40 rad/s", value_name = "RANGE")]
+    #[arg(long, default_value = "10 rpm..300 rpm", value_name = "RANGE")]
     speed: String,
     /// Number of speeds in the range (>= 2).
     #[arg(long, default_value_t = 31)]
@@ -387,7 +387,7 @@ pub fn run_wob_limit(args: WobLimitArgs) -> anyhow::Result<()> {
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
         println!(
-            "W0_max (MODEL.md §7.7, §15); W_f = {:.3} kN, search ceiling {:.1} kN",
+            "W0_max (docs/model.md#w0_max-and-the-threshold-speed); W_f = {:.3} kN, search ceiling {:.1} kN",
             model.bit.wearflat_force() / 1e3,
             shown_ceiling / 1e3
         );
@@ -404,7 +404,7 @@ pub fn run_wob_limit(args: WobLimitArgs) -> anyhow::Result<()> {
             println!();
             print!("{}", limit_figures::summary_text(&curves));
             if curves.iter().any(|c| c.same_steady_state_drag.is_some()) {
-                println!("(a different top boundary is compared at the hook model's steady state: same Ω, V0, d0; MODEL.md §9)");
+                println!("(a different top boundary is compared at the hook model's steady state: same Ω, V0, d0; docs/model.md#top-boundary-conditions)");
             }
         }
     }
@@ -418,15 +418,15 @@ pub fn run_wob_limit(args: WobLimitArgs) -> anyhow::Result<()> {
         if let Some(checks) = &checks {
             write_convergence(dir, &curves[..1], checks)?;
         }
-        eprintln!(
-            "wrote {}/wob_limit.{{csv, json, png, svg}}{}",
+        crate::common::wrote(format!(
+            "{}/wob_limit.{{csv, json, png, svg}}{}",
             dir.display(),
             if checks.is_some() {
                 " and convergence.csv"
             } else {
                 ""
             }
-        );
+        ));
     }
     Ok(())
 }
@@ -510,15 +510,15 @@ pub fn run_study(args: StudyArgs) -> anyhow::Result<()> {
         if let Some(checks) = &checks {
             write_convergence(dir, &curves, checks)?;
         }
-        eprintln!(
-            "wrote {}/study.csv and wob_limit.{{csv, json, png, svg}}{}",
+        crate::common::wrote(format!(
+            "{}/study.csv and wob_limit.{{csv, json, png, svg}}{}",
             dir.display(),
             if checks.is_some() {
                 " and convergence.csv"
             } else {
                 ""
             }
-        );
+        ));
     }
     Ok(())
 }
@@ -540,7 +540,7 @@ pub fn run_threshold(args: ThresholdArgs) -> anyhow::Result<()> {
             dir.join("threshold.json"),
             serde_json::to_string_pretty(&out)?,
         )?;
-        eprintln!("wrote {}/threshold.json", dir.display());
+        crate::common::wrote(format!("{}/threshold.json", dir.display()));
     }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&out)?);
@@ -584,7 +584,7 @@ pub fn run_threshold(args: ThresholdArgs) -> anyhow::Result<()> {
             };
             println!("bit bounce  Ω_a    {}", show(t.bit_bounce));
             println!("stick-slip  Ω_f    {}", show(t.stick_slip));
-            println!("unstable at every WOB below the threshold (MODEL.md §7.7, §15)");
+            println!("unstable at every WOB below the threshold (docs/model.md#w0_max-and-the-threshold-speed)");
         }
     }
     Ok(())

@@ -223,7 +223,7 @@ fn operating_point_errors() {
 
 #[test]
 fn steady_json_has_the_documented_keys_and_values() {
-    // MODEL §5 worked numbers need the D0 bit; with REC: d0 = (W0 − aσℓ)/(aζε)
+    // docs/model.md#steady-state worked numbers need the D0 bit; with REC: d0 = (W0 − aσℓ)/(aζε)
     let (code, out, err) = run(&["steady", "--speed", "10 rad/s", "--wob", "50 kN", "--json"]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();

@@ -117,7 +117,7 @@ fn docs_paths(text: &str) -> Vec<String> {
 /// Help texts still citing the old spec, in files being rewritten elsewhere: each entry is
 /// (command, the text it still contains). docs/REFERENCE-MAP.md gives the replacement; once it
 /// is applied, the entry must go (the test fails on an entry that no longer occurs).
-const NOT_YET_REPLACED: &[(&str, &str)] = &[("drillstab wob-limit", "MODEL.md §9")];
+const NOT_YET_REPLACED: &[(&str, &str)] = &[];
 
 #[test]
 fn no_help_text_cites_files_outside_the_repository() {

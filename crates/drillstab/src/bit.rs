@@ -1,5 +1,5 @@
 //! Bit–rock interaction: cutting and wearflat forces, velocity-weakening friction
-//! (MODEL.md §4; Detournay & Defourny 1992, Richard, Germay & Detournay 2007).
+//! (docs/model.md#bit-rock-law; Detournay & Defourny 1992, Richard, Germay & Detournay 2007).
 
 use crate::params::{Friction, FrictionActsOn, Params};
 
@@ -20,7 +20,7 @@ pub struct BitRock {
     pub wearflat_length: f64,
     /// γ [-]
     pub bit_constant: f64,
-    /// μ(ω_b) and what it acts on (MODEL.md §4.3)
+    /// μ(ω_b) and what it acts on (docs/model.md#velocity-weakening-friction)
     pub friction: Friction,
 }
 
@@ -54,7 +54,7 @@ impl BitRock {
         0.5 * self.radius * self.radius * self.intrinsic_specific_energy
     }
 
-    /// k_w = N a ζ ε [N/m] (MODEL.md §6.2).
+    /// k_w = N a ζ ε [N/m] (docs/model.md#linearisation).
     pub fn axial_cutting_stiffness(&self) -> f64 {
         self.blades as f64 * self.cutting_wob_per_depth()
     }
@@ -79,7 +79,7 @@ impl BitRock {
     }
 
     /// Coefficients of the linearized bit loads about a steady state with bit speed Ω
-    /// and bit WOB W̄ (MODEL.md §6.2, §15 for the total-WOB variant):
+    /// and bit WOB W̄ (docs/model.md#linearisation for the total-WOB variant):
     /// δW = k_w s̃, δT = k_T s̃ + c_μ φ̇_b.
     pub fn linear_coefficients(&self, speed: f64, wob_bit: f64) -> LinearBitCoefficients {
         let n = self.blades as f64;
@@ -122,7 +122,7 @@ impl BitRock {
     }
 }
 
-/// δW = k_w s̃, δT = k_T s̃ + c_μ φ̇_b (MODEL.md §6.2).
+/// δW = k_w s̃, δT = k_T s̃ + c_μ φ̇_b (docs/model.md#linearisation).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LinearBitCoefficients {
     /// [N/m]

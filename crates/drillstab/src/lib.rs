@@ -1,7 +1,7 @@
 //! drillstab: stability of coupled axial–torsional rotary drilling with axial rigid-body
 //! dynamics, state-dependent delay and velocity-weakening friction.
 //!
-//! The modules follow the data (see `../shared/spec/MODEL.md` for every equation):
+//! The modules follow the data (see `docs/model.md` for every equation):
 //! parameters → modes → bit–rock law → steady state → linear DDE → stability.
 //! [`dde`] is a self-contained engine for linear delay equations and knows nothing about
 //! drilling.

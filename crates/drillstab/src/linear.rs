@@ -1,9 +1,9 @@
 //! Linearization about the steady state, including the delay perturbation
-//! (MODEL.md §6, variants §8): the drilling model as a [`LinearDde`].
+//! (docs/model.md#linearisation, variants docs/model.md#model-variants): the drilling model as a [`LinearDde`].
 //!
 //! M q̈ + (C + c_μ β_tβ_tᵀ) q̇ + K q + g fᵀ [q(t) − q(t − τ0)] = 0,
 //! g = k_w β_a + k_T β_t, f = β_a − r β_t, r = V0/Ω;
-//! in state space x = [q; q̇]: ẋ = A x + b s(t − τ0), s = F x = fᵀq (MODEL.md §6.3).
+//! in state space x = [q; q̇]: ẋ = A x + b s(t − τ0), s = F x = fᵀq (docs/model.md#linearisation).
 
 use crate::bit::{BitRock, LinearBitCoefficients};
 use crate::dde::{DdeError, DelayTerm, LinearDde};
@@ -11,7 +11,7 @@ use crate::steady::SteadyState;
 use crate::structure::Structure;
 use faer::Mat;
 
-/// The switches of MODEL.md §8.
+/// The switches of docs/model.md#model-variants.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Variants {
     /// Keep the −r[φ_b − φ_b(t−τ0)] term (false: constant delay, r = 0).
@@ -36,7 +36,7 @@ impl Default for Variants {
 #[derive(Debug, Clone)]
 pub struct Linearization {
     pub dde: LinearDde,
-    /// The hook model has the trivial root λ = 0 (axial translation invariance, §6.4).
+    /// The hook model has the trivial root λ = 0 (axial translation invariance, docs/model.md#the-trivial-root-of-the-hook-model).
     pub has_trivial_root: bool,
     pub coefficients: LinearBitCoefficients,
     /// r used in f [m/rad] (0 with a constant delay)
@@ -126,7 +126,7 @@ mod tests {
     #[test]
     fn state_space_matrices_match_the_hand_derivation() {
         // x = [u, φ, u̇, φ̇]; m ü = −k_w(s̃), I φ̈ = −kφ − (c + c_μ)φ̇ − k_T s̃,
-        // s̃ = (u − rφ) − (u − rφ)(t − τ0)  (MODEL.md §6.2–6.3)
+        // s̃ = (u − rφ) − (u − rφ)(t − τ0)  (docs/model.md#linearisation)
         let bit = BitRock::from_params(&Params::default());
         let (m, i, k, c) = (5e4, 120.0, 900.0, 15.0);
         let s = two_dof(m, i, k, c);

@@ -1,9 +1,9 @@
-//! Natural modes of a stepped (multi-section) drill string, MODEL.md §3.3–§3.5.
+//! Natural modes of a stepped (multi-section) drill string, docs/model.md#modes-of-the-stepped-string.
 //!
 //! Each section is uniform. Axial motion uses the state `[X, N = EA X']`, wavenumber
 //! `β = ω √(ρ/E)` and impedance `Z = EA β`; torsion uses `[Θ, T = GJ Θ']`, `κ = ω √(ρ/G)`,
 //! `Z = GJ κ`. Across a section of length ℓ the state is multiplied by the transfer matrix
-//! of §3.3,
+//! of docs/model.md#modes-of-the-stepped-string,
 //!
 //! ```text
 //! T_i(ω) = [[ cos βℓ ,  sin(βℓ)/Z ], [ −Z sin βℓ , cos βℓ ]]
@@ -35,14 +35,14 @@ pub struct SectionProps {
     pub density: f64,
 }
 
-/// Which boundary-value problem the modes solve (MODEL.md §3.3, §3.4, §9).
+/// Which boundary-value problem the modes solve (docs/model.md#modes-of-the-stepped-string).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Family {
     /// Axial, free top and free bit (the hook-load model); the rigid mode ω = 0 is excluded.
     AxialFreeFree,
-    /// Axial, fixed top and free bit (the constant-top-velocity comparison model, §9).
+    /// Axial, fixed top and free bit (the constant-top-velocity comparison model, docs/model.md#top-boundary-conditions).
     AxialFixedFree,
-    /// Torsional, fixed top and free bit (§3.4).
+    /// Torsional, fixed top and free bit (docs/model.md#modes-of-the-stepped-string).
     TorsionalFixedFree,
 }
 
@@ -61,7 +61,7 @@ impl Family {
 pub struct Mode {
     /// Natural frequency [rad/s].
     pub omega: f64,
-    /// `∫ρA X² dx` (axial, kg) or `∫ρJ Θ² dx` (torsion, kg·m²), closed form per section (§3.5).
+    /// `∫ρA X² dx` (axial, kg) or `∫ρJ Θ² dx` (torsion, kg·m²), closed form per section (docs/model.md#modes-of-the-stepped-string).
     pub modal_mass: f64,
     /// Shape value at the top, x = 0.
     pub top: f64,
@@ -278,7 +278,7 @@ fn u_minus_sin(u: f64) -> f64 {
     sum
 }
 
-/// `∫_0^ℓ μ (a cos ks + b sin ks)² ds` in closed form (§3.5 generalized).
+/// `∫_0^ℓ μ (a cos ks + b sin ks)² ds` in closed form (docs/model.md#modes-of-the-stepped-string generalized).
 fn section_mass(mu: f64, a: f64, b: f64, k: f64, len: f64) -> f64 {
     let u = 2.0 * k * len;
     let cos_part = (2.0 * u - u_minus_sin(u)) / (4.0 * k); // ℓ/2 + sin(2kℓ)/(4k)
@@ -391,7 +391,7 @@ impl ModeSet {
     /// (if `|X_j(L)|` is below `1e-12`, `X_j(0) > 0` instead). The free–free rigid mode ω = 0
     /// is not included.
     ///
-    /// Root finding (§3.3). Write the scaled state as `X = R sin ψ`, `N/Z_i = R cos ψ`
+    /// Root finding (docs/model.md#modes-of-the-stepped-string). Write the scaled state as `X = R sin ψ`, `N/Z_i = R cos ψ`
     /// (a Prüfer phase). Across section i, ψ grows by exactly `ω ℓ_i / c_i`; at a junction
     /// `N/Z` is multiplied by the constant `z_i/z_{i+1}`, which moves ψ monotonically and
     /// never out of its quarter `[mπ/2, (m+1)π/2]`. Hence the bit phase `ψ_L(ω)` is continuous
@@ -568,7 +568,7 @@ impl ModeSet {
         }
     }
 
-    /// `C_ij = ∫_0^L c(x) X_i X_j dx` (§3.5), Gauss–Legendre per section; `c(section, x)`
+    /// `C_ij = ∫_0^L c(x) X_i X_j dx` (docs/model.md#modes-of-the-stepped-string), Gauss–Legendre per section; `c(section, x)`
     /// receives the section index and the global `x` (it should be smooth within a section;
     /// jumps belong at section boundaries). With `with_rigid`, index 0 is the
     /// constant function `X_0 ≡ 1` (the free–free rigid mode) and the elastic modes follow.
@@ -576,7 +576,7 @@ impl ModeSet {
         self.quad_matrix(c, with_rigid, false)
     }
 
-    /// `e_k = ∫_0^L c(x) X_k dx` over the elastic modes (§3.5), Gauss–Legendre per section.
+    /// `e_k = ∫_0^L c(x) X_k dx` over the elastic modes (docs/model.md#modes-of-the-stepped-string), Gauss–Legendre per section.
     pub fn load_vector(&self, c: impl Fn(usize, f64) -> f64) -> Vec<f64> {
         let mut out = vec![0.0; self.modes.len()];
         self.quadrature(|i, x, weight| {
@@ -590,13 +590,13 @@ impl ModeSet {
     }
 
     /// `∫ ρA X_i X_j dx` (axial) or `∫ ρJ Θ_i Θ_j dx` (torsion) by quadrature (index 0 = the
-    /// constant function with `with_rigid`); should equal `diag(m, m_1, …)` (§3.5).
+    /// constant function with `with_rigid`); should equal `diag(m, m_1, …)` (docs/model.md#modes-of-the-stepped-string).
     pub fn mass_matrix_quadrature(&self, with_rigid: bool) -> Vec<Vec<f64>> {
         self.quad_matrix(|i, _| self.segments[i].inertia, with_rigid, false)
     }
 
     /// `∫ EA X_i' X_j' dx` or `∫ GJ Θ_i' Θ_j' dx` by quadrature; should equal
-    /// `diag(0, m_1 ω_1², …)` (§3.5).
+    /// `diag(0, m_1 ω_1², …)` (docs/model.md#modes-of-the-stepped-string).
     pub fn stiffness_matrix_quadrature(&self, with_rigid: bool) -> Vec<Vec<f64>> {
         self.quad_matrix(|i, _| self.segments[i].stiffness, with_rigid, true)
     }
@@ -622,7 +622,7 @@ mod tests {
         }
     }
 
-    /// MODEL.md §10: drill pipe 1000 m + BHA 200 m.
+    /// docs/parameters.md#the-default-set-rec: drill pipe 1000 m + BHA 200 m.
     fn default_string() -> Vec<SectionProps> {
         vec![tube(1000.0, 0.1270, 0.1086), tube(200.0, 0.17145, 0.07144)]
     }
@@ -671,7 +671,7 @@ mod tests {
         }
     }
 
-    /// Literal MODEL.md §3.3 transfer-matrix product applied to the top state;
+    /// Literal docs/model.md#modes-of-the-stepped-string transfer-matrix product applied to the top state;
     /// returns [X(L), N(L)] with the physical force N.
     fn spec_transfer(sections: &[SectionProps], family: Family, omega: f64) -> [f64; 2] {
         let mut s = if family == Family::AxialFreeFree {
@@ -689,7 +689,7 @@ mod tests {
         s
     }
 
-    /// The literal §3.3 bit force changes sign between ω(1 − tol) and ω(1 + tol). (A residual
+    /// The literal docs/model.md#modes-of-the-stepped-string bit force changes sign between ω(1 − tol) and ω(1 + tol). (A residual
     /// relative to X(L) is not a fair measure: modes localized away from the bit have a tiny X(L).)
     fn brackets_spec_root(sections: &[SectionProps], family: Family, omega: f64, tol: f64) -> bool {
         let lo = spec_transfer(sections, family, omega * (1.0 - tol))[1];
@@ -946,7 +946,7 @@ mod tests {
         }
     }
 
-    /// Closed-form two-section coefficients (§3.3 (A)/(B), §3.4 (A)/(B)) → (C1, C2), and
+    /// Closed-form two-section coefficients (docs/model.md#modes-of-the-stepped-string (A)/(B), docs/model.md#modes-of-the-stepped-string (A)/(B)) → (C1, C2), and
     /// the closed-form shape.
     fn closed_two_section(s: &[SectionProps], family: Family, omega: f64) -> (f64, f64) {
         let (m1, g1) = props_of(&s[0], family);
@@ -1010,7 +1010,7 @@ mod tests {
                         "{family:?} {j} {x}: {got} {closed}"
                     );
                 }
-                // §3.5 closed-form modal mass
+                // docs/model.md#modes-of-the-stepped-string closed-form modal mass
                 let (g1, g2) = if torsion {
                     (s[0].polar_moment, s[1].polar_moment)
                 } else {
@@ -1226,7 +1226,7 @@ mod tests {
 
     #[test]
     fn fine_scan_of_spec_frequency_function_counts_the_same_roots() {
-        // Sign changes of the literal §3.3 bit force on a grid Δω = π/(400 Σℓ/c), up to
+        // Sign changes of the literal docs/model.md#modes-of-the-stepped-string bit force on a grid Δω = π/(400 Σℓ/c), up to
         // midway between mode n and n+1.
         for sections in [default_string(), strongly_stepped()] {
             for family in [

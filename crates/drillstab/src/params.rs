@@ -1,6 +1,6 @@
 //! Model parameters: plain SI structs, read from TOML or JSON files with units.
 //!
-//! The file layout is the one of [`DEFAULT_TOML`] (the REC set of MODEL.md §10), which is also
+//! The file layout is the one of [`DEFAULT_TOML`] (the REC set of docs/parameters.md#the-default-set-rec), which is also
 //! the commented template that `drillstab params` prints. TOML and JSON files have the same
 //! structure. Every quantity is either a plain number in SI units or a string with a unit
 //! (`"5 in"`, `"60 MPa"`, see [`crate::units`]).
@@ -19,7 +19,7 @@ use thiserror::Error;
 
 use crate::units::{format_units, parse_quantity, Dimension};
 
-/// The embedded default parameter file: the REC set of MODEL.md §10, fully commented.
+/// The embedded default parameter file: the REC set of docs/parameters.md#the-default-set-rec, fully commented.
 pub const DEFAULT_TOML: &str = include_str!("default_params.toml");
 
 /// The largest accepted number of axial or torsional trial functions.
@@ -45,7 +45,7 @@ pub struct Params {
 #[derive(Debug, Clone, PartialEq)]
 pub struct DrillString {
     /// From the top (x = 0, the rig) down to the bit. Section 1 is the drill pipe, the last one
-    /// the BHA (MODEL.md §1).
+    /// the BHA (docs/model.md#conventions-and-notation).
     pub sections: Vec<Section>,
     /// Gravitational acceleration g [m/s²] (optional key, default 9.81).
     pub gravity: f64,
@@ -78,7 +78,7 @@ pub struct Bit {
     pub blades: u32,
 }
 
-/// Rock and bit–rock interaction constants (MODEL.md §4.1).
+/// Rock and bit–rock interaction constants (docs/model.md#bit-rock-law).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rock {
     /// ε \[Pa\]
@@ -93,7 +93,7 @@ pub struct Rock {
     pub bit_constant: f64,
 }
 
-/// The velocity-weakening law μ(ω) (MODEL.md §4.3).
+/// The velocity-weakening law μ(ω) (docs/model.md#velocity-weakening-friction).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum FrictionLaw {
     /// μ_c + (μ_s − μ_c) exp(−γ_v |ω|)
@@ -104,7 +104,7 @@ pub enum FrictionLaw {
     Constant,
 }
 
-/// Which normal force the wearflat friction acts on (MODEL.md §4.3).
+/// Which normal force the wearflat friction acts on (docs/model.md#velocity-weakening-friction).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum FrictionActsOn {
     /// T_f = ½ a γ μ W_f (Richard / Detournay; the default).
@@ -127,7 +127,7 @@ pub struct Friction {
     pub acts_on: FrictionActsOn,
 }
 
-/// Structural damping (MODEL.md §13.3).
+/// Structural damping (docs/model.md#modelling-choices-and-limits).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Damping {
     /// Constant modal damping ratios and a rigid-body drag [N·s/m].
@@ -237,14 +237,14 @@ impl Route {
     }
 }
 
-/// Top boundary condition (MODEL.md §8.5, §9).
+/// Top boundary condition (docs/model.md#top-boundary-conditions).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum TopBoundary {
     /// Constant hook load, free top (the seed's model).
     Hook,
     /// Top moves at constant velocity (previous literature).
     ConstantVelocity,
-    /// 2-DOF lumped limit (MODEL.md §9).
+    /// 2-DOF lumped limit (docs/model.md#top-boundary-conditions).
     Lumped,
 }
 
@@ -261,7 +261,7 @@ pub struct ModelOptions {
     pub regenerative: bool,
 }
 
-/// Order of the semi-discretization (MODEL.md §7, §13.8).
+/// Order of the semi-discretization (docs/model.md#the-modal-route-and-semi-discretization).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum SdmOrder {
     First,
@@ -273,7 +273,7 @@ pub enum SdmOrder {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Analysis {
     pub sdm_order: SdmOrder,
-    /// k = steps per nominal delay; None = "auto" (MODEL.md §7.6).
+    /// k = steps per nominal delay; None = "auto" (docs/model.md#the-modal-route-and-semi-discretization).
     pub steps_per_delay: Option<usize>,
     /// The route of the stability boundary.
     pub route: Route,
@@ -411,7 +411,7 @@ impl Bit {
 }
 
 impl Friction {
-    /// μ(ω) for the bit speed magnitude ω = |ω_b| [rad/s] (MODEL.md §4.3).
+    /// μ(ω) for the bit speed magnitude ω = |ω_b| [rad/s] (docs/model.md#velocity-weakening-friction).
     pub fn coefficient(&self, omega: f64) -> f64 {
         let w = omega.abs();
         let dmu = self.static_coefficient - self.kinetic_coefficient;
@@ -424,7 +424,7 @@ impl Friction {
         }
     }
 
-    /// dμ/dω at ω > 0 [s/rad] (MODEL.md §4.3); negative under velocity weakening.
+    /// dμ/dω at ω > 0 [s/rad] (docs/model.md#velocity-weakening-friction); negative under velocity weakening.
     pub fn slope(&self, omega: f64) -> f64 {
         let dmu = self.static_coefficient - self.kinetic_coefficient;
         match self.law {
@@ -1703,7 +1703,7 @@ fn toml_error(text: &str, e: &toml::de::Error) -> ParamError {
 // ------------------------------------------------------------------------------------------
 
 impl Default for Params {
-    /// The REC set of MODEL.md §10, parsed from [`DEFAULT_TOML`].
+    /// The REC set of docs/parameters.md#the-default-set-rec, parsed from [`DEFAULT_TOML`].
     fn default() -> Self {
         static DEFAULT: OnceLock<Params> = OnceLock::new();
         DEFAULT
@@ -1716,7 +1716,7 @@ impl Default for Params {
 }
 
 impl Params {
-    /// The earlier set D0 of MODEL.md §10: REC with ℓ = 1.2 mm, μ_s = 0.8, γ_v = 0.9 s/rad,
+    /// The earlier set D0 of docs/parameters.md#the-default-set-rec: REC with ℓ = 1.2 mm, μ_s = 0.8, γ_v = 0.9 s/rad,
     /// mass-proportional damping α_a = α_t = 0.5 1/s and n_a = n_t = 2, on the modal route.
     pub fn d0() -> Self {
         let mut p = Params::default();

@@ -730,7 +730,7 @@ mod tests {
         }
     }
 
-    /// VALIDATION V7: one uniform section, no damping: coth(γL)/(EAγ) with a free top,
+    /// docs/validation.md#v7-one-uniform-section-exact-receptances: one uniform section, no damping: coth(γL)/(EAγ) with a free top,
     /// tanh(γL)/(EAγ) with a fixed top, γ = λ/c, to 1e-12 relative.
     #[test]
     fn v7_uniform_section_closed_forms() {

@@ -1,10 +1,10 @@
-//! Nonlinear time-domain simulation of the reduced model (MODEL.md §3.6, §4, §4.4, §5):
+//! Nonlinear time-domain simulation of the reduced model (docs/model.md#reduced-equations-of-motion):
 //! the same structure, damping and bit–rock law as the linear analysis, with the
 //! state-dependent delay solved at every step, loss of contact and stick.
 //!
 //! # Equations
 //!
-//! With q_s(t) the steady state of §5 (U = U0 + V0 t on the hook model's rigid coordinate,
+//! With q_s(t) the steady state of docs/model.md#steady-state (U = U0 + V0 t on the hook model's rigid coordinate,
 //! constant elastic offsets q̄, p̄) the motion is written q = q_s(t) + y. Because the
 //! structure is linear, the full nonlinear equations M q̈ + C q̇ + K q = F_static − Wβ_a − Tβ_t
 //! are exactly
@@ -21,7 +21,7 @@
 //! Bit kinematics (constant offsets dropped): U_b = V0 t + ũ, ũ = β_aᵀy; Φ_b = Ωt + φ̃,
 //! φ̃ = β_tᵀy; bit speed Φ̇_b = Ω + β_tᵀẏ.
 //!
-//! # Bit–rock law with switching (§4.4)
+//! # Bit–rock law with switching (docs/model.md#contact-loss-and-stick)
 //!
 //! * Delay: the latest t' ≤ t with Φ_b(t') = Φ_b(t) − 2π/N (the last time the bit passed
 //!   that angle, so back-spin is handled); τ = t − t'. Found by a bracket from a

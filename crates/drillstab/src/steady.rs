@@ -1,4 +1,4 @@
-//! Steady drilling, the trivial solution (MODEL.md §5).
+//! Steady drilling, the trivial solution (docs/model.md#steady-state).
 
 use crate::bit::BitRock;
 
@@ -50,7 +50,7 @@ pub struct SteadyState {
     pub feed_per_radian: f64,
 }
 
-/// V0(Ω, W0) = Ω(W0 − aσℓ)/(2πaζε + C^a_00 Ω) and the rest of MODEL.md §5;
+/// V0(Ω, W0) = Ω(W0 − aσℓ)/(2πaζε + C^a_00 Ω) and the rest of docs/model.md#steady-state;
 /// `rigid_body_drag` is C^a_00 [N·s/m].
 pub fn steady_state(
     bit: &BitRock,
@@ -97,7 +97,7 @@ pub fn steady_state(
 }
 
 /// The steady state, or — when the bit does not cut (W0 ≤ aσℓ) — the idle state of
-/// MODEL.md §5: V0 = 0, d0 = 0, the wearflats carry the whole WOB W0 and the torque is
+/// docs/model.md#steady-state: V0 = 0, d0 = 0, the wearflats carry the whole WOB W0 and the torque is
 /// their friction ½aγμ(Ω)W0. For rate-of-penetration curves that run through W_f.
 pub fn steady_or_idle(
     bit: &BitRock,

@@ -1,4 +1,4 @@
-//! The drill string reduced to generalized coordinates (MODEL.md §3.5–3.6, §9):
+//! The drill string reduced to generalized coordinates (docs/model.md#modes-of-the-stepped-string):
 //! diagonal mass and stiffness, damping, and the bit participation vectors.
 //!
 //! Coordinates q, axial first then torsional:
@@ -6,7 +6,7 @@
 //!   centre-of-mass displacement (rigid-body mode X_0 ≡ 1), q_j on free–free bar modes;
 //! * constant top velocity: q = [q_1..q_{n_a}, p_1..p_{n_t}] on fixed–free bar modes;
 //! * lumped 2-DOF: q = [u_b, φ_b], pipe as axial and torsional springs, BHA plus a third of
-//!   the pipe as mass and inertia (MODEL.md §9).
+//!   the pipe as mass and inertia (docs/model.md#top-boundary-conditions).
 //!
 //! Torsional coordinates are always on fixed–free shaft modes (ideal speed source at the
 //! top).
@@ -64,7 +64,7 @@ impl Structure {
 
     /// A structure of lumped coordinates, each a (mass or inertia, stiffness, damping)
     /// triple with unit bit participation: axial coordinates first, then torsional (the
-    /// lumped models of VALIDATION.md V4 and V6).
+    /// lumped models of docs/validation.md#v4-axial-rigid-body-alone and V6).
     pub fn from_lumped(
         axial: &[(f64, f64, f64)],
         torsional: &[(f64, f64, f64)],
@@ -268,7 +268,7 @@ impl FamilyBlock {
 }
 
 impl Structure {
-    /// Builds the reduced model of MODEL.md §3.6 (hook), §9 (constant velocity, lumped).
+    /// Builds the reduced model of docs/model.md#reduced-equations-of-motion (hook), docs/model.md#top-boundary-conditions (constant velocity, lumped).
     /// `gains` (the bit's [`LoopGains`]) choose the `"auto"` mode counts.
     pub fn from_params(p: &Params, gains: &LoopGains) -> Result<Self, ReceptanceError> {
         let sections = section_props(p);

@@ -16,7 +16,7 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
 
-/// VALIDATION V8: the inertia-relief static flexibility of the free–free default string at
+/// docs/validation.md#v8-static-flexibility-of-the-default-string-at-the-bit: the inertia-relief static flexibility of the free–free default string at
 /// the bit, G_a = (1/m²)∫μ(x)²/EA dx = 1.318474e-7 m/N, and Σ_k X_k(L)²/(m_k ω_k²) over
 /// the free–free modes converges to it (the tail falls like 1/K).
 #[test]

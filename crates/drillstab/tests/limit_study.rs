@@ -1,5 +1,5 @@
-//! Comparisons, parameter studies and convergence of W0_max (MODEL.md §8, §9, §15;
-//! VALIDATION.md C3–C5), computed on the default set (REC, n_a = 8, n_t = 4); no expected
+//! Comparisons, parameter studies and convergence of W0_max (docs/model.md#model-variants;
+//! docs/validation.md#the-papers-claims-c1-to-c6), computed on the default set (REC, n_a = 8, n_t = 4); no expected
 //! number is typed in except the qualitative bounds of the claims.
 
 use drillstab::analysis::wob_limit::convergence::{
@@ -47,7 +47,7 @@ fn threshold(c: &Curve) -> f64 {
     c.threshold.unwrap().rotary_speed
 }
 
-/// VALIDATION.md C4: the constant-top-velocity model, compared at the same steady state,
+/// docs/validation.md#the-papers-claims-c1-to-c6: the constant-top-velocity model, compared at the same steady state,
 /// gives W0_max about half or less of the hook-load model's over 12.5–40 rad/s (every speed
 /// ≤ 0.6, on average ≤ 0.5), a stable area about a third (0.25–0.45) and a different shape:
 /// rising to a peak beyond 20 rad/s, then flat (within 10 % of the peak at 40 rad/s), while
@@ -82,7 +82,7 @@ fn c4_constant_top_velocity_halves_w0_max_at_the_same_steady_state() {
     assert!(*h.last().unwrap() < 0.85 * hook_peak);
 }
 
-/// VALIDATION.md C5: no regeneration lowers the threshold speed (by > 1 rad/s at baseline
+/// docs/validation.md#the-papers-claims-c1-to-c6: no regeneration lowers the threshold speed (by > 1 rad/s at baseline
 /// damping, and strongly — to less than half — with damping × 3); no velocity weakening
 /// roughly doubles W0_max just above the threshold (≥ 1.6× at 13 rad/s) and removes the rise
 /// (monotone decrease); a constant delay removes every WOB limit above the threshold.
@@ -119,7 +119,7 @@ fn c5_regeneration_velocity_weakening_and_delay_variants() {
         .all(|l| matches!(l.wob_max, WobMax::NoLimitBelow { .. })));
 }
 
-/// VALIDATION.md C3 through the `damping=x3` shortcut: W0_max decreases monotonically over
+/// docs/validation.md#the-papers-claims-c1-to-c6 through the `damping=x3` shortcut: W0_max decreases monotonically over
 /// the whole stable range (threshold to 40 rad/s); at baseline damping it rises then falls
 /// (C2); `damping=x2` is the transition (a bump of less than 5 %).
 #[test]
@@ -151,7 +151,7 @@ fn c3_damping_x3_shortcut_makes_w0_max_monotone() {
 }
 
 /// The study gives one curve per value, labelled by the value, with the value applied;
-/// W0_max − W_f grows with ε (MODEL.md §15: ∝ ε²).
+/// W0_max − W_f grows with ε (docs/model.md#why-the-defaults-are-what-they-are: ∝ ε²).
 #[test]
 fn study_has_one_curve_per_value() {
     let values: Vec<String> = ["40 MPa", "60 MPa", "80 MPa"]
@@ -195,13 +195,13 @@ fn study_has_one_curve_per_value() {
     .is_err());
 }
 
-/// Convergence table (issue #6 item 7). MODEL.md §15: W0_max above the threshold converges
+/// Convergence table (issue #6 item 7). docs/model.md#why-the-defaults-are-what-they-are: W0_max above the threshold converges
 /// fast in the mode counts ("within 0.5 % from (4, 2)"), except within ~1 rad/s of the
 /// threshold, where high torsional modes matter. Tolerance: 0.5 % from (8, 4) to (12, 6) at
-/// every speed ≥ Ω_th + 1 rad/s — the bound MODEL.md §15 states for the coarser step from
+/// every speed ≥ Ω_th + 1 rad/s — the bound docs/model.md#why-the-defaults-are-what-they-are states for the coarser step from
 /// (4, 2). The characteristic W0_max does not depend on the SDM step (× 2 gives the same
 /// numbers to 1e-9); Ω_th moves by < 0.1 % with the step and decreases slowly with n_a
-/// (towards ≈ 11 rad/s, VALIDATION.md C1), staying within 11–12.5 rad/s from (8, 4) on.
+/// (towards ≈ 11 rad/s, docs/validation.md#the-papers-claims-c1-to-c6), staying within 11–12.5 rad/s from (8, 4) on.
 #[test]
 fn convergence_table_changes_little_above_the_threshold() {
     let s = [13.0, 14.0, 15.0, 20.0, 30.0, 40.0];

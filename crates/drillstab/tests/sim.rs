@@ -1,4 +1,4 @@
-//! Nonlinear simulation (issue #5) against the linear analysis: VALIDATION.md V6 and the
+//! Nonlinear simulation (issue #5) against the linear analysis: docs/validation.md#v6-the-state-dependent-delay-linearisation-against-a-nonlinear-simulation and the
 //! default continuous model; steady-state exactness; limit cycles; classification.
 
 mod common;
@@ -34,7 +34,7 @@ fn measured(r: &SimResult, t_from: f64, t_to: f64) -> (f64, f64) {
 
 #[test]
 fn v6_nonlinear_simulation_matches_linearization() {
-    // VALIDATION.md V6: linear root −0.05877 + 3.40852 i; simulation with a 1e-6
+    // docs/validation.md#v6-the-state-dependent-delay-linearisation-against-a-nonlinear-simulation: linear root −0.05877 + 3.40852 i; simulation with a 1e-6
     // perturbation must give −0.0588 s⁻¹ (2 %) and 3.409 rad/s (0.5 %).
     let (s, bit, steady) = v6_case();
     let r = simulate_structure(

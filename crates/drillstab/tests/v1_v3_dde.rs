@@ -1,4 +1,4 @@
-//! VALIDATION.md V1–V3: the DDE engine on textbook equations.
+//! docs/validation.md#v1-hayes-equation: the DDE engine on textbook equations.
 
 use drillstab::dde::{analyse, LinearDde, Mapping, Method, Order};
 use faer::{c64, Mat};
@@ -39,7 +39,7 @@ fn critical(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> LinearDde, order: Order
 #[test]
 fn v1_hayes_one_step_spectral_radius() {
     // a = b = −1, h = 0.1 (k = 10), first order: 0.941189374166563 (SemiDiscretizationMethod.jl
-    // README) and 0.9411893741665647 from MODEL §7; round-off level agreement expected.
+    // README) and 0.9411893741665647 from docs/model.md#the-modal-route-and-semi-discretization; round-off level agreement expected.
     let r = radius(&hayes(-1.0, -1.0), Order::First, 10);
     assert!(
         (r - 0.941_189_374_166_563).abs() < 1e-13,

@@ -1,4 +1,4 @@
-//! VALIDATION.md V4 and V6: the drilling model's linearization on cases with known answers.
+//! docs/validation.md#v4-axial-rigid-body-alone and V6: the drilling model's linearization on cases with known answers.
 
 mod common;
 

@@ -1,4 +1,4 @@
-//! W0_max(Ω) and the threshold speed (MODEL.md §6.5, §7.7, §15; VALIDATION.md V3, C1–C3,
+//! W0_max(Ω) and the threshold speed (docs/model.md#characteristic-equation; docs/validation.md#v3-damped-delayed-oscillator,
 //! C5): the D-subdivision in the depth of cut against the full determinant, against the
 //! SDM, and the paper's claims computed on the default set.
 
@@ -71,7 +71,7 @@ fn variants() -> Vec<(&'static str, Params)> {
     out
 }
 
-/// MODEL.md §15 in closed form: det Δ(λ; d0) = det D(λ)·[A B + d0 N]. The ratio of the
+/// docs/model.md#why-the-defaults-are-what-they-are in closed form: det Δ(λ; d0) = det D(λ)·[A B + d0 N]. The ratio of the
 /// determinants of the full state-space characteristic matrix (built by `linearize`, which
 /// knows nothing of the factorization) at two depths of cut must equal the ratio of
 /// A B + d0 N. Round-off level agreement (1e-8) for every variant, at points on and off the
@@ -118,7 +118,7 @@ fn depth_of_cut_factorization_matches_the_full_determinant() {
     }
 }
 
-/// VALIDATION.md V3 through the generic D-subdivision helper: x'' + κx' + δx = b x(t − 2π),
+/// docs/validation.md#v3-damped-delayed-oscillator through the generic D-subdivision helper: x'' + κx' + δx = b x(t − 2π),
 /// Δ(λ) = λ² + κλ + δ − b e^{−2πλ} = Δ0 + b u with u = −e^{−2πλ}, h = u/Δ0. The exact D-curve
 /// is b = −κω/sin(2πω), δ = ω² − κω cot(2πω); κ = 0.1: (0.277417, 0.102078) at ω = 0.6 and
 /// (1.732240, −0.136690) at ω = 1.3. The found crossing must lie on the exact curve to 1e-9
@@ -154,7 +154,7 @@ fn v3_d_subdivision_helper_reproduces_the_exact_boundary() {
     }
 }
 
-/// MODEL.md §6.5/§15 claim the D-subdivision reproduces SDM + bisection; brief: 0.5 %.
+/// docs/model.md#characteristic-equation claim the D-subdivision reproduces SDM + bisection; brief: 0.5 %.
 /// Observed: ~5e-6 relative (the SDM's discretization error).
 #[test]
 fn characteristic_w0_max_agrees_with_sdm_bisection() {
@@ -238,7 +238,7 @@ fn sweep(m: &DrillingModel, from: f64, to: f64, n: usize) -> Vec<WobLimit> {
 }
 
 /// C2: at baseline damping W0_max rises from just above the threshold to a peak (of order
-/// 170 kN near 20 rad/s) and then falls (VALIDATION says by ~30 % at 40 rad/s).
+/// 170 kN near 20 rad/s) and then falls (docs/validation.md says by ~30 % at 40 rad/s).
 #[test]
 fn c2_w0_max_rises_then_falls() {
     let m = model(&Params::truncated(8, 4));

@@ -1,4 +1,4 @@
-//! Stability charts in the (rotary speed, WOB) plane, traced adaptively (MODEL.md §7.7).
+//! Stability charts in the (rotary speed, WOB) plane, traced adaptively (docs/model.md#w0_max-and-the-threshold-speed).
 //!
 //! A coarse grid of nodes is evaluated first; every cell whose corners disagree on
 //! stability is split in four, together with its eight neighbours (so a piece of boundary

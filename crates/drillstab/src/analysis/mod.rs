@@ -223,7 +223,7 @@ impl DrillingModel {
         self.receptances.route
     }
 
-    /// Steady state at rotary speed Ω [rad/s] and nominal WOB W0 \[N\] (MODEL.md §5).
+    /// Steady state at rotary speed Ω [rad/s] and nominal WOB W0 \[N\] (docs/model.md#steady-state).
     /// With a hook or constant-velocity top, W0 above the string weight m·g (a negative
     /// hook load) is refused.
     pub fn steady(&self, rotary_speed: f64, wob: f64) -> Result<SteadyState, ModelError> {
@@ -250,7 +250,7 @@ impl DrillingModel {
         )?)
     }
 
-    /// The linear DDE at (Ω, W0) (MODEL.md §6).
+    /// The linear DDE at (Ω, W0) (docs/model.md#linearisation).
     pub fn linearize(&self, rotary_speed: f64, wob: f64) -> Result<Linearization, ModelError> {
         let s = self.steady(rotary_speed, wob)?;
         Ok(linearize(&self.structure, &self.bit, &s, self.variants)?)
@@ -258,7 +258,7 @@ impl DrillingModel {
 
     /// The SDM method of the parameter set: its order, and k = max(30, ⌈τ0/(T_min/20)⌉)
     /// with T_min = 2π/ω_max of the retained modes unless `steps_per_delay` is given
-    /// (MODEL.md §10).
+    /// (docs/parameters.md#the-default-set-rec).
     pub fn method(&self) -> Method {
         let order = match self.params.analysis.sdm_order {
             SdmOrder::First => Order::First,

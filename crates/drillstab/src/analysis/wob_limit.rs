@@ -1,5 +1,5 @@
-//! The maximum allowable WOB W0_max(Ω) and the threshold speed Ω_th (MODEL.md §6.5, §7.7,
-//! §15), by the D-subdivision in the depth of cut, confirmed by the SDM.
+//! The maximum allowable WOB W0_max(Ω) and the threshold speed Ω_th (docs/model.md#characteristic-equation,
+//! docs/model.md#why-the-defaults-are-what-they-are), by the D-subdivision in the depth of cut, confirmed by the SDM.
 //!
 //! # The characteristic equation in the depth of cut
 //!
@@ -25,7 +25,7 @@
 //! ```
 //!
 //! so h(λ) = β_tᵀΔ0⁻¹u = N/(AB), and a root on λ = iω needs h(iω) real, with d0 = −1/h > 0.
-//! This is MODEL.md §15 in closed form; the test `depth_of_cut_factorization_matches_the_
+//! This is docs/model.md#why-the-defaults-are-what-they-are in closed form; the test `depth_of_cut_factorization_matches_the_
 //! full_determinant` checks it against the determinant of the full characteristic matrix
 //! for every variant. At d0 → 0⁺ the non-trivial roots are the zeros of A and of B, whose
 //! right-half-plane counts follow from the argument principle along the imaginary axis.
@@ -129,7 +129,7 @@ impl WobLimit {
 /// Options of [`wob_limit_with`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WobLimitOptions {
-    /// Check with the SDM (MODEL.md §7) and fall back to SDM bisection on disagreement.
+    /// Check with the SDM (docs/model.md#the-modal-route-and-semi-discretization) and fall back to SDM bisection on disagreement.
     pub confirm: bool,
     /// Largest W0 searched \[N\]; None: the string weight W_s = m g (the hook load cannot
     /// be negative), at least 2 W_f + 100 kN.
@@ -560,7 +560,7 @@ pub fn wob_just_above_wearflat(model: &DrillingModel, rotary_speed: f64) -> f64 
     }
 }
 
-/// W0_max at Ω with the default options (SDM-confirmed), MODEL.md §7.7, §15.
+/// W0_max at Ω with the default options (SDM-confirmed), docs/model.md#w0_max-and-the-threshold-speed.
 pub fn wob_limit(model: &DrillingModel, rotary_speed: f64) -> Result<WobLimit, ModelError> {
     wob_limit_with(model, rotary_speed, &WobLimitOptions::default())
 }
@@ -705,7 +705,7 @@ pub fn wob_limit_with(
     Ok(limit)
 }
 
-/// W0_max at Ω by the SDM alone (MODEL.md §7.7): stability as W0 → W_f⁺, a geometric scan
+/// W0_max at Ω by the SDM alone (docs/model.md#w0_max-and-the-threshold-speed): stability as W0 → W_f⁺, a geometric scan
 /// of the excess WOB W0 − W_f (48 points from 1e-4 of the ceiling's), then bisection on the
 /// sign of the SDM growth rate to 1e-7 relative.
 pub fn wob_limit_sdm(
@@ -1022,7 +1022,7 @@ pub fn threshold_speed(model: &DrillingModel) -> Result<Option<Threshold>, Model
     threshold_speed_in(model, lo, hi)
 }
 
-/// The threshold speed Ω_th = max(Ω_a, Ω_f) (MODEL.md §7.7, §15): the largest Ω in
+/// The threshold speed Ω_th = max(Ω_a, Ω_f) (docs/model.md#w0_max-and-the-threshold-speed): the largest Ω in
 /// [lo, hi] at which the system is unstable as W0 → W_f⁺.
 ///
 /// Ω_a (bit bounce) and Ω_f (stick-slip) are the largest speeds where the axial factor A,

@@ -8,7 +8,7 @@
 //!
 //! with `b_j` of size n×m_j and `F_j` of size m_j×n. A full delay matrix `B_j` is the case
 //! `b_j = B_j`, `F_j = I`; the drilling model has one delay and a scalar delayed signal
-//! (m = 1, MODEL.md §6.3), for which the semi-discretized map stays of size n + k.
+//! (m = 1, docs/model.md#linearisation), for which the semi-discretized map stays of size n + k.
 //!
 //! The module knows nothing about drilling. Three nouns carry it: a [`LinearDde`] (the
 //! problem), a [`Method`] (order and step), and a [`Mapping`] (the discrete map of the
@@ -263,7 +263,7 @@ pub struct Verdict {
     pub newton_agrees: bool,
 }
 
-/// Default tolerance for the trivial multiplier |μ − 1| (MODEL.md §7.5).
+/// Default tolerance for the trivial multiplier |μ − 1| (docs/model.md#the-modal-route-and-semi-discretization).
 pub const TRIVIAL_TOLERANCE: f64 = 1e-8;
 
 /// SDM verdict plus Newton refinement of the rightmost root.

@@ -108,7 +108,7 @@ mod tests {
 
     #[test]
     fn hayes_rightmost_root_is_lambert_w() {
-        // x' = −x − x(t−1): λ = −1 + W0(−e) = −0.6050209 ± 1.7881880 i (VALIDATION V1)
+        // x' = −x − x(t−1): λ = −1 + W0(−e) = −0.6050209 ± 1.7881880 i (docs/validation.md#v1-hayes-equation)
         let dde = LinearDde::with_delay_matrices(
             Mat::from_fn(1, 1, |_, _| -1.0),
             vec![Mat::from_fn(1, 1, |_, _| -1.0)],

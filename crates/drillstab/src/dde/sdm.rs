@@ -1,5 +1,5 @@
 //! Semi-discretization of `x' = A x + Σ_j b_j s_j(t − τ_j)`, `s_j = F_j x`
-//! (MODEL.md §7; Insperger & Stépán 2002, 2004; Insperger, Stépán & Turi 2008).
+//! (docs/model.md#the-modal-route-and-semi-discretization; Insperger & Stépán 2002, 2004; Insperger, Stépán & Turi 2008).
 //!
 //! On each step [t_i, t_i + h) the ODE part `A x` is kept exact and only the delayed
 //! signal is approximated: piecewise constant (zeroth order) or piecewise linear (first
@@ -10,7 +10,7 @@ use super::{expm, DdeError, LinearDde};
 use faer::{c64, Mat};
 use std::sync::OnceLock;
 
-/// How the delayed signal is approximated on each step (MODEL.md §7.3).
+/// How the delayed signal is approximated on each step (docs/model.md#the-modal-route-and-semi-discretization).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Order {
     /// Piecewise constant, the single sample nearest to the delayed point
@@ -46,7 +46,7 @@ pub struct Method {
 }
 
 impl Default for Method {
-    /// First order with h ≤ T_min/20 and k ≥ 20 (MODEL.md §7.6).
+    /// First order with h ≤ T_min/20 and k ≥ 20 (docs/model.md#the-modal-route-and-semi-discretization).
     fn default() -> Self {
         Self {
             order: Order::First,
@@ -190,7 +190,7 @@ pub const RESOLVED_STEP_SCALE: f64 = 2.0;
 pub const STRUCTURED_ABOVE: usize = 80;
 
 /// The discrete map z_{i+1} = G z_i of the semi-discretization, with
-/// z_i = [x_i; s_{i−1}; …; s_{i−D}] for each delay term (MODEL.md §7.4).
+/// z_i = [x_i; s_{i−1}; …; s_{i−D}] for each delay term (docs/model.md#the-modal-route-and-semi-discretization).
 ///
 /// G is kept in factored form: x_{i+1} = P' x_i + Σ_j Σ_{ℓ≥1} C_{jℓ} s_{j,i−ℓ}, where P'
 /// contains e^{Ah} and the lag-0 samples (s_i = F x_i); the dense G is assembled only when
@@ -222,7 +222,7 @@ struct LagWeight {
     gamma0: f64,
     gamma1: f64,
 }
-/// The weights of the delayed samples for delay τ = (lag + φ) h (MODEL.md §7.3,
+/// The weights of the delayed samples for delay τ = (lag + φ) h (docs/model.md#the-modal-route-and-semi-discretization,
 /// generalized to τ not a multiple of h by linear interpolation between samples).
 ///
 /// Each entry multiplies `gamma0·Γ0 + gamma1·Γ1`.
@@ -344,7 +344,7 @@ fn check_size(dde: &LinearDde, h: f64) -> Result<(), DdeError> {
 
 impl Mapping {
     /// Builds the one-step map. All exponential integrals come from one exponential of
-    /// the Van Loan block matrix [[A, B, 0], [0, 0, I], [0, 0, 0]] (MODEL.md §7.2), with
+    /// the Van Loan block matrix [[A, B, 0], [0, 0, I], [0, 0, 0]] (docs/model.md#the-modal-route-and-semi-discretization), with
     /// B = [b_1 … b_J]; A may be singular.
     pub fn new(dde: &LinearDde, method: &Method) -> Result<Self, DdeError> {
         let k = method.steps_per_delay(dde)?;
@@ -458,7 +458,7 @@ impl Mapping {
         self.terms.len() == 1 && self.terms[0].f.nrows() == 1
     }
 
-    /// The dense map matrix G (MODEL.md §7.4), assembled on first use.
+    /// The dense map matrix G (docs/model.md#the-modal-route-and-semi-discretization), assembled on first use.
     pub fn matrix(&self) -> &Mat<f64> {
         self.dense.get_or_init(|| self.assemble())
     }
@@ -528,7 +528,7 @@ impl Mapping {
             .map_err(|_| DdeError::EigenFailed(self.dim()))
     }
 
-    /// The dominant multiplier μ* and what follows from it (MODEL.md §7.5).
+    /// The dominant multiplier μ* and what follows from it (docs/model.md#the-modal-route-and-semi-discretization).
     ///
     /// With `trivial = Some(tol)`, the multiplier nearest to 1 is removed first; it must
     /// lie within `tol` of 1, else [`DdeError::TrivialMissing`].
@@ -689,7 +689,7 @@ mod tests {
 
     #[test]
     fn first_order_weights_reduce_to_the_textbook_map() {
-        // τ = k h: Γ1 on s_{i−k+1}, Γ0 − Γ1 on s_{i−k} (MODEL.md §7.3)
+        // τ = k h: Γ1 on s_{i−k+1}, Γ0 − Γ1 on s_{i−k} (docs/model.md#the-modal-route-and-semi-discretization)
         let w = lag_weights(Order::First, 10.0);
         assert_eq!(w.len(), 2);
         assert_eq!((w[0].lag, w[0].gamma0, w[0].gamma1), (9, 0.0, 1.0));

@@ -5,7 +5,7 @@ use drillstab::params::{FrictionLaw, Params, TopBoundary};
 use drillstab::steady::{steady_state, SteadyState};
 use drillstab::structure::Structure;
 
-/// VALIDATION.md V6: rigid axial mass m = 56 680 kg (hook-like, no axial spring), torsional
+/// docs/validation.md#v6-the-state-dependent-delay-linearisation-against-a-nonlinear-simulation: rigid axial mass m = 56 680 kg (hook-like, no axial spring), torsional
 /// pendulum I = 100 kg·m², K_t = 938 N·m/rad, C_t = 20 N·m·s/rad, C_a = 0, constant μ = 0.6,
 /// the D0 bit, at Ω = 20 rad/s and W0 = 100 kN.
 pub fn v6_case() -> (Structure, BitRock, SteadyState) {

@@ -1,9 +1,9 @@
-//! Convergence of W0_max and Ω_th in the mode counts and the SDM step (MODEL.md §13.4, §15).
+//! Convergence of W0_max and Ω_th in the mode counts and the SDM step (docs/model.md#modelling-choices-and-limits).
 //!
 //! The characteristic W0_max (D-subdivision) does not depend on the SDM step: the SDM enters
 //! only through the confirmation (and the fallback bisection when it disagrees) and through
 //! the threshold speed, which is bisected on the SDM growth rate. Doubling the SDM steps
-//! therefore checks those; the mode counts are the real truncation (MODEL.md §15: W0_max
+//! therefore checks those; the mode counts are the real truncation (docs/model.md#why-the-defaults-are-what-they-are: W0_max
 //! converges fast except within ~1 rad/s of the threshold, Ω_th slowly in n_a).
 
 use super::study::{limit_curve, limits_at_same_steady_state, Curve};

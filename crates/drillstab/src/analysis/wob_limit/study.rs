@@ -1,17 +1,17 @@
-//! W0_max curves for model comparisons and parameter studies (MODEL.md §8, §9, §13.12).
+//! W0_max curves for model comparisons and parameter studies (docs/model.md#model-variants).
 //!
 //! A [`Curve`] is W0_max(Ω) of one parameter set plus its threshold speed. [`compare`] puts
 //! model variants ([`Comparison`]) next to a baseline, [`study`] sweeps one parameter key.
 //!
 //! # Same steady state for a different top boundary condition
 //!
-//! MODEL.md §9 compares the constant-top-velocity model with the hook-load model at the same
+//! docs/model.md#top-boundary-conditions compares the constant-top-velocity model with the hook-load model at the same
 //! steady state (Ω, V0, d0, W̄). The constant-velocity [`Structure`]
 //! has no rigid-body coordinate and hence no rigid-body drag, so its own nominal WOB is the
 //! bit WOB W̄. [`limit_curve`] therefore re-expresses every W0_max of a non-hook top in
 //! the hook model's nominal W0 at the same depth of cut,
 //! W0 = W_f + (aζε + c_r Ω/2π) d0 with c_r the `rigid_body_drag` of the hook structure of the
-//! same parameter set (V0 = Ω d0/2π from the hook-model formula of §5). With c_r = 0 (the
+//! same parameter set (V0 = Ω d0/2π from the hook-model formula of docs/model.md#steady-state). With c_r = 0 (the
 //! default set) the two readings coincide.
 
 use super::{threshold_speed, wob_limits, Threshold, WobLimit, WobLimitOptions, WobMax};
@@ -83,7 +83,7 @@ pub enum StudyError {
     },
 }
 
-/// One model variant to put next to the baseline (MODEL.md §8).
+/// One model variant to put next to the baseline (docs/model.md#model-variants).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Comparison {
     /// `top=constant-velocity` (or `top=hook`, `top=lumped`): `model.top`, compared at the
@@ -95,7 +95,7 @@ pub enum Comparison {
     NoRegeneration,
     /// `constant-delay`: `model.state_dependent_delay = false` (r = 0).
     ConstantDelay,
-    /// `damping=xS`: ζ_a, ζ_t and c_r (or α_a, α_t) all × S ("increased damping", §10).
+    /// `damping=xS`: ζ_a, ζ_t and c_r (or α_a, α_t) all × S ("increased damping", docs/parameters.md#the-default-set-rec).
     DampingScale(f64),
     /// `KEY=VALUE`: any parameter override, e.g. `damping.axial_ratio=0.2`.
     Override { key: String, value: String },
