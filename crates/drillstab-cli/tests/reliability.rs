@@ -320,6 +320,8 @@ fn a_switched_off_delay_with_many_modes_does_not_hang() {
             "model.regenerative=false",
             "--set",
             "model.axial_modes=200",
+            "--route",
+            "modal",
         ],
         0,
         10.0,
