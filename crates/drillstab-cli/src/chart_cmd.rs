@@ -9,6 +9,7 @@ use anyhow::Context;
 use drillstab::analysis::chart::{
     chart_key, trace_chart, Chart, ChartNode, ChartSpec, NodeValue, POINTS_HEADER,
 };
+use drillstab::analysis::wob_limit::exact_boundary;
 use drillstab::analysis::DrillingModel;
 use drillstab::params::TopBoundary;
 use drillstab::report::figures::chart_figure;
@@ -269,7 +270,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
 
     write_boundary(&args.out, &chart)?;
-    let figure = chart_figure(&chart, mark, model.bit.wearflat_force());
+    let exact = match model.route() {
+        drillstab::params::Route::Exact => {
+            let points = exact_boundary(&model, spec.speed, spec.finest_cells() as usize + 1)
+                .map_err(crate::common::model_error)?;
+            write_exact_boundary(&args.out, &points)?;
+            Some(points)
+        }
+        drillstab::params::Route::Modal => None,
+    };
+    let figure = chart_figure(&chart, mark, model.bit.wearflat_force(), exact.as_deref());
     write_staged(&args.out, |stage| Ok(figure.write(&stage.join("chart"))?))?;
     let fine = spec.finest_cells() + 1;
     println!(
@@ -280,8 +290,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         chart.boundary.len()
     );
     crate::common::wrote(format!(
-        "{}/{{points.csv, boundary.csv, boundary.json, chart.png, chart.svg}}",
-        args.out.display()
+        "{}/{{points.csv, boundary.csv, boundary.json, {}chart.png, chart.svg}}",
+        args.out.display(),
+        if exact.is_some() {
+            "boundary_exact.csv, "
+        } else {
+            ""
+        }
     ));
     Ok(())
 }
@@ -313,6 +328,16 @@ fn resume_known(
         );
     }
     Ok(known)
+}
+
+/// The exact route's W0_max(Ω) at the chart's finest speed resolution.
+fn write_exact_boundary(dir: &Path, points: &[(f64, f64)]) -> anyhow::Result<()> {
+    let mut csv = String::from("speed_rpm,speed_rad_s,wob_max_kN\n");
+    for &(s, w) in points {
+        csv.push_str(&format!("{},{s},{}\n", s * RPM_PER_RAD_S, w / 1e3));
+    }
+    write_atomic(&dir.join("boundary_exact.csv"), csv.as_bytes())?;
+    Ok(())
 }
 
 fn write_boundary(dir: &Path, chart: &Chart) -> anyhow::Result<()> {

@@ -185,23 +185,29 @@ fn study_error(option: &str, e: StudyError) -> anyhow::Error {
     }
 }
 
-fn create_out(dir: &Path) -> anyhow::Result<()> {
-    std::fs::create_dir_all(dir).map_err(|e| input_error(format!("--out {}: {e}", dir.display())))
+/// Creates and locks `--out` for the command (a second writer gets exit 2).
+fn lock_out(dir: Option<&Path>, command: &str) -> anyhow::Result<Option<crate::common::OutLock>> {
+    dir.map(|d| crate::common::OutLock::acquire("--out", d, command))
+        .transpose()
 }
 
 /// wob_limit.{csv,json,png,svg} into `dir`.
 fn write_curves(dir: &Path, curves: &[Curve], title: &str) -> anyhow::Result<()> {
-    std::fs::write(
-        dir.join("wob_limit.csv"),
-        limit_figures::wob_limit_csv(curves),
+    use crate::common::{write_atomic, write_staged};
+    write_atomic(
+        &dir.join("wob_limit.csv"),
+        limit_figures::wob_limit_csv(curves).as_bytes(),
     )?;
-    std::fs::write(
-        dir.join("wob_limit.json"),
-        serde_json::to_string_pretty(&limit_figures::wob_limit_json(curves))?,
+    write_atomic(
+        &dir.join("wob_limit.json"),
+        serde_json::to_string_pretty(&limit_figures::wob_limit_json(curves))?.as_bytes(),
     )?;
-    limit_figures::wob_limit_figure(curves, title)
-        .write(&dir.join("wob_limit"))
-        .context("drawing wob_limit.png/svg")?;
+    let figure = limit_figures::wob_limit_figure(curves, title);
+    write_staged(dir, |stage| {
+        figure
+            .write(&stage.join("wob_limit"))
+            .context("drawing wob_limit.png/svg")
+    })?;
     Ok(())
 }
 
@@ -318,7 +324,7 @@ fn write_convergence(
             text.push_str(&format!("\"{}\",{line}\n", c.label.replace('"', "\"\"")));
         }
     }
-    std::fs::write(dir.join("convergence.csv"), text)?;
+    crate::common::write_atomic(&dir.join("convergence.csv"), text.as_bytes())?;
     Ok(())
 }
 
@@ -364,9 +370,7 @@ pub fn run_wob_limit(args: WobLimitArgs) -> anyhow::Result<()> {
         confirm: !args.no_confirm,
         wob_ceiling: ceiling,
     };
-    if let Some(dir) = &args.out {
-        create_out(dir)?;
-    }
+    let _lock = lock_out(args.out.as_deref(), "drillstab wob-limit")?;
     let pb = progress("W0_max curves");
     let curves = compare(&params, None, &comparisons, &speeds, &options, &mut |_| {
         pb.inc(1)
@@ -485,9 +489,7 @@ pub fn run_study(args: StudyArgs) -> anyhow::Result<()> {
         confirm: !args.no_confirm,
         wob_ceiling: None,
     };
-    if let Some(dir) = &args.out {
-        create_out(dir)?;
-    }
+    let _lock = lock_out(args.out.as_deref(), "drillstab study")?;
     let pb = progress("study (curves)");
     let curves = study(&params, &key, &values, &speeds, &options, &mut |_| {
         pb.inc(1)
@@ -506,7 +508,10 @@ pub fn run_study(args: StudyArgs) -> anyhow::Result<()> {
     };
     if let Some(dir) = &args.out {
         write_curves(dir, &curves, &format!("W0_max: study of {key}"))?;
-        std::fs::write(dir.join("study.csv"), limit_figures::summary_csv(&curves))?;
+        crate::common::write_atomic(
+            &dir.join("study.csv"),
+            limit_figures::summary_csv(&curves).as_bytes(),
+        )?;
         if let Some(checks) = &checks {
             write_convergence(dir, &curves, checks)?;
         }
@@ -534,11 +539,11 @@ pub fn run_threshold(args: ThresholdArgs) -> anyhow::Result<()> {
         "torsional": model.structure.torsional_modes,
         "residual_flexibility_coordinates": model.structure.residual,
     });
+    let _lock = lock_out(args.out.as_deref(), "drillstab threshold")?;
     if let Some(dir) = &args.out {
-        create_out(dir)?;
-        std::fs::write(
-            dir.join("threshold.json"),
-            serde_json::to_string_pretty(&out)?,
+        crate::common::write_atomic(
+            &dir.join("threshold.json"),
+            serde_json::to_string_pretty(&out)?.as_bytes(),
         )?;
         crate::common::wrote(format!("{}/threshold.json", dir.display()));
     }

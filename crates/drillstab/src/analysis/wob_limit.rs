@@ -782,6 +782,27 @@ pub fn wob_limits(
         .collect()
 }
 
+/// The chart boundary of the exact route: W0_max(Ω) (no SDM confirmation) at `n` evenly
+/// spaced speeds of `speeds`, as (Ω [rad/s], W0_max \[N\]) where a limit exists (below the
+/// threshold drilling is unstable at every WOB, and no point is given).
+pub fn exact_boundary(
+    model: &DrillingModel,
+    speeds: (f64, f64),
+    n: usize,
+) -> Result<Vec<(f64, f64)>, ModelError> {
+    let grid: Vec<f64> = (0..n.max(2))
+        .map(|i| speeds.0 + (speeds.1 - speeds.0) * i as f64 / (n.max(2) - 1) as f64)
+        .collect();
+    let options = WobLimitOptions {
+        confirm: false,
+        wob_ceiling: None,
+    };
+    Ok(wob_limits(model, &grid, &options)?
+        .iter()
+        .filter_map(|l| l.wob().map(|w| (l.rotary_speed, w)))
+        .collect())
+}
+
 /// The speed range searched for the threshold: [0.2 rad/s, max(4ω_max/N, 100 rad/s)].
 pub fn threshold_search_range(model: &DrillingModel) -> (f64, f64) {
     let n = model.bit.blades as f64;

@@ -14,7 +14,14 @@ pub const TORSIONAL: (u8, u8, u8) = (250, 221, 160);
 pub const NO_DRILLING: (u8, u8, u8) = (225, 225, 225);
 
 /// The chart as a figure: shaded leaf cells, the boundary, the wearflat load.
-pub fn chart_figure(chart: &Chart, mark: Option<(f64, f64)>, wearflat: f64) -> Figure {
+/// The stability chart: SDM leaves shaded by class, the boundary traced through them, and
+/// with `exact` the exact route's W0_max(Ω) (points (Ω [rad/s], W0 \[N\])) drawn over it.
+pub fn chart_figure(
+    chart: &Chart,
+    mark: Option<(f64, f64)>,
+    wearflat: f64,
+    exact: Option<&[(f64, f64)]>,
+) -> Figure {
     let colour = |c: NodeClass| match c {
         NodeClass::Stable => STABLE,
         NodeClass::UnstableAxial => AXIAL,
@@ -64,13 +71,27 @@ pub fn chart_figure(chart: &Chart, mark: Option<(f64, f64)>, wearflat: f64) -> F
     };
     for (k, line) in chart.boundary.iter().enumerate() {
         fig.lines.push(Line {
-            label: (k == 0).then(|| "stability boundary".to_string()),
+            label: (k == 0).then(|| "stability boundary (SDM nodes)".to_string()),
             points: line
                 .iter()
                 .map(|&(s, w)| (s * RPM_PER_RAD_S, w / 1e3))
                 .collect(),
             colour: (0, 0, 0),
             width: 2,
+            markers: false,
+        });
+    }
+    if let Some(points) = exact.filter(|p| !p.is_empty()) {
+        let inside = |w: f64| w <= chart.spec.wob.1;
+        fig.lines.push(Line {
+            label: Some("W0_max, exact route (continuous string)".to_string()),
+            points: points
+                .iter()
+                .filter(|p| inside(p.1))
+                .map(|&(s, w)| (s * RPM_PER_RAD_S, w / 1e3))
+                .collect(),
+            colour: (20, 60, 200),
+            width: 1,
             markers: false,
         });
     }

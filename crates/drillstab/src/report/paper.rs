@@ -336,7 +336,18 @@ pub fn write_paper(
         "chart.png".into(),
         "chart.svg".into(),
     ];
-    let svg = w.figure("chart", &chart_figure(&chart, None, wearflat))?;
+    let exact = match model.route() {
+        crate::params::Route::Exact => Some(crate::analysis::wob_limit::exact_boundary(
+            &model,
+            chart.spec.speed,
+            chart.spec.finest_cells() as usize + 1,
+        )?),
+        crate::params::Route::Modal => None,
+    };
+    let svg = w.figure(
+        "chart",
+        &chart_figure(&chart, None, wearflat, exact.as_deref()),
+    )?;
     sections.push(Section {
         id: "fig-chart".into(),
         title: "Stability chart in the (rotary speed, WOB) plane".into(),
