@@ -634,7 +634,7 @@ fn band_samples(set: &ModeSet, band_top: f64) -> Vec<c64> {
 }
 
 /// The modal sum, K doubled from the modes of the band until R on the band changes by less
-/// than [`MODAL_SUM_TOLERANCE`] (relative to max |R| there).
+/// than [`MODAL_SUM_TOLERANCE`] (relative to max |R| there); the K-term sum is kept.
 fn converged_modal_sum(
     sections: &[SectionProps],
     family: Family,
@@ -664,7 +664,9 @@ fn converged_modal_sum(
             size = size.max(f.norm());
         }
         if diff <= MODAL_SUM_TOLERANCE * size {
-            return Ok(fine);
+            // the K-term sum is within the tolerance of the 2K-term one, which is itself
+            // within a quarter of that of the limit (the error falls at least like 1/K²)
+            return Ok(coarse);
         }
         if 16 * k >= MAX_EXACT_MODES {
             return Err(ReceptanceError::BandTooWide {
