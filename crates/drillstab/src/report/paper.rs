@@ -135,7 +135,7 @@ struct Writer {
 impl Writer {
     fn text(&mut self, name: &str, text: &str) -> Result<String, PaperError> {
         let path = self.dir.join(name);
-        std::fs::write(&path, text).map_err(|source| PaperError::Io {
+        super::write_atomic(&path, text.as_bytes()).map_err(|source| PaperError::Io {
             path: path.clone(),
             source,
         })?;

@@ -240,18 +240,24 @@ impl Figure {
     }
 
     /// Writes `<stem>.png` and `<stem>.svg`.
+    /// Writes stem.png and stem.svg, each to a temporary file in the same directory that is
+    /// then renamed over the target (a reader never sees a half-written figure).
     pub fn write(&self, stem: &Path) -> Result<(), PlotError> {
         register_fonts();
-        let png = stem.with_extension("png");
-        {
-            let root = BitMapBackend::new(&png, (900, 600)).into_drawing_area();
-            self.draw(root)?;
-        }
-        let svg = self.to_svg()?;
-        std::fs::write(stem.with_extension("svg"), svg).map_err(|e| PlotError::Draw {
+        let io = |e: std::io::Error| PlotError::Draw {
             what: self.title.clone(),
             message: e.to_string(),
-        })
+        };
+        let png = stem.with_extension("png");
+        // the image encoder picks the format by the extension: keep .png last
+        let png_tmp = super::partial_path(&png, "png");
+        {
+            let root = BitMapBackend::new(&png_tmp, (900, 600)).into_drawing_area();
+            self.draw(root)?;
+        }
+        std::fs::rename(&png_tmp, &png).map_err(io)?;
+        let svg = self.to_svg()?;
+        super::write_atomic(&stem.with_extension("svg"), svg.as_bytes()).map_err(io)
     }
 }
 
