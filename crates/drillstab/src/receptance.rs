@@ -360,6 +360,28 @@ pub enum StringDamping {
     Field(FieldDamping),
 }
 
+impl StringDamping {
+    /// The damping of the axial (`axial`) or torsional family under a parameter set's law.
+    pub fn of(d: &crate::params::Damping, axial: bool) -> Self {
+        use crate::params::Damping;
+        match (d.field(), d) {
+            (Some((a, t)), _) => StringDamping::Field(if axial { a } else { t }),
+            (
+                None,
+                &Damping::Modal {
+                    axial_ratio,
+                    torsional_ratio,
+                    rigid_body_drag,
+                },
+            ) => StringDamping::ModalRatio {
+                ratio: if axial { axial_ratio } else { torsional_ratio },
+                rigid_body_drag,
+            },
+            (None, _) => unreachable!("field() covers every model but the modal one"),
+        }
+    }
+}
+
 /// Static flexibility at the bit without the rigid-body motion: (1/m²)∫μ²/EA dx for the
 /// free–free bar (μ(x) the mass above x), Σ ℓ/(EA) or Σ ℓ/(GJ) with a fixed top.
 pub fn static_flexibility(sections: &[SectionProps], family: Family) -> f64 {
@@ -645,28 +667,24 @@ fn converged_modal_sum(
     band_top: f64,
 ) -> Result<ModalSum, ReceptanceError> {
     let samples = band_samples(set, band_top);
-    let elastic_only = |s: &ModalSum, l: c64| {
-        let mut e = s.clone();
-        e.rigid = None;
-        e.at(l)
-    };
     let mut k = set.modes.len().max(8);
     loop {
         if set.modes.len() < 16 * k {
             *set = ModeSet::compute(sections, family, 16 * k)?;
         }
-        let coarse = modal_sum(set, k, damping, g, rigid);
-        let fine = modal_sum(set, 2 * k, damping, g, rigid);
+        // compared without the rigid-body term, which both share exactly
+        let coarse = modal_sum(set, k, damping, g, None);
+        let fine = modal_sum(set, 2 * k, damping, g, None);
         let (mut diff, mut size) = (0.0f64, 0.0f64);
         for &l in &samples {
-            let f = elastic_only(&fine, l);
-            diff = diff.max((f - elastic_only(&coarse, l)).norm());
+            let f = fine.at(l);
+            diff = diff.max((f - coarse.at(l)).norm());
             size = size.max(f.norm());
         }
         if diff <= MODAL_SUM_TOLERANCE * size {
             // the K-term sum is within the tolerance of the 2K-term one, which is itself
             // within a quarter of that of the limit (the error falls at least like 1/K²)
-            return Ok(coarse);
+            return Ok(ModalSum { rigid, ..coarse });
         }
         if 16 * k >= MAX_EXACT_MODES {
             return Err(ReceptanceError::BandTooWide {

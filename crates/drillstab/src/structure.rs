@@ -162,21 +162,13 @@ struct ResidualCoordinate {
     omega: f64,
 }
 
-/// The damping law of one family as the receptances see it.
-fn string_damping(d: &Damping, axial: bool) -> StringDamping {
-    match d.field() {
-        Some((a, t)) => StringDamping::Field(if axial { a } else { t }),
-        None => match *d {
-            Damping::Modal {
-                axial_ratio,
-                torsional_ratio,
-                rigid_body_drag,
-            } => StringDamping::ModalRatio {
-                ratio: if axial { axial_ratio } else { torsional_ratio },
-                rigid_body_drag,
-            },
-            _ => unreachable!("field() covers the other models"),
-        },
+/// The axial family of a (continuous) top: free–free under a hook load, fixed–free with a
+/// prescribed top velocity.
+pub fn axial_family(top: TopBoundary) -> Family {
+    if top == TopBoundary::Hook {
+        Family::AxialFreeFree
+    } else {
+        Family::AxialFixedFree
     }
 }
 
@@ -211,7 +203,7 @@ impl FamilyBlock {
                 set.modes.iter().filter(|m| m.omega <= top).count().max(min)
             }
         };
-        let more = ModeSet::compute(sections, family, (8 * n).max(64))?;
+        let mut more = ModeSet::compute(sections, family, (8 * n).max(64))?;
         let phi = |m: &crate::modes::Mode| m.bit * m.bit / m.modal_mass;
         let g = receptance::static_flexibility(sections, family);
         let kept: f64 = more.modes[..n]
@@ -231,9 +223,9 @@ impl FamilyBlock {
                 omega,
             }
         });
-        let modes = ModeSet::compute(sections, family, n)?;
+        more.modes.truncate(n);
         Ok(Self {
-            modes,
+            modes: more,
             count: n,
             residual,
         })
@@ -277,14 +269,10 @@ impl Structure {
             return Ok(Self::lumped(p, &sections, total_mass));
         }
         let hook = p.model.top == TopBoundary::Hook;
-        let axial_family = if hook {
-            Family::AxialFreeFree
-        } else {
-            Family::AxialFixedFree
-        };
+        let axial_family = axial_family(p.model.top);
         let (da, dt) = (
-            string_damping(&p.damping, true),
-            string_damping(&p.damping, false),
+            StringDamping::of(&p.damping, true),
+            StringDamping::of(&p.damping, false),
         );
         let axial = FamilyBlock::new(
             &sections,

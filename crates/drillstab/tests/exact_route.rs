@@ -68,6 +68,21 @@ fn default_set_continuum_values() {
     }
 }
 
+/// The default string with Rayleigh damping (mass and Kelvin–Voigt rates): every mode damped,
+/// so the transfer-matrix route has a band end.
+fn rayleigh() -> Params {
+    Params::default()
+        .with_overrides(&[
+            ("damping.model", "rayleigh"),
+            ("damping.axial_mass_rate", "0.5"),
+            ("damping.torsional_mass_rate", "0.05"),
+            ("damping.axial_stiffness_rate", "2e-3"),
+            ("damping.torsional_stiffness_rate", "1e-3"),
+        ])
+        .unwrap()
+        .0
+}
+
 fn thresholds(p: &Params) -> (f64, f64) {
     let m = DrillingModel::new(p).unwrap();
     let (a, f) = loop_thresholds(&m, 0.2, 100.0).unwrap();
@@ -80,16 +95,7 @@ fn thresholds(p: &Params) -> (f64, f64) {
 /// family: modal sum with tail correction) and Rayleigh damping (transfer matrices).
 #[test]
 fn modal_route_extrapolated_in_the_mode_count_agrees_with_the_exact_route() {
-    let rayleigh = Params::default()
-        .with_overrides(&[
-            ("damping.model", "rayleigh"),
-            ("damping.axial_mass_rate", "0.5"),
-            ("damping.torsional_mass_rate", "0.05"),
-            ("damping.axial_stiffness_rate", "2e-3"),
-            ("damping.torsional_stiffness_rate", "1e-3"),
-        ])
-        .unwrap()
-        .0;
+    let rayleigh = rayleigh();
     for (name, base, tolerance) in [
         ("modal ratios", Params::default(), 5e-3),
         ("rayleigh", rayleigh, 2e-3),
@@ -129,16 +135,7 @@ fn modal_route_extrapolated_in_the_mode_count_agrees_with_the_exact_route() {
 /// coordinate of `"auto"` counts than without it.
 #[test]
 fn finite_mode_receptance_converges_to_the_transfer_matrix() {
-    let base = Params::default()
-        .with_overrides(&[
-            ("damping.model", "rayleigh"),
-            ("damping.axial_mass_rate", "0.5"),
-            ("damping.torsional_mass_rate", "0.05"),
-            ("damping.axial_stiffness_rate", "2e-3"),
-            ("damping.torsional_stiffness_rate", "1e-3"),
-        ])
-        .unwrap()
-        .0;
+    let base = rayleigh();
     let exact = DrillingModel::new(&base).unwrap();
     let lambda = c64::new(0.2, 7.0);
     let target = exact.receptances.axial.at(lambda);

@@ -58,25 +58,8 @@ impl Receptances {
             return Ok(Self::of_structure(s, Route::Exact));
         }
         let sections = section_props(p);
-        let axial_family = if p.model.top == TopBoundary::Hook {
-            Family::AxialFreeFree
-        } else {
-            Family::AxialFixedFree
-        };
-        let damping = |axial: bool| match p.damping.field() {
-            Some((a, t)) => receptance::StringDamping::Field(if axial { a } else { t }),
-            None => match p.damping {
-                crate::params::Damping::Modal {
-                    axial_ratio,
-                    torsional_ratio,
-                    rigid_body_drag,
-                } => receptance::StringDamping::ModalRatio {
-                    ratio: if axial { axial_ratio } else { torsional_ratio },
-                    rigid_body_drag,
-                },
-                _ => unreachable!("field() covers the other models"),
-            },
-        };
+        let axial_family = crate::structure::axial_family(p.model.top);
+        let damping = |axial: bool| receptance::StringDamping::of(&p.damping, axial);
         Ok(Self {
             route: Route::Exact,
             axial: receptance::exact(&sections, axial_family, damping(true), &|_| gains.axial)?,

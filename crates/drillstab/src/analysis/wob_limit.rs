@@ -37,6 +37,7 @@ use super::{
     axial_energy_share, DrillingModel, Mechanism, ModelError, Motion, PointVerdict, Receptances,
 };
 use crate::params::Route;
+use crate::receptance::Resonance;
 use crate::steady::OperatingPointError;
 use faer::c64;
 use rayon::prelude::*;
@@ -337,32 +338,16 @@ impl DepthOfCutCharacteristic {
     pub fn frequency_grid(&self) -> Vec<f64> {
         let period = self.blades * self.rotary_speed;
         let (ra, rt) = (&self.receptances.axial, &self.receptances.torsional);
-        let mut res: Vec<(f64, f64)> = ra
+        let mut res: Vec<Resonance> = ra
             .resonances
             .iter()
             .chain(&rt.resonances)
-            .map(|r| (r.frequency, r.bandwidth.max(1e-4 * r.frequency)))
+            .copied()
             .collect();
-        res.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let w_min = res.iter().map(|r| r.0).fold(period, f64::min);
+        res.sort_by(|a, b| a.frequency.total_cmp(&b.frequency));
+        let w_min = res.iter().map(|r| r.frequency).fold(period, f64::min);
         let hi = ra.band_top.max(rt.band_top) + 2.0 * period;
-        let base = period / 48.0;
-        let mut w = 1e-3 * w_min;
-        let mut grid = Vec::new();
-        let mut next = 0; // first resonance above w
-        while w < hi {
-            grid.push(w);
-            while next < res.len() && res[next].0 <= w {
-                next += 1;
-            }
-            let mut step = base.min(w / 4.0);
-            for &(wj, bw) in res[next.saturating_sub(1)..(next + 1).min(res.len())].iter() {
-                step = step.min(bw.max((w - wj).abs()) / 4.0);
-            }
-            w += step;
-        }
-        grid.push(hi);
-        grid
+        resolving_grid(&res, 1e-3 * w_min, hi, period / 48.0, 4.0)
     }
 
     /// All crossings (ω, d0 > 0) of the imaginary axis, by increasing d0.
@@ -950,23 +935,29 @@ fn friction_speeds(
 /// A grid of (0, band top] that resolves every resonance of the receptance: steps
 /// ≤ ω/8 near 0 and ≤ max(bandwidth, distance)/8 to the nearest resonance, ≤ band/2000.
 fn resonance_grid(rec: &crate::receptance::BitReceptance) -> Vec<f64> {
-    let res: Vec<(f64, f64)> = rec
-        .resonances
-        .iter()
-        .map(|r| (r.frequency, r.bandwidth.max(1e-4 * r.frequency)))
-        .collect();
-    let hi = rec.band_top.max(res.last().map_or(1.0, |r| 2.0 * r.0));
-    let mut w = 1e-3 * res.first().map_or(1.0, |r| r.0);
+    let res = &rec.resonances;
+    let hi = rec
+        .band_top
+        .max(res.last().map_or(1.0, |r| 2.0 * r.frequency));
+    let lo = 1e-3 * res.first().map_or(1.0, |r| r.frequency);
+    resolving_grid(res, lo, hi, hi / 2000.0, 8.0)
+}
+
+/// A grid of [lo, hi] with steps ≤ `base`, ≤ ω/`per`, and ≤ max(bandwidth, distance)/`per`
+/// to the nearest resonance of `res` (sorted by frequency; bandwidths floored at 1e-4 ω).
+fn resolving_grid(res: &[Resonance], lo: f64, hi: f64, base: f64, per: f64) -> Vec<f64> {
+    let mut w = lo;
     let mut grid = Vec::new();
-    let mut next = 0;
+    let mut next: usize = 0; // first resonance above w
     while w < hi {
         grid.push(w);
-        while next < res.len() && res[next].0 <= w {
+        while next < res.len() && res[next].frequency <= w {
             next += 1;
         }
-        let mut step = (hi / 2000.0).min(w / 8.0);
-        for &(wj, bw) in res[next.saturating_sub(1)..(next + 1).min(res.len())].iter() {
-            step = step.min(bw.max((w - wj).abs()) / 8.0);
+        let mut step = base.min(w / per);
+        for r in &res[next.saturating_sub(1)..(next + 1).min(res.len())] {
+            let bw = r.bandwidth.max(1e-4 * r.frequency);
+            step = step.min(bw.max((w - r.frequency).abs()) / per);
         }
         w += step;
     }
@@ -1003,11 +994,7 @@ pub fn loop_thresholds(
     lo: f64,
     hi: f64,
 ) -> Result<(Option<f64>, Option<f64>), ModelError> {
-    let sdm_unstable = |w: f64| -> Result<bool, ModelError> {
-        Ok(!model
-            .sdm_spectrum(w, wob_just_above_wearflat(model, w))?
-            .stable())
-    };
+    let sdm_unstable = |w: f64| sdm_unstable_at_zero(model, w);
     if DepthOfCutCharacteristic::coupled_damping(model) {
         return Ok((None, None));
     }
@@ -1037,6 +1024,13 @@ pub fn loop_thresholds(
     }
 }
 
+/// Whether the SDM calls the system unstable at Ω as W0 → W_f⁺.
+fn sdm_unstable_at_zero(model: &DrillingModel, rotary_speed: f64) -> Result<bool, ModelError> {
+    Ok(!model
+        .sdm_spectrum(rotary_speed, wob_just_above_wearflat(model, rotary_speed))?
+        .stable())
+}
+
 /// Ω_th over [`threshold_search_range`]; see [`threshold_speed_in`].
 pub fn threshold_speed(model: &DrillingModel) -> Result<Option<Threshold>, ModelError> {
     let (lo, hi) = threshold_search_range(model);
@@ -1057,11 +1051,7 @@ pub fn threshold_speed_in(
     hi: f64,
 ) -> Result<Option<Threshold>, ModelError> {
     faer::set_global_parallelism(faer::Par::Seq);
-    let sdm_unstable = |w: f64| -> Result<bool, ModelError> {
-        Ok(!model
-            .sdm_spectrum(w, wob_just_above_wearflat(model, w))?
-            .stable())
-    };
+    let sdm_unstable = |w: f64| sdm_unstable_at_zero(model, w);
     let (bit_bounce, stick_slip) = loop_thresholds(model, lo, hi)?;
     let characteristic = match (bit_bounce, stick_slip) {
         (Some(a), Some(f)) => Some(a.max(f)),
