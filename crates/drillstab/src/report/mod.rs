@@ -6,6 +6,7 @@ pub mod limit_figures;
 pub mod paper;
 pub mod plot;
 pub mod sim_figures;
+pub mod units;
 
 use std::path::{Path, PathBuf};
 
