@@ -33,6 +33,10 @@ struct Cli {
     /// No progress bars and no "wrote …" lines on stderr (warnings and errors still show).
     #[arg(long, short, global = true)]
     quiet: bool,
+    /// Units of printed tables and figure axes: "si" (kN, kN·m, m/h, mm) or "field"
+    /// (klbf, kft·lbf, ft/h, in). JSON and CSV files are SI whatever this says.
+    #[arg(long, global = true, value_name = "SYSTEM", default_value = "si")]
+    units: String,
     #[command(subcommand)]
     command: Command,
 }
@@ -251,6 +255,17 @@ fn main() -> ExitCode {
         Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
     };
     common::set_quiet(cli.quiet);
+    match drillstab::report::units::UnitSystem::parse(&cli.units) {
+        Some(u) => common::set_units(u),
+        None => {
+            eprintln!(
+                "error: --units {:?}: unknown unit system; accepted: {}",
+                cli.units,
+                drillstab::report::units::UnitSystem::NAMES
+            );
+            return ExitCode::from(2);
+        }
+    }
     let name = std::env::args().nth(1).unwrap_or_default();
     install_panic_hook(name);
     configure_threads();
