@@ -2,17 +2,18 @@
 
 use crate::common::{
     check_speed, check_wob, progress, quantity, quantity_range, write_atomic, write_staged,
-    OutLock, ParamsArg, RPM_PER_RAD_S,
+    OutLock, ParamsArg,
 };
 use crate::input_error;
 use anyhow::Context;
 use drillstab::analysis::chart::{
-    chart_key, trace_chart, Chart, ChartNode, ChartSpec, NodeValue, POINTS_HEADER,
+    chart_key, trace_chart, ChartNode, ChartSpec, NodeValue, POINTS_HEADER,
 };
 use drillstab::analysis::wob_limit::exact_boundary;
 use drillstab::analysis::DrillingModel;
 use drillstab::params::TopBoundary;
 use drillstab::report::figures::chart_figure;
+use drillstab::report::records::{to_csv, to_json, ChartResult, Output};
 use drillstab::units::Dimension;
 use std::collections::BTreeMap;
 use std::io::{BufRead, Write};
@@ -39,6 +40,9 @@ pub struct Args {
     /// Output directory.
     #[arg(long, default_value = "chart")]
     out: PathBuf,
+    /// Print the result as JSON (the document also written to boundary.json).
+    #[arg(long)]
+    json: bool,
     /// Continue an interrupted run in --out: nodes already in points.csv are not recomputed.
     #[arg(long)]
     resume: bool,
@@ -189,6 +193,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         },
         || "use fewer --levels or a smaller --coarse".to_string(),
     )?;
+    // SIGINT/SIGTERM are caught before the lock is taken, so a signal that comes while
+    // this run holds the lock always ends it through the resumable path
+    let stop = stop_flag()?;
     let _lock = OutLock::acquire("--out", &args.out, "chart")?;
 
     // the spec is stored beside the points; its CRC keys every row, so rows of another
@@ -228,7 +235,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .with_context(|| format!("cannot append to {}", points_path.display()))?,
     );
 
-    let stop = stop_flag()?;
     faer::set_global_parallelism(faer::Par::Seq);
     let pb = progress("stability chart");
     pb.set_position(0);
@@ -269,26 +275,32 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Err(e) => return Err(e.context("stability chart")),
     };
 
-    write_boundary(&args.out, &chart)?;
     let exact = match model.route() {
-        drillstab::params::Route::Exact => {
-            let points = exact_boundary(&model, spec.speed, spec.finest_cells() as usize + 1)
-                .map_err(crate::common::model_error)?;
-            write_exact_boundary(&args.out, &points)?;
-            Some(points)
-        }
+        drillstab::params::Route::Exact => Some(
+            exact_boundary(&model, spec.speed, spec.finest_cells() as usize + 1)
+                .map_err(crate::common::model_error)?,
+        ),
         drillstab::params::Route::Modal => None,
     };
-    let figure = chart_figure(&chart, mark, model.bit.wearflat_force(), exact.as_deref());
+    let wearflat = model.bit.wearflat_force();
+    let result = ChartResult::of(&chart, wearflat, exact.as_deref());
+    write_boundary(&args.out, &result)?;
+    let json = to_json(&Output::new("chart", args.params.inputs(&model), &result))?;
+    write_atomic(&args.out.join("boundary.json"), json.as_bytes())?;
+    let figure = chart_figure(&chart, mark, wearflat, exact.as_deref());
     write_staged(&args.out, |stage| Ok(figure.write(&stage.join("chart"))?))?;
-    let fine = spec.finest_cells() + 1;
-    println!(
-        "chart: {} nodes ({} computed now) against {} of a brute-force {fine}x{fine} grid; {} boundary polylines",
-        chart.nodes.len(),
-        chart.evaluations,
-        fine * fine,
-        chart.boundary.len()
-    );
+    if args.json {
+        print!("{json}");
+    } else {
+        let n = result.finest_nodes_per_axis;
+        println!(
+            "chart: {} nodes ({} computed now) against {} of a brute-force {n}x{n} grid; {} boundary polylines",
+            result.nodes,
+            result.evaluated_now,
+            n * n,
+            result.boundary.len(),
+        );
+    }
     crate::common::wrote(format!(
         "{}/{{points.csv, boundary.csv, boundary.json, {}chart.png, chart.svg}}",
         args.out.display(),
@@ -330,35 +342,14 @@ fn resume_known(
     Ok(known)
 }
 
-/// The exact route's W0_max(Ω) at the chart's finest speed resolution.
-fn write_exact_boundary(dir: &Path, points: &[(f64, f64)]) -> anyhow::Result<()> {
-    let mut csv = String::from("speed_rpm,speed_rad_s,wob_max_kN\n");
-    for &(s, w) in points {
-        csv.push_str(&format!("{},{s},{}\n", s * RPM_PER_RAD_S, w / 1e3));
-    }
-    write_atomic(&dir.join("boundary_exact.csv"), csv.as_bytes())?;
-    Ok(())
-}
-
-fn write_boundary(dir: &Path, chart: &Chart) -> anyhow::Result<()> {
-    let mut csv = String::from("polyline,speed_rpm,speed_rad_s,wob_kN\n");
-    let mut json = Vec::new();
-    for (k, line) in chart.boundary.iter().enumerate() {
-        for &(s, w) in line {
-            csv.push_str(&format!("{k},{},{s},{}\n", s * RPM_PER_RAD_S, w / 1e3));
-        }
-        json.push(serde_json::json!({
-            "speed_rad_s": line.iter().map(|p| p.0).collect::<Vec<_>>(),
-            "wob_N": line.iter().map(|p| p.1).collect::<Vec<_>>(),
-        }));
-    }
-    write_atomic(&dir.join("boundary.csv"), csv.as_bytes())?;
+/// boundary.csv and, on the exact route, boundary_exact.csv.
+fn write_boundary(dir: &Path, result: &ChartResult) -> anyhow::Result<()> {
     write_atomic(
-        &dir.join("boundary.json"),
-        serde_json::to_string_pretty(
-            &serde_json::json!({"units": {"speed": "rad/s", "wob": "N"}, "polylines": json}),
-        )?
-        .as_bytes(),
+        &dir.join("boundary.csv"),
+        to_csv(&result.boundary_rows())?.as_bytes(),
     )?;
+    if let Some(rows) = &result.exact_boundary {
+        write_atomic(&dir.join("boundary_exact.csv"), to_csv(rows)?.as_bytes())?;
+    }
     Ok(())
 }

@@ -75,6 +75,35 @@ impl ParamsArg {
     }
 }
 
+impl ParamsArg {
+    /// The inputs echoed in every `--json` document of a drilling command.
+    pub fn inputs(
+        &self,
+        model: &drillstab::analysis::DrillingModel,
+    ) -> drillstab::report::records::ModelInputs {
+        let file = self
+            .params
+            .as_ref()
+            .map_or_else(|| "default".to_string(), |p| p.display().to_string());
+        let mut overrides = self.set.clone();
+        if let Some(r) = &self.route {
+            overrides.push(format!("analysis.route={r}"));
+        }
+        drillstab::report::records::ModelInputs::of(model, file, overrides)
+    }
+}
+
+/// Prints the `--json` document of `command` on stdout.
+pub fn print_json<I: serde::Serialize, R: serde::Serialize>(
+    command: &str,
+    inputs: I,
+    result: R,
+) -> anyhow::Result<()> {
+    use drillstab::report::records::{to_json, Output};
+    print!("{}", to_json(&Output::new(command, inputs, result))?);
+    Ok(())
+}
+
 /// A quantity given on the command line, e.g. `--speed "60 rpm"`.
 pub fn quantity(option: &str, text: &str, dim: Dimension) -> anyhow::Result<f64> {
     parse_quantity(text, dim).map_err(|e| input_error(format!("{option} {text:?}: {e}")))
@@ -163,7 +192,8 @@ pub fn quantity_range(option: &str, text: &str, dim: Dimension) -> anyhow::Resul
     Ok((lo, hi))
 }
 
-static UNITS: std::sync::OnceLock<drillstab::report::units::UnitSystem> = std::sync::OnceLock::new();
+static UNITS: std::sync::OnceLock<drillstab::report::units::UnitSystem> =
+    std::sync::OnceLock::new();
 
 /// `--units si|field`: the unit system of printed tables and figure axes (JSON and CSV
 /// files stay SI, with the unit in every key).

@@ -2,9 +2,9 @@
 
 use crate::input_error;
 use anyhow::Context;
+use drillstab::dde::case::DdeCase;
 use drillstab::dde::{analyse, LinearDde, Method, Order, StepChoice, TRIVIAL_TOLERANCE};
 use faer::Mat;
-use serde::Deserialize;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -24,21 +24,6 @@ pub struct Args {
     /// Print machine-readable JSON.
     #[arg(long)]
     json: bool,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct Case {
-    #[serde(rename = "A")]
-    a: Vec<Vec<f64>>,
-    #[serde(rename = "B")]
-    b: Vec<Vec<Vec<f64>>>,
-    tau: Vec<f64>,
-    name: Option<String>,
-    /// The case has a known multiplier μ = 1 (as written by `drillstab linearize` for the
-    /// hook model); same as `--exclude-trivial`.
-    #[serde(default)]
-    exclude_trivial: bool,
 }
 
 fn matrix(what: &str, rows: &[Vec<f64>]) -> anyhow::Result<Mat<f64>> {
@@ -66,7 +51,7 @@ pub fn parse_order(s: &str) -> anyhow::Result<Order> {
 fn load(path: &PathBuf) -> anyhow::Result<(LinearDde, Option<String>, bool)> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| input_error(format!("cannot read {}: {e}", path.display())))?;
-    let case: Case = serde_json::from_str(&text)
+    let case: DdeCase = serde_json::from_str(&text)
         .map_err(|e| input_error(format!("{}: not a valid DDE case: {e}", path.display())))?;
     if case.b.len() != case.tau.len() {
         return Err(input_error(format!(
@@ -102,17 +87,24 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let trivial = (args.exclude_trivial || case_trivial).then_some(TRIVIAL_TOLERANCE);
     let v = analyse(&dde, &method, trivial).context("stability analysis failed")?;
     if args.json {
-        let out = serde_json::json!({
-            "stable": v.stable,
-            "spectral_radius": v.spectrum.spectral_radius,
-            "steps_per_delay": v.steps_per_delay,
-            "step": v.spectrum.step,
-            "growth_rate": v.spectrum.growth_rate,
-            "frequency": v.spectrum.frequency,
-            "rightmost_root": {"re": v.rightmost_root.re, "im": v.rightmost_root.im},
-            "newton_converged": v.newton_converged,
-        });
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        let inputs = drillstab::report::records::DdeInputs {
+            case: args.case.display().to_string(),
+            name: name.clone(),
+            dimension: dde.dim(),
+            delays_s: dde.terms().iter().map(|t| t.tau).collect(),
+            order: match order {
+                Order::First => "first",
+                Order::ZerothUpdated => "zeroth-updated",
+                Order::ZerothOriginal => "zeroth-original",
+            }
+            .to_string(),
+            exclude_trivial: trivial.is_some(),
+        };
+        crate::common::print_json(
+            "dde",
+            inputs,
+            drillstab::report::records::DdeRecord::from(&v),
+        )?;
     } else {
         if let Some(n) = name {
             println!("{n}");

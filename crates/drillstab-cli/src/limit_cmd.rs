@@ -6,13 +6,13 @@ use crate::input_error;
 use anyhow::Context;
 use drillstab::analysis::wob_limit::convergence::{check_convergence, ConvergenceCheck};
 use drillstab::analysis::wob_limit::study::{compare, study, Comparison, Curve, StudyError};
-use drillstab::analysis::wob_limit::{
-    threshold_speed, LimitMethod, WobLimit, WobLimitOptions, WobMax,
-};
+use drillstab::analysis::wob_limit::{threshold_speed, WobLimitOptions, WobMax};
 use drillstab::params::Params;
 use drillstab::report::limit_figures;
+use drillstab::report::records::{
+    to_json, CurveRecord, LimitStatus, Output, StudyResult, ThresholdRecord, WobLimitResult,
+};
 use drillstab::units::{parse_quantity, parse_range, Dimension};
-use serde_json::{json, Value};
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
@@ -89,6 +89,9 @@ pub struct StudyArgs {
     /// Check the convergence of every curve (doubled SDM steps, n_a + 4, n_t + 4).
     #[arg(long)]
     check_convergence: bool,
+    /// Print the curves as JSON (the document also written to wob_limit.json).
+    #[arg(long)]
+    json: bool,
     #[command(flatten)]
     params: ParamsArg,
 }
@@ -139,35 +142,6 @@ fn speeds(values: &[String], points: usize) -> anyhow::Result<Vec<f64>> {
     Ok(out)
 }
 
-fn method_name(m: LimitMethod) -> &'static str {
-    limit_figures::method_name(m)
-}
-
-fn to_json(l: &WobLimit, ceiling: f64, curve: Option<&str>) -> Value {
-    let mut v = json!({
-        "speed_rad_s": l.rotary_speed,
-        "speed_rpm": l.rotary_speed * RPM,
-        "wob_max": l.wob(),
-        "status": limit_figures::status(&l.wob_max),
-        "frequency": l.frequency,
-        "mechanism": l.mechanism.map(|m| m.as_str()),
-        "motion": l.dominant.map(|d| d.as_str()),
-        "method": method_name(l.method),
-        "wob_ceiling": ceiling,
-    });
-    if let Some(sdm) = &l.sdm_wob_max {
-        v["sdm_wob_max"] = json!(match sdm {
-            WobMax::Limit { wob, .. } => Some(*wob),
-            _ => None,
-        });
-        v["sdm_status"] = json!(limit_figures::status(sdm));
-    }
-    if let Some(c) = curve {
-        v["curve"] = json!(c);
-    }
-    v
-}
-
 fn parse_comparisons(values: &[String]) -> anyhow::Result<Vec<Comparison>> {
     values
         .iter()
@@ -191,17 +165,14 @@ fn lock_out(dir: Option<&Path>, command: &str) -> anyhow::Result<Option<crate::c
         .transpose()
 }
 
-/// wob_limit.{csv,json,png,svg} into `dir`.
-fn write_curves(dir: &Path, curves: &[Curve], title: &str) -> anyhow::Result<()> {
+/// wob_limit.{csv,json,png,svg} into `dir`; `json` is the document of wob_limit.json.
+fn write_curves(dir: &Path, curves: &[Curve], json: &str, title: &str) -> anyhow::Result<()> {
     use crate::common::{write_atomic, write_staged};
     write_atomic(
         &dir.join("wob_limit.csv"),
         limit_figures::wob_limit_csv(curves).as_bytes(),
     )?;
-    write_atomic(
-        &dir.join("wob_limit.json"),
-        serde_json::to_string_pretty(&limit_figures::wob_limit_json(curves))?.as_bytes(),
-    )?;
+    write_atomic(&dir.join("wob_limit.json"), json.as_bytes())?;
     let figure = limit_figures::wob_limit_figure(curves, title);
     write_staged(dir, |stage| {
         figure
@@ -224,7 +195,7 @@ fn print_table(curve: &Curve) {
         };
         let sdm = match &l.sdm_wob_max {
             Some(WobMax::Limit { wob, .. }) => format!(" (SDM: {:.3} kN)", wob / 1e3),
-            Some(other) => format!(" (SDM: {})", limit_figures::status(other)),
+            Some(other) => format!(" (SDM: {})", LimitStatus::from(other).as_str()),
             None => String::new(),
         };
         println!(
@@ -235,7 +206,7 @@ fn print_table(curve: &Curve) {
             l.frequency.map_or("-".to_string(), |f| format!("{f:.4}")),
             l.mechanism.map_or("-", |m| m.label()),
             l.dominant.map_or("-", |d| d.as_str()),
-            method_name(l.method),
+            l.method.as_str(),
             sdm
         );
     }
@@ -377,18 +348,17 @@ pub fn run_wob_limit(args: WobLimitArgs) -> anyhow::Result<()> {
     })
     .map_err(|e| study_error("--compare", e))?;
     pb.finish_and_clear();
+    let document = Output::new(
+        "wob-limit",
+        args.params.inputs(&model),
+        WobLimitResult {
+            wob_ceiling_N: shown_ceiling,
+            curves: curves.iter().map(CurveRecord::of).collect(),
+        },
+    );
+    let json = to_json(&document)?;
     if args.json {
-        let many = curves.len() > 1;
-        let out: Vec<Value> = curves
-            .iter()
-            .flat_map(|c| {
-                c.limits
-                    .iter()
-                    .map(|l| to_json(l, shown_ceiling, many.then_some(c.label.as_str())))
-                    .collect::<Vec<_>>()
-            })
-            .collect();
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        print!("{json}");
     } else {
         println!(
             "W0_max (docs/model.md#w0_max-and-the-threshold-speed); W_f = {:.3} kN, search ceiling {:.1} kN",
@@ -418,7 +388,7 @@ pub fn run_wob_limit(args: WobLimitArgs) -> anyhow::Result<()> {
         None
     };
     if let Some(dir) = &args.out {
-        write_curves(dir, &curves, "Maximum allowable WOB W0_max")?;
+        write_curves(dir, &curves, &json, "Maximum allowable WOB W0_max")?;
         if let Some(checks) = &checks {
             write_convergence(dir, &curves[..1], checks)?;
         }
@@ -496,18 +466,33 @@ pub fn run_study(args: StudyArgs) -> anyhow::Result<()> {
     })
     .map_err(|e| study_error("--vary", e))?;
     pb.finish_and_clear();
-    println!(
-        "parameter study of {key} over {:.2}..{:.2} rad/s ({} speeds)",
-        lo, hi, args.points
-    );
-    print!("{}", limit_figures::summary_text(&curves));
+    if !args.json {
+        println!(
+            "parameter study of {key} over {:.2}..{:.2} rad/s ({} speeds)",
+            lo, hi, args.points
+        );
+        print!("{}", limit_figures::summary_text(&curves));
+    }
     let checks = if args.check_convergence {
         Some(convergence(&curves, &speeds, &options)?)
     } else {
         None
     };
+    let model = crate::common::build_model(&params)?;
+    let json = to_json(&Output::new(
+        "study",
+        args.params.inputs(&model),
+        StudyResult {
+            key: key.clone(),
+            values: values.clone(),
+            curves: curves.iter().map(CurveRecord::of).collect(),
+        },
+    ))?;
+    if args.json {
+        print!("{json}");
+    }
     if let Some(dir) = &args.out {
-        write_curves(dir, &curves, &format!("W0_max: study of {key}"))?;
+        write_curves(dir, &curves, &json, &format!("W0_max: study of {key}"))?;
         crate::common::write_atomic(
             &dir.join("study.csv"),
             limit_figures::summary_csv(&curves).as_bytes(),
@@ -532,23 +517,18 @@ pub fn run_threshold(args: ThresholdArgs) -> anyhow::Result<()> {
     let params = args.params.load()?;
     let model = crate::common::build_model(&params)?;
     let th = threshold_speed(&model).context("threshold computation failed")?;
-    let mut out = limit_figures::threshold_json(th.as_ref());
-    out["route"] = json!(model.route().as_str());
-    out["sdm_modes"] = json!({
-        "axial": model.structure.axial_modes,
-        "torsional": model.structure.torsional_modes,
-        "residual_flexibility_coordinates": model.structure.residual,
-    });
+    let json = to_json(&Output::new(
+        "threshold",
+        args.params.inputs(&model),
+        ThresholdRecord::from(th.as_ref()),
+    ))?;
     let _lock = lock_out(args.out.as_deref(), "drillstab threshold")?;
     if let Some(dir) = &args.out {
-        crate::common::write_atomic(
-            &dir.join("threshold.json"),
-            serde_json::to_string_pretty(&out)?.as_bytes(),
-        )?;
+        crate::common::write_atomic(&dir.join("threshold.json"), json.as_bytes())?;
         crate::common::wrote(format!("{}/threshold.json", dir.display()));
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        print!("{json}");
         return Ok(());
     }
     let (lo, hi) = drillstab::analysis::wob_limit::threshold_search_range(&model);

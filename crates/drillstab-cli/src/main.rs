@@ -117,6 +117,9 @@ enum Command {
     Threshold(limit_cmd::ThresholdArgs),
     /// Parameter study: W0_max curves and threshold speeds for several values of one key.
     Study(limit_cmd::StudyArgs),
+    /// The JSON Schema of a command's --json document (docs/schema/), or the list of
+    /// commands that have one.
+    Schema(model_cmd::SchemaCmd),
 }
 
 /// An error in what the user gave (exit code 2), as opposed to a failure of the
@@ -294,6 +297,7 @@ fn main() -> ExitCode {
         Command::WobLimit(args) => limit_cmd::run_wob_limit(args),
         Command::Threshold(args) => limit_cmd::run_threshold(args),
         Command::Study(args) => limit_cmd::run_study(args),
+        Command::Schema(args) => model_cmd::schema(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

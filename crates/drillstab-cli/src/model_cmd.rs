@@ -4,7 +4,6 @@ use crate::common::{model_error, ParamsArg, PointArgs, RPM_PER_RAD_S};
 use drillstab::modes::{Family, ModeSet};
 use drillstab::params::DEFAULT_TOML;
 use drillstab::structure::section_props;
-use serde_json::json;
 
 #[derive(clap::Args)]
 pub struct ParamsCmd {
@@ -39,25 +38,16 @@ pub fn modes(args: ModesCmd) -> anyhow::Result<()> {
     let fixed = ModeSet::compute(&sections, Family::AxialFixedFree, na)?;
     let torsion = ModeSet::compute(&sections, Family::TorsionalFixedFree, nt)?;
     if args.json {
-        let list = |set: &ModeSet, mass_key: &str, with_top: bool| -> Vec<serde_json::Value> {
-            set.modes
-                .iter()
-                .map(|m| {
-                    let mut o = json!({"omega": m.omega, mass_key: m.modal_mass, "bit": m.bit});
-                    if with_top {
-                        o["top"] = json!(m.top);
-                    }
-                    o
-                })
-                .collect()
+        use drillstab::report::records::{ModeRecord, ModesResult};
+        let result = ModesResult {
+            sections: sections.len(),
+            length_m: axial.total_length(),
+            mass_kg: axial.total_mass(),
+            axial: ModeRecord::list(&axial),
+            axial_fixed_free: ModeRecord::list(&fixed),
+            torsional: ModeRecord::list(&torsion),
         };
-        let out = json!({
-            "axial": list(&axial, "modal_mass", true),
-            "axial_fixed_free": list(&fixed, "modal_mass", true),
-            "torsional": list(&torsion, "modal_inertia", false),
-        });
-        println!("{}", serde_json::to_string_pretty(&out)?);
-        return Ok(());
+        return crate::common::print_json("modes", args.params.inputs(&model), result);
     }
     let table = |title: &str, set: &ModeSet, mass_unit: &str| {
         println!("{title}");
@@ -114,13 +104,8 @@ pub fn steady(args: PointCmd) -> anyhow::Result<()> {
     let model = crate::common::build_model(&p)?;
     let s = model.steady(speed, wob).map_err(model_error)?;
     if args.json {
-        let out = json!({
-            "speed_rad_s": s.rotary_speed, "wob": s.wob,
-            "v0": s.v0, "depth_of_cut": s.depth_of_cut, "tau0": s.tau0,
-            "torque": s.torque, "wob_bit": s.wob_bit,
-        });
-        println!("{}", serde_json::to_string_pretty(&out)?);
-        return Ok(());
+        let record = drillstab::report::records::SteadyRecord::from(&s);
+        return crate::common::print_json("steady", args.params.inputs(&model), record);
     }
     println!(
         "operating point   {:.4} rad/s ({:.2} rpm), W0 = {:.3} kN",
@@ -150,26 +135,8 @@ pub fn point(args: PointCmd) -> anyhow::Result<()> {
     let model = crate::common::build_model(&p)?;
     let v = model.point(speed, wob).map_err(model_error)?;
     if args.json {
-        let out = json!({
-            "stable": v.stable,
-            "growth_rate": v.growth_rate,
-            "frequency": v.frequency,
-            "mechanism": v.mechanism.map(|m| m.as_str()),
-            "motion": v.dominant.as_str(),
-            "axial_energy_share": v.axial_energy_share,
-            "rightmost_root": {"re": v.rightmost_root.re, "im": v.rightmost_root.im},
-            "newton_converged": v.newton_converged,
-            "characteristic_root": v.characteristic_root.map(|r| json!({"re": r.re, "im": r.im})),
-            "route": model.route().as_str(),
-            "sdm_modes": {
-                "axial": model.structure.axial_modes,
-                "torsional": model.structure.torsional_modes,
-                "residual_flexibility_coordinates": model.structure.residual,
-            },
-            "steps_per_delay": v.steps_per_delay,
-        });
-        println!("{}", serde_json::to_string_pretty(&out)?);
-        return Ok(());
+        let record = drillstab::report::records::PointRecord::from(&v);
+        return crate::common::print_json("point", args.params.inputs(&model), record);
     }
     println!(
         "operating point   {:.4} rad/s ({:.2} rpm), W0 = {:.3} kN, {} top",
@@ -234,24 +201,51 @@ pub fn linearize(args: PointCmd) -> anyhow::Result<()> {
     let (speed, wob) = args.point.parse()?;
     let model = crate::common::build_model(&p)?;
     let lin = model.linearize(speed, wob).map_err(model_error)?;
-    let n = lin.dde.dim();
-    let rows = |m: &faer::Mat<f64>| -> Vec<Vec<f64>> {
-        (0..m.nrows())
-            .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
-            .collect()
+    let name = format!(
+        "drillstab linearization at {speed} rad/s, W0 = {wob} N; state x = [q; dq/dt], n_q = {}, q = axial coordinates then torsional (SI)",
+        lin.n_q
+    );
+    if args.json {
+        let case = drillstab::dde::case::DdeCase::of(&lin.dde, Some(name), lin.has_trivial_root);
+        print!("{}", drillstab::report::records::to_json(&case)?);
+        return Ok(());
+    }
+    println!("{name}");
+    println!(
+        "x'(t) = A x(t) + B x(t - tau): n = {} states, one delay tau = {:.6e} s, delay term of rank {}{}",
+        lin.dde.dim(),
+        lin.tau0,
+        lin.dde.terms()[0].f.nrows(),
+        if lin.has_trivial_root {
+            "; a root lambda = 0 (rigid-body mode) is known and excluded"
+        } else {
+            ""
+        }
+    );
+    println!("(--json prints the case, the input of `drillstab dde`)");
+    Ok(())
+}
+
+#[derive(clap::Args)]
+pub struct SchemaCmd {
+    /// The command, e.g. "point"; without it, the list of commands with a --json document.
+    command: Option<String>,
+}
+
+pub fn schema(args: SchemaCmd) -> anyhow::Result<()> {
+    use drillstab::report::records::{json_schema, JSON_COMMANDS};
+    let Some(command) = args.command else {
+        for c in JSON_COMMANDS {
+            println!("{c}");
+        }
+        return Ok(());
     };
-    let b = lin.dde.delay_matrix(0);
-    let out = json!({
-        "name": format!(
-            "drillstab linearization at {speed} rad/s, W0 = {wob} N; state x = [q; dq/dt], n_q = {}, q = axial coordinates then torsional (SI)",
-            lin.n_q
-        ),
-        "A": rows(lin.dde.a()),
-        "B": [rows(&b)],
-        "tau": [lin.tau0],
-        "exclude_trivial": lin.has_trivial_root,
-    });
-    debug_assert_eq!(b.nrows(), n);
-    println!("{}", serde_json::to_string_pretty(&out)?);
+    let schema = json_schema(&command).ok_or_else(|| {
+        crate::input_error(format!(
+            "schema {command:?}: no such command with a --json document; accepted: {}",
+            JSON_COMMANDS.join(", ")
+        ))
+    })?;
+    println!("{}", serde_json::to_string_pretty(&schema)?);
     Ok(())
 }

@@ -15,6 +15,9 @@ pub struct Args {
     /// A coarse, fast report (fewer speeds, coarser chart, short simulations).
     #[arg(long)]
     quick: bool,
+    /// Print the findings and the files written as JSON.
+    #[arg(long)]
+    json: bool,
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
@@ -30,15 +33,30 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             args.out.display()
         )));
     }
+    let _lock = crate::common::OutLock::acquire("--out", &args.out, "paper")?;
     let pb = crate::common::stages("paper");
     let start = std::time::Instant::now();
     let summary = write_paper(&p, &args.out, &options, &|stage| {
         pb.set_message(stage.to_string())
     })?;
     pb.finish_and_clear();
-    println!("Findings:");
-    for (k, f) in summary.findings.iter().enumerate() {
-        println!("{:>2}. {f}", k + 1);
+    if args.json {
+        let model = crate::common::build_model(&p)?;
+        let result = drillstab::report::records::PaperResult {
+            findings: summary.findings.clone(),
+            files: summary
+                .files
+                .iter()
+                .map(|f| f.display().to_string())
+                .collect(),
+            threshold: Some(&summary.threshold).into(),
+        };
+        crate::common::print_json("paper", args.params.inputs(&model), result)?;
+    } else {
+        println!("Findings:");
+        for (k, f) in summary.findings.iter().enumerate() {
+            println!("{:>2}. {f}", k + 1);
+        }
     }
     crate::common::wrote(format!(
         "{} ({} files) in {:.1} s",

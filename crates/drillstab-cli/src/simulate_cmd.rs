@@ -7,9 +7,9 @@ use crate::common::{
 };
 use crate::input_error;
 use anyhow::Context;
-use drillstab::params::{Params, TopBoundary};
+use drillstab::params::Params;
 use drillstab::report::sim_figures;
-use drillstab::sim::{simulate, Perturbation, SimError, SimOptions, SimResult};
+use drillstab::sim::{simulate, Perturbation, SimError, SimOptions};
 use drillstab::units::Dimension;
 use std::io::Write;
 use std::path::PathBuf;
@@ -26,8 +26,11 @@ pub struct Args {
     #[arg(long, default_value = "60 s")]
     duration: String,
     /// Output directory (created if missing).
-    #[arg(long)]
+    #[arg(long, default_value = "simulate")]
     out: PathBuf,
+    /// Print the summary as JSON (the document also written to summary.json).
+    #[arg(long)]
+    json: bool,
     /// Initial kick of the bit speed, e.g. "0.1 rad/s" or "1 rpm" (0: stay steady).
     #[arg(long, default_value = "0.1 rad/s")]
     perturb: String,
@@ -176,57 +179,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .map_err(|e| anyhow::Error::new(e.error))
         .with_context(|| format!("cannot write {}", path.display()))?;
 
-    // summary.json
+    // summary.json: the same document as --json
     let sm = &r.summary;
-    let st = &r.steady;
-    let finite = |x: f64| if x.is_finite() { Some(x) } else { None };
-    let summary = serde_json::json!({
-        "operating_point": {
-            "rotary_speed_rad_s": speed,
-            "rotary_speed_rpm": speed * 60.0 / (2.0 * std::f64::consts::PI),
-            "wob_N": wob,
-            "top": params.model.top.as_str(),
-            "axial_modes": model.structure.axial_modes,
-            "torsional_modes": model.structure.torsional_modes,
-            "residual_flexibility_coordinates": model.structure.residual,
-        },
-        "steady_state": {
-            "rop_m_s": st.v0,
-            "rop_m_h": st.v0 * 3600.0,
-            "depth_of_cut_m": st.depth_of_cut,
-            "delay_s": st.tau0,
-            "wob_bit_N": r.wob_bar,
-            "torque_on_bit_N_m": r.torque_bar,
-        },
-        "integration": {
-            "method": "RK4, fixed step, cubic-Hermite history",
-            "step_s": r.step,
-            "steps": r.steps,
-            "duration_s": duration,
-            "perturbation_bit_speed_rad_s": kick,
-            "perturbation_axial_velocity_m_s": kick_axial,
-        },
-        "window_start_s": sm.window_start,
-        "mean_rop_m_s": finite(sm.mean_rop),
-        "mean_rop_m_h": finite(sm.mean_rop * 3600.0),
-        "stick_slip_severity": finite(sm.stick_slip_severity),
-        "axial_severity": finite(sm.axial_severity),
-        "bit_speed_min_rad_s": finite(sm.min_bit_speed),
-        "bit_speed_max_rad_s": finite(sm.max_bit_speed),
-        "bit_speed_mean_rad_s": finite(sm.mean_bit_speed),
-        "stuck_fraction": sm.stuck_fraction,
-        "off_bottom_fraction": sm.off_bottom_fraction,
-        "dominant_frequency_rad_s": sm.dominant_frequency,
-        "dominant_frequency_hz": sm.dominant_frequency / (2.0 * std::f64::consts::PI),
-        "classification": sm.regime.as_str(),
-        "top_loads": top_loads_note(params.model.top, &r),
-    });
+    let record =
+        drillstab::report::records::SimulationRecord::of(&model, &r, duration, (kick, kick_axial));
+    let json = drillstab::report::records::to_json(&drillstab::report::records::Output::new(
+        "simulate",
+        args.params.inputs(&model),
+        record,
+    ))?;
     let spath = args.out.join("summary.json");
-    write_atomic(
-        &spath,
-        (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
-    )?;
-    println!(
+    write_atomic(&spath, json.as_bytes())?;
+    if args.json {
+        print!("{json}");
+    } else {
+        println!(
         "{}: mean ROP {:.2} m/h, stick-slip severity {:.3}, stuck {:.1} %, off bottom {:.1} %, \
          dominant frequency {:.3} rad/s",
         sm.regime.as_str(),
@@ -236,6 +203,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         100.0 * sm.off_bottom_fraction,
         sm.dominant_frequency
     );
+    }
     crate::common::wrote(format!(
         "{} ({} rows) and {}",
         path.display(),
@@ -264,28 +232,4 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         ));
     }
     Ok(())
-}
-
-/// What the top-load columns of timeseries.csv mean for this top boundary.
-fn top_loads_note(top: TopBoundary, r: &SimResult) -> serde_json::Value {
-    let first = r.samples.first();
-    match top {
-        TopBoundary::Hook => serde_json::json!({
-            "top_torque": "-G1 J1 theta_x(0,t): T_bar + Omega*int(c_t) + modal sum over the \
-                           torsional modes (column top_torque_N_m)",
-            "hook_load": "constant: H = W_s - W0 (column hook_load_N)",
-            "hook_load_N": first.map(|s| s.hook_load),
-        }),
-        TopBoundary::ConstantVelocity => serde_json::json!({
-            "top_torque": "-G1 J1 theta_x(0,t): T_bar + Omega*int(c_t) + modal sum over the \
-                           torsional modes (column top_torque_N_m)",
-            "hook_load": "E1 A1 u_x(0,t): W_s - W_bar - C_drag V0 + modal sum over the axial \
-                          modes (column hook_load_N)",
-        }),
-        _ => serde_json::json!({
-            "top_torque": "spring and dashpot torque T_bar - K_t phi - C_t phi' \
-                           (column top_torque_N_m)",
-            "hook_load": "not defined for the lumped model (no string weight)",
-        }),
-    }
 }

@@ -4,6 +4,7 @@
 
 use crate::common::{model_error, quantity, ParamsArg, RPM_PER_RAD_S};
 use crate::input_error;
+use drillstab::report::records::{BoundaryCheckRecord, VerificationRecord, VerifyResult};
 use drillstab::sim::SimError;
 use drillstab::sim_verify::{
     verify_across_boundary_with_progress, verify_point, BoundaryError, Verification, VerifyOptions,
@@ -45,33 +46,6 @@ fn sim_error(e: SimError) -> anyhow::Error {
         e @ (SimError::Invalid { .. } | SimError::Unsupported(_)) => input_error(e.to_string()),
         e => anyhow::Error::new(e).context("simulation failed"),
     }
-}
-
-fn json_of(v: &Verification, role: Option<&str>) -> serde_json::Value {
-    serde_json::json!({
-        "role": role,
-        "rotary_speed_rad_s": v.rotary_speed,
-        "rotary_speed_rpm": v.rotary_speed * RPM_PER_RAD_S,
-        "wob_N": v.wob,
-        "channel": v.channel.as_str(),
-        "linear": {
-            "stable": v.linear.stable,
-            "growth_rate_1_s": v.linear.growth_rate,
-            "frequency_rad_s": v.linear.frequency,
-            "dominant": v.linear.dominant.as_str(),
-        },
-        "simulated": {
-            "stable": v.simulated_stable,
-            "growth_rate_1_s": v.measured_growth,
-            "frequency_rad_s": v.measured_frequency,
-            "duration_s": v.duration,
-            "fit_from_s": v.fit_from,
-        },
-        "growth_relative_error": v.growth_error,
-        "frequency_relative_error": v.frequency_error,
-        "growth_matches": v.growth_matches,
-        "agree": v.agree,
-    })
 }
 
 fn opt(x: Option<f64>, prec: usize) -> String {
@@ -180,7 +154,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
 
     let mut rows: Vec<(Option<&str>, Verification)> = Vec::new();
-    let mut boundaries: Vec<serde_json::Value> = Vec::new();
+    let mut boundaries: Vec<BoundaryCheckRecord> = Vec::new();
     let mut boundaries_agree = true;
     let pb = if args.across_boundary {
         crate::common::bar("verify across the boundary", 3 * speeds.len() as u64)
@@ -199,12 +173,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 }
             };
             boundaries_agree &= b.agree();
-            boundaries.push(serde_json::json!({
-                "rotary_speed_rad_s": b.rotary_speed,
-                "wob_max_N": b.wob_max,
-                "wearflat_N": b.wearflat,
-                "agree": b.agree(),
-            }));
+            boundaries.push(BoundaryCheckRecord {
+                speed_rad_s: b.rotary_speed,
+                wob_max_N: b.wob_max,
+                wearflat_force_N: b.wearflat,
+                agree: b.agree(),
+            });
             if !args.json {
                 pb.suspend(|| {
                     println!(
@@ -232,15 +206,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let all_agree = rows.iter().all(|r| r.1.agree) && boundaries_agree;
     let all_match = rows.iter().all(|r| r.1.growth_matches);
     if args.json {
-        let out = serde_json::json!({
-            "top": params.model.top.as_str(),
-            "boundaries": boundaries,
-            "points": rows.iter().map(|(r, v)| json_of(v, *r)).collect::<Vec<_>>(),
-            "growth_tolerance": args.tolerance,
-            "all_agree": all_agree,
-            "all_growth_match": all_match,
-        });
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        let result = VerifyResult {
+            growth_tolerance: args.tolerance,
+            boundaries,
+            points: rows
+                .iter()
+                .map(|(r, v)| VerificationRecord::of(v, *r))
+                .collect(),
+            all_agree,
+            all_growth_match: all_match,
+        };
+        crate::common::print_json("verify", args.params.inputs(&model), result)?;
     } else {
         print_table(&rows);
         println!(

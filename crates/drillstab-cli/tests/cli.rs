@@ -52,13 +52,16 @@ fn dde_prints_the_verdict_as_json() {
         "10",
     ]);
     assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let v = &doc["result"];
     assert_eq!(v["stable"], true);
     assert_eq!(v["steps_per_delay"], 10);
+    // JSON carries 10 significant digits
     let r = v["spectral_radius"].as_f64().unwrap();
-    assert!((r - 0.941_189_374_166_563).abs() < 1e-13);
-    assert!((v["rightmost_root"]["re"].as_f64().unwrap() + 0.605_020_9).abs() < 1e-7);
+    assert!((r - 0.941_189_374_166_563).abs() < 1e-10);
+    assert!((v["rightmost_root"]["re_1_s"].as_f64().unwrap() + 0.605_020_9).abs() < 1e-7);
     assert_eq!(v["newton_converged"], true);
+    assert_eq!(doc["inputs"]["dimension"], 1);
 }
 
 #[test]
@@ -226,11 +229,17 @@ fn steady_json_has_the_documented_keys_and_values() {
     // docs/model.md#steady-state worked numbers need the D0 bit; with REC: d0 = (W0 − aσℓ)/(aζε)
     let (code, out, err) = run(&["steady", "--speed", "10 rad/s", "--wob", "50 kN", "--json"]);
     assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let v = &doc["result"];
     let d0 = (50e3 - 0.108 * 60e6 * 3.5e-3) / (0.108 * 0.6 * 60e6);
-    assert!((v["depth_of_cut"].as_f64().unwrap() - d0).abs() < 1e-12);
-    assert!((v["v0"].as_f64().unwrap() - 10.0 * d0 / (2.0 * std::f64::consts::PI)).abs() < 1e-12);
-    for key in ["tau0", "torque", "wob_bit"] {
+    // 10 significant digits
+    assert!((v["depth_of_cut_m"].as_f64().unwrap() / d0 - 1.0).abs() < 1e-9);
+    let v0 = 10.0 * d0 / (2.0 * std::f64::consts::PI);
+    assert!((v["rop_m_s"].as_f64().unwrap() / v0 - 1.0).abs() < 1e-9);
+    assert!((v["rop_m_h"].as_f64().unwrap() / (3600.0 * v0) - 1.0).abs() < 1e-9);
+    assert_eq!(v["speed_rad_s"], 10.0);
+    assert_eq!(v["wob_N"], 50e3);
+    for key in ["delay_s", "torque_N_m", "wob_bit_N"] {
         assert!(v[key].is_f64(), "{key}");
     }
 }
@@ -250,16 +259,23 @@ fn results_do_not_depend_on_the_units_used() {
         serde_json::from_str(&a.1).unwrap(),
         serde_json::from_str(&b.1).unwrap(),
     );
-    let ga = va["growth_rate"].as_f64().unwrap();
-    let gb = vb["growth_rate"].as_f64().unwrap();
+    let ga = va["result"]["growth_rate_1_s"].as_f64().unwrap();
+    let gb = vb["result"]["growth_rate_1_s"].as_f64().unwrap();
     // 17.98473 klbf = 80.000 kN to 2e-7 relative
     assert!((ga - gb).abs() < 1e-5 * ga.abs(), "{ga} vs {gb}");
-    assert_eq!(va["stable"], vb["stable"]);
+    assert_eq!(va["result"]["stable"], vb["result"]["stable"]);
 }
 
 #[test]
 fn linearize_round_trips_through_dde() {
-    let (code, out, err) = run(&["linearize", "--speed", "20 rad/s", "--wob", "100 kN"]);
+    let (code, out, err) = run(&[
+        "linearize",
+        "--speed",
+        "20 rad/s",
+        "--wob",
+        "100 kN",
+        "--json",
+    ]);
     assert_eq!(code, 0, "{err}");
     let f = file(".json", &out);
     let (code, dde_out, err) = run(&["dde", f.path().to_str().unwrap(), "--json", "--steps", "30"]);
@@ -278,8 +294,8 @@ fn linearize_round_trips_through_dde() {
     let p: serde_json::Value = serde_json::from_str(&point_out).unwrap();
     // same DDE, same k = 30: the same growth rate to round-off
     let (gd, gp) = (
-        d["growth_rate"].as_f64().unwrap(),
-        p["growth_rate"].as_f64().unwrap(),
+        d["result"]["growth_rate_1_s"].as_f64().unwrap(),
+        p["result"]["growth_rate_1_s"].as_f64().unwrap(),
     );
     assert!((gd - gp).abs() < 1e-9, "{gd} vs {gp}");
 }
@@ -295,13 +311,16 @@ fn modes_json_lists_the_three_families() {
         "model.torsional_modes=4",
     ]);
     assert_eq!(code, 0);
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let v = &doc["result"];
     assert_eq!(v["axial"].as_array().unwrap().len(), 8);
     assert_eq!(v["torsional"].as_array().unwrap().len(), 4);
-    assert!((v["axial"][0]["omega"].as_f64().unwrap() - 10.2162).abs() < 1e-4);
-    assert!((v["axial_fixed_free"][0]["omega"].as_f64().unwrap() - 4.2511).abs() < 1e-4);
-    assert!((v["torsional"][0]["omega"].as_f64().unwrap() - 2.4035).abs() < 1e-4);
-    assert!(v["torsional"][0]["modal_inertia"].is_f64());
+    assert!((v["axial"][0]["omega_rad_s"].as_f64().unwrap() - 10.2162).abs() < 1e-4);
+    assert!((v["axial_fixed_free"][0]["omega_rad_s"].as_f64().unwrap() - 4.2511).abs() < 1e-4);
+    assert!((v["torsional"][0]["omega_rad_s"].as_f64().unwrap() - 2.4035).abs() < 1e-4);
+    assert!(v["torsional"][0]["modal_inertia_kg_m2"].is_f64());
+    assert!(v["torsional"][0]["modal_mass_kg"].is_null());
+    assert_eq!(doc["inputs"]["sdm_modes"]["axial"], 8);
 }
 
 #[test]

@@ -32,24 +32,24 @@ fn wob_limit_json_has_one_object_per_speed() {
         "3",
         "--json",
     ]);
-    let a = v.as_array().unwrap();
+    let a = v["result"]["curves"][0]["limits"].as_array().unwrap();
     assert_eq!(a.len(), 4);
-    assert!(a[0]["wob_max"].is_null());
+    assert!(a[0]["wob_max_N"].is_null());
     assert_eq!(a[0]["status"], "unstable-at-every-wob");
     assert_eq!(a[0]["mechanism"], "bit-bounce");
     assert_eq!(a[0]["motion"], "axial");
     for o in &a[1..] {
-        let w = o["wob_max"].as_f64().unwrap();
+        let w = o["wob_max_N"].as_f64().unwrap();
         assert!((100e3..200e3).contains(&w), "{o}");
         assert_eq!(o["mechanism"], "stick-slip");
         assert_eq!(o["motion"], "torsional");
-        assert_eq!(o["method"], "characteristic+sdm");
-        assert!(o["frequency"].as_f64().unwrap() > 0.0);
+        assert_eq!(o["method"], "sdm-confirmed");
+        assert!(o["frequency_rad_s"].as_f64().unwrap() > 0.0);
     }
-    let rpm = a[2]["speed_rpm"].as_f64().unwrap();
-    assert!((rpm - 200.0).abs() < 1e-9);
+    // printed without noise: 200 rpm, and rad/s to 10 significant digits
+    assert_eq!(a[2]["speed_rpm"], 200.0);
     let rad_s = a[2]["speed_rad_s"].as_f64().unwrap();
-    assert!((rad_s - 200.0 * std::f64::consts::PI / 30.0).abs() < 1e-12);
+    assert!((rad_s / (200.0 * std::f64::consts::PI / 30.0) - 1.0).abs() < 1e-9);
 }
 
 #[test]
@@ -68,12 +68,13 @@ fn wob_limit_table_shows_units() {
 
 #[test]
 fn threshold_json_names_the_mechanism() {
-    let v = json(&["threshold", "--json"]);
+    let doc = json(&["threshold", "--json"]);
+    let v = &doc["result"];
     let w = v["speed_rad_s"].as_f64().unwrap();
     // the continuous string (exact route): 10.470 rad/s
     assert!((w - 10.470).abs() < 1e-3, "{w}");
     assert_eq!(v["mechanism"], "bit-bounce");
-    assert_eq!(v["route"], "exact");
+    assert_eq!(doc["inputs"]["route"], "exact");
     // the first round's finite-mode model (8, 4) on --route modal: 12.14 rad/s
     let m = json(&[
         "threshold",
@@ -85,11 +86,12 @@ fn threshold_json_names_the_mechanism() {
         "--set",
         "model.torsional_modes=4",
     ]);
-    let w_modal = m["speed_rad_s"].as_f64().unwrap();
+    let w_modal = m["result"]["speed_rad_s"].as_f64().unwrap();
     assert!((w_modal - 12.140).abs() < 1e-3, "{w_modal}");
-    assert_eq!(m["mechanism"], "bit-bounce");
+    assert_eq!(m["result"]["mechanism"], "bit-bounce");
+    assert_eq!(m["inputs"]["sdm_modes"]["axial"], 8);
     let rpm = v["speed_rpm"].as_f64().unwrap();
-    assert!((rpm - w * 30.0 / std::f64::consts::PI).abs() < 1e-9);
+    assert!((rpm / (w * 30.0 / std::f64::consts::PI) - 1.0).abs() < 1e-9);
 }
 
 #[test]
@@ -151,8 +153,14 @@ fn params_file_is_used() {
         "--params",
         path.to_str().unwrap(),
     ]);
-    assert_eq!(v[0]["status"], "no-limit-below-ceiling");
-    assert!(v[0]["wob_max"].is_null());
+    let row = &v["result"]["curves"][0]["limits"][0];
+    assert_eq!(row["status"], "no-limit-below-ceiling");
+    assert!(row["wob_max_N"].is_null());
+    assert!(row["wob_ceiling_N"].as_f64().unwrap() > 500e3);
+    assert!(v["inputs"]["parameters"]
+        .as_str()
+        .unwrap()
+        .ends_with("p.toml"));
 }
 
 fn stderr_of_failure(args: &[&str]) -> String {
@@ -202,13 +210,14 @@ fn wob_limit_out_writes_csv_json_and_figure_with_comparisons() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "speed_rpm,speed_rad_s,wob_max_kN,status,frequency_rad_s,dominant,curve"
+        "curve,speed_rad_s,speed_rpm,status,wob_max_N,depth_of_cut_m,frequency_rad_s,\
+         mechanism,motion,method,sdm_wob_max_N,wob_ceiling_N"
     );
     let rows: Vec<&str> = lines.collect();
     assert_eq!(rows.len(), 4 * 7);
     // 10 rad/s: unstable at every WOB, the W0_max field is empty
     assert!(
-        rows[0].starts_with("95.492966,10.000000,,unstable-at-every-wob"),
+        rows[0].starts_with("baseline (hook load),10.0,95.49296586,unstable-at-every-wob,,"),
         "{}",
         rows[0]
     );
@@ -216,10 +225,11 @@ fn wob_limit_out_writes_csv_json_and_figure_with_comparisons() {
     let v: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("wob_limit.json")).unwrap())
             .unwrap();
-    assert_eq!(v.as_array().unwrap().len(), 4);
-    assert_eq!(v[2]["curve"], "damping.axial_ratio = 0.2");
+    let curves = &v["result"]["curves"];
+    assert_eq!(curves.as_array().unwrap().len(), 4);
+    assert_eq!(curves[2]["curve"], "damping.axial_ratio = 0.2");
     // the exact route: 10.470 rad/s
-    assert!((v[0]["threshold"]["speed_rad_s"].as_f64().unwrap() - 10.470).abs() < 1e-3);
+    assert!((curves[0]["threshold"]["speed_rad_s"].as_f64().unwrap() - 10.470).abs() < 1e-3);
     let svg = std::fs::read_to_string(dir.path().join("wob_limit.svg")).unwrap();
     assert!(svg.contains("threshold"));
 }
@@ -234,7 +244,8 @@ fn threshold_out_writes_json() {
     let v: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("threshold.json")).unwrap())
             .unwrap();
-    assert_eq!(v["mechanism"], "bit-bounce");
+    assert_eq!(v["result"]["mechanism"], "bit-bounce");
+    assert_eq!(v["schema"], "drillstab.threshold.v1");
 }
 
 #[test]

@@ -213,7 +213,7 @@ fn coefficients_the_step_cannot_resolve_give_unresolved_not_a_verdict() {
     let o = dde(r#"{"A":[[-1]],"B":[[[-1e6]]],"tau":[1]}"#, &["--json"]);
     assert_eq!(o.code, 0, "{}", o.stderr);
     let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
-    assert_eq!(v["stable"], false);
+    assert_eq!(v["result"]["stable"], false);
 }
 
 #[test]
@@ -430,7 +430,7 @@ proptest! {
         assert_sane(args, &o);
         if o.code == 0 && command == "steady" {
             let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
-            assert_no_null("steady", &v);
+            assert_no_null("steady", &v["result"]);
         }
     }
 
@@ -453,7 +453,7 @@ proptest! {
         assert_sane(&args, &o);
         if o.code == 0 {
             let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
-            assert_no_null(&kv, &v);
+            assert_no_null(&kv, &v["result"]);
         }
     }
 
@@ -485,7 +485,7 @@ proptest! {
         prop_assert!(o.seconds < 60.0, "{case}: {} s", o.seconds);
         if o.code == 0 {
             let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
-            assert_no_null(&case, &v);
+            assert_no_null(&case, &v["result"]);
         }
     }
 }

@@ -47,7 +47,7 @@ fn simulate_writes_the_figures_and_top_loads() {
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap())
             .unwrap();
-    let h = s["top_loads"]["hook_load_N"].as_f64().unwrap();
+    let h = s["result"]["top_loads"]["hook_load_N"].as_f64().unwrap();
     assert!((h - (556.0e3 - 60e3)).abs() < 1e3, "{s}");
     // --no-plots
     let dir2 = tempfile::tempdir().unwrap();
@@ -66,12 +66,13 @@ fn verify_agrees_at_a_point_on_the_default_set() {
         .args(["verify", "--speed", "20 rad/s", "--wob", "200 kN", "--json"])
         .assert()
         .success();
-    let v: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    let doc: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    let v = &doc["result"];
     assert_eq!(v["all_agree"], true, "{v}");
     assert_eq!(v["all_growth_match"], true, "{v}");
     let p = &v["points"][0];
     assert_eq!(p["linear"]["stable"], false, "{v}");
-    assert_eq!(p["simulated"]["stable"], false, "{v}");
+    assert_eq!(p["simulated_stable"], false, "{v}");
     assert!(p["growth_relative_error"].as_f64().unwrap() < 0.05, "{v}");
     // the table form
     let out = cmd()
@@ -96,7 +97,8 @@ fn verify_across_the_chart_boundary_at_several_speeds() {
         ])
         .assert()
         .success();
-    let v: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    let doc: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    let v = &doc["result"];
     assert_eq!(v["boundaries"].as_array().unwrap().len(), 2, "{v}");
     assert_eq!(v["all_agree"], true, "{v}");
     let points = v["points"].as_array().unwrap();
@@ -104,7 +106,7 @@ fn verify_across_the_chart_boundary_at_several_speeds() {
     // one stable and one unstable point on each side of every W0_max
     let stable: Vec<bool> = points
         .iter()
-        .map(|p| p["simulated"]["stable"].as_bool().unwrap())
+        .map(|p| p["simulated_stable"].as_bool().unwrap())
         .collect();
     assert_eq!(stable, vec![true, false, true, false], "{v}");
 }

@@ -35,8 +35,9 @@ fn simulate_writes_timeseries_and_summary() {
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap())
             .unwrap();
-    assert_eq!(s["classification"], "stick-slip+bit-bounce", "{s}");
-    assert!(s["mean_rop_m_h"].as_f64().unwrap() > 0.0);
+    assert_eq!(s["result"]["regime"], "stick-slip+bit-bounce", "{s}");
+    assert!(s["result"]["mean_rop_m_h"].as_f64().unwrap() > 0.0);
+    assert_eq!(s["inputs"]["top"], "lumped");
 }
 
 #[test]

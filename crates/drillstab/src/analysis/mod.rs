@@ -87,7 +87,8 @@ pub enum ModelError {
 }
 
 /// Which motion carries most of the energy of the critical mode.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, schemars::JsonSchema)]
+#[serde(rename_all = "kebab-case")]
 pub enum Motion {
     /// Axial: bit-bounce type.
     Axial,
@@ -113,9 +114,12 @@ impl Motion {
 /// followed continuously to d0 → 0⁺. The energy split of its mode is reported beside it as
 /// the [`Motion`], which is not the same thing (a bit-bounce root drives a torsional motion
 /// through k_T that can carry most of its energy).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, schemars::JsonSchema)]
+#[serde(rename_all = "kebab-case")]
 pub enum Mechanism {
+    /// The axial loop: regenerative cutting against the axial string.
     BitBounce,
+    /// The friction loop: velocity-weakening torque against the torsional string.
     StickSlip,
 }
 

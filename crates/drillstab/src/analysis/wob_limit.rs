@@ -67,13 +67,16 @@ pub enum WobMax {
     },
 }
 
-/// How a [`WobLimit`] was obtained.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// How a [`WobLimit`] was obtained (JSON values `characteristic`, `sdm-confirmed`,
+/// `sdm-bisection`, `sdm-disagrees`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, schemars::JsonSchema)]
+#[serde(rename_all = "kebab-case")]
 pub enum LimitMethod {
     /// D-subdivision in d0 only (no SDM check asked for).
     Characteristic,
     /// D-subdivision, and the SDM agrees: stable as d0 → 0⁺, stable just below and
     /// unstable just above W0_max (or stable at the ceiling).
+    #[serde(rename = "sdm-confirmed")]
     Confirmed,
     /// The SDM disagreed with the D-subdivision; the result is bisection on the SDM
     /// growth rate (modal route: both describe the same finite-mode model).

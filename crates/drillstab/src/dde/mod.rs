@@ -15,6 +15,7 @@
 //! semi-discretization, with its multipliers). [`roots`] refines characteristic roots by
 //! Newton's method.
 
+pub mod case;
 mod expm;
 pub mod large;
 pub mod ode;

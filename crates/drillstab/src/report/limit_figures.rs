@@ -5,8 +5,7 @@
 use super::plot::{Figure, Line, Marker, PALETTE};
 use crate::analysis::wob_limit::convergence::{ConvergenceCheck, TableRow};
 use crate::analysis::wob_limit::study::Curve;
-use crate::analysis::wob_limit::{LimitMethod, Threshold, WobLimit, WobMax};
-use serde_json::{json, Value};
+use crate::analysis::wob_limit::{LimitMethod, WobLimit, WobMax};
 use std::fmt::Write as _;
 
 /// rpm per rad/s.
@@ -121,127 +120,20 @@ pub fn wob_limit_figure(curves: &[Curve], title: &str) -> Figure {
     fig
 }
 
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
-
-/// `wob_limit.csv`: speed_rpm, speed_rad_s, wob_max_kN (empty when none), status,
-/// frequency_rad_s, dominant, curve.
+/// `wob_limit.csv`: the rows of [`records::wob_limit_rows`](super::records::wob_limit_rows)
+/// (columns = the JSON keys of a W0_max record).
 pub fn wob_limit_csv(curves: &[Curve]) -> String {
-    let mut out =
-        String::from("speed_rpm,speed_rad_s,wob_max_kN,status,frequency_rad_s,dominant,curve\n");
-    for c in curves {
-        let label = csv_field(&legend(c));
-        for l in &c.limits {
-            let _ = writeln!(
-                out,
-                "{:.6},{:.6},{},{},{},{},{}",
-                l.rotary_speed * RPM_PER_RAD_S,
-                l.rotary_speed,
-                l.wob().map_or(String::new(), |w| format!("{:.6}", w / 1e3)),
-                status(&l.wob_max),
-                l.frequency.map_or(String::new(), |f| format!("{f:.6}")),
-                l.dominant.map_or("", |d| d.as_str()),
-                label
-            );
-        }
-    }
-    out
+    super::records::to_csv(&super::records::wob_limit_rows(curves))
+        .expect("W0_max records are flat")
 }
 
-/// One W0_max result as JSON (SI units, plus rpm).
-pub fn limit_json(l: &WobLimit) -> Value {
-    json!({
-        "speed_rad_s": l.rotary_speed,
-        "speed_rpm": l.rotary_speed * RPM_PER_RAD_S,
-        "wob_max": l.wob(),
-        "depth_of_cut": match l.wob_max {
-            WobMax::Limit { depth_of_cut, .. } => Some(depth_of_cut),
-            _ => None,
-        },
-        "status": status(&l.wob_max),
-        "frequency": l.frequency,
-        "dominant": l.dominant.map(|d| d.as_str()),
-        "method": method_name(l.method),
-    })
-}
-
-/// The threshold speed as JSON (nulls when there is none).
-pub fn threshold_json(t: Option<&Threshold>) -> Value {
-    match t {
-        Some(t) => json!({
-            "speed_rad_s": t.rotary_speed,
-            "speed_rpm": t.rotary_speed * RPM_PER_RAD_S,
-            "mechanism": t.mechanism.as_str(),
-            "frequency": t.frequency,
-            "bit_bounce_rad_s": t.bit_bounce,
-            "stick_slip_rad_s": t.stick_slip,
-            "sdm_confirmed": t.sdm_confirmed,
-        }),
-        None => json!({
-            "speed_rad_s": null,
-            "speed_rpm": null,
-            "mechanism": null,
-        }),
-    }
-}
-
-/// `wob_limit.json`: one object per curve with its label, W_f, threshold, peak and limits.
-pub fn wob_limit_json(curves: &[Curve]) -> Value {
-    Value::Array(
-        curves
-            .iter()
-            .map(|c| {
-                json!({
-                    "curve": c.label,
-                    "legend": legend(c),
-                    "wearflat_force": c.wearflat_force,
-                    "same_steady_state_rigid_body_drag": c.same_steady_state_drag,
-                    "threshold": threshold_json(c.threshold.as_ref()),
-                    "peak": c.peak().map(|(w, f)| json!({"speed_rad_s": w, "wob_max": f})),
-                    "stable_area_N_rad_s": c.stable_area(),
-                    "limits": c.limits.iter().map(limit_json).collect::<Vec<_>>(),
-                })
-            })
-            .collect(),
-    )
-}
-
-/// Study / comparison summary: curve, threshold_rad_s, threshold_rpm, mechanism,
-/// peak_wob_max_kN, peak_speed_rad_s, peak_speed_rpm, stable_area_kN_rad_s.
+/// `study.csv`: one [`SummaryRecord`](super::records::SummaryRecord) per curve.
 pub fn summary_csv(curves: &[Curve]) -> String {
-    let mut out = String::from(
-        "curve,threshold_rad_s,threshold_rpm,mechanism,peak_wob_max_kN,peak_speed_rad_s,peak_speed_rpm,stable_area_kN_rad_s\n",
-    );
-    for c in curves {
-        let (th, th_rpm, mech) = match &c.threshold {
-            Some(t) => (
-                format!("{:.6}", t.rotary_speed),
-                format!("{:.4}", t.rotary_speed * RPM_PER_RAD_S),
-                t.mechanism.as_str(),
-            ),
-            None => (String::new(), String::new(), ""),
-        };
-        let (pw, ps, pr) = match c.peak() {
-            Some((w, f)) => (
-                format!("{:.6}", f / 1e3),
-                format!("{w:.6}"),
-                format!("{:.4}", w * RPM_PER_RAD_S),
-            ),
-            None => (String::new(), String::new(), String::new()),
-        };
-        let _ = writeln!(
-            out,
-            "{},{th},{th_rpm},{mech},{pw},{ps},{pr},{:.6}",
-            csv_field(&legend(c)),
-            c.stable_area() / 1e3
-        );
-    }
-    out
+    let rows: Vec<_> = curves
+        .iter()
+        .map(|c| super::records::CurveRecord::of(c).summary())
+        .collect();
+    super::records::to_csv(&rows).expect("summary records are flat")
 }
 
 /// The summary as an aligned text table (for the terminal).

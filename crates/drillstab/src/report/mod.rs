@@ -5,6 +5,7 @@ pub mod html;
 pub mod limit_figures;
 pub mod paper;
 pub mod plot;
+pub mod records;
 pub mod sim_figures;
 pub mod units;
 

@@ -1,0 +1,1168 @@
+//! The output records: what every command writes as JSON, and the rows of its CSV files.
+//!
+//! One struct per result. Each derives `Serialize` (JSON through `serde_json`, CSV through
+//! the `csv` crate, so a CSV column has the same name as the JSON key) and `JsonSchema`
+//! (the JSON Schema of each command, `drillstab schema COMMAND`, committed under
+//! `docs/schema/`, is generated from these structs). A field is written once, here.
+//!
+//! Conventions (docs/outputs.md):
+//! - keys are snake_case with the SI unit as suffix: `speed_rad_s`, `speed_rpm`, `wob_N`,
+//!   `wob_max_N`, `torque_N_m`, `rop_m_s`, `rop_m_h`, `depth_of_cut_m`, `delay_s`,
+//!   `growth_rate_1_s`, `frequency_rad_s`; a dimensionless quantity has no suffix;
+//! - the same quantity has the same key in every command; absent values are `null`
+//!   (empty in CSV), never omitted;
+//! - every `--json` document is an [`Output`]: the schema name, the program version, the
+//!   inputs it was computed from ([`ModelInputs`]: parameter file, overrides, route, top,
+//!   SDM mode counts) and the result, which echoes its own operating point;
+//! - numbers carry at most [`SIGNIFICANT_DIGITS`] significant digits and no `-0`
+//!   ([`to_json`]); how many of them are converged is stated per key in the schema.
+#![allow(non_snake_case)]
+
+use super::units::{clean, RPM_PER_RAD_S};
+use crate::analysis::wob_limit::study::Curve;
+use crate::analysis::wob_limit::{LimitMethod, Threshold, WobLimit, WobMax};
+use crate::analysis::{DrillingModel, Mechanism, Motion, PointVerdict};
+use crate::steady::SteadyState;
+use schemars::JsonSchema;
+use serde::Serialize;
+
+/// Significant digits of every number in a JSON document: enough to carry any result of
+/// the tool at its tolerance, few enough to drop floating-point noise.
+pub const SIGNIFICANT_DIGITS: i32 = 10;
+
+/// A `--json` document.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Output<I, R> {
+    /// Name and version of this document's schema: `drillstab.<command>.v1`.
+    pub schema: String,
+    /// Version of drillstab that wrote it.
+    pub drillstab_version: String,
+    /// What the result was computed from.
+    pub inputs: I,
+    /// The result.
+    pub result: R,
+}
+
+impl<I, R> Output<I, R> {
+    /// The document of `command`.
+    pub fn new(command: &str, inputs: I, result: R) -> Self {
+        Output {
+            schema: schema_name(command),
+            drillstab_version: env!("CARGO_PKG_VERSION").to_string(),
+            inputs,
+            result,
+        }
+    }
+}
+
+/// `drillstab.<command>.v1`.
+pub fn schema_name(command: &str) -> String {
+    format!("drillstab.{command}.v1")
+}
+
+/// `value` as pretty JSON with every number rounded to [`SIGNIFICANT_DIGITS`] and `-0`
+/// written `0`.
+pub fn to_json<T: Serialize>(value: &T) -> serde_json::Result<String> {
+    let mut v = serde_json::to_value(value)?;
+    clean_numbers(&mut v);
+    let mut text = serde_json::to_string_pretty(&v)?;
+    text.push('\n');
+    Ok(text)
+}
+
+fn clean_numbers(v: &mut serde_json::Value) {
+    use serde_json::Value;
+    match v {
+        Value::Number(n) if n.is_f64() => {
+            if let Some(x) = n
+                .as_f64()
+                .and_then(|x| serde_json::Number::from_f64(clean(x, SIGNIFICANT_DIGITS)))
+            {
+                *n = x;
+            }
+        }
+        Value::Array(a) => a.iter_mut().for_each(clean_numbers),
+        Value::Object(o) => o.values_mut().for_each(clean_numbers),
+        _ => {}
+    }
+}
+
+/// Rows as CSV: the header is the field names (the JSON keys), numbers are cleaned as in
+/// [`to_json`], `null` is an empty cell. Rows must be flat (no nested objects or lists).
+pub fn to_csv<T: Serialize>(rows: &[T]) -> Result<String, CsvError> {
+    use serde_json::Value;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for (k, row) in rows.iter().enumerate() {
+        let mut v = serde_json::to_value(row)?;
+        clean_numbers(&mut v);
+        let Value::Object(fields) = v else {
+            return Err(CsvError::NotFlat("a row is not an object".into()));
+        };
+        if k == 0 {
+            w.write_record(fields.keys())?;
+        }
+        let cells = fields
+            .iter()
+            .map(|(key, value)| match value {
+                Value::Null => Ok(String::new()),
+                Value::String(s) => Ok(s.clone()),
+                Value::Bool(b) => Ok(b.to_string()),
+                Value::Number(n) => Ok(n.to_string()),
+                _ => Err(CsvError::NotFlat(format!("column {key} is not a scalar"))),
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        w.write_record(&cells)?;
+    }
+    let bytes = w
+        .into_inner()
+        .map_err(|e| CsvError::Csv(e.into_error().into()))?;
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
+}
+
+/// A record that cannot be written as a CSV row (a bug, not an input error).
+#[derive(Debug, thiserror::Error)]
+pub enum CsvError {
+    #[error("CSV record: {0}")]
+    NotFlat(String),
+    #[error("CSV record: {0}")]
+    Json(#[from] serde_json::Error),
+    #[error("CSV: {0}")]
+    Csv(#[from] csv::Error),
+}
+
+/// The inputs of a drilling result.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ModelInputs {
+    /// The parameter file given with `--params`, or `"default"` (the embedded set).
+    pub parameters: String,
+    /// The `--set KEY=VALUE` overrides applied after it, in order.
+    pub overrides: Vec<String>,
+    /// How stability boundaries are computed: `exact` (the continuous string's bit
+    /// receptances) or `modal` (the finite-mode model).
+    pub route: String,
+    /// The top boundary: `hook`, `constant-velocity` or `lumped`.
+    pub top: String,
+    /// Mode counts of the finite-mode (SDM) model used for checks and time simulation.
+    pub sdm_modes: SdmModes,
+}
+
+impl ModelInputs {
+    /// The inputs of `model`, loaded from `parameters` with `overrides`.
+    pub fn of(model: &DrillingModel, parameters: String, overrides: Vec<String>) -> Self {
+        let s = &model.structure;
+        ModelInputs {
+            parameters,
+            overrides,
+            route: model.route().as_str().to_string(),
+            top: model.params.model.top.as_str().to_string(),
+            sdm_modes: SdmModes {
+                axial: s.axial_modes,
+                torsional: s.torsional_modes,
+                axial_residual_flexibility: s.residual[0],
+                torsional_residual_flexibility: s.residual[1],
+            },
+        }
+    }
+}
+
+/// Mode counts of the finite-mode model.
+#[derive(Debug, Clone, Copy, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SdmModes {
+    /// Axial elastic modes.
+    pub axial: usize,
+    /// Torsional modes.
+    pub torsional: usize,
+    /// An axial residual-flexibility coordinate carries the static flexibility of the
+    /// dropped axial modes.
+    pub axial_residual_flexibility: bool,
+    /// The same for the torsional modes.
+    pub torsional_residual_flexibility: bool,
+}
+
+/// A complex characteristic root λ = σ + iω.
+#[derive(Debug, Clone, Copy, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Root {
+    /// Real part σ: growth rate [1/s].
+    pub re_1_s: f64,
+    /// Imaginary part ω [rad/s].
+    pub im_rad_s: f64,
+}
+
+impl From<faer::c64> for Root {
+    fn from(z: faer::c64) -> Self {
+        Root {
+            re_1_s: z.re,
+            im_rad_s: z.im,
+        }
+    }
+}
+
+/// Steady drilling at one operating point (`drillstab steady`).
+#[derive(Debug, Clone, Copy, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SteadyRecord {
+    /// Rotary speed Ω [rad/s].
+    pub speed_rad_s: f64,
+    /// Rotary speed Ω [rpm].
+    pub speed_rpm: f64,
+    /// Nominal weight on bit W0 = string weight − hook load \[N\].
+    pub wob_N: f64,
+    /// Rate of penetration V0 [m/s] (closed form, exact to rounding).
+    pub rop_m_s: f64,
+    /// Rate of penetration V0 [m/h].
+    pub rop_m_h: f64,
+    /// Depth of cut per revolution d0 = 2πV0/Ω \[m\].
+    pub depth_of_cut_m: f64,
+    /// Delay between blades τ0 = 2π/(NΩ) \[s\].
+    pub delay_s: f64,
+    /// Torque on bit T̄ [N·m].
+    pub torque_N_m: f64,
+    /// Force on the bit W̄ = W0 − C_rb V0 \[N\] (W0 less the rigid-body drag).
+    pub wob_bit_N: f64,
+}
+
+impl From<&SteadyState> for SteadyRecord {
+    fn from(s: &SteadyState) -> Self {
+        SteadyRecord {
+            speed_rad_s: s.rotary_speed,
+            speed_rpm: s.rotary_speed * RPM_PER_RAD_S,
+            wob_N: s.wob,
+            rop_m_s: s.v0,
+            rop_m_h: s.v0 * 3600.0,
+            depth_of_cut_m: s.depth_of_cut,
+            delay_s: s.tau0,
+            torque_N_m: s.torque,
+            wob_bit_N: s.wob_bit,
+        }
+    }
+}
+
+/// The linear verdict at one operating point (`drillstab point`).
+#[derive(Debug, Clone, Copy, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PointRecord {
+    /// Rotary speed Ω [rad/s].
+    pub speed_rad_s: f64,
+    /// Rotary speed Ω [rpm].
+    pub speed_rpm: f64,
+    /// Nominal weight on bit W0 \[N\].
+    pub wob_N: f64,
+    /// Steady drilling is linearly stable at this point.
+    pub stable: bool,
+    /// Growth rate of the critical mode σ* = ln|μ*|/h [1/s] (SDM; Newton-refined when it
+    /// converges, then to about 1e-10).
+    pub growth_rate_1_s: f64,
+    /// Angular frequency of the critical mode |Im λ| [rad/s].
+    pub frequency_rad_s: f64,
+    /// The loop the critical root comes from: `bit-bounce` (axial loop) or `stick-slip`
+    /// (friction loop); null when stable.
+    pub mechanism: Option<Mechanism>,
+    /// The motion carrying most of the critical mode's energy: `axial` or `torsional`.
+    pub motion: Motion,
+    /// Share of the critical mode's energy that is axial, in [0, 1].
+    pub axial_energy_share: f64,
+    /// Rightmost non-trivial root of the finite-mode (SDM) model.
+    pub rightmost_root: Root,
+    /// Newton converged on `rightmost_root` (else it is the SDM estimate).
+    pub newton_converged: bool,
+    /// The rightmost root by Newton on the scalar characteristic function of the route
+    /// (exact route: no mode count); null when Newton fails.
+    pub characteristic_root: Option<Root>,
+    /// SDM steps per delay k.
+    pub steps_per_delay: usize,
+    /// SDM step h = τ0/k \[s\].
+    pub step_s: f64,
+}
+
+impl From<&PointVerdict> for PointRecord {
+    fn from(v: &PointVerdict) -> Self {
+        PointRecord {
+            speed_rad_s: v.steady.rotary_speed,
+            speed_rpm: v.steady.rotary_speed * RPM_PER_RAD_S,
+            wob_N: v.steady.wob,
+            stable: v.stable,
+            growth_rate_1_s: v.growth_rate,
+            frequency_rad_s: v.frequency,
+            mechanism: v.mechanism,
+            motion: v.dominant,
+            axial_energy_share: v.axial_energy_share,
+            rightmost_root: v.rightmost_root.into(),
+            newton_converged: v.newton_converged,
+            characteristic_root: v.characteristic_root.map(Root::from),
+            steps_per_delay: v.steps_per_delay,
+            step_s: v.step,
+        }
+    }
+}
+
+/// What limits the WOB at one speed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum LimitStatus {
+    /// Stable for W_f < W0 < W0_max, unstable just above.
+    Limit,
+    /// Unstable as W0 → W_f⁺: below the threshold speed, no WOB drills smoothly.
+    UnstableAtEveryWob,
+    /// Stable at every W0 up to the search ceiling.
+    NoLimitBelowCeiling,
+}
+
+impl From<&WobMax> for LimitStatus {
+    fn from(w: &WobMax) -> Self {
+        match w {
+            WobMax::Limit { .. } => LimitStatus::Limit,
+            WobMax::UnstableAtEveryWob => LimitStatus::UnstableAtEveryWob,
+            WobMax::NoLimitBelow { .. } => LimitStatus::NoLimitBelowCeiling,
+        }
+    }
+}
+
+impl LimitStatus {
+    /// The JSON/CSV value.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            LimitStatus::Limit => "limit",
+            LimitStatus::UnstableAtEveryWob => "unstable-at-every-wob",
+            LimitStatus::NoLimitBelowCeiling => "no-limit-below-ceiling",
+        }
+    }
+}
+
+/// W0_max at one rotary speed: a row of `wob_limit.csv` and of `wob-limit --json`.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct WobLimitRecord {
+    /// The curve (baseline, or the `--compare` / `--vary` variant) this row belongs to.
+    pub curve: String,
+    /// Rotary speed Ω [rad/s].
+    pub speed_rad_s: f64,
+    /// Rotary speed Ω [rpm].
+    pub speed_rpm: f64,
+    /// What limits the WOB at this speed.
+    pub status: LimitStatus,
+    /// Maximum allowable WOB W0_max \[N\] (status `limit`). Exact route: independent of
+    /// any mode count, converged to about 1e-7 relative (the modal-sum receptance's
+    /// tolerance; field damping's transfer matrices are exact); modal route: of the
+    /// finite-mode model in `inputs.sdm_modes`.
+    pub wob_max_N: Option<f64>,
+    /// Steady depth of cut per revolution at W0_max \[m\].
+    pub depth_of_cut_m: Option<f64>,
+    /// |Im λ| of the critical root at W0_max (or as W0 → W_f⁺) [rad/s].
+    pub frequency_rad_s: Option<f64>,
+    /// The loop the critical root comes from: `bit-bounce` or `stick-slip`.
+    pub mechanism: Option<Mechanism>,
+    /// The motion carrying most of the critical mode's energy.
+    pub motion: Option<Motion>,
+    /// How the value was obtained.
+    pub method: LimitMethod,
+    /// The finite-mode (SDM) model's own W0_max when it disagrees with the exact route
+    /// \[N\] (method `sdm-disagrees`).
+    pub sdm_wob_max_N: Option<f64>,
+    /// Status `no-limit-below-ceiling`: the WOB up to which instability was searched \[N\].
+    pub wob_ceiling_N: Option<f64>,
+}
+
+impl WobLimitRecord {
+    /// The row of `l` on `curve`.
+    pub fn of(l: &WobLimit, curve: &str) -> Self {
+        WobLimitRecord {
+            curve: curve.to_string(),
+            speed_rad_s: l.rotary_speed,
+            speed_rpm: l.rotary_speed * RPM_PER_RAD_S,
+            status: (&l.wob_max).into(),
+            wob_max_N: l.wob(),
+            depth_of_cut_m: match l.wob_max {
+                WobMax::Limit { depth_of_cut, .. } => Some(depth_of_cut),
+                _ => None,
+            },
+            frequency_rad_s: l.frequency,
+            mechanism: l.mechanism,
+            motion: l.dominant,
+            method: l.method,
+            sdm_wob_max_N: match l.sdm_wob_max {
+                Some(WobMax::Limit { wob, .. }) => Some(wob),
+                _ => None,
+            },
+            wob_ceiling_N: match l.wob_max {
+                WobMax::NoLimitBelow { ceiling } => Some(ceiling),
+                _ => None,
+            },
+        }
+    }
+}
+
+/// The threshold speed Ω_th: below it drilling is unstable at every WOB.
+#[derive(Debug, Clone, Copy, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ThresholdRecord {
+    /// A threshold was found in the search range.
+    pub found: bool,
+    /// Ω_th [rad/s] (exact route: to about 1e-7 relative, as W0_max; modal route: of the
+    /// finite-mode model, bisected to 1e-7).
+    pub speed_rad_s: Option<f64>,
+    /// Ω_th [rpm].
+    pub speed_rpm: Option<f64>,
+    /// The loop that loses stability at Ω_th: `bit-bounce` or `stick-slip`.
+    pub mechanism: Option<Mechanism>,
+    /// Frequency of the critical root at onset [rad/s].
+    pub frequency_rad_s: Option<f64>,
+    /// Where the axial loop alone crosses, Ω_a [rad/s].
+    pub bit_bounce_speed_rad_s: Option<f64>,
+    /// Where the friction loop alone crosses, Ω_f [rad/s].
+    pub stick_slip_speed_rad_s: Option<f64>,
+    /// Exact route: the finite-mode (SDM) model's own threshold, as a check [rad/s].
+    pub sdm_speed_rad_s: Option<f64>,
+    /// The SDM growth rate changes sign at the threshold.
+    pub sdm_confirmed: bool,
+}
+
+impl From<Option<&Threshold>> for ThresholdRecord {
+    fn from(t: Option<&Threshold>) -> Self {
+        match t {
+            Some(t) => ThresholdRecord {
+                found: true,
+                speed_rad_s: Some(t.rotary_speed),
+                speed_rpm: Some(t.rotary_speed * RPM_PER_RAD_S),
+                mechanism: Some(t.mechanism),
+                frequency_rad_s: Some(t.frequency),
+                bit_bounce_speed_rad_s: t.bit_bounce,
+                stick_slip_speed_rad_s: t.stick_slip,
+                sdm_speed_rad_s: t.sdm_rotary_speed,
+                sdm_confirmed: t.sdm_confirmed,
+            },
+            None => ThresholdRecord {
+                found: false,
+                speed_rad_s: None,
+                speed_rpm: None,
+                mechanism: None,
+                frequency_rad_s: None,
+                bit_bounce_speed_rad_s: None,
+                stick_slip_speed_rad_s: None,
+                sdm_speed_rad_s: None,
+                sdm_confirmed: false,
+            },
+        }
+    }
+}
+
+/// The highest W0_max of a curve.
+#[derive(Debug, Clone, Copy, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Peak {
+    /// Rotary speed of the peak [rad/s] (one of the computed speeds).
+    pub speed_rad_s: f64,
+    /// Rotary speed of the peak [rpm].
+    pub speed_rpm: f64,
+    /// W0_max there \[N\].
+    pub wob_max_N: f64,
+}
+
+/// One W0_max curve (baseline or variant) with its threshold and summary.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CurveRecord {
+    /// Name of the curve.
+    pub curve: String,
+    /// Its legend in the figure (says how a different top boundary was compared).
+    pub legend: String,
+    /// Wearflat load W_f = aσℓ below which the bit does not cut \[N\].
+    pub wearflat_force_N: f64,
+    /// A different top compared at the hook model's steady state: the rigid-body drag
+    /// that gives it the same V0 [N·s/m]; null otherwise.
+    pub same_steady_state_drag_N_s_m: Option<f64>,
+    /// The curve's threshold speed.
+    pub threshold: ThresholdRecord,
+    /// The highest W0_max of the curve; null when there is no limit at any speed.
+    pub peak: Option<Peak>,
+    /// Area of the stable region between W_f and W0_max over the speed range [N·rad/s]
+    /// (trapezoidal rule over the computed speeds).
+    pub stable_area_N_rad_s: f64,
+    /// W0_max at each speed.
+    pub limits: Vec<WobLimitRecord>,
+}
+
+impl CurveRecord {
+    /// The record of `c`.
+    pub fn of(c: &Curve) -> Self {
+        CurveRecord {
+            curve: c.label.clone(),
+            legend: super::limit_figures::legend(c),
+            wearflat_force_N: c.wearflat_force,
+            same_steady_state_drag_N_s_m: c.same_steady_state_drag,
+            threshold: c.threshold.as_ref().into(),
+            peak: c.peak().map(|(w, f)| Peak {
+                speed_rad_s: w,
+                speed_rpm: w * RPM_PER_RAD_S,
+                wob_max_N: f,
+            }),
+            stable_area_N_rad_s: c.stable_area(),
+            limits: c
+                .limits
+                .iter()
+                .map(|l| WobLimitRecord::of(l, &c.label))
+                .collect(),
+        }
+    }
+
+    /// The curve's row of `study.csv`.
+    pub fn summary(&self) -> SummaryRecord {
+        SummaryRecord {
+            curve: self.legend.clone(),
+            threshold_speed_rad_s: self.threshold.speed_rad_s,
+            threshold_speed_rpm: self.threshold.speed_rpm,
+            mechanism: self.threshold.mechanism,
+            peak_wob_max_N: self.peak.map(|p| p.wob_max_N),
+            peak_speed_rad_s: self.peak.map(|p| p.speed_rad_s),
+            peak_speed_rpm: self.peak.map(|p| p.speed_rpm),
+            stable_area_N_rad_s: self.stable_area_N_rad_s,
+        }
+    }
+}
+
+/// A row of `study.csv`: one curve's threshold, peak and stable area.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SummaryRecord {
+    /// The curve's legend.
+    pub curve: String,
+    /// Threshold speed [rad/s].
+    pub threshold_speed_rad_s: Option<f64>,
+    /// Threshold speed [rpm].
+    pub threshold_speed_rpm: Option<f64>,
+    /// Mechanism at the threshold.
+    pub mechanism: Option<Mechanism>,
+    /// Highest W0_max \[N\].
+    pub peak_wob_max_N: Option<f64>,
+    /// Its speed [rad/s].
+    pub peak_speed_rad_s: Option<f64>,
+    /// Its speed [rpm].
+    pub peak_speed_rpm: Option<f64>,
+    /// Stable area [N·rad/s].
+    pub stable_area_N_rad_s: f64,
+}
+
+/// The result of `wob-limit` (and `wob_limit.json`): the curves, baseline first.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct WobLimitResult {
+    /// The WOB up to which instability was searched \[N\] (default: the string weight).
+    pub wob_ceiling_N: f64,
+    /// Baseline curve first, then one per `--compare`.
+    pub curves: Vec<CurveRecord>,
+}
+
+/// The rows of `wob_limit.csv`: every curve's W0_max rows, curve by curve.
+pub fn wob_limit_rows(curves: &[Curve]) -> Vec<WobLimitRecord> {
+    curves
+        .iter()
+        .flat_map(|c| {
+            c.limits
+                .iter()
+                .map(|l| WobLimitRecord::of(l, &super::limit_figures::legend(c)))
+        })
+        .collect()
+}
+
+/// The result of `study`.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct StudyResult {
+    /// The parameter varied (key path).
+    pub key: String,
+    /// Its values, as given.
+    pub values: Vec<String>,
+    /// One curve per value.
+    pub curves: Vec<CurveRecord>,
+}
+
+/// One natural mode of the string (`drillstab modes`). Shapes are normalised so that the
+/// largest |shape| along the string is 1 and the bit value is ≥ 0
+/// (docs/model.md#modes-of-the-stepped-string).
+#[derive(Debug, Clone, Copy, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ModeRecord {
+    /// Mode number, from 1.
+    pub index: usize,
+    /// Natural angular frequency ω_j [rad/s] (roots bracketed to 1e-12 relative).
+    pub omega_rad_s: f64,
+    /// Natural frequency f_j = ω_j/2π [Hz].
+    pub frequency_hz: f64,
+    /// Axial modes: modal mass ∫ρA X² dx [kg]; null for torsional modes.
+    pub modal_mass_kg: Option<f64>,
+    /// Torsional modes: modal inertia ∫ρJ Θ² dx [kg·m²]; null for axial modes.
+    pub modal_inertia_kg_m2: Option<f64>,
+    /// Shape value at the top, x = 0.
+    pub top: f64,
+    /// Shape value at the bit, x = L.
+    pub bit: f64,
+}
+
+impl ModeRecord {
+    /// The record of mode `index` (from 1) of an axial (`axial`) or torsional family.
+    pub fn of(index: usize, m: &crate::modes::Mode, axial: bool) -> Self {
+        ModeRecord {
+            index,
+            omega_rad_s: m.omega,
+            frequency_hz: m.omega / (2.0 * std::f64::consts::PI),
+            modal_mass_kg: axial.then_some(m.modal_mass),
+            modal_inertia_kg_m2: (!axial).then_some(m.modal_mass),
+            top: m.top,
+            bit: m.bit,
+        }
+    }
+
+    /// The records of a mode set.
+    pub fn list(set: &crate::modes::ModeSet) -> Vec<Self> {
+        let axial = set.family != crate::modes::Family::TorsionalFixedFree;
+        set.modes
+            .iter()
+            .enumerate()
+            .map(|(j, m)| Self::of(j + 1, m, axial))
+            .collect()
+    }
+}
+
+/// The string and its modes (`drillstab modes`).
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ModesResult {
+    /// Number of sections, top to bottom.
+    pub sections: usize,
+    /// Total length L \[m\].
+    pub length_m: f64,
+    /// Total mass m [kg] (the axial rigid-body mode of the hook model has ω = 0 and
+    /// bit²/modal mass = 1/m).
+    pub mass_kg: f64,
+    /// Axial modes, free top (hook load), rigid-body mode excluded.
+    pub axial: Vec<ModeRecord>,
+    /// Axial modes, fixed top (constant top velocity).
+    pub axial_fixed_free: Vec<ModeRecord>,
+    /// Torsional modes, fixed top (rotary table).
+    pub torsional: Vec<ModeRecord>,
+}
+
+/// The result of `drillstab simulate` (and its `summary.json`): the run and the motion
+/// over its analysis window.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationRecord {
+    /// Rotary speed Ω [rad/s].
+    pub speed_rad_s: f64,
+    /// Rotary speed Ω [rpm].
+    pub speed_rpm: f64,
+    /// Nominal weight on bit W0 \[N\].
+    pub wob_N: f64,
+    /// The steady state the run starts from (the simulation's own bit law at it:
+    /// `wob_bit_N`, `torque_N_m`).
+    pub steady: SteadyRecord,
+    /// How the run was integrated.
+    pub integration: IntegrationRecord,
+    /// Start of the analysis window \[s\] (the last `--window` fraction of the run).
+    pub window_start_s: f64,
+    /// Mean rate of penetration over the window [m/s].
+    pub mean_rop_m_s: Option<f64>,
+    /// Mean rate of penetration over the window [m/h].
+    pub mean_rop_m_h: Option<f64>,
+    /// Stick-slip severity (max − min)/(2·mean) of the bit speed over the window.
+    pub stick_slip_severity: Option<f64>,
+    /// The same for the axial bit velocity.
+    pub axial_severity: Option<f64>,
+    /// Smallest bit speed over the window [rad/s].
+    pub bit_speed_min_rad_s: Option<f64>,
+    /// Largest bit speed over the window [rad/s].
+    pub bit_speed_max_rad_s: Option<f64>,
+    /// Mean bit speed over the window [rad/s].
+    pub bit_speed_mean_rad_s: Option<f64>,
+    /// Fraction of the window with the bit stuck: the stick constraint active (bit speed
+    /// held at exactly 0 while the torque stays inside the static-friction band). A bit
+    /// that slows to a small positive speed and turns on is not stuck.
+    pub stuck_fraction: f64,
+    /// Fraction of the window with the bit off bottom (depth of cut ≤ 0).
+    pub off_bottom_fraction: f64,
+    /// Dominant angular frequency of the bit speed, from its mean crossings [rad/s]
+    /// (0: fewer than two crossings).
+    pub dominant_frequency_rad_s: f64,
+    /// The same in Hz.
+    pub dominant_frequency_hz: f64,
+    /// The motion over the window: `steady`, `stick-slip`, `bit-bounce`,
+    /// `stick-slip+bit-bounce` or `oscillation`.
+    pub regime: String,
+    /// What the top-load columns of timeseries.csv mean for this top boundary.
+    pub top_loads: TopLoadsNote,
+}
+
+/// The integration of a simulation.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct IntegrationRecord {
+    /// The scheme.
+    pub method: String,
+    /// Step h \[s\].
+    pub step_s: f64,
+    /// Number of steps.
+    pub steps: usize,
+    /// Simulated time \[s\].
+    pub duration_s: f64,
+    /// Initial kick of the bit speed [rad/s].
+    pub perturbation_bit_speed_rad_s: f64,
+    /// Initial kick of the axial bit velocity [m/s].
+    pub perturbation_axial_velocity_m_s: f64,
+}
+
+/// What the columns `top_torque_N_m` and `hook_load_N` of timeseries.csv are.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TopLoadsNote {
+    /// How the top torque is computed.
+    pub top_torque: String,
+    /// How the hook load is computed.
+    pub hook_load: String,
+    /// Hook model: the constant hook load H = W_s − W0 \[N\].
+    pub hook_load_N: Option<f64>,
+}
+
+impl SimulationRecord {
+    /// The record of a run `r` at (Ω, W0) on `model` from the given kicks.
+    pub fn of(
+        model: &DrillingModel,
+        r: &crate::sim::SimResult,
+        duration: f64,
+        kicks: (f64, f64),
+    ) -> Self {
+        let sm = &r.summary;
+        let finite = |x: f64| x.is_finite().then_some(x);
+        let mut steady = SteadyRecord::from(&r.steady);
+        steady.wob_bit_N = r.wob_bar;
+        steady.torque_N_m = r.torque_bar;
+        SimulationRecord {
+            speed_rad_s: r.steady.rotary_speed,
+            speed_rpm: r.steady.rotary_speed * RPM_PER_RAD_S,
+            wob_N: r.steady.wob,
+            steady,
+            integration: IntegrationRecord {
+                method: "RK4, fixed step, cubic-Hermite history".into(),
+                step_s: r.step,
+                steps: r.steps,
+                duration_s: duration,
+                perturbation_bit_speed_rad_s: kicks.0,
+                perturbation_axial_velocity_m_s: kicks.1,
+            },
+            window_start_s: sm.window_start,
+            mean_rop_m_s: finite(sm.mean_rop),
+            mean_rop_m_h: finite(sm.mean_rop * 3600.0),
+            stick_slip_severity: finite(sm.stick_slip_severity),
+            axial_severity: finite(sm.axial_severity),
+            bit_speed_min_rad_s: finite(sm.min_bit_speed),
+            bit_speed_max_rad_s: finite(sm.max_bit_speed),
+            bit_speed_mean_rad_s: finite(sm.mean_bit_speed),
+            stuck_fraction: sm.stuck_fraction,
+            off_bottom_fraction: sm.off_bottom_fraction,
+            dominant_frequency_rad_s: sm.dominant_frequency,
+            dominant_frequency_hz: sm.dominant_frequency / (2.0 * std::f64::consts::PI),
+            regime: sm.regime.as_str().to_string(),
+            top_loads: TopLoadsNote::of(model.params.model.top, r),
+        }
+    }
+}
+
+impl TopLoadsNote {
+    fn of(top: crate::params::TopBoundary, r: &crate::sim::SimResult) -> Self {
+        use crate::params::TopBoundary;
+        let torque = "-G1 J1 theta_x(0,t): T_bar + Omega*int(c_t) + modal sum over the \
+                      torsional modes";
+        match top {
+            TopBoundary::Hook => TopLoadsNote {
+                top_torque: torque.into(),
+                hook_load: "constant: H = W_s - W0".into(),
+                hook_load_N: r.samples.first().map(|s| s.hook_load),
+            },
+            TopBoundary::ConstantVelocity => TopLoadsNote {
+                top_torque: torque.into(),
+                hook_load: "E1 A1 u_x(0,t): W_s - W_bar - C_drag V0 + modal sum over the \
+                            axial modes"
+                    .into(),
+                hook_load_N: None,
+            },
+            _ => TopLoadsNote {
+                top_torque: "spring and dashpot torque T_bar - K_t phi - C_t phi'".into(),
+                hook_load: "not defined for the lumped model (no string weight)".into(),
+                hook_load_N: None,
+            },
+        }
+    }
+}
+
+/// The inputs of `drillstab dde`.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DdeInputs {
+    /// The case file.
+    pub case: String,
+    /// Its `name`, if it has one.
+    pub name: Option<String>,
+    /// Dimension n of the state.
+    pub dimension: usize,
+    /// The delays τ_j \[s\].
+    pub delays_s: Vec<f64>,
+    /// Semi-discretization order: `first`, `zeroth-updated` or `zeroth-original`.
+    pub order: String,
+    /// A multiplier μ = 1 was removed before stability was judged.
+    pub exclude_trivial: bool,
+}
+
+/// The verdict of `drillstab dde`.
+#[derive(Debug, Clone, Copy, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DdeRecord {
+    /// Every characteristic root (but an excluded trivial one) has Re λ < 0.
+    pub stable: bool,
+    /// Spectral radius |μ*| of the one-step map.
+    pub spectral_radius: f64,
+    /// Growth rate σ* = ln|μ*|/h [1/s].
+    pub growth_rate_1_s: f64,
+    /// |Im λ| of the critical root [rad/s].
+    pub frequency_rad_s: f64,
+    /// The rightmost root (Newton-refined when it agrees with the SDM estimate).
+    pub rightmost_root: Root,
+    /// Newton converged.
+    pub newton_converged: bool,
+    /// Newton's root is within 2 % of the SDM estimate.
+    pub newton_agrees: bool,
+    /// Steps per (largest) delay k.
+    pub steps_per_delay: usize,
+    /// Step h \[s\].
+    pub step_s: f64,
+}
+
+impl From<&crate::dde::Verdict> for DdeRecord {
+    fn from(v: &crate::dde::Verdict) -> Self {
+        DdeRecord {
+            stable: v.stable,
+            spectral_radius: v.spectrum.spectral_radius,
+            growth_rate_1_s: v.spectrum.growth_rate,
+            frequency_rad_s: v.spectrum.frequency,
+            rightmost_root: v.rightmost_root.into(),
+            newton_converged: v.newton_converged,
+            newton_agrees: v.newton_agrees,
+            steps_per_delay: v.steps_per_delay,
+            step_s: v.spectrum.step,
+        }
+    }
+}
+
+/// Simulated small-perturbation growth against the linear verdict at one point.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct VerificationRecord {
+    /// Where the point lies: null for a given point, or its place across W0_max.
+    pub role: Option<String>,
+    /// Rotary speed Ω [rad/s].
+    pub speed_rad_s: f64,
+    /// Rotary speed Ω [rpm].
+    pub speed_rpm: f64,
+    /// Nominal weight on bit W0 \[N\].
+    pub wob_N: f64,
+    /// The motion measured (the linear critical mode's): `axial` or `torsional`.
+    pub channel: Motion,
+    /// The linear verdict.
+    pub linear: PointRecord,
+    /// Stable by the simulation (measured growth < 0); null when not measurable.
+    pub simulated_stable: Option<bool>,
+    /// Growth rate fitted to the simulated envelope [1/s].
+    pub simulated_growth_rate_1_s: Option<f64>,
+    /// Angular frequency of the simulated motion [rad/s].
+    pub simulated_frequency_rad_s: Option<f64>,
+    /// Simulated time \[s\].
+    pub duration_s: f64,
+    /// Start of the fit window \[s\].
+    pub fit_from_s: f64,
+    /// |σ_sim − σ*|/|σ*|.
+    pub growth_relative_error: Option<f64>,
+    /// |ω_sim − ω*|/ω*.
+    pub frequency_relative_error: Option<f64>,
+    /// growth_relative_error ≤ the tolerance.
+    pub growth_matches: bool,
+    /// The simulated and linear verdicts agree.
+    pub agree: bool,
+}
+
+impl VerificationRecord {
+    /// The record of `v`, with its `role`.
+    pub fn of(v: &crate::sim_verify::Verification, role: Option<&str>) -> Self {
+        VerificationRecord {
+            role: role.map(str::to_string),
+            speed_rad_s: v.rotary_speed,
+            speed_rpm: v.rotary_speed * RPM_PER_RAD_S,
+            wob_N: v.wob,
+            channel: v.channel,
+            linear: (&v.linear).into(),
+            simulated_stable: v.simulated_stable,
+            simulated_growth_rate_1_s: v.measured_growth,
+            simulated_frequency_rad_s: v.measured_frequency,
+            duration_s: v.duration,
+            fit_from_s: v.fit_from,
+            growth_relative_error: v.growth_error,
+            frequency_relative_error: v.frequency_error,
+            growth_matches: v.growth_matches,
+            agree: v.agree,
+        }
+    }
+}
+
+/// W0_max at one speed and the verdicts on both sides of it (`verify --across-boundary`).
+#[derive(Debug, Clone, Copy, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct BoundaryCheckRecord {
+    /// Rotary speed Ω [rad/s].
+    pub speed_rad_s: f64,
+    /// W0_max there \[N\].
+    pub wob_max_N: f64,
+    /// Wearflat load W_f \[N\].
+    pub wearflat_force_N: f64,
+    /// Both sides agree with the linear verdict.
+    pub agree: bool,
+}
+
+/// The result of `drillstab verify`.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct VerifyResult {
+    /// Relative tolerance on the growth rate.
+    pub growth_tolerance: f64,
+    /// With `--across-boundary`: one per speed.
+    pub boundaries: Vec<BoundaryCheckRecord>,
+    /// Every point simulated.
+    pub points: Vec<VerificationRecord>,
+    /// Every verdict agrees.
+    pub all_agree: bool,
+    /// Every growth rate matches within the tolerance.
+    pub all_growth_match: bool,
+}
+
+/// One polyline of the chart's stability boundary.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Polyline {
+    /// Rotary speeds of its points [rad/s].
+    pub speed_rad_s: Vec<f64>,
+    /// WOB of its points \[N\].
+    pub wob_N: Vec<f64>,
+}
+
+/// A row of `boundary.csv`.
+#[derive(Debug, Clone, Copy, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct BoundaryRow {
+    /// Index of the polyline.
+    pub polyline: usize,
+    /// Rotary speed [rad/s].
+    pub speed_rad_s: f64,
+    /// Rotary speed [rpm].
+    pub speed_rpm: f64,
+    /// WOB \[N\] (interpolated between SDM nodes).
+    pub wob_N: f64,
+}
+
+/// A point of the exact route's W0_max(Ω): a row of `boundary_exact.csv`.
+#[derive(Debug, Clone, Copy, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ExactBoundaryRow {
+    /// Rotary speed [rad/s].
+    pub speed_rad_s: f64,
+    /// Rotary speed [rpm].
+    pub speed_rpm: f64,
+    /// W0_max \[N\].
+    pub wob_max_N: f64,
+}
+
+impl ExactBoundaryRow {
+    /// The rows of points (Ω [rad/s], W0_max \[N\]).
+    pub fn list(points: &[(f64, f64)]) -> Vec<Self> {
+        points
+            .iter()
+            .map(|&(s, w)| ExactBoundaryRow {
+                speed_rad_s: s,
+                speed_rpm: s * RPM_PER_RAD_S,
+                wob_max_N: w,
+            })
+            .collect()
+    }
+}
+
+/// The result of `drillstab chart` (and its `boundary.json`).
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ChartResult {
+    /// Rotary-speed range [rad/s].
+    pub speed_range_rad_s: [f64; 2],
+    /// WOB range \[N\].
+    pub wob_range_N: [f64; 2],
+    /// Cells per axis of the coarse grid.
+    pub coarse_cells: u32,
+    /// Refinement levels: the finest grid has coarse_cells·2^levels cells per axis, and
+    /// the SDM boundary is located to one finest cell.
+    pub levels: u32,
+    /// Nodes of the finest grid per axis.
+    pub finest_nodes_per_axis: u32,
+    /// Nodes evaluated in all (this run and any resumed one).
+    pub nodes: usize,
+    /// Nodes evaluated in this run.
+    pub evaluated_now: usize,
+    /// Wearflat load W_f \[N\]: below it the bit does not cut.
+    pub wearflat_force_N: f64,
+    /// The SDM boundary traced through the nodes (finite-mode model).
+    pub boundary: Vec<Polyline>,
+    /// Exact route: W0_max(Ω) of the continuous string at the finest speed resolution;
+    /// null on the modal route.
+    pub exact_boundary: Option<Vec<ExactBoundaryRow>>,
+}
+
+impl ChartResult {
+    /// The record of `chart` (with the exact route's points, if any).
+    pub fn of(
+        chart: &crate::analysis::chart::Chart,
+        wearflat: f64,
+        exact: Option<&[(f64, f64)]>,
+    ) -> Self {
+        let spec = &chart.spec;
+        ChartResult {
+            speed_range_rad_s: [spec.speed.0, spec.speed.1],
+            wob_range_N: [spec.wob.0, spec.wob.1],
+            coarse_cells: spec.coarse_cells,
+            levels: spec.levels,
+            finest_nodes_per_axis: spec.finest_cells() + 1,
+            nodes: chart.nodes.len(),
+            evaluated_now: chart.evaluations,
+            wearflat_force_N: wearflat,
+            boundary: chart
+                .boundary
+                .iter()
+                .map(|l| Polyline {
+                    speed_rad_s: l.iter().map(|p| p.0).collect(),
+                    wob_N: l.iter().map(|p| p.1).collect(),
+                })
+                .collect(),
+            exact_boundary: exact.map(ExactBoundaryRow::list),
+        }
+    }
+
+    /// The rows of `boundary.csv`.
+    pub fn boundary_rows(&self) -> Vec<BoundaryRow> {
+        self.boundary
+            .iter()
+            .enumerate()
+            .flat_map(|(k, l)| {
+                l.speed_rad_s
+                    .iter()
+                    .zip(&l.wob_N)
+                    .map(move |(&s, &w)| BoundaryRow {
+                        polyline: k,
+                        speed_rad_s: s,
+                        speed_rpm: s * RPM_PER_RAD_S,
+                        wob_N: w,
+                    })
+            })
+            .collect()
+    }
+}
+
+/// The result of `drillstab paper`.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PaperResult {
+    /// The report's findings, computed from the data.
+    pub findings: Vec<String>,
+    /// Every file written.
+    pub files: Vec<String>,
+    /// The baseline threshold speed.
+    pub threshold: ThresholdRecord,
+}
+
+/// The commands with a `--json` document, in the order of `drillstab --help`.
+pub const JSON_COMMANDS: &[&str] = &[
+    "dde",
+    "modes",
+    "steady",
+    "point",
+    "linearize",
+    "chart",
+    "paper",
+    "simulate",
+    "verify",
+    "wob-limit",
+    "threshold",
+    "study",
+];
+
+/// The JSON Schema (draft 2020-12) of the `--json` document of `command`; None for a
+/// command without one. `linearize --json` writes a DDE case, the input of `dde`.
+pub fn json_schema(command: &str) -> Option<serde_json::Value> {
+    use crate::dde::case::DdeCase;
+    use schemars::schema_for;
+    type Doc<R> = Output<ModelInputs, R>;
+    let schema = match command {
+        "dde" => schema_for!(Output<DdeInputs, DdeRecord>),
+        "modes" => schema_for!(Doc<ModesResult>),
+        "steady" => schema_for!(Doc<SteadyRecord>),
+        "point" => schema_for!(Doc<PointRecord>),
+        "linearize" => schema_for!(DdeCase),
+        "chart" => schema_for!(Doc<ChartResult>),
+        "paper" => schema_for!(Doc<PaperResult>),
+        "simulate" => schema_for!(Doc<SimulationRecord>),
+        "verify" => schema_for!(Doc<VerifyResult>),
+        "wob-limit" => schema_for!(Doc<WobLimitResult>),
+        "threshold" => schema_for!(Doc<ThresholdRecord>),
+        "study" => schema_for!(Doc<StudyResult>),
+        _ => return None,
+    };
+    let mut v = serde_json::to_value(schema).ok()?;
+    if let Some(o) = v.as_object_mut() {
+        let title = if command == "linearize" {
+            "drillstab DDE case (linearize --json, the input of dde)".to_string()
+        } else {
+            schema_name(command)
+        };
+        o.insert("title".into(), title.into());
+        if command != "linearize" {
+            // the document names its own schema
+            if let Some(p) = o.get_mut("properties").and_then(|p| p.get_mut("schema")) {
+                p["const"] = schema_name(command).into();
+            }
+        }
+    }
+    Some(v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Noise is removed at every depth of the document and integers are untouched.
+    #[test]
+    fn to_json_cleans_numbers_everywhere() {
+        let v = serde_json::json!({"a": 59.99999999999999, "b": [-0.0, 1.0e-300], "n": 7,
+                                   "c": {"d": 170570.0372479051}});
+        let text = to_json(&v).unwrap();
+        let back: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(back["a"], 60.0);
+        assert_eq!(back["b"][0].as_f64().unwrap().to_bits(), 0.0f64.to_bits());
+        assert_eq!(back["b"][1], 1.0e-300);
+        assert_eq!(back["n"], 7);
+        assert_eq!(back["c"]["d"], 170570.0372);
+        assert!(!text.contains("-0.0"));
+    }
+
+    /// CSV header = the JSON keys; None is an empty cell.
+    #[test]
+    fn csv_has_the_json_keys() {
+        let t = ThresholdRecord::from(None);
+        let csv = to_csv(&[t]).unwrap();
+        let header = csv.lines().next().unwrap();
+        assert!(header.starts_with("found,speed_rad_s,speed_rpm,mechanism"));
+        assert!(csv.lines().nth(1).unwrap().starts_with("false,,,"));
+    }
+}
