@@ -1,0 +1,508 @@
+//! `drillstab.Model`: the drilling model of one parameter set (library
+//! `drillstab::analysis::DrillingModel`) and everything computed from it.
+
+use crate::convert::{
+    bool_array, f64_array, optional_quantity, quantity, quantity_range, runtime_error,
+    value_error, without_gil, Quantity,
+};
+use crate::glue::{check_speed, check_wob, model_error, MAX_SPEEDS};
+use crate::params::PyParams;
+use crate::results::{PyChart, PyPoint, PySteady, PyThreshold, PyWobLimits};
+use crate::{glue, json};
+use drillstab::analysis::chart::{trace_chart, ChartSpec};
+use drillstab::analysis::wob_limit::study::limits_at_same_steady_state;
+use drillstab::analysis::wob_limit::{
+    default_wob_ceiling, exact_boundary, threshold_speed, WobLimitOptions,
+};
+use drillstab::analysis::{DrillingModel, ModelError};
+use drillstab::params::{Route, TopBoundary};
+use drillstab::sim::{simulate, Perturbation, SimError, SimOptions};
+use drillstab::units::{parse_range, Dimension};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyString};
+use std::collections::BTreeMap;
+
+/// The drilling model of a parameter set: the drill string's structure and the bit–rock
+/// law, ready for any operating point (rotary speed, WOB).
+///
+/// ``Model(params)`` builds it (``Model()``: the default set). Quantities are numbers in
+/// SI units (rad/s, N, s) or strings with units, as on the command line: ``"120 rpm"``,
+/// ``"80 kN"``, ``"18 klbf"``, ``"60 s"``. Input the CLI would refuse raises
+/// ``ValueError`` with the CLI's message; a failed computation raises ``RuntimeError``.
+/// Long computations release the GIL; sweeps run on the library's worker threads
+/// (``RAYON_NUM_THREADS``).
+#[pyclass(name = "Model", module = "drillstab", frozen)]
+pub struct PyModel {
+    model: DrillingModel,
+}
+
+/// Bytes per node of a chart held in memory (the CLI's `chart_cmd::BYTES_PER_NODE`).
+const BYTES_PER_NODE: f64 = 160.0;
+
+/// A count argument (Python int) checked against `accepted`, with a `ValueError` naming
+/// it (not pyo3's `OverflowError` for a negative value).
+fn count(arg: &str, n: i64, accepted: std::ops::RangeInclusive<i64>) -> PyResult<i64> {
+    if accepted.contains(&n) {
+        return Ok(n);
+    }
+    Err(value_error(format!(
+        "{arg} {n}: accepted is {} to {}",
+        accepted.start(),
+        accepted.end()
+    )))
+}
+
+/// The CLI's `limit_cmd::parse_speed` for one speed of a W0_max sweep.
+fn sweep_speed(q: &Quantity) -> PyResult<f64> {
+    if q.value.is_nan() || q.value <= 0.0 {
+        return Err(value_error(format!(
+            "speeds {}: a rotary speed must be > 0 (e.g. \"20 rad/s\", \"120 rpm\")",
+            q.shown
+        )));
+    }
+    check_speed("speeds", q)
+}
+
+/// The speeds of `wob_limit`: one quantity, a range "FROM..TO" of `points` evenly spaced
+/// speeds (as the CLI's `--speed`), or an iterable of quantities (list, NumPy array).
+fn sweep_speeds(obj: &Bound<'_, PyAny>, points: i64) -> PyResult<Vec<f64>> {
+    let mut out = Vec::new();
+    if let Ok(s) = obj.cast::<PyString>() {
+        let text = s.to_str()?;
+        if text.contains("..") {
+            let (a, b) =
+                parse_range(text).map_err(|e| value_error(format!("speeds {text:?}: {e}")))?;
+            let end = |t: &str| {
+                quantity("speeds", &PyString::new(obj.py(), t), Dimension::AngularVelocity)
+                    .and_then(|q| sweep_speed(&q))
+            };
+            let (lo, hi) = (end(&a)?, end(&b)?);
+            if points < 2 {
+                return Err(value_error(format!(
+                    "points {points}: a range needs at least 2 points"
+                )));
+            }
+            let n = count("points", points, 2..=MAX_SPEEDS as i64)? as usize;
+            if hi <= lo {
+                return Err(value_error(format!(
+                    "speeds {text:?}: the upper end must exceed the lower end (FROM..TO, e.g. \"10 rpm..300 rpm\")"
+                )));
+            }
+            out.extend((0..n).map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64));
+            return Ok(out);
+        }
+        out.push(sweep_speed(&quantity("speeds", obj, Dimension::AngularVelocity)?)?);
+        return Ok(out);
+    }
+    match obj.try_iter() {
+        Ok(items) => {
+            for item in items {
+                let q = quantity("speeds", &item?, Dimension::AngularVelocity)?;
+                out.push(sweep_speed(&q)?);
+                if out.len() > MAX_SPEEDS {
+                    break;
+                }
+            }
+        }
+        Err(_) => out.push(sweep_speed(&quantity(
+            "speeds",
+            obj,
+            Dimension::AngularVelocity,
+        )?)?),
+    }
+    count("speeds (number of)", out.len() as i64, 1..=MAX_SPEEDS as i64)?;
+    Ok(out)
+}
+
+impl PyModel {
+    fn speed_wob(&self, speed: &Bound<'_, PyAny>, wob: &Bound<'_, PyAny>) -> PyResult<(f64, f64)> {
+        let s = quantity("speed", speed, Dimension::AngularVelocity)?;
+        let w = quantity("wob", wob, Dimension::Force)?;
+        Ok((check_speed("speed", &s)?, check_wob("wob", &w)?))
+    }
+}
+
+#[pymethods]
+impl PyModel {
+    /// Builds the model of ``params`` (default: ``Params.default()``).
+    ///
+    /// Raises ``ValueError`` for a set the model cannot use (e.g. the exact route with
+    /// undamped modes), ``RuntimeError`` if the modes cannot be computed.
+    #[new]
+    #[pyo3(signature = (params = None))]
+    fn py_new(py: Python<'_>, params: Option<PyParams>) -> PyResult<Self> {
+        let p = params.map(|p| p.inner).unwrap_or_default();
+        let model = without_gil(py, "Model()", || {
+            DrillingModel::new(&p).map_err(|e| model_error(e, None))
+        })?;
+        Ok(Self { model })
+    }
+
+    /// A copy of the parameter set of this model.
+    #[getter]
+    fn params(&self) -> PyParams {
+        PyParams {
+            inner: self.model.params.clone(),
+        }
+    }
+
+    /// The route of the stability boundary: "exact" (continuous string) or "modal".
+    #[getter]
+    fn route(&self) -> &'static str {
+        self.model.route().as_str()
+    }
+
+    /// The top boundary: "hook", "constant-velocity" or "lumped".
+    #[getter]
+    fn top(&self) -> &'static str {
+        self.model.params.model.top.as_str()
+    }
+
+    /// Wearflat load W_f = aσℓ [N]: below it the bit does not cut.
+    #[getter]
+    #[allow(non_snake_case)]
+    fn wearflat_force_N(&self) -> f64 {
+        self.model.bit.wearflat_force()
+    }
+
+    /// String weight m·g [N] (with a hook or constant-velocity top the WOB cannot exceed
+    /// it).
+    #[getter]
+    #[allow(non_snake_case)]
+    fn string_weight_N(&self) -> f64 {
+        self.model.params.string.gravity * self.model.structure.total_mass
+    }
+
+    /// The default WOB ceiling of ``wob_limit`` [N]: m·g, at least 2·W_f + 100 kN.
+    #[getter]
+    #[allow(non_snake_case)]
+    fn wob_ceiling_N(&self) -> f64 {
+        default_wob_ceiling(&self.model)
+    }
+
+    /// Axial modes of the finite-mode model (SDM checks, simulation, modal route).
+    #[getter]
+    fn axial_modes(&self) -> usize {
+        self.model.structure.axial_modes
+    }
+
+    /// Torsional modes of the finite-mode model.
+    #[getter]
+    fn torsional_modes(&self) -> usize {
+        self.model.structure.torsional_modes
+    }
+
+    /// Steady drilling at rotary speed ``speed`` and nominal WOB ``wob``
+    /// (``drillstab steady``).
+    fn steady(
+        &self,
+        py: Python<'_>,
+        speed: &Bound<'_, PyAny>,
+        wob: &Bound<'_, PyAny>,
+    ) -> PyResult<PySteady> {
+        let (s, w) = self.speed_wob(speed, wob)?;
+        let inner = without_gil(py, "steady", || {
+            self.model.steady(s, w).map_err(|e| model_error(e, None))
+        })?;
+        Ok(PySteady { inner })
+    }
+
+    /// Stability at rotary speed ``speed`` and nominal WOB ``wob`` (``drillstab point``).
+    fn point(
+        &self,
+        py: Python<'_>,
+        speed: &Bound<'_, PyAny>,
+        wob: &Bound<'_, PyAny>,
+    ) -> PyResult<PyPoint> {
+        let (s, w) = self.speed_wob(speed, wob)?;
+        let inner = without_gil(py, "point", || {
+            self.model.point(s, w).map_err(|e| model_error(e, None))
+        })?;
+        Ok(PyPoint {
+            inner,
+            route: self.model.route().as_str().to_string(),
+            dict: json::point(&inner, &self.model),
+        })
+    }
+
+    /// W0_max, the largest stable WOB, at each rotary speed (``drillstab wob-limit``).
+    ///
+    /// ``speeds``: one quantity, a range ``"10 rpm..300 rpm"`` of ``points`` evenly
+    /// spaced speeds, or an iterable of quantities (a list, a NumPy array in rad/s); at
+    /// most 2000. ``ceiling``: the largest WOB searched (default ``wob_ceiling_N``).
+    /// ``confirm=False`` skips the SDM confirmation (faster, as ``--no-confirm``). The
+    /// speeds run in parallel on the library's threads.
+    #[pyo3(signature = (speeds, *, points = 50, ceiling = None, confirm = true))]
+    fn wob_limit(
+        &self,
+        py: Python<'_>,
+        speeds: &Bound<'_, PyAny>,
+        points: i64,
+        ceiling: Option<&Bound<'_, PyAny>>,
+        confirm: bool,
+    ) -> PyResult<PyWobLimits> {
+        let speeds = sweep_speeds(speeds, points)?;
+        let ceiling = match optional_quantity("ceiling", ceiling, Dimension::Force)? {
+            Some(q) => {
+                let w_f = self.model.bit.wearflat_force();
+                if q.value <= w_f {
+                    return Err(value_error(format!(
+                        "ceiling {}: must exceed the wearflat load W_f = {:.3} kN (e.g. \"600 kN\")",
+                        q.shown,
+                        w_f / 1e3
+                    )));
+                }
+                Some(q.value)
+            }
+            None => None,
+        };
+        let options = WobLimitOptions {
+            confirm,
+            wob_ceiling: ceiling,
+        };
+        let (limits, drag) = without_gil(py, "wob_limit", || {
+            limits_at_same_steady_state(&self.model, &speeds, &options)
+                .map_err(|e| model_error(e, Some("W0_max computation failed")))
+        })?;
+        Ok(PyWobLimits {
+            limits,
+            wob_ceiling_N: ceiling.unwrap_or_else(|| default_wob_ceiling(&self.model)),
+            same_steady_state_drag_N_s_m: drag,
+        })
+    }
+
+    /// The threshold speed below which drilling is unstable at every WOB
+    /// (``drillstab threshold``); None when drilling is stable as W0 → W_f⁺ at every
+    /// speed searched.
+    fn threshold(&self, py: Python<'_>) -> PyResult<Option<PyThreshold>> {
+        let t = without_gil(py, "threshold", || {
+            threshold_speed(&self.model)
+                .map_err(|e| model_error(e, Some("threshold computation failed")))
+        })?;
+        Ok(t.map(|inner| PyThreshold {
+            inner,
+            route: self.model.route().as_str().to_string(),
+            dict: json::threshold(Some(&inner), &self.model),
+        }))
+    }
+
+    /// The stability chart over ``speed_range`` × ``wob_range``, traced adaptively on a
+    /// ``coarse``-cell grid refined ``levels`` times near the boundary (``drillstab
+    /// chart``). Ranges are ``"FROM..TO"`` strings or (from, to) pairs of quantities.
+    /// The nodes run in parallel on the library's threads.
+    #[pyo3(signature = (speed_range = None, wob_range = None, *, coarse = 16, levels = 4))]
+    fn chart(
+        &self,
+        py: Python<'_>,
+        speed_range: Option<&Bound<'_, PyAny>>,
+        wob_range: Option<&Bound<'_, PyAny>>,
+        coarse: i64,
+        levels: i64,
+    ) -> PyResult<PyChart> {
+        let default_speed = PyString::new(py, "10 rpm..300 rpm").into_any();
+        let default_wob = PyString::new(py, "1 kN..300 kN").into_any();
+        let (s_lo, s_hi, s_shown) = quantity_range(
+            "speed_range",
+            speed_range.unwrap_or(&default_speed),
+            Dimension::AngularVelocity,
+        )?;
+        let (w_lo, w_hi, w_shown) =
+            quantity_range("wob_range", wob_range.unwrap_or(&default_wob), Dimension::Force)?;
+        if !(2..=256).contains(&coarse) || !(0..=8).contains(&levels) {
+            return Err(value_error(format!(
+                "coarse {coarse} levels {levels}: coarse must be in 2..=256 and levels in 0..=8"
+            )));
+        }
+        // the CLI's chart_cmd::check_ranges
+        for q in [&s_lo, &s_hi] {
+            check_speed(
+                "speed_range",
+                &Quantity {
+                    value: q.value,
+                    shown: s_shown.clone(),
+                },
+            )?;
+        }
+        for q in [&w_lo, &w_hi] {
+            check_wob(
+                "wob_range",
+                &Quantity {
+                    value: q.value,
+                    shown: w_shown.clone(),
+                },
+            )?;
+        }
+        let weight = self.model.params.string.gravity * self.model.structure.total_mass;
+        if self.model.structure.top != TopBoundary::Lumped && weight > 0.0 && w_hi.value > weight
+        {
+            return Err(value_error(format!(
+                "wob_range {w_shown}: the upper end is above the string weight m·g = {:.3} kN \
+                 (the hook load would be negative); choose an upper end up to {:.3} kN",
+                weight / 1e3,
+                weight / 1e3
+            )));
+        }
+        let spec = ChartSpec {
+            speed: (s_lo.value, s_hi.value),
+            wob: (w_lo.value, w_hi.value),
+            coarse_cells: coarse as u32,
+            levels: levels as u32,
+        };
+        let fine = f64::from(spec.finest_cells()) + 1.0;
+        drillstab::budget::check(
+            fine * fine * BYTES_PER_NODE,
+            || format!("a chart of up to {fine}x{fine} nodes (coarse {coarse} levels {levels})"),
+            || "use fewer levels or a smaller coarse".to_string(),
+        )
+        .map_err(|e| value_error(e.to_string()))?;
+        let model = &self.model;
+        let (chart, exact) = without_gil(py, "chart", || {
+            let chart = trace_chart(
+                &spec,
+                &BTreeMap::new(),
+                |s, w| model.chart_node(s, w),
+                |_| Ok::<(), ModelError>(()),
+            )
+            .map_err(|e| model_error(e, Some("stability chart")))?;
+            let exact = match model.route() {
+                Route::Exact => Some(
+                    exact_boundary(model, spec.speed, spec.finest_cells() as usize + 1)
+                        .map_err(|e| model_error(e, None))?,
+                ),
+                Route::Modal => None,
+            };
+            Ok((chart, exact))
+        })?;
+        Ok(PyChart {
+            inner: chart,
+            exact,
+        })
+    }
+
+    /// Nonlinear time-domain simulation at one operating point (``drillstab
+    /// simulate``): stick-slip, bit bounce.
+    ///
+    /// Returns a dict of NumPy arrays, one row per output sample (about ``rows``; 0:
+    /// every step): ``t_s``, ``bit_speed_rad_s``, ``bit_axial_velocity_m_s``,
+    /// ``depth_of_cut_m``, ``wob_bit_N``, ``torque_on_bit_N_m``, ``delay_s``,
+    /// ``bit_axial_deviation_m``, ``bit_angle_deviation_rad``, ``top_torque_N_m`` and
+    /// ``hook_load_N`` (NaN where not defined), ``stuck`` and ``off_bottom`` (bool); and
+    /// ``"summary"``, the dict of the CLI's ``summary.json`` (regime, severities, mean
+    /// ROP, … over the last ``window`` fraction of the run).
+    ///
+    /// ``perturb`` kicks the bit speed at t = 0, ``perturb_axial`` the axial bit
+    /// velocity; ``max_step`` bounds the integration step.
+    #[pyo3(signature = (
+        speed, wob, duration = None, *, perturb = None, perturb_axial = None, rows = 6000,
+        window = 0.5, max_step = None
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        speed: &Bound<'py, PyAny>,
+        wob: &Bound<'py, PyAny>,
+        duration: Option<&Bound<'py, PyAny>>,
+        perturb: Option<&Bound<'py, PyAny>>,
+        perturb_axial: Option<&Bound<'py, PyAny>>,
+        rows: i64,
+        window: f64,
+        max_step: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let (speed, wob) = self.speed_wob(speed, wob)?;
+        let duration = match optional_quantity("duration", duration, Dimension::Time)? {
+            Some(q) => {
+                if !(q.value > 0.0 && q.value <= 1e6) {
+                    return Err(value_error(format!(
+                        "duration {}: must be a time > 0 and at most 1e6 s (e.g. \"60 s\")",
+                        q.shown
+                    )));
+                }
+                q.value
+            }
+            None => 60.0,
+        };
+        let kick = optional_quantity("perturb", perturb, Dimension::AngularVelocity)?
+            .map_or(0.1, |q| q.value);
+        let kick_axial = optional_quantity("perturb_axial", perturb_axial, Dimension::Velocity)?
+            .map_or(0.0, |q| q.value);
+        if !(window > 0.0 && window <= 1.0) {
+            return Err(value_error(format!(
+                "window {window}: accepted is a fraction in (0, 1], e.g. 0.5"
+            )));
+        }
+        let rows = count("rows", rows, 0..=i64::from(u32::MAX))? as usize;
+        let max_step = match optional_quantity("max_step", max_step, Dimension::Time)? {
+            Some(q) if q.value <= 0.0 => {
+                return Err(value_error(format!(
+                    "max_step {}: must be a time > 0 (e.g. \"0.5 ms\")",
+                    q.shown
+                )))
+            }
+            q => q.map(|q| q.value),
+        };
+        let options = SimOptions {
+            duration,
+            perturbation: Perturbation {
+                bit_speed: kick,
+                bit_axial_velocity: kick_axial,
+            },
+            max_step,
+            output_rows: rows,
+            analysis_fraction: window,
+            ..SimOptions::default()
+        };
+        let model = &self.model;
+        // the CLI's classification of simulation errors (simulate_cmd::run)
+        let r = without_gil(py, "simulate", || {
+            simulate(model, speed, wob, &options).map_err(|e| match e {
+                SimError::Model(ModelError::OperatingPoint(e)) => {
+                    value_error(format!("speed/wob: {e}"))
+                }
+                e @ (SimError::Invalid { .. }
+                | SimError::Unsupported(_)
+                | SimError::OverBudget(_)) => value_error(e.to_string()),
+                SimError::Model(e) => model_error(e, Some("simulation failed")),
+                e => runtime_error(format!("simulation failed: {e}")),
+            })
+        })?;
+        let out = PyDict::new(py);
+        let column = |f: fn(&drillstab::sim::Sample) -> f64| -> Vec<f64> {
+            r.samples.iter().map(f).collect()
+        };
+        let columns: [(&str, fn(&drillstab::sim::Sample) -> f64); 11] = [
+            ("t_s", |s| s.time),
+            ("bit_speed_rad_s", |s| s.bit_speed),
+            ("bit_axial_velocity_m_s", |s| s.bit_axial_velocity),
+            ("depth_of_cut_m", |s| s.depth_of_cut),
+            ("wob_bit_N", |s| s.wob_bit),
+            ("torque_on_bit_N_m", |s| s.torque_on_bit),
+            ("delay_s", |s| s.delay),
+            ("bit_axial_deviation_m", |s| s.bit_axial_deviation),
+            ("bit_angle_deviation_rad", |s| s.bit_angle_deviation),
+            ("top_torque_N_m", |s| s.top_torque),
+            ("hook_load_N", |s| s.hook_load),
+        ];
+        for (name, f) in columns {
+            out.set_item(name, f64_array(py, &column(f))?)?;
+        }
+        let stuck: Vec<bool> = r.samples.iter().map(|s| s.stuck).collect();
+        let off: Vec<bool> = r.samples.iter().map(|s| s.off_bottom).collect();
+        out.set_item("stuck", bool_array(py, &stuck)?)?;
+        out.set_item("off_bottom", bool_array(py, &off)?)?;
+        let summary = glue::sim_summary(model, &r, speed, wob, duration, kick, kick_axial);
+        out.set_item("summary", crate::convert::json_to_py(py, &summary)?)?;
+        Ok(out)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Model(<route {}, top {}, {} axial and {} torsional modes, W_f = {:.3} kN>)",
+            self.model.route().as_str(),
+            self.model.params.model.top.as_str(),
+            self.model.structure.axial_modes,
+            self.model.structure.torsional_modes,
+            self.model.bit.wearflat_force() / 1e3
+        )
+    }
+}
