@@ -216,9 +216,7 @@ pub fn without_gil<T: Send>(
     what: &str,
     f: impl FnOnce() -> PyResult<T> + Send,
 ) -> PyResult<T> {
-    let r = py.detach(|| {
-        std::panic::catch_unwind(std::panic::AssertUnwindSafe(f))
-    });
+    let r = py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)));
     match r {
         Ok(result) => result,
         Err(payload) => {

@@ -2,8 +2,8 @@
 //! `drillstab::analysis::DrillingModel`) and everything computed from it.
 
 use crate::convert::{
-    bool_array, f64_array, optional_quantity, quantity, quantity_range, runtime_error,
-    value_error, without_gil, Quantity,
+    bool_array, f64_array, optional_quantity, quantity, quantity_range, runtime_error, value_error,
+    without_gil, Quantity,
 };
 use crate::glue::{check_speed, check_wob, model_error, MAX_SPEEDS};
 use crate::params::PyParams;
@@ -35,6 +35,9 @@ use std::collections::BTreeMap;
 pub struct PyModel {
     model: DrillingModel,
 }
+
+/// One column of the simulation's samples.
+type SampleField = fn(&drillstab::sim::Sample) -> f64;
 
 /// Bytes per node of a chart held in memory (the CLI's `chart_cmd::BYTES_PER_NODE`).
 const BYTES_PER_NODE: f64 = 160.0;
@@ -73,8 +76,12 @@ fn sweep_speeds(obj: &Bound<'_, PyAny>, points: i64) -> PyResult<Vec<f64>> {
             let (a, b) =
                 parse_range(text).map_err(|e| value_error(format!("speeds {text:?}: {e}")))?;
             let end = |t: &str| {
-                quantity("speeds", &PyString::new(obj.py(), t), Dimension::AngularVelocity)
-                    .and_then(|q| sweep_speed(&q))
+                quantity(
+                    "speeds",
+                    &PyString::new(obj.py(), t),
+                    Dimension::AngularVelocity,
+                )
+                .and_then(|q| sweep_speed(&q))
             };
             let (lo, hi) = (end(&a)?, end(&b)?);
             if points < 2 {
@@ -91,7 +98,11 @@ fn sweep_speeds(obj: &Bound<'_, PyAny>, points: i64) -> PyResult<Vec<f64>> {
             out.extend((0..n).map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64));
             return Ok(out);
         }
-        out.push(sweep_speed(&quantity("speeds", obj, Dimension::AngularVelocity)?)?);
+        out.push(sweep_speed(&quantity(
+            "speeds",
+            obj,
+            Dimension::AngularVelocity,
+        )?)?);
         return Ok(out);
     }
     match obj.try_iter() {
@@ -110,7 +121,11 @@ fn sweep_speeds(obj: &Bound<'_, PyAny>, points: i64) -> PyResult<Vec<f64>> {
             Dimension::AngularVelocity,
         )?)?),
     }
-    count("speeds (number of)", out.len() as i64, 1..=MAX_SPEEDS as i64)?;
+    count(
+        "speeds (number of)",
+        out.len() as i64,
+        1..=MAX_SPEEDS as i64,
+    )?;
     Ok(out)
 }
 
@@ -306,8 +321,11 @@ impl PyModel {
             speed_range.unwrap_or(&default_speed),
             Dimension::AngularVelocity,
         )?;
-        let (w_lo, w_hi, w_shown) =
-            quantity_range("wob_range", wob_range.unwrap_or(&default_wob), Dimension::Force)?;
+        let (w_lo, w_hi, w_shown) = quantity_range(
+            "wob_range",
+            wob_range.unwrap_or(&default_wob),
+            Dimension::Force,
+        )?;
         if !(2..=256).contains(&coarse) || !(0..=8).contains(&levels) {
             return Err(value_error(format!(
                 "coarse {coarse} levels {levels}: coarse must be in 2..=256 and levels in 0..=8"
@@ -333,8 +351,7 @@ impl PyModel {
             )?;
         }
         let weight = self.model.params.string.gravity * self.model.structure.total_mass;
-        if self.model.structure.top != TopBoundary::Lumped && weight > 0.0 && w_hi.value > weight
-        {
+        if self.model.structure.top != TopBoundary::Lumped && weight > 0.0 && w_hi.value > weight {
             return Err(value_error(format!(
                 "wob_range {w_shown}: the upper end is above the string weight m·g = {:.3} kN \
                  (the hook load would be negative); choose an upper end up to {:.3} kN",
@@ -467,10 +484,8 @@ impl PyModel {
             })
         })?;
         let out = PyDict::new(py);
-        let column = |f: fn(&drillstab::sim::Sample) -> f64| -> Vec<f64> {
-            r.samples.iter().map(f).collect()
-        };
-        let columns: [(&str, fn(&drillstab::sim::Sample) -> f64); 11] = [
+        let column = |f: SampleField| -> Vec<f64> { r.samples.iter().map(f).collect() };
+        let columns: [(&str, SampleField); 11] = [
             ("t_s", |s| s.time),
             ("bit_speed_rad_s", |s| s.bit_speed),
             ("bit_axial_velocity_m_s", |s| s.bit_axial_velocity),

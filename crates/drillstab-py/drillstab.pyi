@@ -1,0 +1,331 @@
+"""Stability of rotary drilling: at which rotary speeds and weights on bit (WOB) drilling is
+stable, and where it turns into stick-slip or bit bounce.
+
+Quantities are numbers in SI units (rad/s, N, s, m/s) or strings with units as on the
+command line ("120 rpm", "80 kN", "18 klbf", "60 s"). Results have attributes in SI units
+named with their unit (``speed_rad_s``, ``wob_max_N``, ``growth_rate_1_s``) and
+``.to_dict()``. Input the CLI would refuse raises ``ValueError`` with the CLI's message (a
+value of the wrong Python type: ``TypeError``); a failed computation raises
+``RuntimeError``. See docs/python.md of the drillstab repository.
+"""
+
+import os
+from collections.abc import Iterable
+from typing import Any, Literal
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+Quantity = float | int | str
+"""A number in SI units or a string with a unit, e.g. ``"120 rpm"``, ``"80 kN"``."""
+Range = str | tuple[Quantity, Quantity]
+"""``"FROM..TO"`` (e.g. ``"10 rpm..300 rpm"``) or a pair ``(from, to)``."""
+Mechanism = Literal["bit-bounce", "stick-slip"]
+Motion = Literal["axial", "torsional"]
+Status = Literal["limit", "unstable-at-every-wob", "no-limit-below-ceiling"]
+NodeClass = Literal["stable", "unstable-axial", "unstable-torsional", "no-drilling"]
+FloatArray = npt.NDArray[np.float64]
+
+class Params:
+    """A validated drillstab parameter set (drill string, bit, rock, friction, damping,
+    model options, analysis settings), in SI units; every key is in docs/parameters.md."""
+
+    def __init__(self) -> None:
+        """The embedded default set (same as ``Params.default()``)."""
+    @staticmethod
+    def default() -> Params:
+        """The embedded default set (``drillstab params`` prints it, every key commented)."""
+    @staticmethod
+    def from_file(path: str | os.PathLike[str]) -> Params:
+        """Reads and validates a ``.toml`` or ``.json`` parameter file (``--params FILE``).
+        Validation warnings become ``UserWarning``; a file that cannot be used raises
+        ``ValueError``."""
+    @staticmethod
+    def from_toml(text: str) -> Params:
+        """Parses and validates TOML text (the file format)."""
+    def set(self, key: str, value: str | float | int | bool) -> None:
+        """Changes one key in place, as ``--set KEY=VALUE``: e.g.
+        ``set("rock.wearflat_length", "2 mm")``, ``set("model.top", "constant-velocity")``,
+        ``set("string.section.BHA.length", "150 m")``. Numbers are SI. On ``ValueError`` the
+        set is unchanged."""
+    def copy(self) -> Params: ...
+    def to_toml(self) -> str:
+        """TOML text in SI units that parses back to exactly this set."""
+    def to_json(self) -> str:
+        """JSON text (same structure as the TOML file)."""
+    def to_dict(self) -> dict[str, Any]:
+        """Nested dicts and lists (SI numbers, the file's structure)."""
+    def __eq__(self, other: object) -> bool: ...
+
+class SteadyState:
+    """Steady drilling at one operating point."""
+
+    @property
+    def speed_rad_s(self) -> float:
+        """Rotary (top) speed Ω [rad/s]."""
+    @property
+    def wob_N(self) -> float:
+        """Nominal weight on bit W0 = string weight − hook load [N]."""
+    @property
+    def rop_m_s(self) -> float:
+        """Rate of penetration V0 [m/s]."""
+    @property
+    def depth_of_cut_m(self) -> float:
+        """Depth of cut d0 = 2πV0/Ω [m per revolution]."""
+    @property
+    def delay_s(self) -> float:
+        """Delay τ0 = 2π/(NΩ) [s]."""
+    @property
+    def torque_N_m(self) -> float:
+        """Torque on bit T̄ [N·m]."""
+    @property
+    def wob_bit_N(self) -> float:
+        """Force on the bit W̄ = W0 − C00·V0 [N]."""
+    @property
+    def feed_per_radian_m_rad(self) -> float:
+        """Feed per radian r = V0/Ω [m/rad]."""
+    def to_dict(self) -> dict[str, float]: ...
+
+class PointVerdict:
+    """The stability verdict at one operating point (linear model)."""
+
+    @property
+    def stable(self) -> bool:
+        """True when steady drilling is stable."""
+    @property
+    def growth_rate_1_s(self) -> float:
+        """Growth rate of the critical mode [1/s] (> 0: unstable)."""
+    @property
+    def frequency_rad_s(self) -> float:
+        """Frequency |Im λ| of the critical mode [rad/s]."""
+    @property
+    def mechanism(self) -> Mechanism | None:
+        """The loop the critical root comes from when unstable; None when stable."""
+    @property
+    def motion(self) -> Motion:
+        """The motion carrying most of the critical mode's energy."""
+    @property
+    def axial_energy_share(self) -> float:
+        """Axial share of the critical mode's energy, in [0, 1]."""
+    @property
+    def rightmost_root_1_s(self) -> complex:
+        """Rightmost non-trivial characteristic root λ [1/s]."""
+    @property
+    def characteristic_root_1_s(self) -> complex | None:
+        """The rightmost root by Newton on the route's characteristic function [1/s]."""
+    @property
+    def newton_converged(self) -> bool: ...
+    @property
+    def steps_per_delay(self) -> int:
+        """SDM steps per delay k."""
+    @property
+    def step_s(self) -> float:
+        """SDM step h [s]."""
+    @property
+    def steady(self) -> SteadyState: ...
+    @property
+    def route(self) -> Literal["exact", "modal"]: ...
+    def to_dict(self) -> dict[str, Any]: ...
+
+class WobLimit:
+    """W0_max at one rotary speed."""
+
+    @property
+    def speed_rad_s(self) -> float:
+        """Rotary speed Ω [rad/s]."""
+    @property
+    def wob_max_N(self) -> float | None:
+        """W0_max [N]; None when there is no limit (see ``status``)."""
+    @property
+    def depth_of_cut_m(self) -> float | None:
+        """Depth of cut at W0_max [m per revolution]."""
+    @property
+    def status(self) -> Status: ...
+    @property
+    def frequency_rad_s(self) -> float | None:
+        """Frequency of the critical root [rad/s]."""
+    @property
+    def mechanism(self) -> Mechanism | None: ...
+    @property
+    def motion(self) -> Motion | None: ...
+    @property
+    def method(self) -> str:
+        """How the limit was found (the CLI's ``method``)."""
+    @property
+    def sdm_wob_max_N(self) -> float | None:
+        """Exact route, when the finite-mode SDM disagrees: its own W0_max [N]."""
+    @property
+    def sdm_status(self) -> Status | None: ...
+    @property
+    def wob_ceiling_N(self) -> float:
+        """The largest WOB searched [N]."""
+    def to_dict(self) -> dict[str, Any]: ...
+
+class WobLimits:
+    """W0_max at several speeds: float64 arrays (NaN where a value does not exist), lists
+    of strings, and one ``WobLimit`` per speed (``curve[i]``, ``len``, iteration)."""
+
+    @property
+    def speed_rad_s(self) -> FloatArray: ...
+    @property
+    def wob_max_N(self) -> FloatArray:
+        """W0_max [N]; NaN where there is no limit."""
+    @property
+    def depth_of_cut_m(self) -> FloatArray: ...
+    @property
+    def frequency_rad_s(self) -> FloatArray: ...
+    @property
+    def sdm_wob_max_N(self) -> FloatArray: ...
+    @property
+    def status(self) -> list[Status]: ...
+    @property
+    def mechanism(self) -> list[Mechanism | None]: ...
+    @property
+    def motion(self) -> list[Motion | None]: ...
+    @property
+    def method(self) -> list[str]: ...
+    @property
+    def wob_ceiling_N(self) -> float: ...
+    @property
+    def same_steady_state_drag_N_s_m(self) -> float | None:
+        """Non-hook top: the hook model's rigid-body drag c_r [N·s/m] at whose steady state
+        the WOB is expressed; None for the hook top."""
+    def __len__(self) -> int: ...
+    def __getitem__(self, index: int) -> WobLimit: ...
+    def to_dict(self) -> dict[str, Any]:
+        """``{"wob_ceiling_N", "same_steady_state_drag_N_s_m", "limits": [...]}``."""
+
+class Threshold:
+    """The threshold speed below which drilling is unstable at every WOB."""
+
+    @property
+    def speed_rad_s(self) -> float:
+        """Ω_th [rad/s]."""
+    @property
+    def mechanism(self) -> Mechanism: ...
+    @property
+    def frequency_rad_s(self) -> float: ...
+    @property
+    def bit_bounce_rad_s(self) -> float | None:
+        """Ω_a, the bit-bounce threshold [rad/s]."""
+    @property
+    def stick_slip_rad_s(self) -> float | None:
+        """Ω_f, the stick-slip threshold [rad/s]."""
+    @property
+    def sdm_speed_rad_s(self) -> float | None:
+        """The SDM's own threshold [rad/s]."""
+    @property
+    def sdm_confirmed(self) -> bool: ...
+    @property
+    def route(self) -> Literal["exact", "modal"]: ...
+    def to_dict(self) -> dict[str, Any]:
+        """As ``drillstab threshold --json``."""
+
+class Chart:
+    """A stability chart in the (speed, WOB) plane: nodes as arrays, boundary polylines."""
+
+    @property
+    def speed_rad_s(self) -> FloatArray: ...
+    @property
+    def wob_N(self) -> FloatArray: ...
+    @property
+    def growth_rate_1_s(self) -> FloatArray:
+        """NaN for no drilling."""
+    @property
+    def frequency_rad_s(self) -> FloatArray: ...
+    @property
+    def node_class(self) -> list[NodeClass]: ...
+    @property
+    def i(self) -> npt.NDArray[np.int64]:
+        """Grid index along the speed axis, 0 to ``finest_cells``."""
+    @property
+    def j(self) -> npt.NDArray[np.int64]:
+        """Grid index along the WOB axis."""
+    @property
+    def boundary(self) -> list[FloatArray]:
+        """Polylines, each (n, 2): speed [rad/s], WOB [N]."""
+    @property
+    def exact_boundary(self) -> FloatArray | None:
+        """Exact route: (n, 2) speed [rad/s], W0_max [N]; None on the modal route."""
+    @property
+    def evaluations(self) -> int: ...
+    @property
+    def speed_range_rad_s(self) -> tuple[float, float]: ...
+    @property
+    def wob_range_N(self) -> tuple[float, float]: ...
+    @property
+    def finest_cells(self) -> int: ...
+    def __len__(self) -> int: ...
+    def to_dict(self) -> dict[str, Any]: ...
+
+class Model:
+    """The drilling model of a parameter set, ready for any operating point.
+    Long computations release the GIL; sweeps run on the library's worker threads."""
+
+    def __init__(self, params: Params | None = None) -> None: ...
+    @property
+    def params(self) -> Params:
+        """A copy of the parameter set."""
+    @property
+    def route(self) -> Literal["exact", "modal"]: ...
+    @property
+    def top(self) -> Literal["hook", "constant-velocity", "lumped"]: ...
+    @property
+    def wearflat_force_N(self) -> float:
+        """W_f [N]: below it the bit does not cut."""
+    @property
+    def string_weight_N(self) -> float:
+        """m·g [N]."""
+    @property
+    def wob_ceiling_N(self) -> float:
+        """Default WOB ceiling of ``wob_limit`` [N]."""
+    @property
+    def axial_modes(self) -> int: ...
+    @property
+    def torsional_modes(self) -> int: ...
+    def steady(self, speed: Quantity, wob: Quantity) -> SteadyState:
+        """Steady drilling (``drillstab steady``)."""
+    def point(self, speed: Quantity, wob: Quantity) -> PointVerdict:
+        """Stability at one operating point (``drillstab point``)."""
+    def wob_limit(
+        self,
+        speeds: Quantity | Iterable[Quantity] | FloatArray,
+        *,
+        points: int = 50,
+        ceiling: Quantity | None = None,
+        confirm: bool = True,
+    ) -> WobLimits:
+        """W0_max at each speed (``drillstab wob-limit``); a range string
+        ``"10 rpm..300 rpm"`` gives ``points`` evenly spaced speeds; at most 2000."""
+    def threshold(self) -> Threshold | None:
+        """The threshold speed (``drillstab threshold``); None when there is none."""
+    def chart(
+        self,
+        speed_range: Range | None = None,
+        wob_range: Range | None = None,
+        *,
+        coarse: int = 16,
+        levels: int = 4,
+    ) -> Chart:
+        """The stability chart (``drillstab chart``); defaults "10 rpm..300 rpm",
+        "1 kN..300 kN"."""
+    def simulate(
+        self,
+        speed: Quantity,
+        wob: Quantity,
+        duration: Quantity | None = None,
+        *,
+        perturb: Quantity | None = None,
+        perturb_axial: Quantity | None = None,
+        rows: int = 6000,
+        window: float = 0.5,
+        max_step: Quantity | None = None,
+    ) -> dict[str, Any]:
+        """Nonlinear simulation (``drillstab simulate``; duration default 60 s, perturb
+        0.1 rad/s): a dict of NumPy arrays ``t_s``, ``bit_speed_rad_s``,
+        ``bit_axial_velocity_m_s``, ``depth_of_cut_m``, ``wob_bit_N``,
+        ``torque_on_bit_N_m``, ``delay_s``, ``bit_axial_deviation_m``,
+        ``bit_angle_deviation_rad``, ``top_torque_N_m``, ``hook_load_N`` (float64),
+        ``stuck``, ``off_bottom`` (bool), and ``"summary"`` (the CLI's summary.json)."""

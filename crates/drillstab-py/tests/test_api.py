@@ -1,0 +1,241 @@
+"""The Python API itself: types, NumPy shapes and dtypes, error classes, parameter
+round trips, and that long work releases the GIL."""
+
+import copy
+import math
+import threading
+import time
+import warnings
+
+import numpy as np
+import pytest
+
+import drillstab
+from conftest import run_cli
+
+
+def test_params_round_trip_and_set():
+    p = drillstab.Params()
+    assert p == drillstab.Params.default()
+    assert drillstab.Params.from_toml(p.to_toml()) == p
+    q = p.copy()
+    q.set("rock.wearflat_length", "2 mm")
+    assert q != p
+    assert q.to_dict()["rock"]["wearflat_length"] == pytest.approx(2e-3, rel=1e-15)
+    # numbers are SI, bools and strings as in a file
+    q.set("rock.wearflat_length", 0.0015)
+    assert q.to_dict()["rock"]["wearflat_length"] == 0.0015
+    q.set("model.velocity_weakening", False)
+    assert q.to_dict()["model"]["velocity_weakening"] is False
+    # a refused value leaves the set unchanged
+    before = q.copy()
+    with pytest.raises(ValueError, match="wearflat_length"):
+        q.set("rock.wearflat_length", "3 furlongs")
+    assert q == before
+    assert copy.deepcopy(q) == q
+    with pytest.raises(TypeError):
+        q.set("rock.wearflat_length", [1, 2])
+
+
+def test_params_from_file(tmp_path):
+    path = tmp_path / "set.toml"
+    p = drillstab.Params.default()
+    p.set("model.top", "constant-velocity")
+    path.write_text(p.to_toml())
+    assert drillstab.Params.from_file(path) == p
+    assert drillstab.Params.from_file(str(path)) == p
+    (tmp_path / "set.json").write_text(p.to_json())
+    assert drillstab.Params.from_file(tmp_path / "set.json") == p
+    with pytest.raises(ValueError, match="unknown file type"):
+        drillstab.Params.from_file(tmp_path / "set.yaml")
+
+
+def test_steady_matches_the_steady_state_formulas(model):
+    """Independent of the CLI: d0 = 2πV0/Ω, τ0 = 2π/(NΩ), V0 ∝ W0 − W_f (c_r = 0)."""
+    blades = drillstab.Params.default().to_dict()["bit"]["blades"]
+    s = model.steady("120 rpm", "80 kN")
+    omega = 120 * 2 * math.pi / 60
+    assert s.speed_rad_s == pytest.approx(omega, rel=1e-15)
+    assert s.wob_N == 80e3
+    assert s.depth_of_cut_m == pytest.approx(2 * math.pi * s.rop_m_s / omega, rel=1e-12)
+    assert s.delay_s == pytest.approx(2 * math.pi / (blades * omega), rel=1e-12)
+    s2 = model.steady(omega, 140e3)
+    w_f = model.wearflat_force_N
+    assert s2.rop_m_s / s.rop_m_s == pytest.approx((140e3 - w_f) / (80e3 - w_f), rel=1e-12)
+    assert set(s.to_dict()) >= {"speed_rad_s", "wob_N", "rop_m_s", "depth_of_cut_m", "delay_s",
+                                "torque_N_m", "wob_bit_N"}
+
+
+def test_point_result(model):
+    v = model.point(12.566370614359172, 80e3)  # numbers are SI
+    assert v.stable is True and v.mechanism is None
+    assert isinstance(v.rightmost_root_1_s, complex)
+    assert v.growth_rate_1_s == pytest.approx(v.rightmost_root_1_s.real, rel=1e-3)
+    assert isinstance(v.steady, drillstab.SteadyState)
+    d = v.to_dict()
+    assert d["stable"] is True and d["route"] == model.route
+    u = model.point("60 rpm", "80 kN")
+    assert u.stable is False and u.mechanism in ("bit-bounce", "stick-slip")
+    assert u.growth_rate_1_s > 0
+
+
+def test_wob_limit_arrays(model):
+    speeds = np.linspace(8.0, 25.0, 5)
+    curve = model.wob_limit(speeds)
+    assert len(curve) == 5
+    for name in ("speed_rad_s", "wob_max_N", "depth_of_cut_m", "frequency_rad_s", "sdm_wob_max_N"):
+        a = getattr(curve, name)
+        assert isinstance(a, np.ndarray) and a.shape == (5,) and a.dtype == np.float64, name
+    np.testing.assert_array_equal(curve.speed_rad_s, speeds)
+    assert all(isinstance(s, str) for s in curve.status)
+    # NaN exactly where there is no limit
+    no_limit = np.array([s != "limit" for s in curve.status])
+    np.testing.assert_array_equal(np.isnan(curve.wob_max_N), no_limit)
+    assert curve[-1].speed_rad_s == speeds[-1] and curve[0].status == curve.status[0]
+    assert [l.speed_rad_s for l in curve] == list(speeds)
+    with pytest.raises(IndexError):
+        curve[5]
+    d = curve.to_dict()
+    assert len(d["limits"]) == 5 and d["wob_ceiling_N"] == model.wob_ceiling_N
+    # one speed alone, and the result does not depend on how the speeds are given
+    one = model.wob_limit("25 rad/s")
+    assert one.wob_max_N[0] == curve.wob_max_N[-1]
+
+
+def test_threshold_result(model):
+    t = model.threshold()
+    assert isinstance(t, drillstab.Threshold)
+    assert t.mechanism in ("bit-bounce", "stick-slip")
+    assert t.speed_rad_s == max(x for x in (t.bit_bounce_rad_s, t.stick_slip_rad_s) if x)
+    # below the threshold drilling is unstable at every WOB, above it there is a limit
+    curve = model.wob_limit([0.9 * t.speed_rad_s, 1.1 * t.speed_rad_s], confirm=False)
+    assert curve.status == ["unstable-at-every-wob", "limit"]
+
+
+def test_chart_arrays(model):
+    c = model.chart(("60 rpm", "240 rpm"), "30 kN..250 kN", coarse=4, levels=1)
+    n = len(c)
+    assert n == c.evaluations and n <= (c.finest_cells + 1) ** 2
+    for name in ("speed_rad_s", "wob_N", "growth_rate_1_s", "frequency_rad_s"):
+        a = getattr(c, name)
+        assert a.shape == (n,) and a.dtype == np.float64, name
+    assert c.i.dtype == np.int64 and c.j.shape == (n,)
+    assert set(c.node_class) <= {"stable", "unstable-axial", "unstable-torsional", "no-drilling"}
+    assert c.boundary and all(b.ndim == 2 and b.shape[1] == 2 for b in c.boundary)
+    assert c.exact_boundary.shape[1] == 2 and c.exact_boundary.dtype == np.float64
+    lo, hi = c.speed_range_rad_s
+    assert lo == pytest.approx(2 * math.pi, rel=1e-15) and hi == pytest.approx(8 * math.pi, rel=1e-15)
+    assert len(c.to_dict()["nodes"]) == n
+
+
+def test_simulate_arrays(model):
+    r = model.simulate("120 rpm", "80 kN", 2.0, rows=300)
+    n = len(r["t_s"])
+    assert 250 <= n <= 350
+    floats = ("t_s", "bit_speed_rad_s", "bit_axial_velocity_m_s", "depth_of_cut_m", "wob_bit_N",
+              "torque_on_bit_N_m", "delay_s", "bit_axial_deviation_m", "bit_angle_deviation_rad",
+              "top_torque_N_m", "hook_load_N")
+    for k in floats:
+        assert r[k].shape == (n,) and r[k].dtype == np.float64, k
+    for k in ("stuck", "off_bottom"):
+        assert r[k].shape == (n,) and r[k].dtype == np.bool_, k
+    assert np.all(np.diff(r["t_s"]) > 0) and r["t_s"][-1] == pytest.approx(2.0)
+    assert r["summary"]["classification"] == "steady"
+    assert r["summary"]["steady_state"]["rop_m_s"] == model.steady("120 rpm", "80 kN").rop_m_s
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda m: m.point("120 rpm", "1 kN"),  # below the wearflat load
+        lambda m: m.point(-3.0, 80e3),  # negative speed
+        lambda m: m.point(float("nan"), 80e3),
+        lambda m: m.steady("120 rpm", "80 kPa"),  # wrong dimension
+        lambda m: m.wob_limit([]),
+        lambda m: m.wob_limit("10 rpm..300 rpm", points=1),
+        lambda m: m.wob_limit(np.linspace(1, 20, 3000)),  # more than 2000 speeds
+        lambda m: m.wob_limit("150 rpm", ceiling="1 kN"),
+        lambda m: m.chart("300 rpm..10 rpm"),
+        lambda m: m.chart(coarse=1),
+        lambda m: m.chart(levels=-1),
+        lambda m: m.chart(coarse=256, levels=8),  # over the memory budget
+        lambda m: m.chart(wob_range="1 kN..1000 kN"),  # above the string weight
+        lambda m: m.simulate("120 rpm", "80 kN", "0 s"),
+        lambda m: m.simulate("120 rpm", "80 kN", 1.0, window=0.0),
+        lambda m: m.simulate("120 rpm", "80 kN", 1.0, rows=-1),
+        lambda m: m.simulate("120 rpm", "80 kN", 1.0, max_step="-1 ms"),
+        lambda m: m.simulate("120 rpm", "80 kN", "1e5 s", max_step="1 us"),  # too many steps
+    ],
+)
+def test_bad_input_raises_value_error(model, call):
+    with pytest.raises(ValueError):
+        call(model)
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda m: m.point(True, 80e3),
+        lambda m: m.point([1, 2], 80e3),
+        lambda m: m.point("120 rpm", None),
+        lambda m: m.chart(speed_range=5.0),
+    ],
+)
+def test_wrong_type_raises_type_error(model, call):
+    with pytest.raises(TypeError):
+        call(model)
+
+
+def test_model_refuses_a_set_it_cannot_use():
+    p = drillstab.Params.default()
+    p.set("model.regenerative", False)  # the exact route needs the regenerative model
+    with pytest.raises(ValueError, match="route \"exact\""):
+        drillstab.Model(p)
+    p.set("analysis.route", "modal")
+    assert drillstab.Model(p).route == "modal"
+
+
+def test_failed_computation_raises_runtime_error_with_the_cli_message(cli):
+    """An SDM map too large to certify is a failure of the computation (CLI exit 1)."""
+    r = run_cli(cli, "point", "--speed", "120 rpm", "--wob", "80 kN", "--set",
+                "analysis.steps_per_delay=100000", expect_ok=False)
+    assert r.returncode == 1
+    p = drillstab.Params.default()
+    p.set("analysis.steps_per_delay", 100000)
+    with pytest.raises(RuntimeError) as e:
+        drillstab.Model(p).point("120 rpm", "80 kN")
+    assert "error: " + str(e.value) == r.stderr.strip().splitlines()[-1]
+
+
+def test_long_work_releases_the_gil(model):
+    """While a sweep runs in another thread, this thread keeps running Python code."""
+    done = threading.Event()
+    result = {}
+
+    def work():
+        result["curve"] = model.wob_limit(np.linspace(10.5, 30.0, 16))
+        done.set()
+
+    t = threading.Thread(target=work)
+    start = time.perf_counter()
+    t.start()
+    ticks = 0
+    while not done.is_set():
+        ticks += 1
+        time.sleep(0.002)
+    t.join()
+    elapsed = time.perf_counter() - start
+    assert len(result["curve"]) == 16
+    # with the GIL held the loop above would be stuck for the whole sweep
+    assert elapsed > 0.05 and ticks >= 0.5 * elapsed / 0.004, (ticks, elapsed)
+
+
+def test_warnings_become_user_warnings(cli):
+    p = drillstab.Params.default()
+    first = p.to_dict()["string"]["section"][0]["name"]
+    setting = f"string.section.2.name={first}"
+    with pytest.warns(UserWarning) as caught:
+        p.set(*setting.split("="))
+    r = run_cli(cli, "steady", "--speed", "120 rpm", "--wob", "80 kN", "--set", setting)
+    assert [f"warning: --set: {w.message}" for w in caught] == r.stderr.strip().splitlines()
+    assert "used twice" in str(caught[0].message)
