@@ -1,0 +1,34 @@
+"""The Python examples of README.md and docs/python.md run as written, and print what
+the README's comments say."""
+
+import contextlib
+import io
+import re
+
+from conftest import REPO
+
+
+def python_blocks(markdown_path, heading):
+    text = markdown_path.read_text()
+    section = text.split(heading, 1)[1]
+    return re.findall(r"```python\n(.*?)```", section, re.S)
+
+
+def run(code):
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        exec(compile(code, "<example>", "exec"), {})
+    return out.getvalue().splitlines()
+
+
+def test_readme_example():
+    (code,) = python_blocks(REPO / "README.md", "## Python")[:1]
+    lines = run(code)
+    # the comments of the README: `# True` after the point, `# stick-slip` last
+    assert lines[0] == "True"
+    assert lines[-1] == "stick-slip"
+
+
+def test_docs_python_example():
+    (code,) = python_blocks(REPO / "docs" / "python.md", "## Example")[:1]
+    assert run(code)
