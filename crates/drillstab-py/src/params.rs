@@ -1,6 +1,6 @@
 //! `drillstab.Params`: the parameter set (library `drillstab::params::Params`).
 
-use crate::convert::{json_to_py, value_error, warn};
+use crate::convert::{json_to_py, runtime_error, value_error, warn};
 use drillstab::params::Params;
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
@@ -125,13 +125,15 @@ impl PyParams {
     }
 
     /// JSON text (same structure as the TOML file).
-    fn to_json(&self) -> String {
-        self.inner.to_json_string()
+    fn to_json(&self) -> PyResult<String> {
+        serde_json::to_string_pretty(&self.inner).map_err(|e| runtime_error(e.to_string()))
     }
 
     /// The set as nested dicts and lists (SI numbers, the file's structure).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        json_to_py(py, &self.inner.to_json_value())
+        // the library's serde serialization of the set
+        let value = serde_json::to_value(&self.inner).map_err(|e| runtime_error(e.to_string()))?;
+        json_to_py(py, &value)
     }
 
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
