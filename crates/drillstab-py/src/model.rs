@@ -510,6 +510,11 @@ impl PyModel {
         Ok(out)
     }
 
+    /// Pickling (e.g. for multiprocessing): the model is rebuilt from its parameter set.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> (Bound<'py, PyAny>, (PyParams,)) {
+        (py.get_type::<PyModel>().into_any(), (self.params(),))
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "Model(<route {}, top {}, {} axial and {} torsional modes, W_f = {:.3} kN>)",

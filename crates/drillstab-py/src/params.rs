@@ -136,6 +136,13 @@ impl PyParams {
         json_to_py(py, &value)
     }
 
+    /// Pickling (e.g. for multiprocessing): through the TOML text, which parses back to
+    /// exactly this set.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+        let from_toml = py.get_type::<PyParams>().getattr("from_toml")?;
+        Ok((from_toml, (self.inner.to_toml_string(),)))
+    }
+
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
         other
             .cast::<PyParams>()

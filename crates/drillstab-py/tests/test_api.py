@@ -239,3 +239,16 @@ def test_warnings_become_user_warnings(cli):
     r = run_cli(cli, "steady", "--speed", "120 rpm", "--wob", "80 kN", "--set", setting)
     assert [f"warning: --set: {w.message}" for w in caught] == r.stderr.strip().splitlines()
     assert "used twice" in str(caught[0].message)
+
+
+def test_pickle_round_trip(model):
+    import pickle
+
+    p = drillstab.Params.default()
+    p.set("rock.wearflat_length", "1.7 mm")
+    q = pickle.loads(pickle.dumps(p))
+    assert q == p
+    m = pickle.loads(pickle.dumps(drillstab.Model(p)))
+    assert m.params == p
+    assert m.point("120 rpm", "80 kN").growth_rate_1_s == drillstab.Model(p).point("120 rpm", "80 kN").growth_rate_1_s
+    assert drillstab.Params.__hash__ is None  # mutable: not hashable
