@@ -310,7 +310,7 @@ class Model:
         levels: int = 4,
     ) -> Chart:
         """The stability chart (``drillstab chart``); defaults "10 rpm..300 rpm",
-        "1 kN..300 kN"."""
+        "1 kN..300 kN". Ctrl-C stops it between nodes (``KeyboardInterrupt``)."""
     def simulate(
         self,
         speed: Quantity,

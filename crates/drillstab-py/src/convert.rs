@@ -232,3 +232,70 @@ pub fn without_gil<T: Send>(
         }
     }
 }
+
+/// Stack of the thread that runs interruptible work (the worker pool's, see `lib.rs`).
+const WORK_STACK: usize = 8 << 20;
+
+/// Runs `f` on its own thread without the GIL while this thread waits and lets Python
+/// handle signals every 50 ms: on Ctrl-C it sets the flag given to `f` (which `f` checks
+/// between pieces of work and then returns early) and raises `KeyboardInterrupt` once `f`
+/// has returned. A panic inside `f` is a `RuntimeError`, as in [`without_gil`].
+pub fn interruptible<T: Send>(
+    py: Python<'_>,
+    what: &str,
+    f: impl FnOnce(&std::sync::atomic::AtomicBool) -> PyResult<T> + Send,
+) -> PyResult<T> {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::mpsc;
+    let stop = AtomicBool::new(false);
+    let (tx, mut rx) = mpsc::channel();
+    std::thread::scope(|scope| {
+        let stop = &stop;
+        let spawned = std::thread::Builder::new()
+            .stack_size(WORK_STACK)
+            .spawn_scoped(scope, move || {
+                let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(stop)));
+                let _ = tx.send(r);
+            });
+        if let Err(e) = spawned {
+            return Err(runtime_error(format!("{what}: cannot start a thread: {e}")));
+        }
+        let mut interrupted: Option<PyErr> = None;
+        let outcome = loop {
+            // the receiver is Send, not Sync: it goes into the GIL-free wait and back
+            let (wait, back) = py.detach(move || {
+                let w = rx.recv_timeout(std::time::Duration::from_millis(50));
+                (w, rx)
+            });
+            rx = back;
+            match wait {
+                Ok(r) => break r,
+                Err(mpsc::RecvTimeoutError::Timeout) => {
+                    if interrupted.is_none() {
+                        if let Err(e) = py.check_signals() {
+                            stop.store(true, Ordering::Relaxed);
+                            interrupted = Some(e);
+                        }
+                    }
+                }
+                Err(mpsc::RecvTimeoutError::Disconnected) => {
+                    return Err(runtime_error(format!("{what}: the worker thread ended")))
+                }
+            }
+        };
+        if let Some(e) = interrupted {
+            return Err(e);
+        }
+        outcome.unwrap_or_else(|payload| {
+            let message = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_default();
+            Err(runtime_error(format!(
+                "internal error in drillstab {what} ({message}); this is a bug, please report \
+                 it with the inputs"
+            )))
+        })
+    })
+}

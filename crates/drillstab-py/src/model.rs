@@ -2,8 +2,8 @@
 //! `drillstab::analysis::DrillingModel`) and everything computed from it.
 
 use crate::convert::{
-    bool_array, f64_array, optional_quantity, quantity, quantity_range, runtime_error, value_error,
-    without_gil, Quantity,
+    bool_array, f64_array, interruptible, optional_quantity, quantity, quantity_range,
+    runtime_error, value_error, without_gil, Quantity,
 };
 use crate::glue::{check_speed, check_wob, model_error, MAX_SPEEDS};
 use crate::params::PyParams;
@@ -21,6 +21,7 @@ use drillstab::units::{parse_range, Dimension};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 use std::collections::BTreeMap;
+use std::sync::atomic::Ordering;
 
 /// The drilling model of a parameter set: the drill string's structure and the bit–rock
 /// law, ready for any operating point (rotary speed, WOB).
@@ -304,7 +305,8 @@ impl PyModel {
     /// The stability chart over ``speed_range`` × ``wob_range``, traced adaptively on a
     /// ``coarse``-cell grid refined ``levels`` times near the boundary (``drillstab
     /// chart``). Ranges are ``"FROM..TO"`` strings or (from, to) pairs of quantities.
-    /// The nodes run in parallel on the library's threads.
+    /// The nodes run in parallel on the library's threads; Ctrl-C stops the chart
+    /// between nodes (``KeyboardInterrupt``).
     #[pyo3(signature = (speed_range = None, wob_range = None, *, coarse = 16, levels = 4))]
     fn chart(
         &self,
@@ -373,20 +375,29 @@ impl PyModel {
         )
         .map_err(|e| value_error(e.to_string()))?;
         let model = &self.model;
-        let (chart, exact) = without_gil(py, "chart", || {
+        // Ctrl-C stops the chart between nodes (KeyboardInterrupt)
+        let (chart, exact) = interruptible(py, "chart", |stop| {
             let chart = trace_chart(
                 &spec,
                 &BTreeMap::new(),
-                |s, w| model.chart_node(s, w),
-                |_| Ok::<(), ModelError>(()),
+                |s, w| {
+                    if stop.load(Ordering::Relaxed) {
+                        return Err(None);
+                    }
+                    model.chart_node(s, w).map_err(Some)
+                },
+                |_| Ok::<(), Option<ModelError>>(()),
             )
-            .map_err(|e| model_error(e, Some("stability chart")))?;
+            .map_err(|e| match e {
+                Some(e) => model_error(e, Some("stability chart")),
+                None => runtime_error("chart: interrupted"),
+            })?;
             let exact = match model.route() {
-                Route::Exact => Some(
+                Route::Exact if !stop.load(Ordering::Relaxed) => Some(
                     exact_boundary(model, spec.speed, spec.finest_cells() as usize + 1)
                         .map_err(|e| model_error(e, None))?,
                 ),
-                Route::Modal => None,
+                _ => None,
             };
             Ok((chart, exact))
         })?;

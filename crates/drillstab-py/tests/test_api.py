@@ -252,3 +252,32 @@ def test_pickle_round_trip(model):
     assert m.params == p
     assert m.point("120 rpm", "80 kN").growth_rate_1_s == drillstab.Model(p).point("120 rpm", "80 kN").growth_rate_1_s
     assert drillstab.Params.__hash__ is None  # mutable: not hashable
+
+
+def test_ctrl_c_stops_a_chart():
+    """SIGINT during a long chart raises KeyboardInterrupt within a second or so."""
+    import signal
+    import subprocess
+    import sys
+
+    script = (
+        "import drillstab, time\n"
+        "m = drillstab.Model()\n"
+        "print('ready', flush=True)\n"
+        "try:\n"
+        "    m.chart(coarse=32, levels=4)\n"
+        "    print('finished')\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted', flush=True)\n"
+    )
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "ready"
+    time.sleep(1.0)
+    sent = time.perf_counter()
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=60)
+    waited = time.perf_counter() - sent
+    assert out.strip() == "interrupted"
+    # a node takes milliseconds; the batch in flight is finished first
+    print(f"\nchart stopped {waited:.2f} s after SIGINT")
+    assert waited < 10, waited
