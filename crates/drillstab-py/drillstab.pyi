@@ -18,6 +18,13 @@ import numpy.typing as npt
 
 __version__: str
 
+def set_max_memory(bytes: int) -> None:
+    """Sets the memory budget in bytes (the CLI's ``--max-memory``, default 2 GiB); a
+    request over it raises ``ValueError`` before any work."""
+
+def max_memory() -> int:
+    """The memory budget in bytes."""
+
 Quantity = float | int | str
 """A number in SI units or a string with a unit, e.g. ``"120 rpm"``, ``"80 kN"``."""
 Range = str | tuple[Quantity, Quantity]

@@ -27,6 +27,27 @@ fn configure_threads() {
     faer::set_global_parallelism(faer::Par::Seq);
 }
 
+/// Sets the memory budget in bytes (the CLI's ``--max-memory``, default 2 GiB): every
+/// size that follows from the input (SDM maps, chart grids, simulation histories) is
+/// checked against it before any work, and a request over it raises ``ValueError``.
+#[pyfunction]
+fn set_max_memory(bytes: i64) -> PyResult<()> {
+    // the CLI's accepted range (common::parse_bytes): 1 MiB to 1 EB
+    if !(1 << 20..=1_000_000_000_000_000_000).contains(&bytes) {
+        return Err(convert::value_error(format!(
+            "max_memory {bytes}: expected a size in bytes from 1 MiB to 1 EB, e.g. 4 << 30"
+        )));
+    }
+    drillstab::budget::set_max_memory(bytes as u64);
+    Ok(())
+}
+
+/// The memory budget in bytes (see ``set_max_memory``).
+#[pyfunction]
+fn max_memory() -> u64 {
+    drillstab::budget::max_memory()
+}
+
 /// Stability of rotary drilling: at which rotary speeds and weights on bit drilling is
 /// stable, and where it turns into stick-slip or bit bounce.
 ///
@@ -42,6 +63,8 @@ fn configure_threads() {
 fn drillstab_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     configure_threads();
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_function(wrap_pyfunction!(set_max_memory, m)?)?;
+    m.add_function(wrap_pyfunction!(max_memory, m)?)?;
     m.add_class::<params::PyParams>()?;
     m.add_class::<model::PyModel>()?;
     m.add_class::<results::PySteady>()?;

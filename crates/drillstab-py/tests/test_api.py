@@ -281,3 +281,17 @@ def test_ctrl_c_stops_a_chart():
     # a node takes milliseconds; the batch in flight is finished first
     print(f"\nchart stopped {waited:.2f} s after SIGINT")
     assert waited < 10, waited
+
+
+def test_memory_budget(model):
+    assert drillstab.max_memory() == 2 << 30
+    with pytest.raises(ValueError, match="needs about"):
+        model.chart(coarse=256, levels=8)
+    try:
+        drillstab.set_max_memory(1 << 20)
+        with pytest.raises(ValueError, match="memory budget"):
+            model.chart(coarse=64, levels=3)
+    finally:
+        drillstab.set_max_memory(2 << 30)
+    with pytest.raises(ValueError):
+        drillstab.set_max_memory(0)
