@@ -1,11 +1,10 @@
 //! Physical quantities written with units: `"1000 m"`, `"5 in"`, `"60 MPa"`, `"120 rpm"`.
 //!
 //! [`parse_quantity`] turns such a text into its SI value for a given [`Dimension`]. A plain
-//! number (`"0.5"`, `"1e-3"`) is taken to be in SI units already. Units made of powers of ten
-//! and of the exactly defined field units (in, ft, lb, lbf, ...) are applied in exact decimal
-//! arithmetic, so `"108.6 mm"` gives exactly the `f64` nearest to 0.1086 and `"5 in"` exactly
-//! the one nearest to 0.127. The others (psi, rpm, deg/s, m/h, ...) cost at most a couple of
-//! roundings.
+//! number (`"0.5"`, `"1e-3"`) is taken to be in SI units already. A unit is a factor
+//! `mul × 10^exp / div` in plain f64 arithmetic; its power of ten shifts the decimal exponent
+//! of the number, so `"108.6 mm"` is the f64 nearest to 0.1086 (as `108.6e-3` would be) and
+//! `"5 in"` (5 × 254 × 10⁻⁴) the one nearest to 0.127. Other products cost a rounding or two.
 //!
 //! ASCII and Unicode spellings are both accepted: `N*m`, `N.m`, `N·m`, `kg/m^3`, `kg/m3`,
 //! `kg/m³`, `s^-1`, `s⁻¹`, with or without spaces between the number and the unit.
@@ -153,15 +152,24 @@ pub enum UnitError {
     BadRange { text: String, reason: &'static str },
 }
 
-/// A unit conversion factor to SI.
+/// A unit conversion factor to SI: `mul × 10^exp / div`. The power of ten is applied by
+/// shifting the decimal exponent of the number (so `"108.6 mm"` is the f64 nearest to
+/// 0.1086, as if `108.6e-3` had been written); `mul` and `div` are plain f64 products.
 #[derive(Debug, Clone, Copy)]
-enum Factor {
-    /// Exactly `m × 10^e`.
-    Dec(u64, i32),
-    /// Exactly `(m1 × 10^e1) / (m2 × 10^e2)`.
-    Ratio(u64, i32, u64, i32),
-    /// Irrational (π) factors.
-    Float(f64),
+struct Factor {
+    mul: f64,
+    exp: i32,
+    div: f64,
+}
+
+/// `mul × 10^exp`.
+const fn dec(mul: f64, exp: i32) -> Factor {
+    Factor { mul, exp, div: 1.0 }
+}
+
+/// `mul × 10^exp / div`.
+const fn ratio(mul: f64, exp: i32, div: f64) -> Factor {
+    Factor { mul, exp, div }
 }
 
 struct UnitDef {
@@ -174,99 +182,98 @@ const fn u(spellings: &'static [&'static str], factor: Factor) -> UnitDef {
     UnitDef { spellings, factor }
 }
 
-use Factor::{Dec, Float, Ratio};
-
-// Exact definitions: 1 in = 0.0254 m, 1 ft = 0.3048 m, 1 lb = 0.45359237 kg,
+// Definitions: 1 in = 0.0254 m, 1 ft = 0.3048 m, 1 lb = 0.45359237 kg,
 // 1 lbf = 0.45359237 kg × 9.80665 m/s² = 4.4482216152605 N.
-const LBF: Factor = Dec(44_482_216_152_605, -13);
-const KLBF: Factor = Dec(44_482_216_152_605, -10);
+const LBF: Factor = dec(44_482_216_152_605.0, -13);
+const KLBF: Factor = dec(44_482_216_152_605.0, -10);
 // 1 psi = 1 lbf / in² = 4.4482216152605 / 0.00064516 Pa
-const PSI: Factor = Ratio(44_482_216_152_605, -13, 64_516, -8);
-const KSI: Factor = Ratio(44_482_216_152_605, -10, 64_516, -8);
+const PSI: Factor = ratio(44_482_216_152_605.0, -13, 0.00064516);
+const KSI: Factor = ratio(44_482_216_152_605.0, -10, 0.00064516);
 // 1 lb/ft³ = 0.45359237 / 0.3048³ kg/m³ = 0.45359237 / 0.028316846592
-const LB_PER_FT3: Factor = Ratio(45_359_237, -8, 28_316_846_592, -12);
-const PI_OVER_30: Factor = Float(std::f64::consts::PI / 30.0);
-const TWO_PI: Factor = Float(2.0 * std::f64::consts::PI);
-const PI_OVER_180: Factor = Float(std::f64::consts::PI / 180.0);
-// 1 ft·lbf = 0.3048 × 4.4482216152605 N·m = 1.35581794833140040 N·m (exact decimal)
-const FT_LBF: Factor = Dec(135_581_794_833_140_040, -17);
+const LB_PER_FT3: Factor = ratio(45_359_237.0, -8, 0.028316846592);
+const PI_OVER_30: Factor = dec(std::f64::consts::PI / 30.0, 0);
+const TWO_PI: Factor = dec(2.0 * std::f64::consts::PI, 0);
+const PI_OVER_180: Factor = dec(std::f64::consts::PI / 180.0, 0);
+// 1 ft·lbf = 0.3048 × 4.4482216152605 N·m = 1.3558179483314004 N·m
+const FT_LBF: Factor = dec(1.355_817_948_331_400_4, 0);
+const ONE: Factor = dec(1.0, 0);
 
 const LENGTH: &[UnitDef] = &[
-    u(&["m"], Dec(1, 0)),
-    u(&["mm"], Dec(1, -3)),
-    u(&["cm"], Dec(1, -2)),
-    u(&["km"], Dec(1, 3)),
-    u(&["in", "inch"], Dec(254, -4)),
-    u(&["ft"], Dec(3048, -4)),
+    u(&["m"], dec(1.0, 0)),
+    u(&["mm"], dec(1.0, -3)),
+    u(&["cm"], dec(1.0, -2)),
+    u(&["km"], dec(1.0, 3)),
+    u(&["in", "inch"], dec(254.0, -4)),
+    u(&["ft"], dec(3048.0, -4)),
 ];
 const AREA: &[UnitDef] = &[
-    u(&["m^2"], Dec(1, 0)),
-    u(&["mm^2"], Dec(1, -6)),
-    u(&["cm^2"], Dec(1, -4)),
-    u(&["in^2"], Dec(64_516, -8)),
-    u(&["ft^2"], Dec(9_290_304, -8)),
+    u(&["m^2"], dec(1.0, 0)),
+    u(&["mm^2"], dec(1.0, -6)),
+    u(&["cm^2"], dec(1.0, -4)),
+    u(&["in^2"], dec(64_516.0, -8)),
+    u(&["ft^2"], dec(9_290_304.0, -8)),
 ];
 const FORCE: &[UnitDef] = &[
-    u(&["N"], Dec(1, 0)),
-    u(&["kN"], Dec(1, 3)),
-    u(&["MN"], Dec(1, 6)),
+    u(&["N"], dec(1.0, 0)),
+    u(&["kN"], dec(1.0, 3)),
+    u(&["MN"], dec(1.0, 6)),
     u(&["lbf"], LBF),
     u(&["klbf", "kip"], KLBF),
 ];
 const PRESSURE: &[UnitDef] = &[
-    u(&["Pa", "N/m^2"], Dec(1, 0)),
-    u(&["kPa"], Dec(1, 3)),
-    u(&["MPa", "N/mm^2"], Dec(1, 6)),
-    u(&["GPa"], Dec(1, 9)),
+    u(&["Pa", "N/m^2"], dec(1.0, 0)),
+    u(&["kPa"], dec(1.0, 3)),
+    u(&["MPa", "N/mm^2"], dec(1.0, 6)),
+    u(&["GPa"], dec(1.0, 9)),
     u(&["psi"], PSI),
     u(&["ksi"], KSI),
-    u(&["bar"], Dec(1, 5)),
+    u(&["bar"], dec(1.0, 5)),
 ];
 const DENSITY: &[UnitDef] = &[
-    u(&["kg/m^3"], Dec(1, 0)),
-    u(&["g/cm^3"], Dec(1, 3)),
+    u(&["kg/m^3"], dec(1.0, 0)),
+    u(&["g/cm^3"], dec(1.0, 3)),
     u(&["lb/ft^3"], LB_PER_FT3),
 ];
-const ACCELERATION: &[UnitDef] = &[u(&["m/s^2"], Dec(1, 0)), u(&["ft/s^2"], Dec(3048, -4))];
+const ACCELERATION: &[UnitDef] = &[u(&["m/s^2"], dec(1.0, 0)), u(&["ft/s^2"], dec(3048.0, -4))];
 const ANGULAR_VELOCITY: &[UnitDef] = &[
-    u(&["rad/s"], Dec(1, 0)),
+    u(&["rad/s"], dec(1.0, 0)),
     u(&["rpm", "RPM", "rev/min", "r/min"], PI_OVER_30),
     u(&["rev/s"], TWO_PI),
     u(&["deg/s"], PI_OVER_180),
 ];
-const INVERSE_ANGULAR_VELOCITY: &[UnitDef] = &[u(&["s/rad", "s"], Dec(1, 0))];
+const INVERSE_ANGULAR_VELOCITY: &[UnitDef] = &[u(&["s/rad", "s"], dec(1.0, 0))];
 const VELOCITY: &[UnitDef] = &[
-    u(&["m/s"], Dec(1, 0)),
-    u(&["mm/s"], Dec(1, -3)),
-    u(&["m/h", "m/hr"], Ratio(1, 0, 36, 2)),
-    u(&["ft/h", "ft/hr"], Ratio(3048, -4, 36, 2)),
+    u(&["m/s"], dec(1.0, 0)),
+    u(&["mm/s"], dec(1.0, -3)),
+    u(&["m/h", "m/hr"], ratio(1.0, 0, 3600.0)),
+    u(&["ft/h", "ft/hr"], ratio(3048.0, -4, 3600.0)),
 ];
 const TIME: &[UnitDef] = &[
-    u(&["s"], Dec(1, 0)),
-    u(&["ms"], Dec(1, -3)),
-    u(&["min"], Dec(60, 0)),
-    u(&["h"], Dec(3600, 0)),
+    u(&["s"], dec(1.0, 0)),
+    u(&["ms"], dec(1.0, -3)),
+    u(&["min"], dec(60.0, 0)),
+    u(&["h"], dec(3600.0, 0)),
 ];
 const RATE: &[UnitDef] = &[
-    u(&["1/s", "s^-1"], Dec(1, 0)),
-    u(&["1/min", "min^-1"], Ratio(1, 0, 60, 0)),
+    u(&["1/s", "s^-1"], dec(1.0, 0)),
+    u(&["1/min", "min^-1"], ratio(1.0, 0, 60.0)),
 ];
 const LINEAR_DAMPING: &[UnitDef] = &[
-    u(&["N*s/m", "Ns/m", "kg/s"], Dec(1, 0)),
-    u(&["kN*s/m", "kNs/m"], Dec(1, 3)),
+    u(&["N*s/m", "Ns/m", "kg/s"], dec(1.0, 0)),
+    u(&["kN*s/m", "kNs/m"], dec(1.0, 3)),
 ];
 const MASS: &[UnitDef] = &[
-    u(&["kg"], Dec(1, 0)),
-    u(&["g"], Dec(1, -3)),
-    u(&["t"], Dec(1, 3)),
-    u(&["lb"], Dec(45_359_237, -8)),
+    u(&["kg"], dec(1.0, 0)),
+    u(&["g"], dec(1.0, -3)),
+    u(&["t"], dec(1.0, 3)),
+    u(&["lb"], dec(45_359_237.0, -8)),
 ];
 const TORQUE: &[UnitDef] = &[
-    u(&["N*m", "Nm"], Dec(1, 0)),
-    u(&["kN*m", "kNm"], Dec(1, 3)),
+    u(&["N*m", "Nm"], dec(1.0, 0)),
+    u(&["kN*m", "kNm"], dec(1.0, 3)),
     u(&["ft*lbf", "lbf*ft"], FT_LBF),
 ];
-const DIMENSIONLESS: &[UnitDef] = &[u(&["%"], Dec(1, -2))];
+const DIMENSIONLESS: &[UnitDef] = &[u(&["%"], dec(1.0, -2))];
 
 fn table(dim: Dimension) -> &'static [UnitDef] {
     match dim {
@@ -387,103 +394,47 @@ fn normalize_unit(unit: &str) -> String {
     result
 }
 
-/// A decimal number split from the text: `negative`, the digits (no dot) and the decimal
-/// exponent, so that value = ± digits × 10^exponent. `rest` is the text after the number.
-struct Decimal<'a> {
-    negative: bool,
-    digits: String,
-    exponent: i64,
-    number_text: &'a str,
-    rest: &'a str,
-}
-
-fn scan_number(text: &str) -> Option<Decimal<'_>> {
+/// Splits the leading number (`-2.5E2`, `.25`, `3.`, `1e-3`) from the unit after it.
+fn split_number(text: &str) -> Option<(&str, &str)> {
     let b = text.as_bytes();
-    let mut i = 0;
-    let mut negative = false;
-    if i < b.len() && (b[i] == b'+' || b[i] == b'-') {
-        negative = b[i] == b'-';
-        i += 1;
-    }
-    let mut digits = String::new();
-    let mut n_int = 0;
-    while i < b.len() && b[i].is_ascii_digit() {
-        digits.push(b[i] as char);
-        i += 1;
-        n_int += 1;
-    }
-    let mut n_frac = 0i64;
-    if i < b.len() && b[i] == b'.' && !(i + 1 < b.len() && b[i + 1] == b'.') {
-        i += 1;
-        while i < b.len() && b[i].is_ascii_digit() {
-            digits.push(b[i] as char);
-            i += 1;
-            n_frac += 1;
+    let digits = |i: &mut usize| {
+        let start = *i;
+        while *i < b.len() && b[*i].is_ascii_digit() {
+            *i += 1;
         }
+        *i - start
+    };
+    let mut i = usize::from(matches!(b.first(), Some(b'+' | b'-')));
+    let mut n = digits(&mut i);
+    // a dot, unless it starts a range "1..2"
+    if b.get(i) == Some(&b'.') && b.get(i + 1) != Some(&b'.') {
+        i += 1;
+        n += digits(&mut i);
     }
-    if n_int == 0 && n_frac == 0 {
+    if n == 0 {
         return None;
     }
-    let mut exponent = 0i64;
-    if i < b.len() && (b[i] == b'e' || b[i] == b'E') {
-        let mut j = i + 1;
-        let mut exp_negative = false;
-        if j < b.len() && (b[j] == b'+' || b[j] == b'-') {
-            exp_negative = b[j] == b'-';
-            j += 1;
-        }
-        let start = j;
-        while j < b.len() && b[j].is_ascii_digit() {
-            j += 1;
-        }
-        if j > start {
-            // Saturate absurd exponents; the f64 parse then gives 0 or inf.
-            let e: i64 = text[start..j].parse().unwrap_or(1_000_000).min(1_000_000);
-            exponent = if exp_negative { -e } else { e };
+    if matches!(b.get(i), Some(b'e' | b'E')) {
+        let mut j = i + 1 + usize::from(matches!(b.get(i + 1), Some(b'+' | b'-')));
+        if digits(&mut j) > 0 {
             i = j;
         }
     }
-    Some(Decimal {
-        negative,
-        digits,
-        exponent: exponent - n_frac,
-        number_text: &text[..i],
-        rest: &text[i..],
-    })
+    Some(text.split_at(i))
 }
 
-/// `± digits × m × 10^(exponent + e)`, correctly rounded when the product fits in a u128.
-fn exact_product(d: &Decimal<'_>, m: u64, e: i32) -> f64 {
-    let trimmed = d.digits.trim_start_matches('0');
-    let sign = if d.negative { -1.0 } else { 1.0 };
-    if trimmed.is_empty() {
-        return 0.0 * sign;
-    }
-    if trimmed.len() <= 20 {
-        if let Ok(n) = trimmed.parse::<u128>() {
-            if let Some(p) = n.checked_mul(u128::from(m)) {
-                let s = format!("{}e{}", p, d.exponent + i64::from(e));
-                if let Ok(v) = s.parse::<f64>() {
-                    return sign * v;
-                }
-            }
-        }
-    }
-    // Very long mantissas: plain floating point.
-    let v: f64 = d.number_text.parse().unwrap_or(f64::NAN);
-    v * (m as f64) * 10f64.powi(e)
-}
-
-fn apply(d: &Decimal<'_>, factor: Factor) -> f64 {
-    match factor {
-        Factor::Dec(m, e) => exact_product(d, m, e),
-        Factor::Ratio(m1, e1, m2, e2) => {
-            let num = exact_product(d, m1, e1);
-            let den: f64 = format!("{m2}e{e2}").parse().unwrap_or(f64::NAN);
-            num / den
-        }
-        Factor::Float(f) => exact_product(d, 1, 0) * f,
-    }
+/// `x × mul × 10^exp / div`; the power of ten shifts the decimal exponent.
+fn apply(x: f64, f: Factor) -> f64 {
+    let v = x * f.mul;
+    let shifted = match format!("{v:e}").split_once('e') {
+        Some((mantissa, e)) if f.exp != 0 => e
+            .parse::<i32>()
+            .ok()
+            .and_then(|e| format!("{mantissa}e{}", e + f.exp).parse().ok())
+            .unwrap_or(f64::NAN),
+        _ => v,
+    };
+    shifted / f.div
 }
 
 /// Parses `"<number> [unit]"` into the SI value of a quantity of dimension `dim`.
@@ -494,7 +445,7 @@ pub fn parse_quantity(text: &str, dim: Dimension) -> Result<f64, UnitError> {
     if t.is_empty() {
         return Err(UnitError::Empty { dim });
     }
-    let Some(d) = scan_number(t) else {
+    let Some((number, rest)) = split_number(t) else {
         // "inf", "NaN", "infinity" are numbers, just not finite ones.
         let lower = t.trim_start_matches(['+', '-']).to_ascii_lowercase();
         if lower.starts_with("inf") || lower.starts_with("nan") {
@@ -507,9 +458,9 @@ pub fn parse_quantity(text: &str, dim: Dimension) -> Result<f64, UnitError> {
             dim,
         });
     };
-    let unit_text = d.rest.trim();
+    let unit_text = rest.trim();
     let factor = if unit_text.is_empty() {
-        Factor::Dec(1, 0)
+        ONE
     } else {
         let unit = normalize_unit(unit_text);
         if dim == Dimension::AngularVelocity && unit.eq_ignore_ascii_case("hz") {
@@ -539,7 +490,8 @@ pub fn parse_quantity(text: &str, dim: Dimension) -> Result<f64, UnitError> {
             }
         }
     };
-    let v = apply(&d, factor);
+    let x: f64 = number.parse().unwrap_or(f64::NAN);
+    let v = apply(x, factor);
     if !v.is_finite() {
         return Err(UnitError::NotFinite {
             text: t.to_string(),
