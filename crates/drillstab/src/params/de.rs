@@ -789,6 +789,28 @@ pub(super) fn refuse_datetimes(v: &Value, key: &str) -> Result<()> {
     }
 }
 
+/// The keys a table of `root` accepts, in declaration order: those serde lists when the
+/// table is given an unknown key.
+fn accepted_keys(root: &Value, table: &str) -> Vec<String> {
+    let mut probe = root.clone();
+    let target = if table.is_empty() {
+        Some(&mut probe)
+    } else {
+        at_mut(&mut probe, table)
+    };
+    let Some(Value::Table(t)) = target else {
+        return Vec::new();
+    };
+    let own: Vec<String> = t.keys().cloned().collect();
+    t.insert("?".into(), Value::Boolean(true));
+    match run(&probe).map_err(|(path, message)| translate(&probe, path, &message, false)) {
+        Err(ParamError::UnknownKey { accepted, .. }) => {
+            accepted.split(", ").map(str::to_string).collect()
+        }
+        _ => own,
+    }
+}
+
 /// Sets `key_path` in the value tree of a parameter set to the command-line text `value`
 /// (a string, read as whatever the key expects when deserialized).
 pub(super) fn set_path(root: &mut Value, key_path: &str, value: &str) -> Result<()> {
@@ -799,21 +821,21 @@ pub(super) fn set_path(root: &mut Value, key_path: &str, value: &str) -> Result<
         .unwrap_or(value);
     let text = Value::String(value.to_string());
     let parts: Vec<&str> = key_path.trim().split('.').collect();
+    let snapshot = root.clone();
+    let accepted = |table: &str| accepted_keys(&snapshot, table);
     let Value::Table(top) = root else {
         return Err(ParamError::Invalid {
             key: key_path.into(),
             reason: "no parameter tree".into(),
         });
     };
-    let top_keys = top.keys().cloned().collect::<Vec<_>>().join(", ");
     let Some(Value::Table(table)) = top.get_mut(parts[0]) else {
         return Err(ParamError::UnknownKey {
             key: key_path.to_string(),
             place: "at the top level".to_string(),
-            accepted: top_keys,
+            accepted: accepted("").join(", "),
         });
     };
-    let keys_of = |t: &toml::Table| t.keys().cloned().collect::<Vec<_>>();
     let need_key = |accepted: Vec<String>, place: &str| ParamError::Invalid {
         key: key_path.to_string(),
         reason: format!(
@@ -837,11 +859,7 @@ pub(super) fn set_path(root: &mut Value, key_path: &str, value: &str) -> Result<
             .collect::<Vec<_>>()
             .join(", ");
         if parts.len() != 4 {
-            let keys = sections
-                .first()
-                .and_then(Value::as_table)
-                .map(keys_of)
-                .unwrap_or_default();
+            let keys = accepted("string.section.1");
             return Err(ParamError::Invalid {
                 key: key_path.to_string(),
                 reason: format!(
@@ -885,7 +903,7 @@ pub(super) fn set_path(root: &mut Value, key_path: &str, value: &str) -> Result<
         return Ok(());
     }
     if parts.len() != 2 {
-        return Err(need_key(keys_of(table), parts[0]));
+        return Err(need_key(accepted(parts[0]), parts[0]));
     }
     let key = match (parts[0], parts[1]) {
         ("friction", "static_coefficient") => "static",
