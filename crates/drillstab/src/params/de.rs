@@ -573,14 +573,30 @@ pub(super) fn sdm_order<'de, D: Deserializer<'de>>(
 pub(super) fn sections<'de, D: Deserializer<'de>>(
     d: D,
 ) -> std::result::Result<Vec<Section>, D::Error> {
-    let sections = Vec::<Section>::deserialize(d)?;
-    if sections.is_empty() {
-        return Err(D::Error::custom(Fail::Plain {
-            sub: String::new(),
-            reason: "at least one section is required ([[string.section]] tables)".into(),
-        }));
+    struct Sections;
+    impl<'de> serde::de::Visitor<'de> for Sections {
+        type Value = Vec<Section>;
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            f.write_str("an array of tables ([[string.section]])")
+        }
+        fn visit_seq<A: serde::de::SeqAccess<'de>>(
+            self,
+            mut seq: A,
+        ) -> std::result::Result<Vec<Section>, A::Error> {
+            let mut sections = Vec::new();
+            while let Some(s) = seq.next_element()? {
+                sections.push(s);
+            }
+            if sections.is_empty() {
+                return Err(A::Error::custom(Fail::Plain {
+                    sub: String::new(),
+                    reason: "at least one section is required ([[string.section]] tables)".into(),
+                }));
+            }
+            Ok(sections)
+        }
     }
-    Ok(sections)
+    d.deserialize_seq(Sections)
 }
 
 /// `[bit]` as written: `radius` or `diameter` (`validate` refuses both or neither).

@@ -1197,3 +1197,44 @@ fn enum_names() {
     let (p, _) = Params::from_toml_str(&text).unwrap();
     assert_eq!(p.analysis.steps_per_delay, Some(64));
 }
+
+#[test]
+fn serde_layer_messages() {
+    // Date-times and JSON nulls are refused wherever they are, naming the key.
+    let e = toml_err(&default_with("name = \"BHA\"", "name = 1979-05-27"));
+    assert!(
+        e.starts_with("string.section.2.name = a date-time: no key accepts a date-time"),
+        "{e}"
+    );
+    let e = Params::from_json_str(r#"{"string": {"section": [{"name": null}]}}"#)
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("string.section.1.name = null"), "{e}");
+    // Errors inside the damping table keep the full key.
+    let e = Params::d0()
+        .with_overrides(&[
+            ("damping.model", "rayleigh"),
+            ("damping.axial_mass_rate", "1 s"),
+        ])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("damping.axial_mass_rate = \"1 s\": unknown unit \"s\" for a rate"),
+        "{e}"
+    );
+    // Missing keys say what the key accepts.
+    let e = toml_err(&default_with("length = \"1000 m\"\n", ""));
+    assert!(
+        e.starts_with("missing key \"string.section.1.length\" (a positive length: "),
+        "{e}"
+    );
+    // Override messages list the accepted keys in file order.
+    let e = err_of("model", "1");
+    assert!(
+        e.ends_with(
+            "accepted keys in [model]: top, axial_modes, torsional_modes, \
+             state_dependent_delay, velocity_weakening, regenerative"
+        ),
+        "{e}"
+    );
+}
