@@ -185,11 +185,16 @@ pub fn quantity_range(option: &str, text: &str, dim: Dimension) -> anyhow::Resul
     })?;
     let (lo, hi) = (quantity(option, &a, dim)?, quantity(option, &b, dim)?);
     if lo >= hi {
-        return Err(input_error(format!(
-            "{option} {text:?}: the lower end must be below the upper end"
-        )));
+        return Err(reversed_range(option, text));
     }
     Ok((lo, hi))
+}
+
+/// The one message for a range whose ends are reversed or equal.
+pub fn reversed_range(option: &str, text: &str) -> anyhow::Error {
+    input_error(format!(
+        "{option} {text:?}: the upper end must exceed the lower end (FROM..TO, e.g. \"10 rpm..300 rpm\")"
+    ))
 }
 
 static UNITS: std::sync::OnceLock<drillstab::report::units::UnitSystem> =

@@ -85,7 +85,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let method = Method { order, steps };
     let trivial = (args.exclude_trivial || case_trivial).then_some(TRIVIAL_TOLERANCE);
-    let v = analyse(&dde, &method, trivial).context("stability analysis failed")?;
+    let pb = crate::common::stages("dde");
+    pb.set_message("semi-discretized map and its spectrum");
+    let v = analyse(&dde, &method, trivial);
+    pb.finish_and_clear();
+    let v = v.context("stability analysis failed")?;
     if args.json {
         let inputs = drillstab::report::records::DdeInputs {
             case: args.case.display().to_string(),

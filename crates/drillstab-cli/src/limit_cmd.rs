@@ -128,9 +128,7 @@ fn speeds(values: &[String], points: usize) -> anyhow::Result<Vec<f64>> {
         }
         crate::common::check_count("--points", points, 2..=crate::common::MAX_SPEEDS)?;
         if hi <= lo {
-            return Err(input_error(format!(
-                "--speed {text:?}: the upper end must exceed the lower end (FROM..TO, e.g. \"10 rpm..300 rpm\")"
-            )));
+            return Err(crate::common::reversed_range("--speed", text));
         }
         out.extend((0..points).map(|i| lo + (hi - lo) * i as f64 / (points - 1) as f64));
         crate::common::check_count(

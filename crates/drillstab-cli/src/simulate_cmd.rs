@@ -117,7 +117,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         analysis_fraction: args.window,
         ..SimOptions::default()
     };
-    let r = match simulate(&model, speed, wob, &options) {
+    let pb = crate::common::bar("simulate (% of the run)", 100);
+    let options = SimOptions {
+        progress: {
+            let pb = pb.clone();
+            drillstab::sim::Progress(Some(std::sync::Arc::new(move |f: f64| {
+                pb.set_position((100.0 * f) as u64)
+            })))
+        },
+        ..options
+    };
+    let result = simulate(&model, speed, wob, &options);
+    pb.finish_and_clear();
+    let r = match result {
         Ok(r) => r,
         Err(SimError::Model(drillstab::analysis::ModelError::OperatingPoint(e))) => {
             return Err(input_error(format!("--speed/--wob: {e}")))

@@ -180,6 +180,34 @@ pub struct SimOptions {
     pub contact_smoothing: f64,
     /// Rock-surface memory (see the module documentation).
     pub rock_memory: bool,
+    /// Told the fraction of the run done, about every 1 % of the steps.
+    pub progress: Progress,
+}
+
+/// A callback told the fraction of a run done, in [0, 1] (none by default). It takes no
+/// part in comparisons: two options that differ only in it are equal.
+#[derive(Clone, Default)]
+pub struct Progress(pub Option<std::sync::Arc<dyn Fn(f64) + Send + Sync>>);
+
+impl Progress {
+    /// Reports `fraction` done.
+    pub fn report(&self, fraction: f64) {
+        if let Some(f) = &self.0 {
+            f(fraction);
+        }
+    }
+}
+
+impl std::fmt::Debug for Progress {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(if self.0.is_some() { "Progress(..)" } else { "Progress(None)" })
+    }
+}
+
+impl PartialEq for Progress {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl Default for SimOptions {
@@ -196,6 +224,7 @@ impl Default for SimOptions {
             analysis_fraction: 0.5,
             contact_smoothing: 1e-4,
             rock_memory: true,
+            progress: Progress::default(),
         }
     }
 }
@@ -945,7 +974,11 @@ pub fn simulate_with_top(
     };
     hist.push(node_of(&y, &yd, &e));
 
+    let report_every = (steps / 100).max(1);
     for n in 0..steps {
+        if n % report_every == 0 {
+            o.progress.report(n as f64 / steps as f64);
+        }
         let t = n as f64 * h;
         let speed_prev = omega + dot(bt, &yd);
         // RK4 on (y, ẏ) with the stick flag held over the step
