@@ -207,7 +207,6 @@ pub fn set_units(units: drillstab::report::units::UnitSystem) {
 }
 
 /// The unit system chosen with `--units` (SI unless given).
-#[allow(dead_code)] // transitional: the tables and figures take it up next
 pub fn units() -> drillstab::report::units::UnitSystem {
     UNITS.get().copied().unwrap_or_default()
 }

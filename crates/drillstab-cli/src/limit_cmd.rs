@@ -181,18 +181,24 @@ fn write_curves(dir: &Path, curves: &[Curve], json: &str, title: &str) -> anyhow
 }
 
 fn print_table(curve: &Curve) {
+    let f = crate::common::units().force();
     println!(
         "{:>11}  {:>13}  {:>24}  {:>17}  {:>10}  {:>9}  method",
-        "speed [rpm]", "speed [rad/s]", "W0_max [kN]", "frequency [rad/s]", "mechanism", "motion"
+        "speed [rpm]",
+        "speed [rad/s]",
+        format!("W0_max [{}]", f.symbol),
+        "frequency [rad/s]",
+        "mechanism",
+        "motion"
     );
     for l in &curve.limits {
         let wob = match l.wob_max {
-            WobMax::Limit { wob, .. } => format!("{:.3}", wob / 1e3),
+            WobMax::Limit { wob, .. } => format!("{:.3}", f.of(wob)),
             WobMax::UnstableAtEveryWob => "unstable at every WOB".to_string(),
-            WobMax::NoLimitBelow { ceiling } => format!("none below {:.1}", ceiling / 1e3),
+            WobMax::NoLimitBelow { ceiling } => format!("none below {:.1}", f.of(ceiling)),
         };
         let sdm = match &l.sdm_wob_max {
-            Some(WobMax::Limit { wob, .. }) => format!(" (SDM: {:.3} kN)", wob / 1e3),
+            Some(WobMax::Limit { wob, .. }) => format!(" (SDM: {:.3} {})", f.of(*wob), f.symbol),
             Some(other) => format!(" (SDM: {})", LimitStatus::from(other).as_str()),
             None => String::new(),
         };
@@ -358,10 +364,12 @@ pub fn run_wob_limit(args: WobLimitArgs) -> anyhow::Result<()> {
     if args.json {
         print!("{json}");
     } else {
+        let f = crate::common::units().force();
         println!(
-            "W0_max (docs/model.md#w0_max-and-the-threshold-speed); W_f = {:.3} kN, search ceiling {:.1} kN",
-            model.bit.wearflat_force() / 1e3,
-            shown_ceiling / 1e3
+            "W0_max (docs/model.md#w0_max-and-the-threshold-speed); W_f = {:.3} {u}, search ceiling {:.1} {u}",
+            f.of(model.bit.wearflat_force()),
+            f.of(shown_ceiling),
+            u = f.symbol
         );
         println!("{}", crate::common::route_line(&model));
         for c in &curves {
@@ -374,7 +382,10 @@ pub fn run_wob_limit(args: WobLimitArgs) -> anyhow::Result<()> {
         }
         if curves.len() > 1 {
             println!();
-            print!("{}", limit_figures::summary_text(&curves));
+            print!(
+                "{}",
+                limit_figures::summary_text(&curves, crate::common::units())
+            );
             if curves.iter().any(|c| c.same_steady_state_drag.is_some()) {
                 println!("(a different top boundary is compared at the hook model's steady state: same Ω, V0, d0; docs/model.md#top-boundary-conditions)");
             }
@@ -469,7 +480,10 @@ pub fn run_study(args: StudyArgs) -> anyhow::Result<()> {
             "parameter study of {key} over {:.2}..{:.2} rad/s ({} speeds)",
             lo, hi, args.points
         );
-        print!("{}", limit_figures::summary_text(&curves));
+        print!(
+            "{}",
+            limit_figures::summary_text(&curves, crate::common::units())
+        );
     }
     let checks = if args.check_convergence {
         Some(convergence(&curves, &speeds, &options)?)

@@ -107,25 +107,37 @@ pub fn steady(args: PointCmd) -> anyhow::Result<()> {
         let record = drillstab::report::records::SteadyRecord::from(&s);
         return crate::common::print_json("steady", args.params.inputs(&model), record);
     }
+    let u = crate::common::units();
+    let (f, t, rop, d) = (u.force(), u.torque(), u.rop(), u.depth_of_cut());
     println!(
-        "operating point   {:.4} rad/s ({:.2} rpm), W0 = {:.3} kN",
+        "operating point   {:.4} rad/s ({:.2} rpm), W0 = {:.3} {}",
         speed,
         speed * RPM_PER_RAD_S,
-        wob / 1e3
+        f.of(wob),
+        f.symbol
     );
     println!(
-        "rate of penetration V0   {:.6e} m/s  = {:.3} m/h = {:.2} ft/h",
+        "rate of penetration V0   {:.6e} m/s = {:.3} {}",
         s.v0,
-        s.v0 * 3600.0,
-        s.v0 * 3600.0 / 0.3048
+        rop.of(s.v0),
+        rop.symbol
     );
     println!(
-        "depth of cut d0          {:.4} mm per revolution",
-        s.depth_of_cut * 1e3
+        "depth of cut d0          {:.4} {}",
+        d.of(s.depth_of_cut),
+        d.symbol
     );
     println!("delay tau0               {:.6} s", s.tau0);
-    println!("torque on bit            {:.2} N*m", s.torque);
-    println!("WOB at the bit           {:.3} kN", s.wob_bit / 1e3);
+    println!(
+        "torque on bit            {:.3} {}",
+        t.of(s.torque),
+        t.symbol
+    );
+    println!(
+        "WOB at the bit           {:.3} {}",
+        f.of(s.wob_bit),
+        f.symbol
+    );
     Ok(())
 }
 
@@ -138,11 +150,13 @@ pub fn point(args: PointCmd) -> anyhow::Result<()> {
         let record = drillstab::report::records::PointRecord::from(&v);
         return crate::common::print_json("point", args.params.inputs(&model), record);
     }
+    let f = crate::common::units().force();
     println!(
-        "operating point   {:.4} rad/s ({:.2} rpm), W0 = {:.3} kN, {} top",
+        "operating point   {:.4} rad/s ({:.2} rpm), W0 = {:.3} {}, {} top",
         speed,
         speed * RPM_PER_RAD_S,
-        wob / 1e3,
+        f.of(wob),
+        f.symbol,
         p.model.top.as_str()
     );
     println!("model             {}", crate::common::route_line(&model));

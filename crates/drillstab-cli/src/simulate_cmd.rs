@@ -206,15 +206,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         print!("{json}");
     } else {
         println!(
-        "{}: mean ROP {:.2} m/h, stick-slip severity {:.3}, stuck {:.1} %, off bottom {:.1} %, \
-         dominant frequency {:.3} rad/s",
-        sm.regime.as_str(),
-        sm.mean_rop * 3600.0,
-        sm.stick_slip_severity,
-        100.0 * sm.stuck_fraction,
-        100.0 * sm.off_bottom_fraction,
-        sm.dominant_frequency
-    );
+            "{}: mean ROP {:.2} {}, stick-slip severity {:.3}, stuck (bit held at rest) {:.1} %, \
+         off bottom {:.1} %, dominant frequency {:.3} rad/s",
+            sm.regime.as_str(),
+            crate::common::units().rop().of(sm.mean_rop),
+            crate::common::units().rop().symbol,
+            sm.stick_slip_severity,
+            100.0 * sm.stuck_fraction,
+            100.0 * sm.off_bottom_fraction,
+            sm.dominant_frequency
+        );
     }
     crate::common::wrote(format!(
         "{} ({} rows) and {}",

@@ -61,10 +61,11 @@ fn verdict(stable: Option<bool>) -> &'static str {
 }
 
 fn print_table(rows: &[(Option<&str>, Verification)]) {
+    let f = crate::common::units().force();
     println!(
         "{:>8} {:>10} {:>9} {:>9} {:>11} {:>11} {:>9} {:>9} {:>8} {:>8}  agree",
         "Ω rad/s",
-        "W0 kN",
+        format!("W0 {}", f.symbol),
         "linear",
         "sim",
         "σ* 1/s",
@@ -78,7 +79,7 @@ fn print_table(rows: &[(Option<&str>, Verification)]) {
         println!(
             "{:>8.3} {:>10.2} {:>9} {:>9} {:>11} {:>11} {:>9.5} {:>9} {:>8} {:>8}  {}{}",
             v.rotary_speed,
-            v.wob / 1e3,
+            f.of(v.wob),
             verdict(Some(v.linear.stable)),
             verdict(v.simulated_stable),
             format!("{:+.6}", v.linear.growth_rate),
@@ -182,11 +183,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             if !args.json {
                 pb.suspend(|| {
                     println!(
-                        "W0_max = {:.2} kN at Ω = {:.3} rad/s ({:.1} rpm); W_f = {:.2} kN",
-                        b.wob_max / 1e3,
+                        "W0_max = {:.2} {u} at Ω = {:.3} rad/s ({:.1} rpm); W_f = {:.2} {u}",
+                        crate::common::units().force().of(b.wob_max),
                         b.rotary_speed,
                         b.rotary_speed * RPM_PER_RAD_S,
-                        b.wearflat / 1e3
+                        crate::common::units().force().of(b.wearflat),
+                        u = crate::common::units().force().symbol
                     )
                 });
             }

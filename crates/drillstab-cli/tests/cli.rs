@@ -397,3 +397,40 @@ fn chart_writes_its_files_and_resumes_without_recomputing() {
     other[4] = "20 kN..250 kN";
     assert_input_error(&other, &["--resume", "other ranges"]);
 }
+
+/// `--units field` prints tables in klbf, ft/h, in/rev and kft·lbf, with the same values;
+/// JSON stays SI; an unknown system is exit 2 naming the flag and the accepted names.
+#[test]
+fn field_units_in_tables_si_in_json() {
+    let (code, out, err) = run(&[
+        "--units", "field", "steady", "--speed", "60 rpm", "--wob", "80 kN",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    // 80 kN = 17.985 klbf (1 lbf = 4.4482216152605 N)
+    assert!(out.contains("W0 = 17.985 klbf"), "{out}");
+    assert!(out.contains("ft/h") && out.contains("in/rev") && out.contains("kft·lbf"));
+    let (_, si, _) = run(&["steady", "--speed", "60 rpm", "--wob", "80 kN"]);
+    assert!(si.contains("W0 = 80.000 kN") && si.contains("m/h") && si.contains("mm/rev"));
+    // ROP: the same value in both, converted (1 ft = 0.3048 m)
+    let rop = |text: &str, unit: &str| -> f64 {
+        let line = text
+            .lines()
+            .find(|l| l.starts_with("rate of penetration"))
+            .unwrap();
+        let at = line.find(&format!(" {unit}")).unwrap();
+        line[..at].rsplit(' ').next().unwrap().parse().unwrap()
+    };
+    let (m_h, ft_h) = (rop(&si, "m/h"), rop(&out, "ft/h"));
+    assert!(
+        (ft_h * 0.3048 / m_h - 1.0).abs() < 1e-3,
+        "{m_h} m/h vs {ft_h} ft/h"
+    );
+    let (_, json, _) = run(&[
+        "--units", "field", "steady", "--speed", "60 rpm", "--wob", "80 kN", "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(v["result"]["wob_N"], 80e3);
+    let (code, _, err) = run(&["--units", "imperial", "modes"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--units") && err.contains("imperial") && err.contains("si, field"));
+}

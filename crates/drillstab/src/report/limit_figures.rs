@@ -136,8 +136,8 @@ pub fn summary_csv(curves: &[Curve]) -> String {
     super::records::to_csv(&rows).expect("summary records are flat")
 }
 
-/// The summary as an aligned text table (for the terminal).
-pub fn summary_text(curves: &[Curve]) -> String {
+/// The summary as an aligned text table (for the terminal), WOB in the unit of `units`.
+pub fn summary_text(curves: &[Curve], units: super::units::UnitSystem) -> String {
     let mut out = format!(
         "{:<48}  {:>22}  {:>9}  {:>14}  {:>16}\n",
         "curve", "threshold [rad/s (rpm)]", "mechanism", "peak W0_max", "at [rad/s (rpm)]"
@@ -157,7 +157,7 @@ pub fn summary_text(curves: &[Curve]) -> String {
             .peak()
             .map_or(("none".to_string(), "-".to_string()), |(w, f)| {
                 (
-                    format!("{:.2} kN", f / 1e3),
+                    format!("{:.2} {}", units.force().of(f), units.force().symbol),
                     format!("{w:.2} ({:.1})", w * RPM_PER_RAD_S),
                 )
             });
