@@ -3,6 +3,7 @@
 //! comparisons and studies ([`wob_limit`]).
 
 pub mod chart;
+pub mod rop;
 pub mod wob_limit;
 
 use crate::bit::BitRock;
