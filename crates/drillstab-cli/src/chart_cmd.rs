@@ -279,7 +279,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
         drillstab::params::Route::Modal => None,
     };
-    let figure = chart_figure(&chart, mark, model.bit.wearflat_force(), exact.as_deref());
+    let figure = chart_figure(
+        &chart,
+        mark,
+        model.bit.wearflat_force(),
+        exact.as_deref(),
+        crate::common::units(),
+    );
     write_staged(&args.out, |stage| Ok(figure.write(&stage.join("chart"))?))?;
     let fine = spec.finest_cells() + 1;
     println!(

@@ -163,7 +163,8 @@ pub fn quantity_range(option: &str, text: &str, dim: Dimension) -> anyhow::Resul
     Ok((lo, hi))
 }
 
-static UNITS: std::sync::OnceLock<drillstab::report::units::UnitSystem> = std::sync::OnceLock::new();
+static UNITS: std::sync::OnceLock<drillstab::report::units::UnitSystem> =
+    std::sync::OnceLock::new();
 
 /// `--units si|field`: the unit system of printed tables and figure axes (JSON and CSV
 /// files stay SI, with the unit in every key).
@@ -172,7 +173,6 @@ pub fn set_units(units: drillstab::report::units::UnitSystem) {
 }
 
 /// The unit system chosen with `--units` (SI unless given).
-#[allow(dead_code)] // transitional: the tables and figures take it up next
 pub fn units() -> drillstab::report::units::UnitSystem {
     UNITS.get().copied().unwrap_or_default()
 }

@@ -202,7 +202,7 @@ fn write_curves(dir: &Path, curves: &[Curve], title: &str) -> anyhow::Result<()>
         &dir.join("wob_limit.json"),
         serde_json::to_string_pretty(&limit_figures::wob_limit_json(curves))?.as_bytes(),
     )?;
-    let figure = limit_figures::wob_limit_figure(curves, title);
+    let figure = limit_figures::wob_limit_figure(curves, title, crate::common::units());
     write_staged(dir, |stage| {
         figure
             .write(&stage.join("wob_limit"))

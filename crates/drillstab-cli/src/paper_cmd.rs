@@ -19,10 +19,13 @@ pub struct Args {
 
 pub fn run(args: Args) -> anyhow::Result<()> {
     let p = args.params.load()?;
-    let options = if args.quick {
-        PaperOptions::quick()
-    } else {
-        PaperOptions::default()
+    let options = PaperOptions {
+        units: crate::common::units(),
+        ..if args.quick {
+            PaperOptions::quick()
+        } else {
+            PaperOptions::default()
+        }
     };
     if args.out.is_file() {
         return Err(input_error(format!(

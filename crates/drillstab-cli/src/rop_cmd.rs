@@ -1,11 +1,11 @@
-//! `drillstab rop`: steady rate of penetration vs rotary speed and vs WOB (docs/model.md#steady-state).
+//! `drillstab rop`: steady rate of penetration vs rotary speed and vs WOB (docs/model.md#steady-state),
+//! with the stability verdict of every point (`drillstab::analysis::rop`).
 
-use crate::common::{quantity, quantity_range, ParamsArg, RPM_PER_RAD_S};
+use crate::common::{quantity, quantity_range, ParamsArg};
 use crate::input_error;
+use drillstab::analysis::rop::{rop_csv, rop_curves};
 use drillstab::report::figures::rop_figure;
-use drillstab::steady::SteadyState;
 use drillstab::units::Dimension;
-use std::fmt::Write as _;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -75,63 +75,34 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let _lock = crate::common::OutLock::acquire("--out", &args.out, "rop")?;
 
-    let header = "speed_rpm,speed_rad_s,wob_kN,rop_m_s,rop_m_h,rop_ft_h,depth_of_cut_mm_per_rev\n";
-    let rows = |curves: &[(String, Vec<SteadyState>)]| {
-        let mut csv = String::from(header);
-        for (_, states) in curves {
-            for s in states {
-                let _ = writeln!(
-                    csv,
-                    "{},{},{},{},{},{},{}",
-                    s.rotary_speed * RPM_PER_RAD_S,
-                    s.rotary_speed,
-                    s.wob / 1e3,
-                    s.v0,
-                    s.v0 * 3600.0,
-                    s.v0 * 3600.0 / 0.3048,
-                    s.depth_of_cut * 1e3
-                );
-            }
-        }
-        csv
-    };
-    let vs_speed: Vec<(String, Vec<SteadyState>)> = wob_levels
-        .iter()
-        .map(|&w| -> anyhow::Result<_> {
-            Ok((
-                format!("W0 = {:.0} kN", w / 1e3),
-                speeds
-                    .iter()
-                    .map(|&s| model.steady_or_idle(s, w))
-                    .collect::<Result<_, _>>()?,
-            ))
-        })
-        .collect::<anyhow::Result<_>>()?;
-    let vs_wob: Vec<(String, Vec<SteadyState>)> = speed_levels
-        .iter()
-        .map(|&s| -> anyhow::Result<_> {
-            Ok((
-                format!("{:.0} rpm", s * RPM_PER_RAD_S),
-                wobs.iter()
-                    .map(|&w| model.steady_or_idle(s, w))
-                    .collect::<Result<_, _>>()?,
-            ))
-        })
-        .collect::<anyhow::Result<_>>()?;
+    let curves = rop_curves(&model, &speeds, &wob_levels, &wobs, &speed_levels)
+        .map_err(crate::common::model_error)?;
     crate::common::write_atomic(
         &args.out.join("rop_vs_speed.csv"),
-        rows(&vs_speed).as_bytes(),
+        rop_csv(&curves.vs_speed).as_bytes(),
     )?;
-    crate::common::write_atomic(&args.out.join("rop_vs_wob.csv"), rows(&vs_wob).as_bytes())?;
+    crate::common::write_atomic(
+        &args.out.join("rop_vs_wob.csv"),
+        rop_csv(&curves.vs_wob).as_bytes(),
+    )?;
+    let units = crate::common::units();
     crate::common::write_staged(&args.out, |stage| {
         rop_figure(
             "Steady rate of penetration vs rotary speed",
-            &vs_speed,
+            &curves.vs_speed,
+            curves.threshold.as_ref(),
             true,
+            units,
         )
         .write(&stage.join("rop_vs_speed"))?;
-        rop_figure("Steady rate of penetration vs WOB", &vs_wob, false)
-            .write(&stage.join("rop_vs_wob"))?;
+        rop_figure(
+            "Steady rate of penetration vs WOB",
+            &curves.vs_wob,
+            curves.threshold.as_ref(),
+            false,
+            units,
+        )
+        .write(&stage.join("rop_vs_wob"))?;
         Ok(())
     })?;
     println!(

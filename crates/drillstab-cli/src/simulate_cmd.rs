@@ -245,10 +245,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if !args.no_plots {
         let prefix = format!(
             "{}, {} top",
-            sim_figures::operating_point_label(&r),
+            sim_figures::operating_point_label(&r, crate::common::units()),
             params.model.top.as_str()
         );
-        let figures = sim_figures::sim_figures(&r, &prefix);
+        let figures = sim_figures::sim_figures(&r, &prefix, crate::common::units());
         write_staged(&args.out, |stage| {
             for (stem, fig) in &figures {
                 fig.write(&stage.join(stem))

@@ -179,7 +179,8 @@ fn study_has_one_curve_per_value() {
     assert!(excess.windows(2).all(|p| p[1] > p[0]), "{excess:?}");
     let csv = limit_figures::summary_csv(&c);
     assert_eq!(csv.lines().count(), 4);
-    let fig = limit_figures::wob_limit_figure(&c, "study");
+    let fig =
+        limit_figures::wob_limit_figure(&c, "study", drillstab::report::units::UnitSystem::Si);
     assert!(fig.lines.iter().filter(|l| l.label.is_some()).count() >= 4);
     assert!(fig.to_svg().unwrap().contains("<svg"));
     let csv = limit_figures::wob_limit_csv(&c);

@@ -1,9 +1,12 @@
 //! The project's standard figures, built from computed results (shared by the commands
-//! and the report).
+//! and the report). Every figure takes the display [`UnitSystem`] of its axes and labels.
 
-use super::plot::{Figure, Line, Marker, Rect, PALETTE};
+use super::plot::{Figure, Line, Marker, MarkerShape, Rect, PALETTE};
+use super::units::UnitSystem;
 use crate::analysis::chart::{Chart, NodeClass};
-use crate::steady::SteadyState;
+use crate::analysis::rop::{RopCurve, RopLevel};
+use crate::analysis::wob_limit::{Threshold, WobMax};
+use crate::analysis::Mechanism;
 
 /// rpm per rad/s.
 pub const RPM_PER_RAD_S: f64 = 60.0 / (2.0 * std::f64::consts::PI);
@@ -13,7 +16,37 @@ pub const AXIAL: (u8, u8, u8) = (246, 190, 180);
 pub const TORSIONAL: (u8, u8, u8) = (250, 221, 160);
 pub const NO_DRILLING: (u8, u8, u8) = (225, 225, 225);
 
-/// The chart as a figure: shaded leaf cells, the boundary, the wearflat load.
+/// `x` with three significant digits and no trailing zeros: 40, 8.99, 22.7, 0.125.
+pub fn num(x: f64) -> String {
+    if !x.is_finite() || x == 0.0 {
+        return if x == 0.0 { "0".into() } else { format!("{x}") };
+    }
+    let decimals = (2 - x.abs().log10().floor() as i32).max(0) as usize;
+    let s = format!("{x:.decimals$}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    };
+    if s == "-0" {
+        "0".into()
+    } else {
+        s
+    }
+}
+
+/// A force \[N\] in the display unit, e.g. "22.7 kN" or "5.1 klbf".
+pub fn force_text(units: UnitSystem, w: f64) -> String {
+    let u = units.force();
+    format!("{} {}", num(u.of(w)), u.symbol)
+}
+
+/// A rotary speed [rad/s] in rpm, e.g. "99.98 rpm" (to 0.01 rpm below 1000 rpm).
+pub fn speed_text(units: UnitSystem, s: f64) -> String {
+    let u = units.speed();
+    format!("{:.1} {}", u.of(s), u.symbol)
+}
+
 /// The stability chart: SDM leaves shaded by class, the boundary traced through them, and
 /// with `exact` the exact route's W0_max(Ω) (points (Ω [rad/s], W0 \[N\])) drawn over it.
 pub fn chart_figure(
@@ -21,6 +54,7 @@ pub fn chart_figure(
     mark: Option<(f64, f64)>,
     wearflat: f64,
     exact: Option<&[(f64, f64)]>,
+    units: UnitSystem,
 ) -> Figure {
     let colour = |c: NodeClass| match c {
         NodeClass::Stable => STABLE,
@@ -28,24 +62,19 @@ pub fn chart_figure(
         NodeClass::UnstableTorsional => TORSIONAL,
         NodeClass::NoDrilling => NO_DRILLING,
     };
+    let (sp, f) = (units.speed(), units.force());
     let mut fig = Figure {
         title: "Stability of steady drilling".into(),
-        x_label: "rotary speed [rpm]".into(),
-        y_label: "WOB W0 [kN]".into(),
-        x_range: Some((
-            chart.spec.speed.0 * RPM_PER_RAD_S,
-            chart.spec.speed.1 * RPM_PER_RAD_S,
-        )),
-        y_range: Some((chart.spec.wob.0 / 1e3, chart.spec.wob.1 / 1e3)),
+        x_label: format!("rotary speed [{}]", sp.symbol),
+        y_label: format!("WOB W0 [{}]", f.symbol),
+        x_range: Some((sp.of(chart.spec.speed.0), sp.of(chart.spec.speed.1))),
+        y_range: Some((f.of(chart.spec.wob.0), f.of(chart.spec.wob.1))),
         // the no-cutting band exactly, then the leaves clipped to W0 ≥ W_f
         rects: std::iter::once(Rect {
-            x: (
-                chart.spec.speed.0 * RPM_PER_RAD_S,
-                chart.spec.speed.1 * RPM_PER_RAD_S,
-            ),
+            x: (sp.of(chart.spec.speed.0), sp.of(chart.spec.speed.1)),
             y: (
-                chart.spec.wob.0 / 1e3,
-                wearflat.clamp(chart.spec.wob.0, chart.spec.wob.1) / 1e3,
+                f.of(chart.spec.wob.0),
+                f.of(wearflat.clamp(chart.spec.wob.0, chart.spec.wob.1)),
             ),
             colour: NO_DRILLING,
         })
@@ -55,8 +84,8 @@ pub fn chart_figure(
                 .iter()
                 .filter(|l| l.class != NodeClass::NoDrilling)
                 .map(|l| Rect {
-                    x: (l.speed.0 * RPM_PER_RAD_S, l.speed.1 * RPM_PER_RAD_S),
-                    y: (l.wob.0.max(wearflat) / 1e3, l.wob.1.max(wearflat) / 1e3),
+                    x: (sp.of(l.speed.0), sp.of(l.speed.1)),
+                    y: (f.of(l.wob.0.max(wearflat)), f.of(l.wob.1.max(wearflat))),
                     colour: colour(l.class),
                 }),
         )
@@ -65,20 +94,17 @@ pub fn chart_figure(
             ("stable".into(), STABLE),
             ("unstable: bit bounce (axial loop)".into(), AXIAL),
             ("unstable: stick-slip (friction loop)".into(), TORSIONAL),
-            ("no cutting (W0 <= a*sigma*l)".into(), NO_DRILLING),
+            ("no cutting (W0 ≤ W_f = aσℓ)".into(), NO_DRILLING),
         ],
         ..Default::default()
     };
     for (k, line) in chart.boundary.iter().enumerate() {
         fig.lines.push(Line {
-            label: (k == 0).then(|| "stability boundary (SDM nodes)".to_string()),
-            points: line
-                .iter()
-                .map(|&(s, w)| (s * RPM_PER_RAD_S, w / 1e3))
-                .collect(),
+            label: (k == 0).then(|| "stability boundary (semi-discretization)".to_string()),
+            points: line.iter().map(|&(s, w)| (sp.of(s), f.of(w))).collect(),
             colour: (0, 0, 0),
             width: 2,
-            markers: false,
+            ..Default::default()
         });
     }
     if let Some(points) = exact.filter(|p| !p.is_empty()) {
@@ -88,69 +114,265 @@ pub fn chart_figure(
             points: points
                 .iter()
                 .filter(|p| inside(p.1))
-                .map(|&(s, w)| (s * RPM_PER_RAD_S, w / 1e3))
+                .map(|&(s, w)| (sp.of(s), f.of(w)))
                 .collect(),
             colour: (20, 60, 200),
             width: 1,
-            markers: false,
+            ..Default::default()
         });
     }
     fig.lines.push(Line {
-        label: Some(format!("wearflat load {:.1} kN", wearflat / 1e3)),
+        label: Some(format!(
+            "wearflat load W_f = {}",
+            force_text(units, wearflat)
+        )),
         points: vec![
-            (chart.spec.speed.0 * RPM_PER_RAD_S, wearflat / 1e3),
-            (chart.spec.speed.1 * RPM_PER_RAD_S, wearflat / 1e3),
+            (sp.of(chart.spec.speed.0), f.of(wearflat)),
+            (sp.of(chart.spec.speed.1), f.of(wearflat)),
         ],
         colour: (110, 110, 110),
         width: 1,
-        markers: false,
+        ..Default::default()
     });
     if let Some((s, w)) = mark {
         fig.markers.push(Marker {
             label: format!(
-                "operating point ({:.0} rpm, {:.0} kN)",
-                s * RPM_PER_RAD_S,
-                w / 1e3
+                "operating point ({:.0} {}, {})",
+                sp.of(s),
+                sp.symbol,
+                force_text(units, w)
             ),
-            point: (s * RPM_PER_RAD_S, w / 1e3),
+            point: (sp.of(s), f.of(w)),
             colour: (0, 0, 160),
+            shape: MarkerShape::Cross,
         });
     }
     fig
 }
 
-/// Rate of penetration curves: `curves` = (label, points (x, steady state)); `x_is_speed`
-/// selects the x axis (rotary speed in rpm, or WOB in kN). ROP in m/h.
-pub fn rop_figure(title: &str, curves: &[(String, Vec<SteadyState>)], x_is_speed: bool) -> Figure {
-    Figure {
+/// The legend label of a ROP curve: "W0 = 80 kN" or "120 rpm".
+pub fn rop_curve_label(c: &RopCurve, units: UnitSystem) -> String {
+    match c.level {
+        RopLevel::Wob(w) => format!("W0 = {}", force_text(units, w)),
+        RopLevel::Speed(s) => format!("{:.0} {}", units.speed().of(s), units.speed().symbol),
+    }
+}
+
+/// Points of a NaN-separated polyline.
+type Polyline = Vec<(f64, f64)>;
+
+/// The polylines of one curve: (stable part, unstable part), NaN-separated. A segment is
+/// unstable when either end is; `points` = (x, y, unstable).
+fn split_stable(points: &[(f64, f64, bool)]) -> (Polyline, Polyline) {
+    let mut parts = (Vec::new(), Vec::new());
+    for w in points.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let part = if a.2 || b.2 {
+            &mut parts.1
+        } else {
+            &mut parts.0
+        };
+        if part.last() != Some(&(a.0, a.1)) {
+            if !part.is_empty() {
+                part.push((f64::NAN, f64::NAN));
+            }
+            part.push((a.0, a.1));
+        }
+        part.push((b.0, b.1));
+    }
+    if let [p] = points {
+        if p.2 {
+            parts.1.push((p.0, p.1));
+        } else {
+            parts.0.push((p.0, p.1));
+        }
+    }
+    parts
+}
+
+/// Rate of penetration curves (from [`crate::analysis::rop::rop_curves`]): solid where
+/// steady drilling is stable, dashed where it is not; ROP vs rotary speed (`x_is_speed`,
+/// with the threshold speed as a vertical line) or vs WOB (with W0_max marked on each
+/// curve).
+pub fn rop_figure(
+    title: &str,
+    curves: &[RopCurve],
+    threshold: Option<&Threshold>,
+    x_is_speed: bool,
+    units: UnitSystem,
+) -> Figure {
+    let (sp, f, rop) = (units.speed(), units.force(), units.rop());
+    let x_of = |speed: f64, wob: f64| {
+        if x_is_speed {
+            sp.of(speed)
+        } else {
+            f.of(wob)
+        }
+    };
+    let mut fig = Figure {
         title: title.into(),
         x_label: if x_is_speed {
-            "rotary speed [rpm]".into()
+            format!("rotary speed [{}]", sp.symbol)
         } else {
-            "WOB W0 [kN]".into()
+            format!("WOB W0 [{}]", f.symbol)
         },
-        y_label: "rate of penetration V0 [m/h]".into(),
-        lines: curves
-            .iter()
-            .enumerate()
-            .map(|(k, (label, states))| Line {
-                label: Some(label.clone()),
-                points: states
-                    .iter()
-                    .map(|s| {
-                        let x = if x_is_speed {
-                            s.rotary_speed * RPM_PER_RAD_S
-                        } else {
-                            s.wob / 1e3
-                        };
-                        (x, s.v0 * 3600.0)
-                    })
-                    .collect(),
-                colour: PALETTE[k % PALETTE.len()],
-                width: 2,
-                markers: false,
-            })
-            .collect(),
+        y_label: format!("rate of penetration V0 [{}]", rop.symbol),
         ..Default::default()
+    };
+    let mut mechanisms: Vec<Mechanism> = Vec::new();
+    let mut any_unstable = false;
+    let (mut x_lo, mut x_hi, mut y_hi) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+    for (k, c) in curves.iter().enumerate() {
+        let colour = PALETTE[k % PALETTE.len()];
+        let mut pts: Vec<(f64, f64, bool)> = c
+            .points
+            .iter()
+            .map(|p| {
+                (
+                    x_of(p.steady.rotary_speed, p.steady.wob),
+                    rop.of(p.steady.v0),
+                    !p.stable,
+                )
+            })
+            .collect();
+        for p in &c.points {
+            if let Some(m) = p.mechanism {
+                if !mechanisms.contains(&m) {
+                    mechanisms.push(m);
+                }
+            }
+        }
+        let mut label = rop_curve_label(c, units);
+        if let Some((limit, at)) = &c.limit {
+            // the exact boundary point splits the curve where stability is lost
+            if let Some(at) = at {
+                let x = x_of(at.rotary_speed, at.wob);
+                let k_at = pts.partition_point(|p| p.0 < x);
+                if k_at > 0 && k_at < pts.len() {
+                    pts.insert(k_at, (x, rop.of(at.v0), false));
+                    fig.markers.push(Marker {
+                        label: format!(
+                            "W0_max = {} at {label}{}",
+                            force_text(units, at.wob),
+                            limit
+                                .mechanism
+                                .map_or(String::new(), |m| format!(" ({} above)", m.label()))
+                        ),
+                        point: (x, rop.of(at.v0)),
+                        colour,
+                        shape: MarkerShape::ALL[k % MarkerShape::ALL.len()],
+                    });
+                }
+            }
+            if limit.wob_max == WobMax::UnstableAtEveryWob {
+                label.push_str(": no stable WOB (below the threshold speed)");
+            }
+        }
+        for p in &pts {
+            x_lo = x_lo.min(p.0);
+            x_hi = x_hi.max(p.0);
+            y_hi = y_hi.max(p.1);
+        }
+        any_unstable |= pts.iter().any(|p| p.2);
+        let (stable, unstable) = split_stable(&pts);
+        let has_stable = !stable.is_empty();
+        fig.lines.push(Line {
+            label: Some(label.clone()),
+            points: stable,
+            colour,
+            width: 2,
+            ..Default::default()
+        });
+        if !unstable.is_empty() {
+            fig.lines.push(Line {
+                // a curve unstable everywhere is named by its dashed line
+                label: None,
+                points: unstable,
+                colour,
+                width: 2,
+                dashed: true,
+                ..Default::default()
+            });
+            if !has_stable {
+                let n = fig.lines.len();
+                fig.lines[n - 2].label = None;
+                fig.lines[n - 1].label = Some(label);
+            }
+        }
+    }
+    if x_lo.is_finite() {
+        let pad = 0.03 * (x_hi - x_lo).max(1e-9);
+        fig.x_range = Some((x_lo - pad, x_hi + pad));
+        fig.y_range = Some((0.0, if y_hi > 0.0 { 1.06 * y_hi } else { 1.0 }));
+    }
+    if x_is_speed {
+        if let (Some(t), Some((a, b)), Some((_, top))) = (threshold, fig.x_range, fig.y_range) {
+            let x = sp.of(t.rotary_speed);
+            if (a..=b).contains(&x) {
+                fig.lines.push(Line {
+                    label: Some(format!(
+                        "threshold speed {}: no stable WOB below ({})",
+                        speed_text(units, t.rotary_speed),
+                        t.mechanism.label()
+                    )),
+                    points: vec![(x, 0.0), (x, top)],
+                    colour: (90, 90, 90),
+                    width: 1,
+                    ..Default::default()
+                });
+            }
+        }
+    }
+    if any_unstable {
+        let what = match mechanisms.as_slice() {
+            [] => String::new(),
+            ms => format!(
+                " ({})",
+                ms.iter()
+                    .map(|m| m.label())
+                    .collect::<Vec<_>>()
+                    .join(" or ")
+            ),
+        };
+        fig.lines.push(Line {
+            label: Some(format!("dashed: steady drilling unstable{what}")),
+            points: Vec::new(),
+            colour: (90, 90, 90),
+            width: 2,
+            dashed: true,
+            ..Default::default()
+        });
+    }
+    fig
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_have_three_significant_digits() {
+        assert_eq!(num(40.0), "40");
+        assert_eq!(num(8.992), "8.99");
+        assert_eq!(num(22.68), "22.7");
+        assert_eq!(num(300.0), "300");
+        assert_eq!(num(1234.6), "1235");
+        assert_eq!(num(0.125), "0.125");
+        assert_eq!(force_text(UnitSystem::Field, 40e3), "8.99 klbf");
+    }
+
+    #[test]
+    fn unstable_segments_are_split_off() {
+        let (s, u) = split_stable(&[
+            (0.0, 0.0, false),
+            (1.0, 1.0, false),
+            (2.0, 2.0, true),
+            (3.0, 3.0, true),
+        ]);
+        assert_eq!(s, vec![(0.0, 0.0), (1.0, 1.0)]);
+        assert_eq!(u, vec![(1.0, 1.0), (2.0, 2.0), (3.0, 3.0)]);
+        let (s, u) = split_stable(&[(0.0, 0.0, true), (1.0, 1.0, false), (2.0, 2.0, false)]);
+        assert_eq!(s, vec![(1.0, 1.0), (2.0, 2.0)]);
+        assert_eq!(u, vec![(0.0, 0.0), (1.0, 1.0)]);
     }
 }

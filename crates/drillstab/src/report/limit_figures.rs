@@ -2,7 +2,9 @@
 //! checks (issue #4), built from computed results so that the commands and the HTML report
 //! share them.
 
-use super::plot::{Figure, Line, Marker, PALETTE};
+use super::figures::{force_text, num, speed_text};
+use super::plot::{Figure, Line, Marker, MarkerShape, PALETTE};
+use super::units::UnitSystem;
 use crate::analysis::wob_limit::convergence::{ConvergenceCheck, TableRow};
 use crate::analysis::wob_limit::study::Curve;
 use crate::analysis::wob_limit::{LimitMethod, Threshold, WobLimit, WobMax};
@@ -42,31 +44,69 @@ pub fn legend(curve: &Curve) -> String {
     }
 }
 
-/// W0_max \[kN\] vs rotary speed \[rpm\]: one line per curve (gaps where there is no limit),
-/// the wearflat load W_f as a grey reference line (of the first curve), and each curve's
-/// threshold speed as a cross on W_f plus a thin vertical line in the curve's colour.
-pub fn wob_limit_figure(curves: &[Curve], title: &str) -> Figure {
+/// Whether every curve has the same W_f (to 1e-9 relative).
+fn one_wearflat(curves: &[Curve]) -> bool {
+    curves.windows(2).all(|w| {
+        (w[0].wearflat_force - w[1].wearflat_force).abs()
+            <= 1e-9 * w[0].wearflat_force.abs().max(1.0)
+    })
+}
+
+/// What the figure of [`wob_limit_figure`] draws as W_f, for its caption: "W_f = 22.7 kN
+/// (grey line)" or, when the curves' W_f differ, "each curve's own W_f (17, 22.7, 28.4 kN),
+/// a thin dashed line in its colour".
+pub fn wearflat_caption(curves: &[Curve], units: UnitSystem) -> String {
+    if one_wearflat(curves) {
+        match curves.first() {
+            Some(c) => format!(
+                "the wearflat load W_f = {} (grey line)",
+                force_text(units, c.wearflat_force)
+            ),
+            None => String::new(),
+        }
+    } else {
+        let f = units.force();
+        format!(
+            "each curve's own wearflat load W_f ({} {}), a thin dashed line in the curve's colour",
+            curves
+                .iter()
+                .map(|c| num(f.of(c.wearflat_force)))
+                .collect::<Vec<_>>()
+                .join(", "),
+            f.symbol
+        )
+    }
+}
+
+/// W0_max vs rotary speed: one line per curve (gaps where there is no limit), the wearflat
+/// load W_f as a grey reference line (one dashed line per curve in its colour when the
+/// curves' W_f differ), and each curve's threshold speed as a thin vertical line in the
+/// curve's colour with a marker of its own shape (markers of nearby thresholds are
+/// staggered in height so that none hides another; the legend gives each value).
+pub fn wob_limit_figure(curves: &[Curve], title: &str, units: UnitSystem) -> Figure {
+    let (sp, f) = (units.speed(), units.force());
     let speeds: Vec<f64> = curves
         .iter()
-        .flat_map(|c| c.limits.iter().map(|l| l.rotary_speed * RPM_PER_RAD_S))
+        .flat_map(|c| c.limits.iter().map(|l| sp.of(l.rotary_speed)))
         .collect();
     let x_lo = speeds.iter().copied().fold(f64::INFINITY, f64::min);
     let x_hi = speeds.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let y_hi = curves
+    let y_hi = f.of(curves
         .iter()
         .flat_map(|c| c.limits.iter().filter_map(WobLimit::wob))
         .chain(curves.iter().map(|c| c.wearflat_force))
-        .fold(0.0, f64::max)
-        / 1e3;
+        .fold(0.0, f64::max));
     let y_top = if y_hi > 0.0 { 1.15 * y_hi } else { 1.0 };
     let mut fig = Figure {
         title: title.into(),
-        x_label: "rotary speed [rpm]".into(),
-        y_label: "maximum WOB W0_max [kN]".into(),
+        x_label: format!("rotary speed [{}]", sp.symbol),
+        y_label: format!("maximum WOB W0_max [{}]", f.symbol),
         x_range: (x_lo.is_finite() && x_hi > x_lo).then_some((x_lo, x_hi)),
         y_range: Some((0.0, y_top)),
         ..Default::default()
     };
+    let shared_wearflat = one_wearflat(curves);
+    let mut placed: Vec<(f64, f64)> = Vec::new();
     for (k, c) in curves.iter().enumerate() {
         let colour = PALETTE[k % PALETTE.len()];
         fig.lines.push(Line {
@@ -74,48 +114,68 @@ pub fn wob_limit_figure(curves: &[Curve], title: &str) -> Figure {
             points: c
                 .limits
                 .iter()
-                .map(|l| {
-                    (
-                        l.rotary_speed * RPM_PER_RAD_S,
-                        l.wob().map_or(f64::NAN, |w| w / 1e3),
-                    )
-                })
+                .map(|l| (sp.of(l.rotary_speed), l.wob().map_or(f64::NAN, |w| f.of(w))))
                 .collect(),
             colour,
             width: 2,
             markers: c.limits.len() <= 12,
+            ..Default::default()
         });
+        if !shared_wearflat && x_lo.is_finite() {
+            let w = f.of(c.wearflat_force);
+            fig.lines.push(Line {
+                label: Some(format!("W_f = {} {} ({})", num(w), f.symbol, c.label)),
+                points: vec![(x_lo, w), (x_hi, w)],
+                colour,
+                width: 1,
+                dashed: true,
+                ..Default::default()
+            });
+        }
         if let Some(t) = &c.threshold {
-            let x = t.rotary_speed * RPM_PER_RAD_S;
+            let x = sp.of(t.rotary_speed);
             if x_lo.is_finite() && (x_lo..=x_hi).contains(&x) {
                 fig.lines.push(Line {
                     label: None,
                     points: vec![(x, 0.0), (x, y_top)],
                     colour,
                     width: 1,
-                    markers: false,
+                    ..Default::default()
                 });
                 let none = if c.limits.iter().all(|l| l.wob().is_none()) {
                     format!(" - {}: no W0 limit found", c.label)
                 } else {
                     String::new()
                 };
+                // on W_f, raised by 4 % of the axis per earlier marker within 2 % of the
+                // speed axis
+                let near = placed
+                    .iter()
+                    .filter(|p| (p.0 - x).abs() < 0.02 * (x_hi - x_lo))
+                    .count();
+                let y = f.of(c.wearflat_force) + near as f64 * 0.04 * y_top;
+                placed.push((x, y));
                 fig.markers.push(Marker {
-                    label: format!("threshold {:.1} rpm ({:.2} rad/s){none}", x, t.rotary_speed),
-                    point: (x, c.wearflat_force / 1e3),
+                    label: format!(
+                        "threshold {} ({:.2} rad/s){none}",
+                        speed_text(units, t.rotary_speed),
+                        t.rotary_speed
+                    ),
+                    point: (x, y),
                     colour,
+                    shape: MarkerShape::ALL[k % MarkerShape::ALL.len()],
                 });
             }
         }
     }
-    if let (Some(c), true) = (curves.first(), x_lo.is_finite()) {
-        let w = c.wearflat_force / 1e3;
+    if let (Some(c), true, true) = (curves.first(), x_lo.is_finite(), shared_wearflat) {
+        let w = f.of(c.wearflat_force);
         fig.lines.push(Line {
-            label: Some(format!("wearflat load W_f = {w:.1} kN")),
+            label: Some(format!("wearflat load W_f = {} {}", num(w), f.symbol)),
             points: vec![(x_lo, w), (x_hi, w)],
             colour: (110, 110, 110),
             width: 1,
-            markers: false,
+            ..Default::default()
         });
     }
     fig

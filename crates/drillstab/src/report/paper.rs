@@ -4,9 +4,12 @@
 
 use super::figures::{chart_figure, rop_figure, RPM_PER_RAD_S};
 use super::html::{self, escape, Section};
-use super::limit_figures::{convergence_table_csv, wob_limit_csv, wob_limit_figure};
+use super::limit_figures::{
+    convergence_table_csv, wearflat_caption, wob_limit_csv, wob_limit_figure,
+};
 use super::plot::{Figure, PlotError};
 use super::sim_figures::{operating_point_label, sim_figures};
+use super::units::UnitSystem;
 use crate::analysis::chart::{trace_chart, ChartSpec, POINTS_HEADER};
 use crate::analysis::wob_limit::convergence::convergence_table;
 use crate::analysis::wob_limit::study::{limit_curve, scale_damping, Curve};
@@ -14,7 +17,6 @@ use crate::analysis::wob_limit::{threshold_speed, Threshold, WobLimitOptions, Wo
 use crate::analysis::{DrillingModel, ModelError};
 use crate::params::{Damping, ParamError, Params};
 use crate::sim::{simulate, SimError, SimOptions};
-use crate::steady::SteadyState;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -47,6 +49,8 @@ pub struct PaperOptions {
     pub chart_levels: u32,
     /// Simulated time of each time-domain run \[s\].
     pub sim_duration: f64,
+    /// Units of the figures' axes and labels.
+    pub units: UnitSystem,
 }
 
 impl Default for PaperOptions {
@@ -55,6 +59,7 @@ impl Default for PaperOptions {
             curve_points: 41,
             chart_levels: 3,
             sim_duration: 60.0,
+            units: UnitSystem::Si,
         }
     }
 }
@@ -66,6 +71,7 @@ impl PaperOptions {
             curve_points: 9,
             chart_levels: 1,
             sim_duration: 10.0,
+            units: UnitSystem::Si,
         }
     }
 }
@@ -255,8 +261,8 @@ fn inputs_table(p: &Params, model: &DrillingModel) -> String {
     add(
         "SDM",
         format!(
-            "{:?}, steps per delay: {}",
-            p.analysis.sdm_order,
+            "{} order, steps per delay: {}",
+            p.analysis.sdm_order.as_str(),
             p.analysis
                 .steps_per_delay
                 .map_or("auto: max(30, ⌈τ0/(T_min/20)⌉)".to_string(), |k| k
@@ -293,6 +299,7 @@ pub fn write_paper(
     };
     let model = DrillingModel::new(params)?;
     let wearflat = model.bit.wearflat_force();
+    let units = options.units;
     let mut sections: Vec<Section> = Vec::new();
     let mut findings: Vec<String> = Vec::new();
 
@@ -346,7 +353,7 @@ pub fn write_paper(
     };
     let svg = w.figure(
         "chart",
-        &chart_figure(&chart, None, wearflat, exact.as_deref()),
+        &chart_figure(&chart, None, wearflat, exact.as_deref(), units),
     )?;
     sections.push(Section {
         id: "fig-chart".into(),
@@ -397,7 +404,11 @@ pub fn write_paper(
     ];
     let svg = w.figure(
         "wob_max_damping",
-        &wob_limit_figure(&damping, "Maximum allowable WOB for three damping levels"),
+        &wob_limit_figure(
+            &damping,
+            "Maximum allowable WOB for three damping levels",
+            units,
+        ),
     )?;
     sections.push(Section {
         id: "fig-damping".into(),
@@ -446,7 +457,7 @@ pub fn write_paper(
     ];
     let svg = w.figure(
         "wob_max_top",
-        &wob_limit_figure(&pair, "Hook-load model vs constant top velocity"),
+        &wob_limit_figure(&pair, "Hook-load model vs constant top velocity", units),
     )?;
     sections.push(Section {
         id: "fig-top".into(),
@@ -527,6 +538,7 @@ pub fn write_paper(
         &wob_limit_figure(
             &variants,
             "Effect of velocity weakening, regeneration and the state-dependent delay",
+            units,
         ),
     )?;
     sections.push(Section {
@@ -587,6 +599,7 @@ pub fn write_paper(
     let mut figures = Vec::new();
     let mut files = Vec::new();
     let mut rows: Vec<Vec<String>> = Vec::new();
+    let mut wearflat_notes: Vec<String> = Vec::new();
     for Study { key, name, values } in &studies {
         let mut cs = Vec::new();
         for (label, v) in values {
@@ -609,13 +622,17 @@ pub fn write_paper(
         files.push(format!("{stem}.png"));
         figures.push(w.figure(
             &stem,
-            &wob_limit_figure(&cs, &format!("Effect of the {name}")),
+            &wob_limit_figure(&cs, &format!("Effect of the {name}"), units),
         )?);
+        wearflat_notes.push(format!("{name}: {}", wearflat_caption(&cs, units)));
     }
     sections.push(Section {
         id: "fig-parameters".into(),
         title: "Effect of rock and drill-string parameters".into(),
-        intro: "<p>Each parameter at 75 %, 100 % and 125 % of its value (BHA outer diameter ± 8 %), all else fixed. The table gives the threshold speed, the peak of W0_max and the stable area ∫(W0_max − W_f) dΩ over the speed grid (computed with each set's own W_f; the figures show the baseline W_f).</p>".into(),
+        intro: format!(
+            "<p>Each parameter at 75 %, 100 % and 125 % of its value (BHA outer diameter ± 8 %), all else fixed. The table gives the threshold speed, the peak of W0_max and the stable area ∫(W0_max − W_f) dΩ over the speed grid (computed with each set's own W_f). The figures draw as W_f: {}.</p>",
+            escape(&wearflat_notes.join("; "))
+        ),
         figures,
         table: html::table(&["parameter", "value", "threshold [rad/s]", "peak W0_max [kN]", "at [rad/s]", "stable area [kN·rad/s]"], &rows),
         files,
@@ -628,44 +645,30 @@ pub fn write_paper(
         .map(|k| hi * (0.02 + 0.98 * k as f64 / 40.0))
         .collect();
     let rop_wobs: Vec<f64> = (0..41).map(|k| 300e3 * k as f64 / 40.0).collect();
-    let vs_speed: Vec<(String, Vec<SteadyState>)> = [50e3, 100e3, 150e3]
-        .iter()
-        .map(|&wob| -> Result<_, ModelError> {
-            Ok((
-                format!("W0 = {:.0} kN", wob / 1e3),
-                rop_speeds
-                    .iter()
-                    .map(|&s| model.steady_or_idle(s, wob))
-                    .collect::<Result<_, _>>()?,
-            ))
-        })
-        .collect::<Result<_, _>>()?;
-    let vs_wob: Vec<(String, Vec<SteadyState>)> = [
-        th.rotary_speed,
-        2.0 * th.rotary_speed,
-        3.0 * th.rotary_speed,
-    ]
-    .iter()
-    .map(|&s| -> Result<_, ModelError> {
-        Ok((
-            format!("{:.0} rpm", s * RPM_PER_RAD_S),
-            rop_wobs
-                .iter()
-                .map(|&wob| model.steady_or_idle(s, wob))
-                .collect::<Result<_, _>>()?,
-        ))
-    })
-    .collect::<Result<_, _>>()?;
-    let mut rop_csv = String::from("speed_rad_s,wob_kN,rop_m_s,rop_m_h\n");
-    for (_, states) in vs_speed.iter().chain(&vs_wob) {
-        for s in states {
+    let rop = crate::analysis::rop::rop_curves(
+        &model,
+        &rop_speeds,
+        &[50e3, 100e3, 150e3],
+        &rop_wobs,
+        &[
+            th.rotary_speed,
+            2.0 * th.rotary_speed,
+            3.0 * th.rotary_speed,
+        ],
+    )?;
+    let mut rop_csv = String::from("speed_rad_s,wob_kN,rop_m_s,rop_m_h,stable,mechanism\n");
+    for c in rop.vs_speed.iter().chain(&rop.vs_wob) {
+        for p in &c.points {
+            let s = &p.steady;
             let _ = writeln!(
                 rop_csv,
-                "{},{},{},{}",
+                "{},{},{},{},{},{}",
                 s.rotary_speed,
                 s.wob / 1e3,
                 s.v0,
-                s.v0 * 3600.0
+                s.v0 * 3600.0,
+                p.stable,
+                p.mechanism.map_or("", |m| m.as_str())
             );
         }
     }
@@ -684,15 +687,43 @@ pub fn write_paper(
     ];
     let f1 = w.figure(
         "rop_vs_speed",
-        &rop_figure("Steady axial speed vs rotary speed", &vs_speed, true),
+        &rop_figure(
+            "Steady axial speed vs rotary speed",
+            &rop.vs_speed,
+            rop.threshold.as_ref(),
+            true,
+            units,
+        ),
     )?;
     let f2 = w.figure(
         "rop_vs_wob",
-        &rop_figure("Steady axial speed vs WOB", &vs_wob, false),
+        &rop_figure(
+            "Steady axial speed vs WOB",
+            &rop.vs_wob,
+            rop.threshold.as_ref(),
+            false,
+            units,
+        ),
     )?;
+    let unstable_share = {
+        let cutting: Vec<_> = rop
+            .vs_speed
+            .iter()
+            .chain(&rop.vs_wob)
+            .flat_map(|c| &c.points)
+            .filter(|p| p.steady.v0 > 0.0)
+            .collect();
+        let n = cutting.iter().filter(|p| !p.stable).count();
+        100.0 * n as f64 / cutting.len().max(1) as f64
+    };
     sections.push(Section {
         id: "fig-rop".into(),
         title: "Steady-state axial speed (rate of penetration)".into(),
+        intro: format!(
+            "<p>Solid where steady drilling is stable (W_f &lt; W0 &lt; W0_max(Ω)), dashed where the linear analysis finds it unstable: such a ROP is not achievable as steady drilling. {:.0} % of the drawn points with cutting are unstable. The vertical line is the threshold speed {}, below which no WOB is stable; on the ROP-vs-WOB curves W0_max is marked.</p>",
+            unstable_share,
+            escape(&super::figures::speed_text(units, th.rotary_speed))
+        ),
         figures: vec![f1, f2],
         files,
         ..Default::default()
@@ -790,9 +821,9 @@ pub fn write_paper(
                 let r = simulate(&model, s, wob, &opts)?;
                 let prefix = format!(
                     "{} ({label} by the linear analysis)",
-                    operating_point_label(&r)
+                    operating_point_label(&r, units)
                 );
-                for (stem, fig) in sim_figures(&r, &prefix) {
+                for (stem, fig) in sim_figures(&r, &prefix, units) {
                     // the bit speed, WOB and torque histories and the phase portrait
                     if ["sim_bit_speed", "sim_wob", "sim_torque", "sim_phase_torque"]
                         .contains(&stem.as_str())

@@ -5,11 +5,10 @@
 //! Every time plot shades the intervals where the bit is stuck (bit speed, torque) or off
 //! bottom (WOB, depth of cut) and draws the steady-state value as a black reference line.
 
-use super::plot::{Figure, Line, Marker, Rect, PALETTE};
+use super::figures::force_text;
+use super::plot::{Figure, Line, Marker, MarkerShape, Rect, PALETTE};
+use super::units::UnitSystem;
 use crate::sim::{Sample, SimResult};
-
-/// rpm per rad/s.
-const RPM_PER_RAD_S: f64 = 60.0 / (2.0 * std::f64::consts::PI);
 
 /// Shading of the intervals with the bit stuck.
 pub const STUCK: (u8, u8, u8) = (250, 221, 160);
@@ -17,14 +16,15 @@ pub const STUCK: (u8, u8, u8) = (250, 221, 160);
 pub const OFF_BOTTOM: (u8, u8, u8) = (215, 215, 215);
 const REFERENCE: (u8, u8, u8) = (0, 0, 0);
 
-/// "Ω = 20 rad/s (191 rpm), W0 = 100 kN": the operating point of a run, for titles.
-pub fn operating_point_label(result: &SimResult) -> String {
+/// "Ω = 191 rpm (20.000 rad/s), W0 = 100 kN": the operating point of a run, for titles.
+pub fn operating_point_label(result: &SimResult, units: UnitSystem) -> String {
     let st = &result.steady;
     format!(
-        "Ω = {:.3} rad/s ({:.0} rpm), W0 = {:.0} kN",
+        "Ω = {:.0} {} ({:.3} rad/s), W0 = {}",
+        units.speed().of(st.rotary_speed),
+        units.speed().symbol,
         st.rotary_speed,
-        st.rotary_speed * RPM_PER_RAD_S,
-        st.wob / 1e3
+        force_text(units, st.wob)
     )
 }
 
@@ -86,7 +86,7 @@ fn line(label: &str, points: Vec<(f64, f64)>, colour: (u8, u8, u8), width: u32) 
         points,
         colour,
         width,
-        markers: false,
+        ..Default::default()
     }
 }
 
@@ -98,7 +98,7 @@ type PhaseData = (Vec<(f64, f64)>, Vec<(f64, f64)>, f64);
 /// A time plot of one or more channels with a steady reference and shaded intervals.
 struct TimePlot<'a> {
     title: String,
-    y_label: &'a str,
+    y_label: String,
     curves: Vec<Line>,
     reference: Option<(String, f64)>,
     shade: Option<Shade<'a>>,
@@ -123,7 +123,7 @@ fn time_figure(samples: &[Sample], p: TimePlot) -> Figure {
     let mut fig = Figure {
         title: p.title,
         x_label: "time t [s]".into(),
-        y_label: p.y_label.into(),
+        y_label: p.y_label,
         x_range: t_range,
         y_range,
         ..Default::default()
@@ -148,8 +148,19 @@ fn time_figure(samples: &[Sample], p: TimePlot) -> Figure {
 /// The figures of a run, as (file stem, figure): `sim_bit_speed`, `sim_wob`, `sim_torque`,
 /// `sim_depth_of_cut`, `sim_phase_angle` (bit speed vs bit angle deviation) and
 /// `sim_phase_torque` (torque on bit vs bit speed). Titles start with `title_prefix`
-/// (e.g. [`operating_point_label`]). Units: rad/s, kN, kN·m, mm per revolution, rad.
-pub fn sim_figures(result: &SimResult, title_prefix: &str) -> Vec<(String, Figure)> {
+/// (e.g. [`operating_point_label`]). Units: `units` (speeds in rpm, forces, torques, depth of
+/// cut per revolution), angles in rad.
+pub fn sim_figures(
+    result: &SimResult,
+    title_prefix: &str,
+    units: UnitSystem,
+) -> Vec<(String, Figure)> {
+    let (sp, f, tq, dc) = (
+        units.speed(),
+        units.force(),
+        units.torque(),
+        units.depth_of_cut(),
+    );
     let s = &result.samples;
     let st = &result.steady;
     let omega = st.rotary_speed;
@@ -160,7 +171,7 @@ pub fn sim_figures(result: &SimResult, title_prefix: &str) -> Vec<(String, Figur
             format!("{title_prefix}: {what}")
         }
     };
-    let series = |f: fn(&Sample) -> f64| s.iter().map(|x| (x.time, f(x))).collect::<Vec<_>>();
+    let series = |g: &dyn Fn(&Sample) -> f64| s.iter().map(|x| (x.time, g(x))).collect::<Vec<_>>();
     let stuck = |x: &Sample| x.stuck;
     let off = |x: &Sample| x.off_bottom;
     let mut out = Vec::new();
@@ -171,19 +182,20 @@ pub fn sim_figures(result: &SimResult, title_prefix: &str) -> Vec<(String, Figur
             s,
             TimePlot {
                 title: title("bit speed"),
-                y_label: "bit speed [rad/s]",
+                y_label: format!("bit speed [{}]", sp.symbol),
                 curves: vec![line(
                     "bit speed dΦ_b/dt",
-                    series(|x| x.bit_speed),
+                    series(&|x| sp.of(x.bit_speed)),
                     PALETTE[0],
                     1,
                 )],
                 reference: Some((
                     format!(
-                        "rotary speed Ω = {omega:.3} rad/s ({:.0} rpm)",
-                        omega * RPM_PER_RAD_S
+                        "rotary speed Ω = {:.0} {} ({omega:.3} rad/s)",
+                        sp.of(omega),
+                        sp.symbol
                     ),
-                    omega,
+                    sp.of(omega),
                 )),
                 shade: Some(("bit stuck", stuck, STUCK)),
             },
@@ -196,16 +208,16 @@ pub fn sim_figures(result: &SimResult, title_prefix: &str) -> Vec<(String, Figur
             s,
             TimePlot {
                 title: title("weight on bit"),
-                y_label: "WOB at the bit W [kN]",
+                y_label: format!("WOB at the bit W [{}]", f.symbol),
                 curves: vec![line(
                     "WOB at the bit W",
-                    series(|x| x.wob_bit / 1e3),
+                    series(&|x| f.of(x.wob_bit)),
                     PALETTE[1],
                     1,
                 )],
                 reference: Some((
-                    format!("steady W = {:.1} kN", result.wob_bar / 1e3),
-                    result.wob_bar / 1e3,
+                    format!("steady W = {}", force_text(units, result.wob_bar)),
+                    f.of(result.wob_bar),
                 )),
                 shade: Some(("bit off bottom", off, OFF_BOTTOM)),
             },
@@ -214,14 +226,14 @@ pub fn sim_figures(result: &SimResult, title_prefix: &str) -> Vec<(String, Figur
 
     let mut torque_curves = vec![line(
         "torque on bit T",
-        series(|x| x.torque_on_bit / 1e3),
+        series(&|x| tq.of(x.torque_on_bit)),
         PALETTE[2],
         1,
     )];
     if s.iter().any(|x| x.top_torque.is_finite()) {
         torque_curves.push(line(
             "torque at the top",
-            series(|x| x.top_torque / 1e3),
+            series(&|x| tq.of(x.top_torque)),
             PALETTE[3],
             1,
         ));
@@ -232,11 +244,15 @@ pub fn sim_figures(result: &SimResult, title_prefix: &str) -> Vec<(String, Figur
             s,
             TimePlot {
                 title: title("torque"),
-                y_label: "torque [kN·m]",
+                y_label: format!("torque [{}]", tq.symbol),
                 curves: torque_curves,
                 reference: Some((
-                    format!("steady T = {:.2} kN·m", result.torque_bar / 1e3),
-                    result.torque_bar / 1e3,
+                    format!(
+                        "steady T = {} {}",
+                        super::figures::num(tq.of(result.torque_bar)),
+                        tq.symbol
+                    ),
+                    tq.of(result.torque_bar),
                 )),
                 shade: Some(("bit stuck", stuck, STUCK)),
             },
@@ -249,16 +265,20 @@ pub fn sim_figures(result: &SimResult, title_prefix: &str) -> Vec<(String, Figur
             s,
             TimePlot {
                 title: title("depth of cut"),
-                y_label: "depth of cut d [mm per revolution]",
+                y_label: format!("depth of cut d [{}]", dc.symbol),
                 curves: vec![line(
                     "depth of cut d (< 0: off bottom)",
-                    series(|x| x.depth_of_cut * 1e3),
+                    series(&|x| dc.of(x.depth_of_cut)),
                     PALETTE[4],
                     1,
                 )],
                 reference: Some((
-                    format!("steady d0 = {:.3} mm", st.depth_of_cut * 1e3),
-                    st.depth_of_cut * 1e3,
+                    format!(
+                        "steady d0 = {} {}",
+                        super::figures::num(dc.of(st.depth_of_cut)),
+                        dc.symbol
+                    ),
+                    dc.of(st.depth_of_cut),
                 )),
                 shade: Some(("bit off bottom", off, OFF_BOTTOM)),
             },
@@ -268,9 +288,9 @@ pub fn sim_figures(result: &SimResult, title_prefix: &str) -> Vec<(String, Figur
     // phase plots: the start (first tenth) and the rest in different colours, so the
     // transient and the attractor are told apart
     let split = s.len() / 10;
-    let phase = |f: fn(&Sample) -> (f64, f64)| {
-        let early: Vec<(f64, f64)> = s[..(split + 1).min(s.len())].iter().map(f).collect();
-        let late: Vec<(f64, f64)> = s[split.min(s.len())..].iter().map(f).collect();
+    let phase = |g: &dyn Fn(&Sample) -> (f64, f64)| {
+        let early: Vec<(f64, f64)> = s[..(split + 1).min(s.len())].iter().map(g).collect();
+        let late: Vec<(f64, f64)> = s[split.min(s.len())..].iter().map(g).collect();
         let t_split = s.get(split).map_or(0.0, |x| x.time);
         (early, late, t_split)
     };
@@ -309,12 +329,13 @@ pub fn sim_figures(result: &SimResult, title_prefix: &str) -> Vec<(String, Figur
         phase_fig(
             "phase plane",
             "bit angle deviation Φ_b − Ωt [rad] (constant offset removed)",
-            "bit speed [rad/s]",
-            phase(|x| (x.bit_angle_deviation, x.bit_speed)),
+            &format!("bit speed [{}]", sp.symbol),
+            phase(&|x| (x.bit_angle_deviation, sp.of(x.bit_speed))),
             Marker {
-                label: format!("steady state (0, Ω = {omega:.2} rad/s)"),
-                point: (0.0, omega),
+                label: format!("steady state (0, Ω = {:.0} {})", sp.of(omega), sp.symbol),
+                point: (0.0, sp.of(omega)),
                 colour: REFERENCE,
+                shape: MarkerShape::Cross,
             },
         ),
     ));
@@ -322,16 +343,20 @@ pub fn sim_figures(result: &SimResult, title_prefix: &str) -> Vec<(String, Figur
         "sim_phase_torque".to_string(),
         phase_fig(
             "torque on bit vs bit speed",
-            "bit speed [rad/s]",
-            "torque on bit T [kN·m]",
-            phase(|x| (x.bit_speed, x.torque_on_bit / 1e3)),
+            &format!("bit speed [{}]", sp.symbol),
+            &format!("torque on bit T [{}]", tq.symbol),
+            phase(&|x| (sp.of(x.bit_speed), tq.of(x.torque_on_bit))),
             Marker {
                 label: format!(
-                    "steady state (Ω, T) = ({omega:.2} rad/s, {:.2} kN·m)",
-                    result.torque_bar / 1e3
+                    "steady state (Ω, T) = ({:.0} {}, {} {})",
+                    sp.of(omega),
+                    sp.symbol,
+                    super::figures::num(tq.of(result.torque_bar)),
+                    tq.symbol
                 ),
-                point: (omega, result.torque_bar / 1e3),
+                point: (sp.of(omega), tq.of(result.torque_bar)),
                 colour: REFERENCE,
+                shape: MarkerShape::Cross,
             },
         ),
     ));
@@ -357,7 +382,11 @@ mod tests {
             ..SimOptions::default()
         };
         let r = simulate(&model, 20.0, 300e3, &opts).unwrap();
-        let figs = sim_figures(&r, &operating_point_label(&r));
+        let figs = sim_figures(
+            &r,
+            &operating_point_label(&r, UnitSystem::Si),
+            UnitSystem::Si,
+        );
         let stems: Vec<&str> = figs.iter().map(|f| f.0.as_str()).collect();
         assert_eq!(
             stems,
