@@ -53,8 +53,8 @@ fn one_wearflat(curves: &[Curve]) -> bool {
 }
 
 /// What the figure of [`wob_limit_figure`] draws as W_f, for its caption: "W_f = 22.7 kN
-/// (grey line)" or, when the curves' W_f differ, "each curve's own W_f (17, 22.7, 28.4 kN),
-/// a thin dashed line in its colour".
+/// (grey line)" or, when the curves' W_f differ, "each curve's own wearflat load W_f (17,
+/// 22.7, 28.4 kN; thin dashed lines in the curves' colours)".
 pub fn wearflat_caption(curves: &[Curve], units: UnitSystem) -> String {
     if one_wearflat(curves) {
         match curves.first() {
@@ -67,7 +67,7 @@ pub fn wearflat_caption(curves: &[Curve], units: UnitSystem) -> String {
     } else {
         let f = units.force();
         format!(
-            "each curve's own wearflat load W_f ({} {}), a thin dashed line in the curve's colour",
+            "each curve's own wearflat load W_f ({} {}; thin dashed lines in the curves' colours)",
             curves
                 .iter()
                 .map(|c| num(f.of(c.wearflat_force)))
@@ -416,4 +416,92 @@ pub fn convergence_table_csv(speeds: &[f64], rows: &[TableRow]) -> String {
         );
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::Mechanism;
+    use crate::params::Params;
+
+    fn curve(label: &str, wearflat: f64, threshold: f64) -> Curve {
+        let limit = |s: f64, w: f64| WobLimit {
+            rotary_speed: s,
+            wob_max: WobMax::Limit {
+                wob: w,
+                depth_of_cut: 1e-3,
+            },
+            frequency: Some(1.0),
+            dominant: None,
+            mechanism: Some(Mechanism::StickSlip),
+            method: LimitMethod::Characteristic,
+            sdm_wob_max: None,
+        };
+        Curve {
+            label: label.into(),
+            params: Params::default(),
+            limits: vec![limit(10.0, 100e3), limit(20.0, 150e3), limit(30.0, 140e3)],
+            threshold: Some(Threshold {
+                rotary_speed: threshold,
+                mechanism: Mechanism::BitBounce,
+                sdm_rotary_speed: None,
+                frequency: 1.0,
+                bit_bounce: Some(threshold),
+                stick_slip: None,
+                sdm_confirmed: false,
+            }),
+            wearflat_force: wearflat,
+            same_steady_state_drag: None,
+        }
+    }
+
+    /// Curves with different W_f: each W_f is drawn at its own height, in klbf with field
+    /// units, and the caption names the same values; coinciding thresholds get different
+    /// shapes at different heights.
+    #[test]
+    fn each_wearflat_load_is_drawn_and_captioned() {
+        let curves = [
+            curve("a", 17e3, 10.47),
+            curve("b", 22.68e3, 10.47),
+            curve("c", 28.35e3, 11.9),
+        ];
+        let fig = wob_limit_figure(&curves, "t", UnitSystem::Field);
+        assert_eq!(fig.y_label, "maximum WOB W0_max [klbf]");
+        let per_klbf = UnitSystem::Field.force().per_si;
+        let wf: Vec<f64> = fig
+            .lines
+            .iter()
+            .filter(|l| l.label.as_deref().is_some_and(|t| t.starts_with("W_f = ")))
+            .map(|l| l.points[0].1)
+            .collect();
+        assert_eq!(wf.len(), 3);
+        for (w, c) in wf.iter().zip(&curves) {
+            assert!((w - c.wearflat_force * per_klbf).abs() < 1e-9);
+        }
+        let caption = wearflat_caption(&curves, UnitSystem::Field);
+        assert!(caption.contains("3.82, 5.1, 6.37 klbf"), "{caption}");
+        // W0_max in klbf
+        assert!((fig.lines[0].points[1].1 - 150e3 * per_klbf).abs() < 1e-9);
+        let (m0, m1) = (&fig.markers[0], &fig.markers[1]);
+        assert_ne!(m0.shape, m1.shape);
+        assert_eq!(m0.point.0, m1.point.0);
+        assert!(m1.point.1 > m0.point.1, "the second marker is raised");
+        assert!(m0.label.contains("100.0 rpm"), "{}", m0.label);
+        // one W_f: one grey line, and the caption says so
+        let same = [curve("a", 22.68e3, 10.47), curve("b", 22.68e3, 12.0)];
+        let fig = wob_limit_figure(&same, "t", UnitSystem::Si);
+        let labels: Vec<&str> = fig
+            .lines
+            .iter()
+            .filter_map(|l| l.label.as_deref())
+            .collect();
+        assert!(
+            labels.contains(&"wearflat load W_f = 22.7 kN"),
+            "{labels:?}"
+        );
+        assert_eq!(
+            wearflat_caption(&same, UnitSystem::Si),
+            "the wearflat load W_f = 22.7 kN (grey line)"
+        );
+    }
 }

@@ -599,7 +599,8 @@ pub fn write_paper(
     let mut figures = Vec::new();
     let mut files = Vec::new();
     let mut rows: Vec<Vec<String>> = Vec::new();
-    let mut wearflat_notes: Vec<String> = Vec::new();
+    // (study, what its figure draws as W_f), to say it in the caption
+    let mut wearflat_notes: Vec<(String, String)> = Vec::new();
     for Study { key, name, values } in &studies {
         let mut cs = Vec::new();
         for (label, v) in values {
@@ -624,14 +625,27 @@ pub fn write_paper(
             &stem,
             &wob_limit_figure(&cs, &format!("Effect of the {name}"), units),
         )?);
-        wearflat_notes.push(format!("{name}: {}", wearflat_caption(&cs, units)));
+        wearflat_notes.push((name.clone(), wearflat_caption(&cs, units)));
     }
     sections.push(Section {
         id: "fig-parameters".into(),
         title: "Effect of rock and drill-string parameters".into(),
         intro: format!(
-            "<p>Each parameter at 75 %, 100 % and 125 % of its value (BHA outer diameter ± 8 %), all else fixed. The table gives the threshold speed, the peak of W0_max and the stable area ∫(W0_max − W_f) dΩ over the speed grid (computed with each set's own W_f). The figures draw as W_f: {}.</p>",
-            escape(&wearflat_notes.join("; "))
+            "<p>Each parameter at 75 %, 100 % and 125 % of its value (BHA outer diameter ± 8 %), all else fixed. The table gives the threshold speed, the peak of W0_max and the stable area ∫(W0_max − W_f) dΩ over the speed grid (computed with each set's own W_f). The figures draw {}.</p>",
+            escape(&{
+                // the common caption once, then the studies whose figure draws otherwise
+                let mut seen: Vec<(&str, Vec<&str>)> = Vec::new();
+                for (name, note) in &wearflat_notes {
+                    match seen.iter_mut().find(|(n, _)| *n == note.as_str()) {
+                        Some((_, names)) => names.push(name),
+                        None => seen.push((note, vec![name])),
+                    }
+                }
+                seen.iter()
+                    .map(|(note, names)| format!("{note} for {}", names.join(", ")))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            })
         ),
         figures,
         table: html::table(&["parameter", "value", "threshold [rad/s]", "peak W0_max [kN]", "at [rad/s]", "stable area [kN·rad/s]"], &rows),
