@@ -361,6 +361,69 @@ mod tests {
         assert_eq!(force_text(UnitSystem::Field, 40e3), "8.99 klbf");
     }
 
+    fn state(rotary_speed: f64, wob: f64, v0: f64) -> crate::steady::SteadyState {
+        crate::steady::SteadyState {
+            rotary_speed,
+            wob,
+            v0,
+            depth_of_cut: 0.0,
+            tau0: 0.0,
+            torque: 0.0,
+            wob_bit: wob,
+            feed_per_radian: 0.0,
+        }
+    }
+
+    /// Field units: the axes name ft/h and rpm, the values are converted, the legend gives
+    /// the WOB in klbf, and the unstable part is a dashed line of its own with a legend
+    /// entry saying what dashed means.
+    #[test]
+    fn rop_figure_in_field_units_marks_the_unstable_part() {
+        use crate::analysis::rop::RopPoint;
+        let curve = RopCurve {
+            level: RopLevel::Wob(40e3),
+            points: vec![
+                RopPoint {
+                    steady: state(5.0, 40e3, 0.01),
+                    stable: false,
+                    mechanism: Some(Mechanism::BitBounce),
+                },
+                RopPoint {
+                    steady: state(10.0, 40e3, 0.02),
+                    stable: true,
+                    mechanism: None,
+                },
+                RopPoint {
+                    steady: state(15.0, 40e3, 0.03),
+                    stable: true,
+                    mechanism: None,
+                },
+            ],
+            limit: None,
+        };
+        let fig = rop_figure("t", &[curve], None, true, UnitSystem::Field);
+        assert_eq!(fig.x_label, "rotary speed [rpm]");
+        assert_eq!(fig.y_label, "rate of penetration V0 [ft/h]");
+        let solid = &fig.lines[0];
+        assert_eq!(solid.label.as_deref(), Some("W0 = 8.99 klbf"));
+        assert!(!solid.dashed);
+        let ft_h = 0.02 * 3600.0 / 0.3048;
+        assert!((solid.points[0].0 - 10.0 * RPM_PER_RAD_S).abs() < 1e-9);
+        assert!((solid.points[0].1 - ft_h).abs() < 1e-9);
+        let dashed = &fig.lines[1];
+        assert!(dashed.dashed && dashed.label.is_none());
+        assert_eq!(dashed.points.len(), 2);
+        let key = fig.lines.last().unwrap();
+        assert!(key.dashed && key.points.is_empty());
+        assert_eq!(
+            key.label.as_deref(),
+            Some("dashed: steady drilling unstable (bit bounce)")
+        );
+        // SI: the same figure in m/h
+        let si = rop_figure("t", &[], None, true, UnitSystem::Si);
+        assert_eq!(si.y_label, "rate of penetration V0 [m/h]");
+    }
+
     #[test]
     fn unstable_segments_are_split_off() {
         let (s, u) = split_stable(&[
