@@ -18,10 +18,15 @@ pub const NO_DRILLING: (u8, u8, u8) = (225, 225, 225);
 
 /// `x` with three significant digits and no trailing zeros: 40, 8.99, 22.7, 0.125.
 pub fn num(x: f64) -> String {
+    num_sig(x, 3)
+}
+
+/// `x` with `digits` significant digits (at least the integer part) and no trailing zeros.
+pub fn num_sig(x: f64, digits: i32) -> String {
     if !x.is_finite() || x == 0.0 {
         return if x == 0.0 { "0".into() } else { format!("{x}") };
     }
-    let decimals = (2 - x.abs().log10().floor() as i32).max(0) as usize;
+    let decimals = (digits - 1 - x.abs().log10().floor() as i32).max(0) as usize;
     let s = format!("{x:.decimals$}");
     let s = if s.contains('.') {
         s.trim_end_matches('0').trim_end_matches('.').to_string()
@@ -358,6 +363,8 @@ mod tests {
         assert_eq!(num(300.0), "300");
         assert_eq!(num(1234.6), "1235");
         assert_eq!(num(0.125), "0.125");
+        assert_eq!(num_sig(25.0312, 4), "25.03");
+        assert_eq!(num_sig(111.34, 4), "111.3");
         assert_eq!(force_text(UnitSystem::Field, 40e3), "8.99 klbf");
     }
 

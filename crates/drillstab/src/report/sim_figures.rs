@@ -5,7 +5,7 @@
 //! Every time plot shades the intervals where the bit is stuck (bit speed, torque) or off
 //! bottom (WOB, depth of cut) and draws the steady-state value as a black reference line.
 
-use super::figures::force_text;
+use super::figures::{force_text, num_sig};
 use super::plot::{Figure, Line, Marker, MarkerShape, Rect, PALETTE};
 use super::units::UnitSystem;
 use crate::sim::{Sample, SimResult};
@@ -216,7 +216,11 @@ pub fn sim_figures(
                     1,
                 )],
                 reference: Some((
-                    format!("steady W = {}", force_text(units, result.wob_bar)),
+                    format!(
+                        "steady W = {} {}",
+                        num_sig(f.of(result.wob_bar), 4),
+                        f.symbol
+                    ),
                     f.of(result.wob_bar),
                 )),
                 shade: Some(("bit off bottom", off, OFF_BOTTOM)),
@@ -249,7 +253,7 @@ pub fn sim_figures(
                 reference: Some((
                     format!(
                         "steady T = {} {}",
-                        super::figures::num(tq.of(result.torque_bar)),
+                        num_sig(tq.of(result.torque_bar), 4),
                         tq.symbol
                     ),
                     tq.of(result.torque_bar),
@@ -275,7 +279,7 @@ pub fn sim_figures(
                 reference: Some((
                     format!(
                         "steady d0 = {} {}",
-                        super::figures::num(dc.of(st.depth_of_cut)),
+                        num_sig(dc.of(st.depth_of_cut), 4),
                         dc.symbol
                     ),
                     dc.of(st.depth_of_cut),
@@ -351,7 +355,7 @@ pub fn sim_figures(
                     "steady state (Ω, T) = ({:.0} {}, {} {})",
                     sp.of(omega),
                     sp.symbol,
-                    super::figures::num(tq.of(result.torque_bar)),
+                    num_sig(tq.of(result.torque_bar), 4),
                     tq.symbol
                 ),
                 point: (sp.of(omega), tq.of(result.torque_bar)),
