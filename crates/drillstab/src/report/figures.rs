@@ -280,7 +280,8 @@ pub fn rop_figure(
         }
         any_unstable |= pts.iter().any(|p| p.2);
         let (stable, unstable) = split_stable(&pts);
-        let has_stable = !stable.is_empty();
+        // the legend shows the style of the part that drills (V0 > 0)
+        let has_stable = c.points.iter().any(|p| p.stable && p.steady.v0 > 0.0);
         fig.lines.push(Line {
             label: Some(label.clone()),
             points: stable,
