@@ -287,7 +287,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     write_boundary(&args.out, &result)?;
     let json = to_json(&Output::new("chart", args.params.inputs(&model), &result))?;
     write_atomic(&args.out.join("boundary.json"), json.as_bytes())?;
-    let figure = chart_figure(&chart, mark, wearflat, exact.as_deref());
+    let figure = chart_figure(
+        &chart,
+        mark,
+        wearflat,
+        exact.as_deref(),
+        crate::common::units(),
+    );
     write_staged(&args.out, |stage| Ok(figure.write(&stage.join("chart"))?))?;
     if args.json {
         print!("{json}");

@@ -171,7 +171,7 @@ fn write_curves(dir: &Path, curves: &[Curve], json: &str, title: &str) -> anyhow
         limit_figures::wob_limit_csv(curves).as_bytes(),
     )?;
     write_atomic(&dir.join("wob_limit.json"), json.as_bytes())?;
-    let figure = limit_figures::wob_limit_figure(curves, title);
+    let figure = limit_figures::wob_limit_figure(curves, title, crate::common::units());
     write_staged(dir, |stage| {
         figure
             .write(&stage.join("wob_limit"))

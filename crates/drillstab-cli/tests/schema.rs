@@ -153,7 +153,7 @@ fn every_json_document_validates_against_its_schema() {
     ]);
     let case_path = out("case.json");
     std::fs::write(&case_path, &case).unwrap();
-    let (chart, sim, paper) = (out("chart"), out("sim"), out("paper"));
+    let (chart, sim, paper, rop) = (out("chart"), out("sim"), out("paper"), out("rop"));
     let runs: Vec<(&str, Vec<&str>)> = vec![
         ("dde", vec!["dde", &case_path, "--json"]),
         ("modes", vec!["modes", "--json"]),
@@ -193,6 +193,7 @@ fn every_json_document_validates_against_its_schema() {
                 "--json",
             ],
         ),
+        ("rop", vec!["rop", "--points", "5", "--out", &rop, "--json"]),
         ("paper", vec!["paper", "--quick", "--out", &paper, "--json"]),
         (
             "simulate",

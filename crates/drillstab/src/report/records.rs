@@ -1082,6 +1082,75 @@ pub struct PaperResult {
     pub threshold: ThresholdRecord,
 }
 
+/// One point of a steady-ROP curve: a row of `rop_vs_speed.csv` / `rop_vs_wob.csv`.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RopRecord {
+    /// What the curve sweeps: `speed` (ROP vs speed at the fixed `wob_N`) or `wob` (ROP vs
+    /// WOB at the fixed `speed_rad_s`).
+    pub swept: String,
+    /// Rotary speed Ω [rad/s].
+    pub speed_rad_s: f64,
+    /// Rotary speed Ω [rpm].
+    pub speed_rpm: f64,
+    /// Nominal weight on bit W0 \[N\].
+    pub wob_N: f64,
+    /// Steady rate of penetration V0 [m/s] (0 at or below W_f).
+    pub rop_m_s: f64,
+    /// Steady rate of penetration V0 [m/h].
+    pub rop_m_h: f64,
+    /// Steady depth of cut per revolution \[m\].
+    pub depth_of_cut_m: f64,
+    /// Steady drilling is stable here (W_f < W0 < W0_max(Ω), or no cutting at all).
+    pub stable: bool,
+    /// The mechanism of the instability where unstable.
+    pub mechanism: Option<Mechanism>,
+}
+
+impl RopRecord {
+    /// The rows of `curves`.
+    pub fn rows(curves: &[crate::analysis::rop::RopCurve]) -> Vec<Self> {
+        use crate::analysis::rop::RopLevel;
+        curves
+            .iter()
+            .flat_map(|c| {
+                let sweep = match c.level {
+                    RopLevel::Wob(_) => "speed",
+                    RopLevel::Speed(_) => "wob",
+                };
+                c.points.iter().map(move |p| {
+                    let s = &p.steady;
+                    RopRecord {
+                        swept: sweep.to_string(),
+                        speed_rad_s: s.rotary_speed,
+                        speed_rpm: s.rotary_speed * RPM_PER_RAD_S,
+                        wob_N: s.wob,
+                        rop_m_s: s.v0,
+                        rop_m_h: s.v0 * 3600.0,
+                        depth_of_cut_m: s.depth_of_cut,
+                        stable: p.stable,
+                        mechanism: p.mechanism,
+                    }
+                })
+            })
+            .collect()
+    }
+}
+
+/// The result of `drillstab rop`.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RopResult {
+    /// Wearflat load W_f = aσℓ \[N\]: no penetration at or below it.
+    pub wearflat_force_N: f64,
+    /// The threshold speed (below it no WOB drills stably).
+    pub threshold: ThresholdRecord,
+    /// ROP vs rotary speed, one curve per WOB level.
+    pub vs_speed: Vec<RopRecord>,
+    /// ROP vs WOB, one curve per speed level.
+    pub vs_wob: Vec<RopRecord>,
+}
+
 /// The commands with a `--json` document, in the order of `drillstab --help`.
 pub const JSON_COMMANDS: &[&str] = &[
     "dde",
@@ -1090,6 +1159,7 @@ pub const JSON_COMMANDS: &[&str] = &[
     "point",
     "linearize",
     "chart",
+    "rop",
     "paper",
     "simulate",
     "verify",
@@ -1111,6 +1181,7 @@ pub fn json_schema(command: &str) -> Option<serde_json::Value> {
         "point" => schema_for!(Doc<PointRecord>),
         "linearize" => schema_for!(DdeCase),
         "chart" => schema_for!(Doc<ChartResult>),
+        "rop" => schema_for!(Doc<RopResult>),
         "paper" => schema_for!(Doc<PaperResult>),
         "simulate" => schema_for!(Doc<SimulationRecord>),
         "verify" => schema_for!(Doc<VerifyResult>),
