@@ -36,7 +36,7 @@ fn rop_figures_follow_units_and_csv_stays_si() {
         let a = svg(&si, f);
         assert_eq!(a, svg(&field, f), "{f}");
         assert!(a.starts_with(
-            "speed_rpm,speed_rad_s,wob_kN,rop_m_s,rop_m_h,rop_ft_h,depth_of_cut_mm_per_rev,stable,mechanism\n"
+            "swept,speed_rad_s,speed_rpm,wob_N,rop_m_s,rop_m_h,depth_of_cut_m,stable,mechanism\n"
         ));
         assert!(a.contains(",true,\n") && a.contains(",false,"), "{f}");
     }

@@ -1,0 +1,127 @@
+//! Stability at one operating point: the SDM verdict of the linear DDE (Newton-refined),
+//! the rightmost root of the route's characteristic function, the mechanism of the critical
+//! root and the energy split of its mode.
+
+use super::wob_limit;
+use crate::dde::{self, TRIVIAL_TOLERANCE};
+use crate::linear::Linearization;
+use crate::model::{DrillingModel, ModelError, Motion, PointVerdict};
+use crate::structure::Structure;
+use faer::linalg::solvers::Solve;
+use faer::{c64, Mat};
+
+impl DrillingModel {
+    /// The SDM spectrum alone at (Ω, W0) — stability, growth rate and frequency without
+    /// the Newton refinement and the mode shape of [`DrillingModel::point`] (for bisections
+    /// and confirmations).
+    pub fn sdm_spectrum(
+        &self,
+        rotary_speed: f64,
+        wob: f64,
+    ) -> Result<crate::dde::Spectrum, ModelError> {
+        let lin = self.linearize(rotary_speed, wob)?;
+        let trivial = lin.has_trivial_root.then_some(TRIVIAL_TOLERANCE);
+        if !self.variants.regenerative {
+            return Ok(crate::dde::ode::ode_spectrum(lin.dde.a(), trivial)?);
+        }
+        Ok(crate::dde::Mapping::new(&lin.dde, &self.method())?.spectrum(trivial)?)
+    }
+
+    /// The verdict of the linear model: the SDM (with Newton on the DDE), or, for the
+    /// delay-free quasi-static model (no regeneration), the eigenvalues of its state matrix.
+    fn verdict(&self, lin: &Linearization) -> Result<dde::Verdict, ModelError> {
+        let trivial = lin.has_trivial_root.then_some(TRIVIAL_TOLERANCE);
+        if !self.variants.regenerative {
+            let spectrum = crate::dde::ode::ode_spectrum(lin.dde.a(), trivial)?;
+            return Ok(dde::Verdict {
+                stable: spectrum.stable(),
+                rightmost_root: spectrum.root_estimate(),
+                spectrum,
+                steps_per_delay: 0,
+                newton_converged: true,
+                newton_agrees: true,
+            });
+        }
+        Ok(dde::analyse(&lin.dde, &self.method(), trivial)?)
+    }
+
+    /// Stability at (Ω, W0): SDM multiplier with the trivial μ = 1 removed for the hook
+    /// model, Newton-refined rightmost root, and the dominant motion of that root's mode.
+    pub fn point(&self, rotary_speed: f64, wob: f64) -> Result<PointVerdict, ModelError> {
+        let lin = self.linearize(rotary_speed, wob)?;
+        let steady = self.steady(rotary_speed, wob)?;
+        let v = self.verdict(&lin)?;
+        let share = axial_energy_share(&self.structure, &lin, v.rightmost_root);
+        let ch = wob_limit::DepthOfCutCharacteristic::new(self, rotary_speed)?;
+        let characteristic_root = ch.root_near(v.rightmost_root, steady.depth_of_cut);
+        let root = characteristic_root.unwrap_or(v.rightmost_root);
+        let mechanism = if v.stable {
+            None
+        } else {
+            ch.mechanism_of_root(root, steady.depth_of_cut)
+        };
+        Ok(PointVerdict {
+            steady,
+            stable: v.stable,
+            growth_rate: v.spectrum.growth_rate,
+            frequency: v.spectrum.frequency,
+            rightmost_root: v.rightmost_root,
+            newton_converged: v.newton_converged,
+            axial_energy_share: share,
+            dominant: if share >= 0.5 {
+                Motion::Axial
+            } else {
+                Motion::Torsional
+            },
+            characteristic_root,
+            mechanism,
+            steps_per_delay: v.steps_per_delay,
+            step: v.spectrum.step,
+        })
+    }
+}
+
+/// The mode at root λ: the null vector of Δ(λ) by three steps of inverse iteration,
+/// normalized; None if the iteration breaks down.
+pub fn mode_shape(lin: &Linearization, lambda: c64) -> Option<Mat<c64>> {
+    let n = lin.dde.dim();
+    let mut delta = lin.dde.characteristic_matrix(lambda);
+    // a relative shift keeps the factorization finite when λ is a root to round-off
+    let scale = (0..n).map(|i| delta[(i, i)].norm()).fold(1.0, f64::max);
+    for i in 0..n {
+        delta[(i, i)] += c64::new(scale * 1e-14, 0.0);
+    }
+    let lu = delta.partial_piv_lu();
+    let mut v = Mat::<c64>::from_fn(n, 1, |i, _| c64::new(1.0 + 0.1 * i as f64, 0.3));
+    for _ in 0..3 {
+        v = lu.solve(&v);
+        let norm = (0..n).map(|i| v[(i, 0)].norm_sqr()).sum::<f64>().sqrt();
+        if !(norm.is_finite() && norm > 0.0) {
+            return None;
+        }
+        for i in 0..n {
+            v[(i, 0)] /= c64::new(norm, 0.0);
+        }
+    }
+    Some(v)
+}
+
+/// Energy split of the mode at root λ: E_i = m_i|q̇_i|² + k_i|q_i|² summed over the axial
+/// and the torsional coordinates; the axial share in [0, 1] (NaN if the mode is not found).
+pub fn axial_energy_share(structure: &Structure, lin: &Linearization, lambda: c64) -> f64 {
+    let Some(v) = mode_shape(lin, lambda) else {
+        return f64::NAN;
+    };
+    let nq = lin.n_q;
+    let (mut axial, mut torsional) = (0.0, 0.0);
+    for i in 0..nq {
+        let e = structure.mass[i] * v[(nq + i, 0)].norm_sqr()
+            + structure.stiffness[i] * v[(i, 0)].norm_sqr();
+        if structure.is_axial(i) {
+            axial += e;
+        } else {
+            torsional += e;
+        }
+    }
+    axial / (axial + torsional)
+}
