@@ -131,7 +131,7 @@ impl PointArgs {
     }
 }
 
-pub const RPM_PER_RAD_S: f64 = 60.0 / (2.0 * std::f64::consts::PI);
+pub use drillstab::report::units::RPM_PER_RAD_S;
 
 /// An analysis failure that comes from the operating point, or from a route that cannot be
 /// combined with the damping, is the user's input.

@@ -13,10 +13,9 @@ use drillstab::report::records::{
     to_json, CurveRecord, LimitStatus, Output, StudyResult, ThresholdRecord, WobLimitResult,
 };
 use drillstab::units::{parse_quantity, parse_range, Dimension};
-use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
-const RPM: f64 = 30.0 / PI;
+use crate::common::RPM_PER_RAD_S as RPM;
 
 #[derive(clap::Args)]
 pub struct WobLimitArgs {
@@ -236,6 +235,12 @@ fn convergence(
         "convergence: W0_max and threshold recomputed with doubled SDM steps and with n_a + {EXTRA_MODES}, n_t + {EXTRA_MODES}"
     );
     println!("  (the characteristic W0_max does not depend on the SDM step; doubling it re-checks the SDM confirmation and the threshold bisection)");
+    if curves
+        .first()
+        .is_some_and(|c| c.params.analysis.route == drillstab::params::Route::Exact)
+    {
+        println!("  (exact route: W0_max and the threshold come from the continuous string and depend on no mode count; more modes re-check only the SDM confirmation)");
+    }
     for (c, k) in curves.iter().zip(&out) {
         let (s_all, m_all) = k.max_changes();
         let above = k.thresholds[0].map(|t| t + 1.0);
@@ -281,25 +286,34 @@ fn write_convergence(
     curves: &[Curve],
     checks: &[ConvergenceCheck],
 ) -> anyhow::Result<()> {
-    let mut text = String::new();
+    // one block per curve, with the curve's name as a first column when there are several
+    let several = curves.len() > 1;
+    let mut w = csv::WriterBuilder::new()
+        .flexible(true)
+        .from_writer(Vec::new());
     for (k, (c, check)) in curves.iter().zip(checks).enumerate() {
-        let csv = limit_figures::convergence_csv(check);
-        if curves.len() == 1 {
-            text = csv;
-            break;
-        }
-        // one block per curve, with the curve as the first column
-        for (i, line) in csv.lines().enumerate() {
-            if i == 0 {
-                if k == 0 {
-                    text.push_str(&format!("curve,{line}\n"));
-                }
-                continue;
+        let block = limit_figures::convergence_csv(check);
+        let mut r = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .from_reader(block.as_bytes());
+        for (i, record) in r.records().enumerate() {
+            let record = record?;
+            if i == 0 && k > 0 {
+                continue; // one header
             }
-            text.push_str(&format!("\"{}\",{line}\n", c.label.replace('"', "\"\"")));
+            let first = if i == 0 { "curve" } else { c.label.as_str() };
+            if several {
+                w.write_record(std::iter::once(first).chain(record.iter()))?;
+            } else {
+                w.write_record(&record)?;
+            }
         }
     }
-    crate::common::write_atomic(&dir.join("convergence.csv"), text.as_bytes())?;
+    let text = w
+        .into_inner()
+        .map_err(|e| anyhow::anyhow!("{}", e.error()))?;
+    crate::common::write_atomic(&dir.join("convergence.csv"), &text)?;
     Ok(())
 }
 

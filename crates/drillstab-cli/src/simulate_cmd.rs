@@ -166,7 +166,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "{},{},{},{},{},{},{},{},{},{},{},{}",
             csv_number(s.time),
             csv_number(s.bit_speed),
-            csv_number(s.bit_speed * 60.0 / (2.0 * std::f64::consts::PI)),
+            csv_number(s.bit_speed * crate::common::RPM_PER_RAD_S),
             csv_number(s.bit_axial_velocity),
             csv_number(s.depth_of_cut),
             csv_number(s.wob_bit),

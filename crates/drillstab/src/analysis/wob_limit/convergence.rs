@@ -152,18 +152,17 @@ pub fn check_convergence(
     };
     let hint = base.threshold.map(|t| t.rotary_speed);
     let doubled = curve_with_steps("steps x2", params, speeds, options, 2, hint)?;
-    let mut p = params.clone();
-    let add = |c: ModeCount| match c {
-        ModeCount::Fixed(n) => ModeCount::Fixed(n + extra_modes),
-        ModeCount::Auto => ModeCount::Auto,
-    };
-    p.model.axial_modes = add(p.model.axial_modes);
-    p.model.torsional_modes = add(p.model.torsional_modes);
-    let more = limit_curve("more modes", &p, speeds, options)?;
     let counts = |p: &Params| -> Result<(usize, usize), ModelError> {
         let m = DrillingModel::new(p)?;
         Ok((m.structure.axial_modes, m.structure.torsional_modes))
     };
+    // "auto" counts are resolved first, so that the check really adds modes (it then runs
+    // without the residual-flexibility coordinates, which fixed counts do not have)
+    let (n_a, n_t) = counts(params)?;
+    let mut p = params.clone();
+    p.model.axial_modes = ModeCount::Fixed(n_a + extra_modes);
+    p.model.torsional_modes = ModeCount::Fixed(n_t + extra_modes);
+    let more = limit_curve("more modes", &p, speeds, options)?;
     let rows = base
         .limits
         .iter()
@@ -179,7 +178,7 @@ pub fn check_convergence(
         })
         .collect();
     Ok(ConvergenceCheck {
-        base_modes: counts(params)?,
+        base_modes: (n_a, n_t),
         more_modes: counts(&p)?,
         rows,
         thresholds: [
