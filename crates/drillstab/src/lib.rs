@@ -10,6 +10,7 @@ pub mod analysis;
 pub mod bit;
 pub mod budget;
 pub mod dde;
+pub mod limits;
 pub mod linear;
 pub mod modes;
 pub mod numerics;

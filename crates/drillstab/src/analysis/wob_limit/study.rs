@@ -275,6 +275,15 @@ pub fn limit_curve(
     })
 }
 
+/// The name of the baseline curve of [`compare`] for a parameter set whose top boundary is
+/// `top`: "baseline (hook load)", or "baseline (top: …)".
+pub fn baseline_label(top: TopBoundary) -> String {
+    match top {
+        TopBoundary::Hook => "baseline (hook load)".to_string(),
+        t => format!("baseline (top: {})", t.as_str()),
+    }
+}
+
 /// The baseline ("baseline (hook load)" unless `baseline_label`) and every comparison, in
 /// order; `on_curve` is called after each curve (progress).
 pub fn compare(
@@ -286,13 +295,7 @@ pub fn compare(
     on_curve: &mut dyn FnMut(&Curve),
 ) -> Result<Vec<Curve>, StudyError> {
     let mut out = Vec::with_capacity(comparisons.len() + 1);
-    let label = baseline_label.map_or_else(
-        || match base.model.top {
-            TopBoundary::Hook => "baseline (hook load)".to_string(),
-            t => format!("baseline (top: {})", t.as_str()),
-        },
-        str::to_string,
-    );
+    let label = baseline_label.map_or_else(|| self::baseline_label(base.model.top), str::to_string);
     let curve = limit_curve(label, base, speeds, options).map_err(|e| StudyError::Model {
         what: "baseline".into(),
         source: e,
