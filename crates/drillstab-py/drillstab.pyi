@@ -4,7 +4,7 @@ stable, and where it turns into stick-slip or bit bounce.
 Quantities are numbers in SI units (rad/s, N, s, m/s) or strings with units as on the
 command line ("120 rpm", "80 kN", "18 klbf", "60 s"). Results have attributes in SI units
 named with their unit (``speed_rad_s``, ``wob_max_N``, ``growth_rate_1_s``) and
-``.to_dict()``. Input the CLI would refuse raises ``ValueError`` with the CLI's message (a
+``.to_dict()``, the ``"result"`` of the CLI's ``--json`` document (the same keys). Input the CLI would refuse raises ``ValueError`` with the CLI's message (a
 value of the wrong Python type: ``TypeError``); a failed computation raises
 ``RuntimeError``. See docs/python.md of the drillstab repository.
 """
@@ -32,6 +32,7 @@ Range = str | tuple[Quantity, Quantity]
 Mechanism = Literal["bit-bounce", "stick-slip"]
 Motion = Literal["axial", "torsional"]
 Status = Literal["limit", "unstable-at-every-wob", "no-limit-below-ceiling"]
+Method = Literal["characteristic", "sdm-confirmed", "sdm-bisection", "sdm-disagrees"]
 NodeClass = Literal["stable", "unstable-axial", "unstable-torsional", "no-drilling"]
 FloatArray = npt.NDArray[np.float64]
 
@@ -73,11 +74,17 @@ class SteadyState:
     def speed_rad_s(self) -> float:
         """Rotary (top) speed Ω [rad/s]."""
     @property
+    def speed_rpm(self) -> float:
+        """Rotary speed Ω [rpm]."""
+    @property
     def wob_N(self) -> float:
         """Nominal weight on bit W0 = string weight − hook load [N]."""
     @property
     def rop_m_s(self) -> float:
         """Rate of penetration V0 [m/s]."""
+    @property
+    def rop_m_h(self) -> float:
+        """Rate of penetration V0 [m/h]."""
     @property
     def depth_of_cut_m(self) -> float:
         """Depth of cut d0 = 2πV0/Ω [m per revolution]."""
@@ -92,12 +99,22 @@ class SteadyState:
         """Force on the bit W̄ = W0 − C00·V0 [N]."""
     @property
     def feed_per_radian_m_rad(self) -> float:
-        """Feed per radian r = V0/Ω [m/rad]."""
-    def to_dict(self) -> dict[str, float]: ...
+        """Feed per radian r = V0/Ω [m/rad] (not in ``to_dict()``)."""
+    def to_dict(self) -> dict[str, float]:
+        """The ``"result"`` of ``drillstab steady --json``."""
 
 class PointVerdict:
     """The stability verdict at one operating point (linear model)."""
 
+    @property
+    def speed_rad_s(self) -> float:
+        """Rotary speed Ω [rad/s]."""
+    @property
+    def speed_rpm(self) -> float:
+        """Rotary speed Ω [rpm]."""
+    @property
+    def wob_N(self) -> float:
+        """Nominal weight on bit W0 [N]."""
     @property
     def stable(self) -> bool:
         """True when steady drilling is stable."""
@@ -117,11 +134,12 @@ class PointVerdict:
     def axial_energy_share(self) -> float:
         """Axial share of the critical mode's energy, in [0, 1]."""
     @property
-    def rightmost_root_1_s(self) -> complex:
-        """Rightmost non-trivial characteristic root λ [1/s]."""
+    def rightmost_root(self) -> complex:
+        """Rightmost non-trivial characteristic root λ = σ + iω: σ [1/s], ω [rad/s]
+        (``to_dict()``: ``{"re_1_s", "im_rad_s"}``)."""
     @property
-    def characteristic_root_1_s(self) -> complex | None:
-        """The rightmost root by Newton on the route's characteristic function [1/s]."""
+    def characteristic_root(self) -> complex | None:
+        """The rightmost root by Newton on the route's characteristic function."""
     @property
     def newton_converged(self) -> bool: ...
     @property
@@ -134,14 +152,21 @@ class PointVerdict:
     def steady(self) -> SteadyState: ...
     @property
     def route(self) -> Literal["exact", "modal"]: ...
-    def to_dict(self) -> dict[str, Any]: ...
+    def to_dict(self) -> dict[str, Any]:
+        """The ``"result"`` of ``drillstab point --json``."""
 
 class WobLimit:
     """W0_max at one rotary speed."""
 
     @property
+    def curve(self) -> str:
+        """The curve's name, as the CLI's baseline ("baseline (hook load)")."""
+    @property
     def speed_rad_s(self) -> float:
         """Rotary speed Ω [rad/s]."""
+    @property
+    def speed_rpm(self) -> float:
+        """Rotary speed Ω [rpm]."""
     @property
     def wob_max_N(self) -> float | None:
         """W0_max [N]; None when there is no limit (see ``status``)."""
@@ -158,17 +183,20 @@ class WobLimit:
     @property
     def motion(self) -> Motion | None: ...
     @property
-    def method(self) -> str:
+    def method(self) -> Method:
         """How the limit was found (the CLI's ``method``)."""
     @property
     def sdm_wob_max_N(self) -> float | None:
         """Exact route, when the finite-mode SDM disagrees: its own W0_max [N]."""
     @property
-    def sdm_status(self) -> Status | None: ...
+    def wob_ceiling_N(self) -> float | None:
+        """Status "no-limit-below-ceiling": the WOB searched up to [N]; else None."""
     @property
-    def wob_ceiling_N(self) -> float:
-        """The largest WOB searched [N]."""
-    def to_dict(self) -> dict[str, Any]: ...
+    def sdm_status(self) -> Status | None:
+        """Status of the SDM's W0_max when it disagrees (not in ``to_dict()``)."""
+    def to_dict(self) -> dict[str, Any]:
+        """This speed's row of ``drillstab wob-limit --json``
+        (``result["curves"][0]["limits"][i]``)."""
 
 class WobLimits:
     """W0_max at several speeds: float64 arrays (NaN where a value does not exist), lists
@@ -192,9 +220,16 @@ class WobLimits:
     @property
     def motion(self) -> list[Motion | None]: ...
     @property
-    def method(self) -> list[str]: ...
+    def method(self) -> list[Method]: ...
     @property
-    def wob_ceiling_N(self) -> float: ...
+    def curve(self) -> str:
+        """The curve's name, as the CLI's baseline ("baseline (hook load)")."""
+    @property
+    def wob_ceiling_N(self) -> float:
+        """The largest WOB searched [N]."""
+    @property
+    def wearflat_force_N(self) -> float:
+        """W_f [N]."""
     @property
     def same_steady_state_drag_N_s_m(self) -> float | None:
         """Non-hook top: the hook model's rigid-body drag c_r [N·s/m] at whose steady state
@@ -202,7 +237,8 @@ class WobLimits:
     def __len__(self) -> int: ...
     def __getitem__(self, index: int) -> WobLimit: ...
     def to_dict(self) -> dict[str, Any]:
-        """``{"wob_ceiling_N", "same_steady_state_drag_N_s_m", "limits": [...]}``."""
+        """``{"wob_ceiling_N", "curve", "wearflat_force_N", "same_steady_state_drag_N_s_m",
+        "limits": [...]}``, keys of the ``drillstab wob-limit --json`` result and its curve."""
 
 class Threshold:
     """The threshold speed below which drilling is unstable at every WOB."""
@@ -211,14 +247,17 @@ class Threshold:
     def speed_rad_s(self) -> float:
         """Ω_th [rad/s]."""
     @property
+    def speed_rpm(self) -> float:
+        """Ω_th [rpm]."""
+    @property
     def mechanism(self) -> Mechanism: ...
     @property
     def frequency_rad_s(self) -> float: ...
     @property
-    def bit_bounce_rad_s(self) -> float | None:
+    def bit_bounce_speed_rad_s(self) -> float | None:
         """Ω_a, the bit-bounce threshold [rad/s]."""
     @property
-    def stick_slip_rad_s(self) -> float | None:
+    def stick_slip_speed_rad_s(self) -> float | None:
         """Ω_f, the stick-slip threshold [rad/s]."""
     @property
     def sdm_speed_rad_s(self) -> float | None:
@@ -228,7 +267,7 @@ class Threshold:
     @property
     def route(self) -> Literal["exact", "modal"]: ...
     def to_dict(self) -> dict[str, Any]:
-        """As ``drillstab threshold --json``."""
+        """The ``"result"`` of ``drillstab threshold --json``."""
 
 class Chart:
     """A stability chart in the (speed, WOB) plane: nodes as arrays, boundary polylines."""
@@ -246,7 +285,7 @@ class Chart:
     def node_class(self) -> list[NodeClass]: ...
     @property
     def i(self) -> npt.NDArray[np.int64]:
-        """Grid index along the speed axis, 0 to ``finest_cells``."""
+        """Grid index along the speed axis, 0 to ``finest_nodes_per_axis - 1``."""
     @property
     def j(self) -> npt.NDArray[np.int64]:
         """Grid index along the WOB axis."""
@@ -257,15 +296,31 @@ class Chart:
     def exact_boundary(self) -> FloatArray | None:
         """Exact route: (n, 2) speed [rad/s], W0_max [N]; None on the modal route."""
     @property
-    def evaluations(self) -> int: ...
+    def nodes(self) -> int:
+        """Nodes evaluated (``len(chart)``)."""
+    @property
+    def evaluated_now(self) -> int:
+        """Nodes evaluated by this call (all)."""
     @property
     def speed_range_rad_s(self) -> tuple[float, float]: ...
     @property
     def wob_range_N(self) -> tuple[float, float]: ...
     @property
-    def finest_cells(self) -> int: ...
+    def coarse_cells(self) -> int:
+        """Cells per axis of the coarse grid."""
+    @property
+    def levels(self) -> int:
+        """Refinement levels."""
+    @property
+    def finest_nodes_per_axis(self) -> int:
+        """coarse_cells·2^levels + 1."""
+    @property
+    def wearflat_force_N(self) -> float:
+        """W_f [N]."""
     def __len__(self) -> int: ...
-    def to_dict(self) -> dict[str, Any]: ...
+    def to_dict(self) -> dict[str, Any]:
+        """The ``"result"`` of ``drillstab chart --json`` (counts and boundaries; the nodes
+        are this object's arrays)."""
 
 class Model:
     """The drilling model of a parameter set, ready for any operating point.
@@ -335,4 +390,5 @@ class Model:
         ``bit_axial_velocity_m_s``, ``depth_of_cut_m``, ``wob_bit_N``,
         ``torque_on_bit_N_m``, ``delay_s``, ``bit_axial_deviation_m``,
         ``bit_angle_deviation_rad``, ``top_torque_N_m``, ``hook_load_N`` (float64),
-        ``stuck``, ``off_bottom`` (bool), and ``"summary"`` (the CLI's summary.json)."""
+        ``stuck``, ``off_bottom`` (bool), and ``"summary"`` (the ``"result"`` of
+        ``drillstab simulate --json``, as its summary.json: ``regime``, …)."""

@@ -59,7 +59,7 @@ def main():
         print(
             f"{speed * RPM:.0f} rpm, {wob / 1e3:.1f} kN: linear verdict "
             f"{'stable' if verdict.stable else 'unstable (' + str(verdict.mechanism) + ')'}, "
-            f"simulated {run['summary']['classification']}, "
+            f"simulated {run['summary']['regime']}, "
             f"stick-slip severity {run['summary']['stick_slip_severity']:.3f}"
         )
         runs.append((speed, wob, run))
@@ -73,7 +73,7 @@ def main():
                    label=f"threshold speed ({threshold.mechanism})")
     for speed, wob, run in runs:
         ax.plot(speed * RPM, wob / 1e3, "kx", ms=9)
-        ax.annotate(run["summary"]["classification"], (speed * RPM, wob / 1e3),
+        ax.annotate(run["summary"]["regime"], (speed * RPM, wob / 1e3),
                     textcoords="offset points", xytext=(6, 4))
     ax.set_xlabel("rotary speed [rpm]")
     ax.set_ylabel("WOB [kN]")
@@ -84,7 +84,7 @@ def main():
 
     fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     for n, (speed, wob, run) in enumerate(runs):
-        label = f"W0 = {wob / 1e3:.0f} kN ({run['summary']['classification']})"
+        label = f"W0 = {wob / 1e3:.0f} kN ({run['summary']['regime']})"
         # the first run on top: a steady run stays visible in front of an oscillating one
         style = dict(lw=0.8, label=label, zorder=len(runs) - n)
         axes[0].plot(run["t_s"], run["bit_speed_rad_s"] * RPM, **style)

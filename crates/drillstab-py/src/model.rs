@@ -5,17 +5,20 @@ use crate::convert::{
     bool_array, f64_array, interruptible, optional_quantity, quantity, quantity_range,
     runtime_error, value_error, without_gil, Quantity,
 };
-use crate::glue::{check_speed, check_wob, model_error, MAX_SPEEDS};
+use crate::glue::{
+    check_speed, check_sweep_speed, check_wob, limit_error, model_error, MAX_SPEEDS,
+};
 use crate::params::PyParams;
 use crate::results::{PyChart, PyPoint, PySteady, PyThreshold, PyWobLimits};
-use crate::{glue, json};
 use drillstab::analysis::chart::{trace_chart, ChartSpec};
-use drillstab::analysis::wob_limit::study::limits_at_same_steady_state;
+use drillstab::analysis::wob_limit::study::{baseline_label, limits_at_same_steady_state};
 use drillstab::analysis::wob_limit::{
     default_wob_ceiling, exact_boundary, threshold_speed, WobLimitOptions,
 };
 use drillstab::analysis::{DrillingModel, ModelError};
-use drillstab::params::{Route, TopBoundary};
+use drillstab::limits;
+use drillstab::params::Route;
+use drillstab::report::records::SimulationRecord;
 use drillstab::sim::{simulate, Perturbation, SimError, SimOptions};
 use drillstab::units::{parse_range, Dimension};
 use pyo3::prelude::*;
@@ -43,28 +46,24 @@ type SampleField = fn(&drillstab::sim::Sample) -> f64;
 /// Bytes per node of a chart held in memory (the CLI's `chart_cmd::BYTES_PER_NODE`).
 const BYTES_PER_NODE: f64 = 160.0;
 
-/// A count argument (Python int) checked against `accepted`, with a `ValueError` naming
-/// it (not pyo3's `OverflowError` for a negative value).
-fn count(arg: &str, n: i64, accepted: std::ops::RangeInclusive<i64>) -> PyResult<i64> {
-    if accepted.contains(&n) {
-        return Ok(n);
-    }
-    Err(value_error(format!(
-        "{arg} {n}: accepted is {} to {}",
-        accepted.start(),
-        accepted.end()
-    )))
+/// A count argument (Python int) checked against `accepted` (`limits::check_count`), with
+/// a `ValueError` naming it (not pyo3's `OverflowError` for a negative value).
+fn count(arg: &str, n: i64, accepted: std::ops::RangeInclusive<usize>) -> PyResult<usize> {
+    let refused = || {
+        let e = limits::LimitError {
+            quantity: limits::Limited::Count,
+            value: n as f64,
+            accepted: (*accepted.start() as f64, *accepted.end() as f64),
+        };
+        limit_error(arg, &n.to_string(), e)
+    };
+    let m = usize::try_from(n).map_err(|_| refused())?;
+    limits::check_count(m, accepted.clone()).map_err(|_| refused())
 }
 
-/// The CLI's `limit_cmd::parse_speed` for one speed of a W0_max sweep.
+/// One speed of a W0_max sweep (`limits::check_sweep_speed`).
 fn sweep_speed(q: &Quantity) -> PyResult<f64> {
-    if q.value.is_nan() || q.value <= 0.0 {
-        return Err(value_error(format!(
-            "speeds {}: a rotary speed must be > 0 (e.g. \"20 rad/s\", \"120 rpm\")",
-            q.shown
-        )));
-    }
-    check_speed("speeds", q)
+    check_sweep_speed("speeds", q)
 }
 
 /// The speeds of `wob_limit`: one quantity, a range "FROM..TO" of `points` evenly spaced
@@ -90,7 +89,7 @@ fn sweep_speeds(obj: &Bound<'_, PyAny>, points: i64) -> PyResult<Vec<f64>> {
                     "points {points}: a range needs at least 2 points"
                 )));
             }
-            let n = count("points", points, 2..=MAX_SPEEDS as i64)? as usize;
+            let n = count("points", points, 2..=MAX_SPEEDS)?;
             if hi <= lo {
                 return Err(value_error(format!(
                     "speeds {text:?}: the upper end must exceed the lower end (FROM..TO, e.g. \"10 rpm..300 rpm\")"
@@ -122,11 +121,7 @@ fn sweep_speeds(obj: &Bound<'_, PyAny>, points: i64) -> PyResult<Vec<f64>> {
             Dimension::AngularVelocity,
         )?)?),
     }
-    count(
-        "speeds (number of)",
-        out.len() as i64,
-        1..=MAX_SPEEDS as i64,
-    )?;
+    count("speeds (number of)", out.len() as i64, 1..=MAX_SPEEDS)?;
     Ok(out)
 }
 
@@ -220,7 +215,7 @@ impl PyModel {
         let inner = without_gil(py, "steady", || {
             self.model.steady(s, w).map_err(|e| model_error(e, None))
         })?;
-        Ok(PySteady { inner })
+        Ok(PySteady::new(inner))
     }
 
     /// Stability at rotary speed ``speed`` and nominal WOB ``wob`` (``drillstab point``).
@@ -234,11 +229,7 @@ impl PyModel {
         let inner = without_gil(py, "point", || {
             self.model.point(s, w).map_err(|e| model_error(e, None))
         })?;
-        Ok(PyPoint {
-            inner,
-            route: self.model.route().as_str().to_string(),
-            dict: json::point(&inner, &self.model),
-        })
+        Ok(PyPoint::new(inner, self.model.route().as_str()))
     }
 
     /// W0_max, the largest stable WOB, at each rotary speed (``drillstab wob-limit``).
@@ -282,7 +273,9 @@ impl PyModel {
         })?;
         Ok(PyWobLimits {
             limits,
+            curve: baseline_label(self.model.params.model.top),
             wob_ceiling_N: ceiling.unwrap_or_else(|| default_wob_ceiling(&self.model)),
+            wearflat_force_N: self.model.bit.wearflat_force(),
             same_steady_state_drag_N_s_m: drag,
         })
     }
@@ -295,11 +288,7 @@ impl PyModel {
             threshold_speed(&self.model)
                 .map_err(|e| model_error(e, Some("threshold computation failed")))
         })?;
-        Ok(t.map(|inner| PyThreshold {
-            inner,
-            route: self.model.route().as_str().to_string(),
-            dict: json::threshold(Some(&inner), &self.model),
-        }))
+        Ok(t.map(|inner| PyThreshold::new(inner, self.model.route().as_str())))
     }
 
     /// The stability chart over ``speed_range`` × ``wob_range``, traced adaptively on a
@@ -328,39 +317,27 @@ impl PyModel {
             wob_range.unwrap_or(&default_wob),
             Dimension::Force,
         )?;
-        if !(2..=256).contains(&coarse) || !(0..=8).contains(&levels) {
+        let cells = |n: i64, accepted: &std::ops::RangeInclusive<u32>| {
+            u32::try_from(n).is_ok_and(|n| accepted.contains(&n))
+        };
+        if !cells(coarse, &limits::CHART_COARSE) || !cells(levels, &limits::CHART_LEVELS) {
             return Err(value_error(format!(
-                "coarse {coarse} levels {levels}: coarse must be in 2..=256 and levels in 0..=8"
+                "coarse {coarse} levels {levels}: coarse must be in {:?} and levels in {:?}",
+                limits::CHART_COARSE,
+                limits::CHART_LEVELS
             )));
-        }
-        // the CLI's chart_cmd::check_ranges
-        for q in [&s_lo, &s_hi] {
-            check_speed(
-                "speed_range",
-                &Quantity {
-                    value: q.value,
-                    shown: s_shown.clone(),
-                },
-            )?;
-        }
-        for q in [&w_lo, &w_hi] {
-            check_wob(
-                "wob_range",
-                &Quantity {
-                    value: q.value,
-                    shown: w_shown.clone(),
-                },
-            )?;
         }
         let weight = self.model.params.string.gravity * self.model.structure.total_mass;
-        if self.model.structure.top != TopBoundary::Lumped && weight > 0.0 && w_hi.value > weight {
-            return Err(value_error(format!(
-                "wob_range {w_shown}: the upper end is above the string weight m·g = {:.3} kN \
-                 (the hook load would be negative); choose an upper end up to {:.3} kN",
-                weight / 1e3,
-                weight / 1e3
-            )));
-        }
+        limits::check_chart_ranges(
+            (s_lo.value, s_hi.value),
+            (w_lo.value, w_hi.value),
+            self.model.structure.top,
+            weight,
+        )
+        .map_err(|e| match e.quantity {
+            limits::Limited::Speed => limit_error("speed_range", &s_shown, e),
+            _ => limit_error("wob_range", &w_shown, e),
+        })?;
         let spec = ChartSpec {
             speed: (s_lo.value, s_hi.value),
             wob: (w_lo.value, w_hi.value),
@@ -401,10 +378,7 @@ impl PyModel {
             };
             Ok((chart, exact))
         })?;
-        Ok(PyChart {
-            inner: chart,
-            exact,
-        })
+        Ok(PyChart::new(chart, exact, self.model.bit.wearflat_force()))
     }
 
     /// Nonlinear time-domain simulation at one operating point (``drillstab
@@ -415,8 +389,9 @@ impl PyModel {
     /// ``depth_of_cut_m``, ``wob_bit_N``, ``torque_on_bit_N_m``, ``delay_s``,
     /// ``bit_axial_deviation_m``, ``bit_angle_deviation_rad``, ``top_torque_N_m`` and
     /// ``hook_load_N`` (NaN where not defined), ``stuck`` and ``off_bottom`` (bool); and
-    /// ``"summary"``, the dict of the CLI's ``summary.json`` (regime, severities, mean
-    /// ROP, … over the last ``window`` fraction of the run).
+    /// ``"summary"``, the ``"result"`` of ``drillstab simulate --json`` (its
+    /// ``summary.json``: regime, severities, mean ROP, … over the last ``window`` fraction
+    /// of the run).
     ///
     /// ``perturb`` kicks the bit speed at t = 0, ``perturb_axial`` the axial bit
     /// velocity; ``max_step`` bounds the integration step.
@@ -440,13 +415,7 @@ impl PyModel {
         let (speed, wob) = self.speed_wob(speed, wob)?;
         let duration = match optional_quantity("duration", duration, Dimension::Time)? {
             Some(q) => {
-                if !(q.value > 0.0 && q.value <= 1e6) {
-                    return Err(value_error(format!(
-                        "duration {}: must be a time > 0 and at most 1e6 s (e.g. \"60 s\")",
-                        q.shown
-                    )));
-                }
-                q.value
+                limits::check_duration(q.value).map_err(|e| limit_error("duration", &q.shown, e))?
             }
             None => 60.0,
         };
@@ -454,21 +423,13 @@ impl PyModel {
             .map_or(0.1, |q| q.value);
         let kick_axial = optional_quantity("perturb_axial", perturb_axial, Dimension::Velocity)?
             .map_or(0.0, |q| q.value);
-        if !(window > 0.0 && window <= 1.0) {
-            return Err(value_error(format!(
-                "window {window}: accepted is a fraction in (0, 1], e.g. 0.5"
-            )));
-        }
-        let rows = count("rows", rows, 0..=i64::from(u32::MAX))? as usize;
-        let max_step = match optional_quantity("max_step", max_step, Dimension::Time)? {
-            Some(q) if q.value <= 0.0 => {
-                return Err(value_error(format!(
-                    "max_step {}: must be a time > 0 (e.g. \"0.5 ms\")",
-                    q.shown
-                )))
-            }
-            q => q.map(|q| q.value),
-        };
+        limits::check_window(window).map_err(|e| limit_error("window", &window.to_string(), e))?;
+        let rows = count("rows", rows, 0..=u32::MAX as usize)?;
+        let max_step = optional_quantity("max_step", max_step, Dimension::Time)?
+            .map(|q| {
+                limits::check_max_step(q.value).map_err(|e| limit_error("max_step", &q.shown, e))
+            })
+            .transpose()?;
         let options = SimOptions {
             duration,
             perturbation: Perturbation {
@@ -516,8 +477,8 @@ impl PyModel {
         let off: Vec<bool> = r.samples.iter().map(|s| s.off_bottom).collect();
         out.set_item("stuck", bool_array(py, &stuck)?)?;
         out.set_item("off_bottom", bool_array(py, &off)?)?;
-        let summary = glue::sim_summary(model, &r, speed, wob, duration, kick, kick_axial);
-        out.set_item("summary", crate::convert::json_to_py(py, &summary)?)?;
+        let summary = SimulationRecord::of(model, &r, duration, (kick, kick_axial));
+        out.set_item("summary", crate::json::to_py(py, &summary)?)?;
         Ok(out)
     }
 

@@ -1,16 +1,24 @@
-//! The result objects: small, immutable, attributes named in SI with unit suffixes, each
-//! with `.to_dict()` (`crate::json`).
+//! The result objects: small, immutable, attributes named as the fields of the library's
+//! output records (`drillstab::report::records`: SI with unit suffixes), each with
+//! `.to_dict()`, the record serialized (`crate::json`), i.e. the `result` of the CLI's
+//! `--json` document.
 
-use crate::convert::{f64_array, i64_array, json_to_py, points_array};
-use crate::json;
+use crate::convert::{f64_array, i64_array, points_array};
+use crate::json::{to_py, word};
 use drillstab::analysis::chart::Chart;
 use drillstab::analysis::wob_limit::{Threshold, WobLimit, WobMax};
 use drillstab::analysis::PointVerdict;
-use drillstab::report::limit_figures;
+use drillstab::report::records::{
+    ChartResult, LimitStatus, PointRecord, Root, SteadyRecord, ThresholdRecord, WobLimitRecord,
+};
 use drillstab::steady::SteadyState;
 use pyo3::exceptions::PyIndexError;
 use pyo3::prelude::*;
-use pyo3::types::{PyComplex, PyList};
+use pyo3::types::{PyComplex, PyDict, PyList};
+
+fn complex(py: Python<'_>, z: Root) -> Bound<'_, PyComplex> {
+    PyComplex::from_doubles(py, z.re_1_s, z.im_rad_s)
+}
 
 /// Steady drilling at one operating point (rotary speed, WOB): the trivial solution
 /// whose stability the other results describe (docs/model.md#steady-state).
@@ -18,6 +26,16 @@ use pyo3::types::{PyComplex, PyList};
 #[derive(Clone)]
 pub struct PySteady {
     pub inner: SteadyState,
+    pub record: SteadyRecord,
+}
+
+impl PySteady {
+    pub fn new(inner: SteadyState) -> Self {
+        Self {
+            record: SteadyRecord::from(&inner),
+            inner,
+        }
+    }
 }
 
 #[pymethods]
@@ -25,56 +43,68 @@ impl PySteady {
     /// Rotary (top) speed Ω [rad/s].
     #[getter]
     fn speed_rad_s(&self) -> f64 {
-        self.inner.rotary_speed
+        self.record.speed_rad_s
+    }
+    /// Rotary speed Ω [rpm].
+    #[getter]
+    fn speed_rpm(&self) -> f64 {
+        self.record.speed_rpm
     }
     /// Nominal weight on bit W0 = string weight − hook load [N].
     #[getter]
     #[allow(non_snake_case)]
     fn wob_N(&self) -> f64 {
-        self.inner.wob
+        self.record.wob_N
     }
-    /// Rate of penetration V0 [m/s] (× 3600 for m/h).
+    /// Rate of penetration V0 [m/s].
     #[getter]
     fn rop_m_s(&self) -> f64 {
-        self.inner.v0
+        self.record.rop_m_s
+    }
+    /// Rate of penetration V0 [m/h].
+    #[getter]
+    fn rop_m_h(&self) -> f64 {
+        self.record.rop_m_h
     }
     /// Depth of cut d0 = 2πV0/Ω [m per revolution].
     #[getter]
     fn depth_of_cut_m(&self) -> f64 {
-        self.inner.depth_of_cut
+        self.record.depth_of_cut_m
     }
     /// Delay τ0 = 2π/(NΩ) between successive blades [s].
     #[getter]
     fn delay_s(&self) -> f64 {
-        self.inner.tau0
+        self.record.delay_s
     }
     /// Torque on bit T̄ [N·m].
     #[getter]
     #[allow(non_snake_case)]
     fn torque_N_m(&self) -> f64 {
-        self.inner.torque
+        self.record.torque_N_m
     }
     /// Force on the bit W̄ = W0 − C00·V0 [N] (the rigid-body drag takes the rest).
     #[getter]
     #[allow(non_snake_case)]
     fn wob_bit_N(&self) -> f64 {
-        self.inner.wob_bit
+        self.record.wob_bit_N
     }
-    /// Feed per radian r = V0/Ω [m/rad] (the state-dependent-delay coefficient).
+    /// Feed per radian r = V0/Ω [m/rad] (the state-dependent-delay coefficient; not in
+    /// ``to_dict()``, which is the CLI's record).
     #[getter]
     fn feed_per_radian_m_rad(&self) -> f64 {
         self.inner.feed_per_radian
     }
-    /// The result as a dict (keys as the attributes).
+    /// The result as ``drillstab steady --json`` gives it (its ``"result"``); keys as the
+    /// attributes.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        json_to_py(py, &json::steady(&self.inner))
+        to_py(py, &self.record)
     }
     fn __repr__(&self) -> String {
-        let s = &self.inner;
+        let s = &self.record;
         format!(
             "SteadyState(speed_rad_s={}, wob_N={}, rop_m_s={:.6e}, depth_of_cut_m={:.6e}, \
              torque_N_m={:.2})",
-            s.rotary_speed, s.wob, s.v0, s.depth_of_cut, s.torque
+            s.speed_rad_s, s.wob_N, s.rop_m_s, s.depth_of_cut_m, s.torque_N_m
         )
     }
 }
@@ -84,114 +114,141 @@ impl PySteady {
 #[pyclass(name = "PointVerdict", module = "drillstab", frozen)]
 pub struct PyPoint {
     pub inner: PointVerdict,
-    /// The route of the model ("exact" or "modal").
+    pub record: PointRecord,
+    /// The route of the model ("exact" or "modal"; in the CLI's ``inputs``, not in
+    /// ``to_dict()``).
     #[pyo3(get)]
     pub route: String,
-    /// The result as the model describes it (for `to_dict`).
-    pub dict: serde_json::Value,
+}
+
+impl PyPoint {
+    pub fn new(inner: PointVerdict, route: &str) -> Self {
+        Self {
+            record: PointRecord::from(&inner),
+            inner,
+            route: route.to_string(),
+        }
+    }
 }
 
 #[pymethods]
 impl PyPoint {
+    /// Rotary speed Ω [rad/s].
+    #[getter]
+    fn speed_rad_s(&self) -> f64 {
+        self.record.speed_rad_s
+    }
+    /// Rotary speed Ω [rpm].
+    #[getter]
+    fn speed_rpm(&self) -> f64 {
+        self.record.speed_rpm
+    }
+    /// Nominal weight on bit W0 [N].
+    #[getter]
+    #[allow(non_snake_case)]
+    fn wob_N(&self) -> f64 {
+        self.record.wob_N
+    }
     /// True when steady drilling is stable (all non-trivial roots in the left half-plane).
     #[getter]
     fn stable(&self) -> bool {
-        self.inner.stable
+        self.record.stable
     }
     /// Growth rate σ* = ln|μ*|/h of the critical mode [1/s] (> 0: unstable).
     #[getter]
     fn growth_rate_1_s(&self) -> f64 {
-        self.inner.growth_rate
+        self.record.growth_rate_1_s
     }
     /// Frequency |Im λ| of the critical mode [rad/s].
     #[getter]
     fn frequency_rad_s(&self) -> f64 {
-        self.inner.frequency
+        self.record.frequency_rad_s
     }
     /// The loop the critical root comes from when unstable: "bit-bounce" or
     /// "stick-slip"; None when stable.
     #[getter]
     fn mechanism(&self) -> Option<&'static str> {
-        self.inner.mechanism.map(|m| m.as_str())
+        self.record.mechanism.map(|m| m.as_str())
     }
     /// Which motion carries most of the critical mode's energy: "axial" or "torsional".
     #[getter]
     fn motion(&self) -> &'static str {
-        self.inner.dominant.as_str()
+        self.record.motion.as_str()
     }
     /// Share of the critical mode's energy that is axial, in [0, 1].
     #[getter]
     fn axial_energy_share(&self) -> f64 {
-        self.inner.axial_energy_share
+        self.record.axial_energy_share
     }
-    /// Rightmost non-trivial characteristic root λ [1/s] (SDM, Newton-refined when it
-    /// agrees), as a complex number.
+    /// Rightmost non-trivial characteristic root λ = σ + iω (SDM, Newton-refined when it
+    /// converges) as a complex number: real part [1/s], imaginary part [rad/s]
+    /// (``to_dict()``: ``{"re_1_s", "im_rad_s"}``).
     #[getter]
-    fn rightmost_root_1_s<'py>(&self, py: Python<'py>) -> Bound<'py, PyComplex> {
-        let z = self.inner.rightmost_root;
-        PyComplex::from_doubles(py, z.re, z.im)
+    fn rightmost_root<'py>(&self, py: Python<'py>) -> Bound<'py, PyComplex> {
+        complex(py, self.record.rightmost_root)
     }
-    /// The rightmost root by Newton on the characteristic function of the model's route
-    /// [1/s]; None when Newton failed.
+    /// The rightmost root by Newton on the characteristic function of the model's route,
+    /// as ``rightmost_root``; None when Newton failed.
     #[getter]
-    fn characteristic_root_1_s<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyComplex>> {
-        self.inner
-            .characteristic_root
-            .map(|z| PyComplex::from_doubles(py, z.re, z.im))
+    fn characteristic_root<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyComplex>> {
+        self.record.characteristic_root.map(|z| complex(py, z))
     }
     /// Whether the Newton refinement of the SDM root converged.
     #[getter]
     fn newton_converged(&self) -> bool {
-        self.inner.newton_converged
+        self.record.newton_converged
     }
     /// SDM steps per delay k.
     #[getter]
     fn steps_per_delay(&self) -> usize {
-        self.inner.steps_per_delay
+        self.record.steps_per_delay
     }
     /// SDM step h [s].
     #[getter]
     fn step_s(&self) -> f64 {
-        self.inner.step
+        self.record.step_s
     }
     /// The steady state at this point.
     #[getter]
     fn steady(&self) -> PySteady {
-        PySteady {
-            inner: self.inner.steady,
-        }
+        PySteady::new(self.inner.steady)
     }
-    /// The result as a dict (keys as the attributes; roots as {"re", "im"}; plus the
-    /// route and the SDM mode counts).
+    /// The result as ``drillstab point --json`` gives it (its ``"result"``); keys as the
+    /// attributes, roots as ``{"re_1_s", "im_rad_s"}``.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        json_to_py(py, &self.dict)
+        to_py(py, &self.record)
     }
     fn __repr__(&self) -> String {
-        let v = &self.inner;
+        let v = &self.record;
         format!(
             "PointVerdict(stable={}, growth_rate_1_s={:.6e}, frequency_rad_s={:.4}, \
              mechanism={}, motion={:?})",
             if v.stable { "True" } else { "False" },
-            v.growth_rate,
-            v.frequency,
+            v.growth_rate_1_s,
+            v.frequency_rad_s,
             v.mechanism
                 .map_or("None".to_string(), |m| format!("{:?}", m.as_str())),
-            v.dominant.as_str()
+            v.motion.as_str()
         )
     }
 }
 
 /// W0_max at one rotary speed: the largest nominal WOB at which drilling is stable
 /// (docs/model.md#w0_max-and-the-threshold-speed).
-#[allow(non_snake_case)]
 #[pyclass(name = "WobLimit", module = "drillstab", frozen, from_py_object)]
 #[derive(Clone)]
 pub struct PyWobLimit {
     pub inner: WobLimit,
-    /// The largest WOB searched [N].
-    #[pyo3(get)]
-    #[allow(non_snake_case)]
-    pub wob_ceiling_N: f64,
+    pub record: WobLimitRecord,
+}
+
+impl PyWobLimit {
+    pub fn new(inner: WobLimit, curve: &str) -> Self {
+        Self {
+            record: WobLimitRecord::of(&inner, curve),
+            inner,
+        }
+    }
 }
 
 fn wob_of(w: &WobMax) -> Option<f64> {
@@ -203,74 +260,96 @@ fn wob_of(w: &WobMax) -> Option<f64> {
 
 #[pymethods]
 impl PyWobLimit {
+    /// The curve this speed belongs to (as the CLI's baseline: "baseline (hook load)", or
+    /// "baseline (top: …)" for another top boundary).
+    #[getter]
+    fn curve(&self) -> &str {
+        &self.record.curve
+    }
     /// Rotary speed Ω [rad/s].
     #[getter]
     fn speed_rad_s(&self) -> f64 {
-        self.inner.rotary_speed
+        self.record.speed_rad_s
     }
-    /// W0_max [N]; None when there is no limit (see ``status``).
+    /// Rotary speed Ω [rpm].
     #[getter]
-    #[allow(non_snake_case)]
-    fn wob_max_N(&self) -> Option<f64> {
-        self.inner.wob()
-    }
-    /// Steady depth of cut at W0_max [m per revolution]; None when there is no limit.
-    #[getter]
-    fn depth_of_cut_m(&self) -> Option<f64> {
-        match self.inner.wob_max {
-            WobMax::Limit { depth_of_cut, .. } => Some(depth_of_cut),
-            _ => None,
-        }
+    fn speed_rpm(&self) -> f64 {
+        self.record.speed_rpm
     }
     /// "limit", "unstable-at-every-wob" (below the threshold speed) or
     /// "no-limit-below-ceiling".
     #[getter]
     fn status(&self) -> &'static str {
-        limit_figures::status(&self.inner.wob_max)
+        self.record.status.as_str()
     }
-    /// Frequency of the critical root at the limit [rad/s]; None when there is no limit.
+    /// W0_max [N]; None when there is no limit (see ``status``).
+    #[getter]
+    #[allow(non_snake_case)]
+    fn wob_max_N(&self) -> Option<f64> {
+        self.record.wob_max_N
+    }
+    /// Steady depth of cut at W0_max [m per revolution]; None when there is no limit.
+    #[getter]
+    fn depth_of_cut_m(&self) -> Option<f64> {
+        self.record.depth_of_cut_m
+    }
+    /// Frequency of the critical root at the limit (or as W0 → W_f⁺) [rad/s].
     #[getter]
     fn frequency_rad_s(&self) -> Option<f64> {
-        self.inner.frequency
+        self.record.frequency_rad_s
     }
     /// "bit-bounce" or "stick-slip": the loop the critical root comes from.
     #[getter]
     fn mechanism(&self) -> Option<&'static str> {
-        self.inner.mechanism.map(|m| m.as_str())
+        self.record.mechanism.map(|m| m.as_str())
     }
     /// "axial" or "torsional": the motion carrying most of the critical mode's energy.
     #[getter]
     fn motion(&self) -> Option<&'static str> {
-        self.inner.dominant.map(|m| m.as_str())
+        self.record.motion.map(|m| m.as_str())
     }
-    /// How the limit was found, as the CLI's ``method``.
+    /// How the limit was found, as the CLI's ``method``: "characteristic",
+    /// "sdm-confirmed", "sdm-bisection" or "sdm-disagrees".
     #[getter]
-    fn method(&self) -> &'static str {
-        limit_figures::method_name(self.inner.method)
+    fn method(&self) -> String {
+        word(&self.record.method)
     }
-    /// Exact route, when the finite-mode SDM disagrees: its own W0_max [N].
+    /// Exact route, when the finite-mode SDM disagrees (method "sdm-disagrees"): its own
+    /// W0_max [N]; else None.
     #[getter]
     #[allow(non_snake_case)]
     fn sdm_wob_max_N(&self) -> Option<f64> {
-        self.inner.sdm_wob_max.as_ref().and_then(wob_of)
+        self.record.sdm_wob_max_N
     }
-    /// Status of ``sdm_wob_max_N`` when the SDM disagrees, else None.
+    /// Status "no-limit-below-ceiling": the WOB up to which instability was searched [N];
+    /// else None (the search ceiling of a sweep is ``WobLimits.wob_ceiling_N``).
+    #[getter]
+    #[allow(non_snake_case)]
+    fn wob_ceiling_N(&self) -> Option<f64> {
+        self.record.wob_ceiling_N
+    }
+    /// Status of the SDM's own W0_max when it disagrees, else None (not in
+    /// ``to_dict()``).
     #[getter]
     fn sdm_status(&self) -> Option<&'static str> {
-        self.inner.sdm_wob_max.as_ref().map(limit_figures::status)
+        self.inner
+            .sdm_wob_max
+            .as_ref()
+            .map(|w| LimitStatus::from(w).as_str())
     }
-    /// The result as a dict (keys as the attributes; the SDM keys only when it disagrees).
+    /// The row of this speed in ``drillstab wob-limit --json`` (an element of
+    /// ``result["curves"][0]["limits"]``); keys as the attributes.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        json_to_py(py, &json::wob_limit(&self.inner, self.wob_ceiling_N))
+        to_py(py, &self.record)
     }
     fn __repr__(&self) -> String {
         format!(
             "WobLimit(speed_rad_s={}, wob_max_N={}, status={:?})",
-            self.inner.rotary_speed,
-            self.inner
-                .wob()
+            self.record.speed_rad_s,
+            self.record
+                .wob_max_N
                 .map_or("None".to_string(), |w| w.to_string()),
-            limit_figures::status(&self.inner.wob_max)
+            self.record.status.as_str()
         )
     }
 }
@@ -282,15 +361,19 @@ impl PyWobLimit {
 #[pyclass(name = "WobLimits", module = "drillstab", frozen)]
 pub struct PyWobLimits {
     pub limits: Vec<WobLimit>,
+    /// The curve's name, as the CLI's baseline ("baseline (hook load)").
+    #[pyo3(get)]
+    pub curve: String,
     /// The largest WOB searched [N].
     #[pyo3(get)]
-    #[allow(non_snake_case)]
     pub wob_ceiling_N: f64,
+    /// Wearflat load W_f [N] below which the bit does not cut.
+    #[pyo3(get)]
+    pub wearflat_force_N: f64,
     /// For a non-hook top, the rigid-body drag c_r [N·s/m] of the hook model at whose
     /// steady state the WOB is expressed (docs/model.md#top-boundary-conditions); None
     /// for the hook top.
     #[pyo3(get)]
-    #[allow(non_snake_case)]
     pub same_steady_state_drag_N_s_m: Option<f64>,
 }
 
@@ -348,7 +431,7 @@ impl PyWobLimits {
     fn status(&self) -> Vec<&'static str> {
         self.limits
             .iter()
-            .map(|l| limit_figures::status(&l.wob_max))
+            .map(|l| LimitStatus::from(&l.wob_max).as_str())
             .collect()
     }
     /// Mechanism per speed (list of str or None), as ``WobLimit.mechanism``.
@@ -369,11 +452,8 @@ impl PyWobLimits {
     }
     /// Method per speed (list of str), as ``WobLimit.method``.
     #[getter]
-    fn method(&self) -> Vec<&'static str> {
-        self.limits
-            .iter()
-            .map(|l| limit_figures::method_name(l.method))
-            .collect()
+    fn method(&self) -> Vec<String> {
+        self.limits.iter().map(|l| word(&l.method)).collect()
     }
     fn __len__(&self) -> usize {
         self.limits.len()
@@ -386,27 +466,29 @@ impl PyWobLimits {
                 "index {index} out of range for {n} speeds"
             )));
         }
-        Ok(PyWobLimit {
-            inner: self.limits[k as usize],
-            wob_ceiling_N: self.wob_ceiling_N,
-        })
+        Ok(PyWobLimit::new(self.limits[k as usize], &self.curve))
     }
-    /// ``{"wob_ceiling_N", "same_steady_state_drag_N_s_m", "limits": [one dict per speed]}``
-    /// (each as ``WobLimit.to_dict()``).
+    /// ``{"wob_ceiling_N", "curve", "wearflat_force_N", "same_steady_state_drag_N_s_m",
+    /// "limits": [one dict per speed, as WobLimit.to_dict()]}``: the keys of
+    /// ``drillstab wob-limit --json`` (``result["wob_ceiling_N"]``, and those of
+    /// ``result["curves"][0]``; the curve's threshold, peak and stable area are not
+    /// computed here, see ``Model.threshold``).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let limits: Vec<serde_json::Value> = self
+        let d = PyDict::new(py);
+        d.set_item("wob_ceiling_N", self.wob_ceiling_N)?;
+        d.set_item("curve", &self.curve)?;
+        d.set_item("wearflat_force_N", self.wearflat_force_N)?;
+        d.set_item(
+            "same_steady_state_drag_N_s_m",
+            self.same_steady_state_drag_N_s_m,
+        )?;
+        let rows: Vec<WobLimitRecord> = self
             .limits
             .iter()
-            .map(|l| json::wob_limit(l, self.wob_ceiling_N))
+            .map(|l| WobLimitRecord::of(l, &self.curve))
             .collect();
-        json_to_py(
-            py,
-            &serde_json::json!({
-                "wob_ceiling_N": self.wob_ceiling_N,
-                "same_steady_state_drag_N_s_m": self.same_steady_state_drag_N_s_m,
-                "limits": limits,
-            }),
-        )
+        d.set_item("limits", to_py(py, &rows)?)?;
+        Ok(d.into_any())
     }
     fn __repr__(&self) -> String {
         format!("WobLimits(<{} speeds>)", self.limits.len())
@@ -418,10 +500,21 @@ impl PyWobLimits {
 #[pyclass(name = "Threshold", module = "drillstab", frozen)]
 pub struct PyThreshold {
     pub inner: Threshold,
-    /// The route of the model ("exact" or "modal").
+    pub record: ThresholdRecord,
+    /// The route of the model ("exact" or "modal"; in the CLI's ``inputs``, not in
+    /// ``to_dict()``).
     #[pyo3(get)]
     pub route: String,
-    pub dict: serde_json::Value,
+}
+
+impl PyThreshold {
+    pub fn new(inner: Threshold, route: &str) -> Self {
+        Self {
+            record: ThresholdRecord::from(Some(&inner)),
+            inner,
+            route: route.to_string(),
+        }
+    }
 }
 
 #[pymethods]
@@ -430,6 +523,11 @@ impl PyThreshold {
     #[getter]
     fn speed_rad_s(&self) -> f64 {
         self.inner.rotary_speed
+    }
+    /// Threshold speed Ω_th [rpm].
+    #[getter]
+    fn speed_rpm(&self) -> f64 {
+        self.record.speed_rpm.unwrap_or(f64::NAN)
     }
     /// "bit-bounce" (Ω_a ≥ Ω_f) or "stick-slip" (Ω_f > Ω_a).
     #[getter]
@@ -441,31 +539,33 @@ impl PyThreshold {
     fn frequency_rad_s(&self) -> f64 {
         self.inner.frequency
     }
-    /// Ω_a, the bit-bounce threshold [rad/s]; None when none was found.
+    /// Ω_a, where the axial loop alone crosses (bit bounce) [rad/s]; None when none was
+    /// found.
     #[getter]
-    fn bit_bounce_rad_s(&self) -> Option<f64> {
-        self.inner.bit_bounce
+    fn bit_bounce_speed_rad_s(&self) -> Option<f64> {
+        self.record.bit_bounce_speed_rad_s
     }
-    /// Ω_f, the stick-slip threshold [rad/s]; None when none was found.
+    /// Ω_f, where the friction loop alone crosses (stick-slip) [rad/s]; None when none
+    /// was found.
     #[getter]
-    fn stick_slip_rad_s(&self) -> Option<f64> {
-        self.inner.stick_slip
+    fn stick_slip_speed_rad_s(&self) -> Option<f64> {
+        self.record.stick_slip_speed_rad_s
     }
     /// The SDM's own threshold [rad/s] (the check of the exact route); None when the SDM
     /// does not change sign nearby.
     #[getter]
     fn sdm_speed_rad_s(&self) -> Option<f64> {
-        self.inner.sdm_rotary_speed
+        self.record.sdm_speed_rad_s
     }
     /// Whether the SDM growth rate changes sign at the characteristic threshold.
     #[getter]
     fn sdm_confirmed(&self) -> bool {
-        self.inner.sdm_confirmed
+        self.record.sdm_confirmed
     }
-    /// The result as ``drillstab threshold --json`` gives it (the library's threshold
-    /// JSON, plus the route and the SDM mode counts).
+    /// The result as ``drillstab threshold --json`` gives it (its ``"result"``; ``found``
+    /// is always true here: ``Model.threshold()`` returns None when there is none).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        json_to_py(py, &self.dict)
+        to_py(py, &self.record)
     }
     fn __repr__(&self) -> String {
         format!(
@@ -483,6 +583,17 @@ impl PyThreshold {
 pub struct PyChart {
     pub inner: Chart,
     pub exact: Option<Vec<(f64, f64)>>,
+    pub record: ChartResult,
+}
+
+impl PyChart {
+    pub fn new(inner: Chart, exact: Option<Vec<(f64, f64)>>, wearflat_force: f64) -> Self {
+        Self {
+            record: ChartResult::of(&inner, wearflat_force, exact.as_deref()),
+            inner,
+            exact,
+        }
+    }
 }
 
 #[pymethods]
@@ -560,34 +671,60 @@ impl PyChart {
             .map(|p| points_array(py, p))
             .transpose()
     }
-    /// Number of model evaluations (nodes computed).
+    /// Number of nodes evaluated.
     #[getter]
-    fn evaluations(&self) -> usize {
-        self.inner.evaluations
+    fn nodes(&self) -> usize {
+        self.record.nodes
+    }
+    /// Number of nodes evaluated by this call (all of them: a chart from Python does not
+    /// resume an earlier run).
+    #[getter]
+    fn evaluated_now(&self) -> usize {
+        self.record.evaluated_now
     }
     /// The chart's speed range (from, to) [rad/s].
     #[getter]
     fn speed_range_rad_s(&self) -> (f64, f64) {
-        self.inner.spec.speed
+        let [a, b] = self.record.speed_range_rad_s;
+        (a, b)
     }
     /// The chart's WOB range (from, to) [N].
     #[getter]
     #[allow(non_snake_case)]
     fn wob_range_N(&self) -> (f64, f64) {
-        self.inner.spec.wob
+        let [a, b] = self.record.wob_range_N;
+        (a, b)
     }
-    /// Cells per axis of the finest grid (coarse·2^levels).
+    /// Cells per axis of the coarse grid.
     #[getter]
-    fn finest_cells(&self) -> u32 {
-        self.inner.spec.finest_cells()
+    fn coarse_cells(&self) -> u32 {
+        self.record.coarse_cells
+    }
+    /// Refinement levels: the finest grid has coarse_cells·2^levels cells per axis.
+    #[getter]
+    fn levels(&self) -> u32 {
+        self.record.levels
+    }
+    /// Nodes of the finest grid per axis (coarse_cells·2^levels + 1).
+    #[getter]
+    fn finest_nodes_per_axis(&self) -> u32 {
+        self.record.finest_nodes_per_axis
+    }
+    /// Wearflat load W_f [N]: below it the bit does not cut.
+    #[getter]
+    #[allow(non_snake_case)]
+    fn wearflat_force_N(&self) -> f64 {
+        self.record.wearflat_force_N
     }
     fn __len__(&self) -> usize {
         self.inner.nodes.len()
     }
-    /// The chart as a dict: ranges, resolution, one dict per node, the boundary
-    /// polylines ({"speed_rad_s": [...], "wob_N": [...]}) and the exact boundary.
+    /// The result as ``drillstab chart --json`` gives it (its ``"result"``): ranges,
+    /// resolution, node counts, the boundary polylines (``{"speed_rad_s": [...],
+    /// "wob_N": [...]}``) and the exact boundary (rows ``{"speed_rad_s", "speed_rpm",
+    /// "wob_max_N"}``). The nodes themselves are the arrays of this object.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        json_to_py(py, &json::chart(&self.inner, self.exact.as_deref()))
+        to_py(py, &self.record)
     }
     fn __repr__(&self) -> String {
         format!(

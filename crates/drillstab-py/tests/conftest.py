@@ -1,5 +1,5 @@
-"""Shared helpers: the CLI binary the Python results are compared with, and key look-ups
-that tolerate the JSON keys being renamed (e.g. "growth_rate" -> "growth_rate_1_s")."""
+"""Shared helpers: the CLI binary the Python results are compared with, its `--json`
+documents, and the comparison of a `.to_dict()` with the document's `"result"`."""
 
 import json
 import os
@@ -37,15 +37,42 @@ def run_cli(cli, *args, expect_ok=True):
 
 
 def cli_json(cli, *args):
-    return json.loads(run_cli(cli, *args, "--json").stdout)
+    """The `"result"` of `drillstab ARGS --json` (a `drillstab.<command>.v1` document)."""
+    doc = json.loads(run_cli(cli, *args, "--json").stdout)
+    assert set(doc) == {"schema", "drillstab_version", "inputs", "result"}, sorted(doc)
+    assert doc["schema"] == f"drillstab.{args[0]}.v1"
+    assert doc["drillstab_version"] == drillstab.__version__
+    return doc["result"]
 
 
-def pick(d, *keys):
-    """The value of the first of `keys` present in `d` (old and new names of one key)."""
-    for k in keys:
-        if k in d:
-            return d[k]
-    raise KeyError(f"none of {keys} in {sorted(d)}")
+# The CLI prints every number rounded to 10 significant digits (records::to_json), a
+# relative change of at most 5e-10; `.to_dict()` keeps every bit.
+REL = 1e-9
+
+
+def assert_same(mine, theirs, where="result", rel=REL):
+    """`mine` (a `.to_dict()`) is the CLI's JSON `theirs`: the same keys in the same order,
+    the same types, strings, bools, integers and None exactly, floats to `rel`."""
+    if isinstance(theirs, dict):
+        assert isinstance(mine, dict), f"{where}: Python {mine!r} vs CLI {theirs!r}"
+        assert list(mine) == list(theirs), f"{where}: keys {list(mine)} vs CLI {list(theirs)}"
+        for k, v in theirs.items():
+            assert_same(mine[k], v, f"{where}.{k}", rel)
+    elif isinstance(theirs, list):
+        assert isinstance(mine, list) and len(mine) == len(theirs), (
+            f"{where}: Python {mine!r} vs CLI {theirs!r}"
+        )
+        for i, (a, b) in enumerate(zip(mine, theirs)):
+            assert_same(a, b, f"{where}[{i}]", rel)
+    elif isinstance(theirs, float):
+        assert type(mine) is float, f"{where}: Python {mine!r} vs CLI {theirs!r}"
+        assert mine == pytest.approx(theirs, rel=rel, abs=0), (
+            f"{where}: Python {mine!r} vs CLI {theirs!r}"
+        )
+    else:
+        assert type(mine) is type(theirs) and mine == theirs, (
+            f"{where}: Python {mine!r} vs CLI {theirs!r}"
+        )
 
 
 @pytest.fixture(scope="session")

@@ -69,11 +69,13 @@ def test_steady_matches_the_steady_state_formulas(model):
 def test_point_result(model):
     v = model.point(12.566370614359172, 80e3)  # numbers are SI
     assert v.stable is True and v.mechanism is None
-    assert isinstance(v.rightmost_root_1_s, complex)
-    assert v.growth_rate_1_s == pytest.approx(v.rightmost_root_1_s.real, rel=1e-3)
+    assert isinstance(v.rightmost_root, complex)
+    assert v.growth_rate_1_s == pytest.approx(v.rightmost_root.real, rel=1e-3)
     assert isinstance(v.steady, drillstab.SteadyState)
+    assert v.steady.wob_N == v.wob_N == 80e3 and v.route == model.route
     d = v.to_dict()
-    assert d["stable"] is True and d["route"] == model.route
+    assert d["stable"] is True
+    assert d["rightmost_root"] == {"re_1_s": v.rightmost_root.real, "im_rad_s": v.rightmost_root.imag}
     u = model.point("60 rpm", "80 kN")
     assert u.stable is False and u.mechanism in ("bit-bounce", "stick-slip")
     assert u.growth_rate_1_s > 0
@@ -106,7 +108,7 @@ def test_threshold_result(model):
     t = model.threshold()
     assert isinstance(t, drillstab.Threshold)
     assert t.mechanism in ("bit-bounce", "stick-slip")
-    assert t.speed_rad_s == max(x for x in (t.bit_bounce_rad_s, t.stick_slip_rad_s) if x)
+    assert t.speed_rad_s == max(x for x in (t.bit_bounce_speed_rad_s, t.stick_slip_speed_rad_s) if x)
     # below the threshold drilling is unstable at every WOB, above it there is a limit
     curve = model.wob_limit([0.9 * t.speed_rad_s, 1.1 * t.speed_rad_s], confirm=False)
     assert curve.status == ["unstable-at-every-wob", "limit"]
@@ -115,7 +117,8 @@ def test_threshold_result(model):
 def test_chart_arrays(model):
     c = model.chart(("60 rpm", "240 rpm"), "30 kN..250 kN", coarse=4, levels=1)
     n = len(c)
-    assert n == c.evaluations and n <= (c.finest_cells + 1) ** 2
+    assert n == c.nodes == c.evaluated_now and n <= c.finest_nodes_per_axis ** 2
+    assert (c.coarse_cells, c.levels, c.finest_nodes_per_axis) == (4, 1, 9)
     for name in ("speed_rad_s", "wob_N", "growth_rate_1_s", "frequency_rad_s"):
         a = getattr(c, name)
         assert a.shape == (n,) and a.dtype == np.float64, name
@@ -125,7 +128,7 @@ def test_chart_arrays(model):
     assert c.exact_boundary.shape[1] == 2 and c.exact_boundary.dtype == np.float64
     lo, hi = c.speed_range_rad_s
     assert lo == pytest.approx(2 * math.pi, rel=1e-15) and hi == pytest.approx(8 * math.pi, rel=1e-15)
-    assert len(c.to_dict()["nodes"]) == n
+    assert c.to_dict()["nodes"] == n
 
 
 def test_simulate_arrays(model):
@@ -140,8 +143,35 @@ def test_simulate_arrays(model):
     for k in ("stuck", "off_bottom"):
         assert r[k].shape == (n,) and r[k].dtype == np.bool_, k
     assert np.all(np.diff(r["t_s"]) > 0) and r["t_s"][-1] == pytest.approx(2.0)
-    assert r["summary"]["classification"] == "steady"
-    assert r["summary"]["steady_state"]["rop_m_s"] == model.steady("120 rpm", "80 kN").rop_m_s
+    assert r["summary"]["regime"] == "steady"
+    assert r["summary"]["steady"]["rop_m_s"] == model.steady("120 rpm", "80 kN").rop_m_s
+
+
+def test_attributes_are_the_dict_keys(model):
+    """Every key of `.to_dict()` is an attribute of the same name and value (roots are
+    complex numbers, the chart's ranges tuples, its polylines arrays)."""
+    curve = model.wob_limit(["60 rpm", "150 rpm"])
+    chart = model.chart("60 rpm..240 rpm", "30 kN..250 kN", coarse=2, levels=0)
+    for result in (model.steady("120 rpm", "80 kN"), model.point("60 rpm", "80 kN"),
+                   model.point("120 rpm", "80 kN"), curve[0], curve[1], model.threshold(),
+                   chart):
+        for key, value in result.to_dict().items():
+            if key == "found":  # Model.threshold() returns None when there is none
+                assert value is True
+                continue
+            attr = getattr(result, key)
+            if isinstance(value, dict) and set(value) == {"re_1_s", "im_rad_s"}:
+                assert attr == complex(value["re_1_s"], value["im_rad_s"]), key
+            elif key in ("boundary", "exact_boundary"):
+                assert len(attr) == len(value), key
+            elif isinstance(value, list):
+                assert tuple(attr) == tuple(value), key
+            else:
+                assert attr == value, key
+    d = curve.to_dict()
+    for key in ("wob_ceiling_N", "curve", "wearflat_force_N", "same_steady_state_drag_N_s_m"):
+        assert getattr(curve, key) == d[key], key
+    assert curve.curve == "baseline (hook load)"
 
 
 @pytest.mark.parametrize(

@@ -1,88 +1,25 @@
 """The Python results equal the CLI's JSON for the same inputs.
 
-Both call the same library code, so the numbers must agree to the last bits: the tolerance
-REL = 1e-12 only allows for a different last digit (the CSV files of `chart` and
-`simulate` print 9 significant digits, hence their own tolerance). Each table maps a
-Python attribute to the CLI's key, new name first and the current name after it, so
-these tests keep working when the JSON keys get their unit suffixes.
+Every `.to_dict()` is the library's output record (`drillstab::report::records`), the
+`"result"` of the CLI's `--json` document, so the dicts are compared whole: the same keys
+in the same order, the same types and values, numbers to the relative 1e-9 of the CLI's
+rounding to 10 significant digits (`conftest.assert_same`). The attributes are the dict's
+keys (test_api.py). The CSV files of `chart` and `simulate` have their own precision.
 """
 
 import csv
-import json
-import math
 
 import numpy as np
 import pytest
 
 import drillstab
-from conftest import cli_json, pick, run_cli
-
-REL = 1e-12
-
-
-def same(a, b, rel=REL, abs_=0.0):
-    if a is None or b is None:
-        return a is None and b is None
-    if isinstance(a, str) or isinstance(b, str) or isinstance(a, bool):
-        return a == b
-    if math.isnan(a) and math.isnan(b):
-        return True
-    return a == pytest.approx(b, rel=rel, abs=abs_)
-
-
-def check(obj, cli_dict, table):
-    for attr, keys in table.items():
-        mine, theirs = getattr(obj, attr), pick(cli_dict, *keys)
-        assert same(mine, theirs), f"{attr}: Python {mine!r} vs CLI {theirs!r} ({keys[-1]})"
-
-
-STEADY = {
-    "speed_rad_s": ("speed_rad_s",),
-    "wob_N": ("wob_N", "wob"),
-    "rop_m_s": ("rop_m_s", "v0"),
-    "depth_of_cut_m": ("depth_of_cut_m", "depth_of_cut"),
-    "delay_s": ("delay_s", "tau0"),
-    "torque_N_m": ("torque_N_m", "torque"),
-    "wob_bit_N": ("wob_bit_N", "wob_bit"),
-}
-
-POINT = {
-    "stable": ("stable",),
-    "growth_rate_1_s": ("growth_rate_1_s", "growth_rate"),
-    "frequency_rad_s": ("frequency_rad_s", "frequency"),
-    "mechanism": ("mechanism",),
-    "motion": ("motion",),
-    "axial_energy_share": ("axial_energy_share",),
-    "newton_converged": ("newton_converged",),
-    "steps_per_delay": ("steps_per_delay",),
-    "route": ("route",),
-}
-
-WOB_LIMIT = {
-    "speed_rad_s": ("speed_rad_s",),
-    "wob_max_N": ("wob_max_N", "wob_max"),
-    "status": ("status",),
-    "frequency_rad_s": ("frequency_rad_s", "frequency"),
-    "mechanism": ("mechanism",),
-    "motion": ("motion",),
-    "method": ("method",),
-    "wob_ceiling_N": ("wob_ceiling_N", "wob_ceiling"),
-}
-
-THRESHOLD = {
-    "speed_rad_s": ("speed_rad_s",),
-    "mechanism": ("mechanism",),
-    "frequency_rad_s": ("frequency_rad_s", "frequency"),
-    "bit_bounce_rad_s": ("bit_bounce_rad_s",),
-    "stick_slip_rad_s": ("stick_slip_rad_s",),
-    "sdm_confirmed": ("sdm_confirmed",),
-}
+from conftest import REL, assert_same, cli_json, run_cli
 
 
 @pytest.mark.parametrize("speed,wob", [("120 rpm", "80 kN"), ("60 rpm", "18 klbf")])
 def test_steady(cli, model, speed, wob):
     theirs = cli_json(cli, "steady", "--speed", speed, "--wob", wob)
-    check(model.steady(speed, wob), theirs, STEADY)
+    assert_same(model.steady(speed, wob).to_dict(), theirs)
 
 
 @pytest.mark.parametrize(
@@ -96,14 +33,9 @@ def test_steady(cli, model, speed, wob):
 def test_point(cli, model, speed, wob):
     theirs = cli_json(cli, "point", "--speed", speed, "--wob", wob)
     v = model.point(speed, wob)
-    check(v, theirs, POINT)
-    root = pick(theirs, "rightmost_root_1_s", "rightmost_root")
-    assert same(v.rightmost_root_1_s.real, root["re"]) and same(v.rightmost_root_1_s.imag, root["im"])
-    ch = pick(theirs, "characteristic_root_1_s", "characteristic_root")
-    assert (v.characteristic_root_1_s is None) == (ch is None)
-    if ch is not None:
-        assert same(v.characteristic_root_1_s.real, ch["re"])
-        assert same(v.characteristic_root_1_s.imag, ch["im"])
+    assert_same(v.to_dict(), theirs)
+    root = theirs["rightmost_root"]
+    assert v.rightmost_root == pytest.approx(complex(root["re_1_s"], root["im_rad_s"]), rel=REL)
 
 
 def test_point_modal_route_with_overrides(cli, tmp_path):
@@ -121,17 +53,27 @@ def test_point_modal_route_with_overrides(cli, tmp_path):
     )
     v = drillstab.Model(p).point("150 rpm", "60 kN")
     assert v.route == "modal"
-    check(v, theirs, POINT)
+    assert_same(v.to_dict(), theirs)
+
+
+def check_curve(curve, theirs):
+    """A `WobLimits` against the `"result"` of `wob-limit --json` (one curve)."""
+    assert len(theirs["curves"]) == 1
+    baseline = theirs["curves"][0]
+    mine = curve.to_dict()
+    assert_same(mine["wob_ceiling_N"], theirs["wob_ceiling_N"])
+    for key in ("curve", "wearflat_force_N", "same_steady_state_drag_N_s_m", "limits"):
+        assert_same(mine[key], baseline[key], key)
+    assert len(curve) == len(baseline["limits"])
+    for k, (one, row) in enumerate(zip(curve, baseline["limits"])):
+        assert_same(one.to_dict(), row, f"limits[{k}]")
 
 
 def test_wob_limit(cli, model):
     theirs = cli_json(cli, "wob-limit", "--speed", "60 rpm..240 rpm", "--points", "7")
     curve = model.wob_limit("60 rpm..240 rpm", points=7)
-    assert len(curve) == len(theirs) == 7
-    for mine, t in zip(curve, theirs):
-        check(mine, t, WOB_LIMIT)
-        if "sdm_wob_max" in t or "sdm_wob_max_N" in t:
-            assert same(mine.sdm_wob_max_N, pick(t, "sdm_wob_max_N", "sdm_wob_max"))
+    assert len(curve) == 7
+    check_curve(curve, theirs)
     # the curve has limits and unstable-at-every-WOB speeds, so both branches are compared
     assert {"limit", "unstable-at-every-wob"} <= set(curve.status)
 
@@ -142,48 +84,61 @@ def test_wob_limit_no_confirm_and_ceiling(cli, model):
         "--no-confirm",
     )
     curve = model.wob_limit(["150 rpm", 25.0], ceiling="120 kN", confirm=False)
-    for mine, t in zip(curve, theirs, strict=True):
-        check(mine, t, WOB_LIMIT)
+    check_curve(curve, theirs)
+
+
+def test_wob_limit_other_top(cli):
+    """A constant-velocity top: the WOB at the hook model's steady state, its own label."""
+    p = drillstab.Params.default()
+    p.set("model.top", "constant-velocity")
+    theirs = cli_json(cli, "wob-limit", "--set", "model.top=constant-velocity", "--speed",
+                      "150 rpm", "--no-confirm")
+    curve = drillstab.Model(p).wob_limit("150 rpm", confirm=False)
+    assert curve.same_steady_state_drag_N_s_m is not None
+    check_curve(curve, theirs)
 
 
 def test_threshold(cli, model):
     theirs = cli_json(cli, "threshold")
     t = model.threshold()
     assert t is not None
-    check(t, theirs, THRESHOLD)
-    assert t.to_dict()["sdm_modes"] == theirs["sdm_modes"]
+    assert_same(t.to_dict(), theirs)
 
 
 def test_chart(cli, model, tmp_path):
-    run_cli(cli, "chart", "--coarse", "4", "--levels", "1", "--speed", "10 rpm..300 rpm",
-            "--wob", "1 kN..300 kN", "--out", str(tmp_path))
+    theirs = cli_json(cli, "chart", "--coarse", "4", "--levels", "1", "--speed",
+                      "10 rpm..300 rpm", "--wob", "1 kN..300 kN", "--out", str(tmp_path))
     c = model.chart("10 rpm..300 rpm", "1 kN..300 kN", coarse=4, levels=1)
+    assert_same(c.to_dict(), theirs)
+    assert c.nodes == len(c) == c.evaluated_now
+    # the arrays of the boundary and of the exact boundary are the dict's
+    for line, mine in zip(theirs["boundary"], c.boundary):
+        np.testing.assert_allclose(mine[:, 0], line["speed_rad_s"], rtol=REL)
+        np.testing.assert_allclose(mine[:, 1], line["wob_N"], rtol=REL)
+    exact = [(r["speed_rad_s"], r["wob_max_N"]) for r in theirs["exact_boundary"]]
+    np.testing.assert_allclose(c.exact_boundary, np.array(exact), rtol=REL)
+    # the nodes: points.csv
     with open(tmp_path / "points.csv") as f:
         rows = {(int(r["grid_i"]), int(r["grid_j"])): r for r in csv.DictReader(f)}
-    assert len(rows) == len(c) == c.evaluations
+    assert len(rows) == len(c)
     dominant = {"stable": "none", "unstable-axial": "axial", "unstable-torsional": "torsional",
                 "no-drilling": "no-drilling"}
     for i, j, s, w, g, cls in zip(c.i, c.j, c.speed_rad_s, c.wob_N, c.growth_rate_1_s, c.node_class):
         r = rows[(int(i), int(j))]
         # points.csv prints numbers in shortest round-trip form: exact
-        assert same(s, float(r["speed_rad_s"])) and same(w / 1e3, float(r["wob_kN"]))
-        assert same(g, float(r["growth_rate_1_s"]))
+        assert s == pytest.approx(float(r["speed_rad_s"]), rel=1e-12)
+        assert w / 1e3 == pytest.approx(float(r["wob_kN"]), rel=1e-12)
+        theirs = float(r["growth_rate_1_s"] or "nan")  # NaN: no drilling
+        assert (np.isnan(g) and np.isnan(theirs)) or g == pytest.approx(theirs, rel=1e-12)
         assert dominant[cls] == r["dominant"]
-    boundary = json.loads((tmp_path / "boundary.json").read_text())["polylines"]
-    assert len(boundary) == len(c.boundary)
-    for mine, theirs in zip(c.boundary, boundary):
-        np.testing.assert_allclose(mine[:, 0], theirs["speed_rad_s"], rtol=REL)
-        np.testing.assert_allclose(mine[:, 1], pick(theirs, "wob_N"), rtol=REL)
-    with open(tmp_path / "boundary_exact.csv") as f:
-        exact = [(float(r["speed_rad_s"]), float(r["wob_max_kN"]) * 1e3) for r in csv.DictReader(f)]
-    np.testing.assert_allclose(c.exact_boundary, np.array(exact), rtol=REL)
 
 
 def test_simulate(cli, model, tmp_path):
     args = ("--speed", "60 rpm", "--wob", "100 kN", "--duration", "8 s", "--rows", "400",
             "--perturb", "0.5 rad/s")
-    run_cli(cli, "simulate", *args, "--out", str(tmp_path), "--no-plots")
+    theirs = cli_json(cli, "simulate", *args, "--out", str(tmp_path), "--no-plots")
     r = model.simulate("60 rpm", "100 kN", "8 s", rows=400, perturb="0.5 rad/s")
+    assert_same(r["summary"], theirs)
     with open(tmp_path / "timeseries.csv") as f:
         table = list(csv.DictReader(f))
     n = len(table)
@@ -191,18 +146,12 @@ def test_simulate(cli, model, tmp_path):
     # timeseries.csv has 10 significant digits ({:.9e}): relative 1e-9 of the column's scale
     for col in ("t_s", "bit_speed_rad_s", "bit_axial_velocity_m_s", "depth_of_cut_m", "wob_bit_N",
                 "torque_on_bit_N_m", "delay_s", "top_torque_N_m", "hook_load_N"):
-        theirs = np.array([float(row[col]) if row[col] else np.nan for row in table])
-        scale = np.nanmax(np.abs(theirs)) or 1.0
-        np.testing.assert_allclose(r[col], theirs, rtol=0, atol=1e-9 * scale, err_msg=col)
+        values = np.array([float(row[col]) if row.get(col) else np.nan for row in table])
+        scale = np.nanmax(np.abs(values)) if not np.all(np.isnan(values)) else 1.0
+        np.testing.assert_allclose(r[col], values, rtol=0, atol=1e-9 * scale, err_msg=col)
     np.testing.assert_array_equal(r["stuck"], [row["stuck"] == "1" for row in table])
-    summary = json.loads((tmp_path / "summary.json").read_text())
-    for key in ("mean_rop_m_s", "stick_slip_severity", "axial_severity", "stuck_fraction",
-                "off_bottom_fraction", "dominant_frequency_rad_s", "classification", "window_start_s"):
-        assert same(r["summary"][key], summary[key]), key
-    assert r["summary"]["steady_state"] == summary["steady_state"]
-    assert r["summary"]["integration"] == summary["integration"]
     # the point is below the threshold speed: the run must leave steady drilling
-    assert r["summary"]["classification"] != "steady"
+    assert r["summary"]["regime"] != "steady"
 
 
 # --- errors: the same message as the CLI (after the option / argument name) ---------------
