@@ -49,6 +49,7 @@ pub mod analysis;
 pub mod bit;
 pub mod budget;
 pub mod dde;
+pub mod limits;
 pub mod linear;
 pub mod model;
 pub mod modes;
