@@ -283,36 +283,23 @@ pub fn bar(message: &'static str, total: u64) -> indicatif::ProgressBar {
     ticking(pb)
 }
 
-/// Rotary speeds the model is meant for, 0.1 rpm to 1000 rpm, in rad/s: a drill string
-/// turns at tens to hundreds of rpm, and far outside this range the delay (2π/(NΩ)) or the
-/// step make the numbers meaningless.
-pub const SPEED_RANGE: (f64, f64) = (0.1 / RPM_PER_RAD_S, 1000.0 / RPM_PER_RAD_S);
+pub use drillstab::limits::MAX_SPEEDS;
 
-/// Largest |WOB| accepted anywhere, 100 MN (a hundred times a heavy rig's hook load).
-pub const WOB_LIMIT: f64 = 1e8;
-
-/// Checks a rotary speed \[rad/s\] given as `text` to `option` against [`SPEED_RANGE`].
-pub fn check_speed(option: &str, text: &str, speed: f64) -> anyhow::Result<f64> {
-    if speed.is_finite() && (SPEED_RANGE.0..=SPEED_RANGE.1).contains(&speed) {
-        return Ok(speed);
-    }
-    Err(input_error(format!(
-        "{option} {text:?}: the rotary speed must be > 0, from 0.1 rpm to 1000 rpm ({:.4} to \
-         {:.1} rad/s), the range the model is meant for",
-        SPEED_RANGE.0, SPEED_RANGE.1
-    )))
+/// A value given as `text` to `option` outside the model's operating limits
+/// ([`drillstab::limits`]): an input error naming the option, the text and what is accepted.
+fn limit_error(option: &str, text: &str, e: drillstab::limits::LimitError) -> anyhow::Error {
+    input_error(format!("{option} {text:?}: {e}"))
 }
 
-/// Checks a WOB \[N\] given as `text` to `option`: finite and |W| ≤ [`WOB_LIMIT`] (the
+/// Checks a rotary speed \[rad/s\] given as `text` to `option` against [`drillstab::limits::SPEED_RANGE`].
+pub fn check_speed(option: &str, text: &str, speed: f64) -> anyhow::Result<f64> {
+    drillstab::limits::check_speed(speed).map_err(|e| limit_error(option, text, e))
+}
+
+/// Checks a WOB \[N\] given as `text` to `option`: finite and |W| ≤ [`drillstab::limits::WOB_LIMIT`] (the
 /// string weight is checked where the model is known).
 pub fn check_wob(option: &str, text: &str, wob: f64) -> anyhow::Result<f64> {
-    if wob.is_finite() && wob.abs() <= WOB_LIMIT {
-        return Ok(wob);
-    }
-    Err(input_error(format!(
-        "{option} {text:?}: a WOB must be finite and at most 100 MN in magnitude (typical: \
-         10 kN to 500 kN)"
-    )))
+    drillstab::limits::check_wob(wob).map_err(|e| limit_error(option, text, e))
 }
 
 /// Checks `n` given to `option` against `accepted` (inclusive), naming both.
@@ -321,18 +308,9 @@ pub fn check_count(
     n: usize,
     accepted: std::ops::RangeInclusive<usize>,
 ) -> anyhow::Result<usize> {
-    if accepted.contains(&n) {
-        return Ok(n);
-    }
-    Err(input_error(format!(
-        "{option} {n}: accepted is {} to {}",
-        accepted.start(),
-        accepted.end()
-    )))
+    drillstab::limits::check_count(n, accepted)
+        .map_err(|e| input_error(format!("{option} {n}: {e}")))
 }
-
-/// Most speeds of one `wob-limit` or `study` run (each is a W0_max search).
-pub const MAX_SPEEDS: usize = 2000;
 
 /// A size in bytes for `--max-memory`: "2 GiB", "512 MiB", "1.5 GB", "100000000".
 pub fn parse_bytes(text: &str) -> anyhow::Result<u64> {
