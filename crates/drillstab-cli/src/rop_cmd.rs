@@ -79,8 +79,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let _lock = crate::common::OutLock::acquire("--out", &args.out, "rop")?;
 
-    let curves = rop_curves(&model, &speeds, &wob_levels, &wobs, &speed_levels)
-        .map_err(crate::common::model_error)?;
+    let pb = crate::common::stages("rop");
+    pb.set_message("steady states and W0_max at every speed of the curves");
+    let curves = rop_curves(&model, &speeds, &wob_levels, &wobs, &speed_levels);
+    pb.finish_and_clear();
+    let curves = curves.map_err(crate::common::model_error)?;
     let (vs_speed, vs_wob) = (
         RopRecord::rows(&curves.vs_speed),
         RopRecord::rows(&curves.vs_wob),
