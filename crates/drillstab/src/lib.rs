@@ -45,9 +45,15 @@
 //! (figures, records, the HTML report) on top. [`dde`] and [`numerics`] are the numerical
 //! core and know nothing about drilling.
 
+#![warn(missing_docs)]
+
 pub mod analysis;
+// documented after the sim/dde refactors land
+#[allow(missing_docs)]
 pub mod bit;
 pub mod budget;
+// documented after the sim/dde refactors land
+#[allow(missing_docs)]
 pub mod dde;
 pub mod linear;
 pub mod model;
@@ -56,6 +62,8 @@ pub mod numerics;
 pub mod params;
 pub mod receptance;
 pub mod report;
+// documented after the sim/dde refactors land
+#[allow(missing_docs)]
 pub mod sim;
 pub mod sim_verify;
 pub mod steady;

@@ -35,12 +35,15 @@ impl Default for Variants {
 /// The linear DDE of one operating point and what is needed to read it.
 #[derive(Debug, Clone)]
 pub struct Linearization {
+    /// The linear DDE of the operating point (docs/model.md#linearisation).
     pub dde: LinearDde,
     /// The hook model has the trivial root λ = 0 (axial translation invariance, docs/model.md#the-trivial-root-of-the-hook-model).
     pub has_trivial_root: bool,
+    /// The linearized bit–rock coefficients at the operating point.
     pub coefficients: LinearBitCoefficients,
     /// r used in f [m/rad] (0 with a constant delay)
     pub feed_per_radian: f64,
+    /// τ0 = 2π/(NΩ), the nominal delay \[s\].
     pub tau0: f64,
     /// n_q
     pub n_q: usize,

@@ -21,8 +21,11 @@ use std::sync::Arc;
 /// torsional R_t(λ) [rad/(N·m)] (`receptance`).
 #[derive(Debug, Clone)]
 pub struct Receptances {
+    /// The route the receptances were computed on.
     pub route: Route,
+    /// The axial receptance R_a(λ) [m/N] at the bit.
     pub axial: BitReceptance,
+    /// The torsional receptance R_t(λ) [rad/(N·m)] at the bit.
     pub torsional: BitReceptance,
 }
 
@@ -76,12 +79,16 @@ impl Receptances {
 #[derive(Debug, thiserror::Error)]
 pub enum ModelError {
     #[error(transparent)]
+    /// The operating point has no steady drilling state.
     OperatingPoint(#[from] OperatingPointError),
     #[error("drill-string modes: {0}")]
+    /// The drill-string modes could not be computed.
     Modes(#[from] ModesError),
     #[error("bit receptances: {0}")]
+    /// The bit receptances could not be computed.
     Receptance(#[from] ReceptanceError),
     #[error("stability analysis: {0}")]
+    /// The stability analysis of the linear DDE failed.
     Dde(#[from] DdeError),
 }
 
@@ -96,6 +103,7 @@ pub enum Motion {
 }
 
 impl Motion {
+    /// The lower-case name (`axial`, `torsional`) used in tables and records.
     pub fn as_str(self) -> &'static str {
         match self {
             Motion::Axial => "axial",
@@ -143,7 +151,9 @@ impl Mechanism {
 /// The verdict at one operating point (Ω, W0).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PointVerdict {
+    /// The steady drilling state of the point.
     pub steady: SteadyState,
+    /// The steady state is stable in the linear model.
     pub stable: bool,
     /// σ* = ln|μ*|/h [1/s]
     pub growth_rate: f64,
@@ -151,9 +161,11 @@ pub struct PointVerdict {
     pub frequency: f64,
     /// Rightmost non-trivial characteristic root (Newton-refined when it agrees) [1/s]
     pub rightmost_root: c64,
+    /// The Newton refinement of the rightmost root converged.
     pub newton_converged: bool,
     /// Share of the critical mode's energy that is axial, in [0, 1].
     pub axial_energy_share: f64,
+    /// The motion that dominates the critical mode (by `axial_energy_share`).
     pub dominant: Motion,
     /// The rightmost root by Newton on the scalar characteristic function F of the model's
     /// route, started from the SDM estimate (None when Newton fails); on the exact route it
@@ -161,7 +173,9 @@ pub struct PointVerdict {
     pub characteristic_root: Option<c64>,
     /// The mechanism of the critical root when the point is unstable ([`Mechanism`]).
     pub mechanism: Option<Mechanism>,
+    /// SDM steps per nominal delay k (0 for the delay-free quasi-static model, which runs no SDM).
     pub steps_per_delay: usize,
+    /// SDM step h = τ0/k \[s\].
     pub step: f64,
 }
 
@@ -169,16 +183,20 @@ pub struct PointVerdict {
 /// point.
 #[derive(Debug, Clone)]
 pub struct DrillingModel {
+    /// The parameters the model was built from.
     pub params: Params,
     /// The finite-mode model: SDM verdicts, the simulation, and the modal route.
     pub structure: Structure,
+    /// The bit–rock law of the bit in the rock.
     pub bit: BitRock,
+    /// The model switches (docs/model.md#model-variants).
     pub variants: Variants,
     /// The bit receptances of the route of `params.analysis.route`.
     pub receptances: Arc<Receptances>,
 }
 
 impl DrillingModel {
+    /// Builds the model of a parameter set: modes, bit law and receptances.
     pub fn new(params: &Params) -> Result<Self, ModelError> {
         let bit = BitRock::from_params(params);
         let weight = params.string.total_mass() * params.string.gravity;

@@ -62,8 +62,11 @@ pub const MAX_EXACT_MODES: usize = 8192;
 /// the normalization-free bit participation φ = X(L)²/m of its mode.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Resonance {
+    /// Natural frequency ω_k [rad/s].
     pub frequency: f64,
+    /// Half-power bandwidth [rad/s].
     pub bandwidth: f64,
+    /// Bit participation φ = X(L)²/m of the mode.
     pub participation: f64,
 }
 
@@ -298,8 +301,11 @@ impl TransferMatrix {
 /// A receptance at the bit.
 #[derive(Debug, Clone)]
 pub enum Receptance {
+    /// βᵀ(λ²M + λC + K)⁻¹β of a finite set of generalized coordinates.
     Coordinates(Coordinates),
+    /// Modal sum with the residual-flexibility correction.
     ModalSum(ModalSum),
+    /// The exact receptance of a stepped string with field-equation damping.
     TransferMatrix(TransferMatrix),
 }
 
@@ -317,6 +323,7 @@ impl Receptance {
 /// A receptance with the resonances of its band.
 #[derive(Debug, Clone)]
 pub struct BitReceptance {
+    /// The receptance.
     pub receptance: Receptance,
     /// Resonances below the band's top, by increasing frequency.
     pub resonances: Vec<Resonance>,
@@ -355,7 +362,12 @@ impl BitReceptance {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum StringDamping {
     /// Modal damping ratio ζ of every elastic mode, and the rigid-body drag c_r.
-    ModalRatio { ratio: f64, rigid_body_drag: f64 },
+    ModalRatio {
+        /// ζ [-]
+        ratio: f64,
+        /// c_r [N·s/m]
+        rigid_body_drag: f64,
+    },
     /// A field equation.
     Field(FieldDamping),
 }
@@ -415,6 +427,7 @@ pub fn static_flexibility(sections: &[SectionProps], family: Family) -> f64 {
 #[derive(Debug, thiserror::Error)]
 pub enum ReceptanceError {
     #[error(transparent)]
+    /// The modes the receptance needs could not be computed.
     Modes(#[from] ModesError),
     /// Undamped modes: resonance peaks on the imaginary axis, no band end.
     #[error(
@@ -424,7 +437,9 @@ pub enum ReceptanceError {
          mode counts (model.axial_modes, model.torsional_modes)"
     )]
     Undamped {
+        /// The family (`axial` or `torsional`).
         family: &'static str,
+        /// The damping setting, as text.
         damping: String,
     },
     /// The quasi-static depth of cut with the continuous string.
@@ -447,8 +462,11 @@ pub enum ReceptanceError {
          modal damping ratios, or --route modal with fixed mode counts"
     )]
     BandTooWide {
+        /// The family (`axial` or `torsional`).
         family: &'static str,
+        /// The highest frequency reached [rad/s].
         frequency: f64,
+        /// The number of modes computed.
         modes: usize,
     },
 }

@@ -26,6 +26,7 @@ pub struct VerifyOptions {
     pub periods: f64,
     /// Shortest and longest simulated time \[s\].
     pub min_duration: f64,
+    /// Longest simulated time \[s\].
     pub max_duration: f64,
     /// Fraction of the run, at its end, over which the envelope is fitted.
     pub fit_fraction: f64,
@@ -51,14 +52,18 @@ impl Default for VerifyOptions {
 pub struct Verification {
     /// Ω [rad/s], W0 \[N\]
     pub rotary_speed: f64,
+    /// W0 \[N\]
     pub wob: f64,
+    /// The linear verdict at the point.
     pub linear: PointVerdict,
     /// Simulated time \[s\] and the fit window start \[s\].
     pub duration: f64,
+    /// Start of the fit window \[s\].
     pub fit_from: f64,
     /// Measured growth rate [1/s] and angular frequency [rad/s] (None: fewer than four
     /// envelope peaks).
     pub measured_growth: Option<f64>,
+    /// Measured frequency ω_sim [rad/s].
     pub measured_frequency: Option<f64>,
     /// The channel measured (the linear critical mode's motion).
     pub channel: Motion,
@@ -68,6 +73,7 @@ pub struct Verification {
     pub agree: bool,
     /// |σ_sim − σ*|/|σ*| and |ω_sim − ω*|/ω*.
     pub growth_error: Option<f64>,
+    /// |ω_sim − ω*|/ω* [-]
     pub frequency_error: Option<f64>,
     /// growth_error ≤ the tolerance.
     pub growth_matches: bool,
@@ -169,6 +175,7 @@ pub fn verify_point(
 /// The boundary at one speed and the two verifications on either side of it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BoundaryVerification {
+    /// Ω [rad/s]
     pub rotary_speed: f64,
     /// W0_max \[N\] (`wob_limit`)
     pub wob_max: f64,
@@ -195,11 +202,19 @@ impl BoundaryVerification {
 #[derive(Debug, thiserror::Error)]
 pub enum BoundaryError {
     #[error(transparent)]
+    /// A simulation failed.
     Sim(#[from] SimError),
     #[error(transparent)]
+    /// The model failed.
     Model(#[from] ModelError),
     #[error("no stability boundary in WOB at {rotary_speed} rad/s: {what}")]
-    NoBoundary { rotary_speed: f64, what: String },
+    /// No stability boundary in WOB at this speed.
+    NoBoundary {
+        /// Ω [rad/s]
+        rotary_speed: f64,
+        /// Why there is none.
+        what: String,
+    },
 }
 
 /// Verifies at W_f + 0.9 (W0_max − W_f) and W_f + 1.1 (W0_max − W_f), W0_max from

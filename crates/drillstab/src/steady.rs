@@ -12,7 +12,13 @@ pub enum OperatingPointError {
         .wearflat_force / 1e3,
         .wearflat_force / 1e3
     )]
-    NoCutting { wob: f64, wearflat_force: f64 },
+    /// W0 at or below the wearflat load W_f: the bit does not cut.
+    NoCutting {
+        /// W0 \[N\]
+        wob: f64,
+        /// W_f = a·σ·ℓ \[N\]
+        wearflat_force: f64,
+    },
     #[error(
         "wob = {:.3} kN is above the string weight m·g = {:.3} kN: the hook load would be \
          negative (the top would push the string down); choose a WOB up to {:.3} kN",
@@ -20,11 +26,21 @@ pub enum OperatingPointError {
         .weight / 1e3,
         .weight / 1e3
     )]
-    AboveWeight { wob: f64, weight: f64 },
+    /// W0 above the string weight m·g: the hook load would be negative.
+    AboveWeight {
+        /// W0 \[N\]
+        wob: f64,
+        /// m·g \[N\]
+        weight: f64,
+    },
     #[error("{name} = {value}: {accepted}")]
+    /// An invalid input to the steady state.
     Invalid {
+        /// The name of the input.
         name: &'static str,
+        /// Its value.
         value: f64,
+        /// The accepted values.
         accepted: &'static str,
     },
 }

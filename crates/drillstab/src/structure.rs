@@ -19,6 +19,7 @@ use faer::Mat;
 /// The reduced structural model M q̈ + C q̇ + K q = forces.
 #[derive(Debug, Clone)]
 pub struct Structure {
+    /// The boundary condition at the top of the string.
     pub top: TopBoundary,
     /// Number of axial coordinates (including U for the hook model).
     pub n_axial: usize,

@@ -128,28 +128,52 @@ impl fmt::Display for Dimension {
 pub enum UnitError {
     /// Nothing was given.
     #[error("empty value for {}; expected a number, optionally followed by a unit ({})", .dim.article_name(), format_units(*.dim))]
-    Empty { dim: Dimension },
+    Empty {
+        /// The expected dimension.
+        dim: Dimension,
+    },
     /// The text does not start with a number.
     #[error("\"{text}\" is not a number with a unit for {}; accepted units: {}", .dim.article_name(), format_units(*.dim))]
-    NotANumber { text: String, dim: Dimension },
+    NotANumber {
+        /// The text given.
+        text: String,
+        /// The expected dimension.
+        dim: Dimension,
+    },
     /// NaN or infinity (also a number too large for an f64).
     #[error("\"{text}\": not a finite number")]
-    NotFinite { text: String },
+    NotFinite {
+        /// The text given.
+        text: String,
+    },
     /// The unit is not one of those accepted for the dimension.
     #[error("unknown unit \"{unit}\" for {}; accepted: {}", .dim.article_name(), format_units(*.dim))]
-    UnknownUnit { unit: String, dim: Dimension },
+    UnknownUnit {
+        /// The unit given.
+        unit: String,
+        /// The expected dimension.
+        dim: Dimension,
+    },
     /// The unit is deliberately refused because it can be read in more than one way.
     #[error("unit \"{unit}\" is ambiguous for {}: {hint}; accepted: {}", .dim.article_name(), format_units(*.dim))]
     Ambiguous {
+        /// The unit given.
         unit: String,
+        /// The expected dimension.
         dim: Dimension,
+        /// How to disambiguate.
         hint: &'static str,
     },
     /// A range `A..B` that could not be split.
     #[error(
         "\"{text}\" is not a range: {reason} (write it as FROM..TO, e.g. \"10 rpm..300 rpm\")"
     )]
-    BadRange { text: String, reason: &'static str },
+    BadRange {
+        /// The text given.
+        text: String,
+        /// Why it is not a range.
+        reason: &'static str,
+    },
 }
 
 /// A unit conversion factor to SI: `mul × 10^exp / div`. The power of ten is applied by

@@ -17,6 +17,7 @@ use std::collections::{BTreeMap, BTreeSet};
 /// The class of a node.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum NodeClass {
+    /// Stable steady drilling.
     Stable,
     /// Unstable by bit bounce (the critical root comes from the axial loop).
     UnstableAxial,
@@ -27,6 +28,7 @@ pub enum NodeClass {
 }
 
 impl NodeClass {
+    /// The kebab-case name used in tables and records (e.g. `no-drilling`).
     pub fn as_str(self) -> &'static str {
         match self {
             NodeClass::Stable => "stable",
@@ -36,6 +38,7 @@ impl NodeClass {
         }
     }
 
+    /// Unstable by either mechanism (axial or torsional).
     pub fn is_unstable(self) -> bool {
         matches!(
             self,
@@ -51,6 +54,7 @@ pub struct NodeValue {
     pub growth_rate: f64,
     /// [rad/s]
     pub frequency: f64,
+    /// The class of the node.
     pub class: NodeClass,
 }
 
@@ -59,11 +63,13 @@ pub struct NodeValue {
 pub struct ChartNode {
     /// Index on the finest grid, 0..=cells_per_axis
     pub i: u32,
+    /// Index on the finest grid in WOB, 0..=cells_per_axis
     pub j: u32,
     /// [rad/s]
     pub speed: f64,
     /// \[N\]
     pub wob: f64,
+    /// The verdict at the node.
     pub value: NodeValue,
 }
 
@@ -180,11 +186,13 @@ impl ChartSpec {
         self.coarse_cells << self.levels
     }
 
+    /// Ω [rad/s] at speed index `i` of the finest grid.
     pub fn speed_at(&self, i: u32) -> f64 {
         let t = i as f64 / self.finest_cells() as f64;
         self.speed.0 + t * (self.speed.1 - self.speed.0)
     }
 
+    /// W0 \[N\] at WOB index `j` of the finest grid.
     pub fn wob_at(&self, j: u32) -> f64 {
         let t = j as f64 / self.finest_cells() as f64;
         self.wob.0 + t * (self.wob.1 - self.wob.0)
@@ -209,19 +217,24 @@ pub const BATCH_NODES: usize = 16;
 /// shading (a cell that straddles the wearflat load is shaded by its drilling part).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LeafCell {
+    /// Speed range (from, to) of the cell [rad/s].
     pub speed: (f64, f64),
+    /// WOB range (from, to) of the cell \[N\].
     pub wob: (f64, f64),
+    /// The class that shades the cell.
     pub class: NodeClass,
 }
 
 /// The traced chart.
 #[derive(Debug, Clone)]
 pub struct Chart {
+    /// The spec the chart was traced with.
     pub spec: ChartSpec,
     /// Every evaluated node, in (i, j) order.
     pub nodes: Vec<ChartNode>,
     /// Polylines of the stability boundary in (speed [rad/s], wob \[N\]).
     pub boundary: Vec<Vec<(f64, f64)>>,
+    /// The leaf cells of the refinement, for shading.
     pub leaves: Vec<LeafCell>,
     /// Nodes evaluated in this run (not taken from `known`).
     pub evaluations: usize,

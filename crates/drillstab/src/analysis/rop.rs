@@ -34,7 +34,9 @@ pub enum RopLevel {
 /// One ROP curve.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RopCurve {
+    /// The fixed WOB or speed of the curve.
     pub level: RopLevel,
+    /// The points of the curve.
     pub points: Vec<RopPoint>,
     /// For a ROP-vs-WOB curve: W0_max at its speed, with the steady state at W0_max when
     /// there is a limit.
@@ -44,7 +46,9 @@ pub struct RopCurve {
 /// ROP curves vs speed and vs WOB, the threshold speed and W_f.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RopCurves {
+    /// ROP curves against rotary speed, one per WOB level.
     pub vs_speed: Vec<RopCurve>,
+    /// ROP curves against WOB, one per speed level.
     pub vs_wob: Vec<RopCurve>,
     /// Ω_th: below it no WOB drills stably (None: none found in the search range).
     pub threshold: Option<Threshold>,

@@ -88,6 +88,7 @@ pub enum LimitMethod {
 }
 
 impl LimitMethod {
+    /// A human-readable name of the method, for tables.
     pub fn as_str(self) -> &'static str {
         match self {
             LimitMethod::Characteristic => "characteristic",
@@ -105,6 +106,7 @@ impl LimitMethod {
 pub struct WobLimit {
     /// Ω [rad/s]
     pub rotary_speed: f64,
+    /// What limits the WOB at this speed.
     pub wob_max: WobMax,
     /// |Im λ| of the critical root at the crossing (or of the unstable root as d0 → 0⁺)
     /// [rad/s]; None when there is no limit.
@@ -115,6 +117,7 @@ pub struct WobLimit {
     pub dominant: Option<Motion>,
     /// The loop the critical root comes from ([`Mechanism`]); None when there is no limit.
     pub mechanism: Option<Mechanism>,
+    /// How the limit was found.
     pub method: LimitMethod,
     /// With [`LimitMethod::SdmDisagrees`]: the SDM's own W0_max (bisection).
     pub sdm_wob_max: Option<WobMax>,
@@ -188,6 +191,7 @@ pub struct DepthOfCutCharacteristic {
     pub wearflat_force: f64,
     /// dW0/dd0 = aζε + C00 Ω/(2π) [N/m]
     pub wob_per_depth: f64,
+    /// Regenerative (delayed) depth of cut kept (docs/model.md#model-variants).
     pub regenerative: bool,
     state_dependent_delay: bool,
     blades: f64,

@@ -45,12 +45,19 @@ pub const MAX_MODES: usize = 200;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Params {
+    /// The drill string.
     pub string: DrillString,
+    /// The bit.
     pub bit: Bit,
+    /// The rock.
     pub rock: Rock,
+    /// The wearflat friction.
     pub friction: Friction,
+    /// The structural damping.
     pub damping: Damping,
+    /// Model switches and truncation.
     pub model: ModelOptions,
+    /// Numerical analysis settings.
     pub analysis: Analysis,
 }
 
@@ -194,6 +201,7 @@ named_enum! {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Friction {
+    /// The friction law μ(Ω).
     pub law: FrictionLaw,
     /// μ_s [-], ≥ 0 (key `static`).
     #[serde(rename = "static", deserialize_with = "de::number_nonneg")]
@@ -205,6 +213,7 @@ pub struct Friction {
     /// ignored (optional, 0 when omitted). Its unit depends on the law: checked in [`validate`].
     #[serde(default, deserialize_with = "de::decay")]
     pub decay: f64,
+    /// Which WOB the friction acts on (wearflat or total).
     pub acts_on: FrictionActsOn,
 }
 
@@ -215,22 +224,31 @@ pub struct Friction {
 pub enum Damping {
     /// Constant modal damping ratios [-] and a rigid-body drag [N·s/m].
     Modal {
+        /// ζ_a, the modal damping ratio of every axial mode [-].
         axial_ratio: f64,
+        /// ζ_t, the modal damping ratio of every torsional mode [-].
         torsional_ratio: f64,
+        /// c_r, the rigid-body drag [N·s/m].
         rigid_body_drag: f64,
     },
     /// c_a = α_a ρA, c_t = α_t ρJ; rates in 1/s.
     MassProportional {
+        /// α_a [1/s].
         axial_rate: f64,
+        /// α_t [1/s].
         torsional_rate: f64,
     },
     /// Rayleigh damping with a field equation: mass-proportional rates α [1/s] on the
     /// absolute velocity plus stiffness-proportional (Kelvin–Voigt) rates β \[s\], i.e.
     /// ρA u_tt + α ρA u_t − ((1 + β ∂_t) EA u_x)_x = 0 (β alone: stiffness-proportional).
     Rayleigh {
+        /// α_a, the axial mass-proportional rate [1/s].
         axial_mass_rate: f64,
+        /// α_t, the torsional mass-proportional rate [1/s].
         torsional_mass_rate: f64,
+        /// β_a, the axial stiffness-proportional rate \[s\].
         axial_stiffness_rate: f64,
+        /// β_t, the torsional stiffness-proportional rate \[s\].
         torsional_stiffness_rate: f64,
     },
 }
@@ -345,6 +363,7 @@ named_enum! {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelOptions {
+    /// The boundary condition at the top of the string.
     pub top: TopBoundary,
     /// n_a, "auto" or 0..=[`MAX_MODES`]
     #[serde(deserialize_with = "de::modes::<0, _>")]
@@ -367,8 +386,11 @@ pub struct ModelOptions {
 /// In files 1 or "first", 0 or "zeroth" / "zeroth-updated", "zeroth-original".
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum SdmOrder {
+    /// First-order semi-discretization (key `first`, or 1).
     First,
+    /// Zeroth-order semi-discretization, updated form (key `zeroth-updated`, `zeroth` or 0).
     ZerothUpdated,
+    /// Zeroth-order semi-discretization, original form (key `zeroth-original`).
     ZerothOriginal,
 }
 
@@ -412,6 +434,7 @@ impl<'de> Deserialize<'de> for SdmOrder {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Analysis {
+    /// The order of the semi-discretization.
     pub sdm_order: SdmOrder,
     /// k = steps per nominal delay, ≥ 2; None = "auto" (docs/model.md#the-modal-route-and-semi-discretization).
     #[serde(serialize_with = "de::auto_or", deserialize_with = "de::steps")]
@@ -502,42 +525,83 @@ impl Friction {
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ParamError {
     #[error("TOML syntax error at line {line}, column {column}: {message}")]
+    /// The TOML text does not parse.
     TomlSyntax {
+        /// Line of the error (1-based).
         line: usize,
+        /// Column of the error (1-based).
         column: usize,
+        /// The parser message.
         message: String,
     },
     #[error("JSON syntax error at line {line}, column {column}: {message}")]
+    /// The JSON text does not parse.
     JsonSyntax {
+        /// Line of the error (1-based).
         line: usize,
+        /// Column of the error (1-based).
         column: usize,
+        /// The parser message.
         message: String,
     },
     #[error("cannot read parameter file \"{path}\": {message}")]
-    Io { path: String, message: String },
-    #[error("parameter file \"{path}\": unknown file type; accepted extensions: .toml, .json")]
-    UnknownFormat { path: String },
-    #[error("{path}: {source}")]
-    InFile {
+    /// The parameter file cannot be read.
+    Io {
+        /// The file path.
         path: String,
+        /// The I/O error message.
+        message: String,
+    },
+    #[error("parameter file \"{path}\": unknown file type; accepted extensions: .toml, .json")]
+    /// The file extension is neither `.toml` nor `.json`.
+    UnknownFormat {
+        /// The file path.
+        path: String,
+    },
+    #[error("{path}: {source}")]
+    /// An error in a parameter file, with the file path.
+    InFile {
+        /// The file path.
+        path: String,
+        /// The error in the file.
         source: Box<ParamError>,
     },
     #[error("unknown key \"{key}\"; accepted keys {place}: {accepted}")]
+    /// A key that is not accepted at its place.
     UnknownKey {
+        /// The unknown key.
         key: String,
+        /// Where the key was found.
         place: String,
+        /// The keys accepted there.
         accepted: String,
     },
     #[error("missing key \"{key}\" ({what})")]
-    MissingKey { key: String, what: String },
-    #[error("{key} = {value}: {reason}")]
-    InvalidValue {
+    /// A required key is missing.
+    MissingKey {
+        /// The missing key.
         key: String,
+        /// What the key describes.
+        what: String,
+    },
+    #[error("{key} = {value}: {reason}")]
+    /// A value that is out of range or of the wrong kind.
+    InvalidValue {
+        /// The key path.
+        key: String,
+        /// The value, as given.
         value: String,
+        /// Why it is not accepted.
         reason: String,
     },
     #[error("{key}: {reason}")]
-    Invalid { key: String, reason: String },
+    /// An inconsistent parameter set (a rule across keys).
+    Invalid {
+        /// The key path.
+        key: String,
+        /// Why it is not accepted.
+        reason: String,
+    },
 }
 
 type Result<T> = std::result::Result<T, ParamError>;

@@ -11,9 +11,13 @@ use crate::analysis::Mechanism;
 /// rpm per rad/s.
 pub const RPM_PER_RAD_S: f64 = 60.0 / (2.0 * std::f64::consts::PI);
 
+/// Fill colour (RGB) of stable regions.
 pub const STABLE: (u8, u8, u8) = (198, 233, 198);
+/// Fill colour (RGB) of regions unstable by bit bounce (axial).
 pub const AXIAL: (u8, u8, u8) = (246, 190, 180);
+/// Fill colour (RGB) of regions unstable by stick-slip (torsional).
 pub const TORSIONAL: (u8, u8, u8) = (250, 221, 160);
+/// Fill colour (RGB) of regions where the bit does not cut (W0 ≤ W_f).
 pub const NO_DRILLING: (u8, u8, u8) = (225, 225, 225);
 
 /// `x` with three significant digits and no trailing zeros: 40, 8.99, 22.7, 0.125.

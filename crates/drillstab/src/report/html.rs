@@ -13,6 +13,7 @@ pub fn escape(s: &str) -> String {
 pub struct Section {
     /// HTML id, e.g. "fig-chart"
     pub id: String,
+    /// The figure title.
     pub title: String,
     /// Paragraph(s) before the figures (HTML).
     pub intro: String,

@@ -22,21 +22,30 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, thiserror::Error)]
+/// What can go wrong while writing the report.
 pub enum PaperError {
     #[error(transparent)]
+    /// The model failed.
     Model(#[from] ModelError),
     #[error(transparent)]
+    /// The parameters cannot be used.
     Param(#[from] ParamError),
     #[error(transparent)]
+    /// A figure could not be drawn.
     Plot(#[from] PlotError),
     #[error(transparent)]
+    /// A simulation failed.
     Sim(#[from] SimError),
     #[error("{path}: {source}")]
+    /// A file could not be written.
     Io {
+        /// The file path.
         path: PathBuf,
+        /// The I/O error.
         source: std::io::Error,
     },
     #[error("the threshold speed could not be found in the search range; the report needs it to place its speed axis")]
+    /// No threshold speed in the search range.
     NoThreshold,
 }
 
@@ -79,8 +88,11 @@ impl PaperOptions {
 /// What the run produced.
 #[derive(Debug, Clone)]
 pub struct PaperSummary {
+    /// The findings, one sentence each.
     pub findings: Vec<String>,
+    /// The files written.
     pub files: Vec<PathBuf>,
+    /// The threshold speed the report is built around.
     pub threshold: Threshold,
 }
 

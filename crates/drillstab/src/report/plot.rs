@@ -30,9 +30,13 @@ pub const PALETTE: [Colour; 8] = [
 /// legend entry only.
 #[derive(Debug, Clone, Default)]
 pub struct Line {
+    /// Legend label; `None`: not in the legend.
     pub label: Option<String>,
+    /// The points (x, y) of the polyline.
     pub points: Vec<(f64, f64)>,
+    /// Line colour.
     pub colour: Colour,
+    /// Line width [px].
     pub width: u32,
     /// Draw a marker at every point.
     pub markers: bool,
@@ -43,8 +47,11 @@ pub struct Line {
 /// A shaded rectangle [x0, x1] × [y0, y1].
 #[derive(Debug, Clone, Copy)]
 pub struct Rect {
+    /// x range (from, to).
     pub x: (f64, f64),
+    /// y range (from, to).
     pub y: (f64, f64),
+    /// Fill colour.
     pub colour: Colour,
 }
 
@@ -52,11 +59,17 @@ pub struct Rect {
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub enum MarkerShape {
     #[default]
+    /// A marker drawn as ×.
     Cross,
+    /// A marker drawn as ○.
     Circle,
+    /// A marker drawn as △.
     Triangle,
+    /// A marker drawn as □.
     Square,
+    /// A marker drawn as ◇.
     Diamond,
+    /// A marker drawn as +.
     Plus,
 }
 
@@ -75,33 +88,52 @@ impl MarkerShape {
 /// A single labelled point.
 #[derive(Debug, Clone, Default)]
 pub struct Marker {
+    /// Legend label.
     pub label: String,
+    /// Position (x, y).
     pub point: (f64, f64),
+    /// Marker colour.
     pub colour: Colour,
+    /// Marker shape.
     pub shape: MarkerShape,
 }
 
 /// A figure on linear axes.
 #[derive(Debug, Clone, Default)]
 pub struct Figure {
+    /// Figure title.
     pub title: String,
+    /// x axis label.
     pub x_label: String,
+    /// y axis label.
     pub y_label: String,
     /// Axis ranges; `None`: from the data.
     pub x_range: Option<(f64, f64)>,
+    /// y axis range; `None`: from the data.
     pub y_range: Option<(f64, f64)>,
+    /// Filled rectangles, drawn first.
     pub rects: Vec<Rect>,
     /// Legend entries for the shading.
     pub shading_legend: Vec<(String, Colour)>,
+    /// Polylines.
     pub lines: Vec<Line>,
+    /// Markers, drawn last.
     pub markers: Vec<Marker>,
 }
 
 #[derive(Debug, thiserror::Error)]
+/// What can go wrong while drawing a figure.
 pub enum PlotError {
     #[error("cannot draw {what}: {message}")]
-    Draw { what: String, message: String },
+    /// The drawing backend failed.
+    Draw {
+        /// What was being drawn.
+        what: String,
+        /// The backend message.
+        message: String,
+    },
     #[error("figure '{0}' has no finite data to set its axes")]
+    /// Nothing to draw.
     Empty(String),
 }
 
@@ -109,9 +141,13 @@ pub enum PlotError {
 /// right of the plot area when every corner covers some.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LegendPlacement {
+    /// Upper right corner of the plot area.
     UpperRight,
+    /// Upper left corner of the plot area.
     UpperLeft,
+    /// Lower right corner of the plot area.
     LowerRight,
+    /// Lower left corner of the plot area.
     LowerLeft,
     /// Right of the plot area (the image is widened by the legend).
     Outside,

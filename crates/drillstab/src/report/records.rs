@@ -124,10 +124,13 @@ pub fn to_csv<T: Serialize>(rows: &[T]) -> Result<String, CsvError> {
 #[derive(Debug, thiserror::Error)]
 pub enum CsvError {
     #[error("CSV record: {0}")]
+    /// The record is not a flat table row.
     NotFlat(String),
     #[error("CSV record: {0}")]
+    /// The record could not be serialized.
     Json(#[from] serde_json::Error),
     #[error("CSV: {0}")]
+    /// The CSV writer failed.
     Csv(#[from] csv::Error),
 }
 

@@ -87,12 +87,15 @@ pub fn relative_change(a: &WobMax, b: &WobMax) -> f64 {
 pub struct CheckRow {
     /// Ω [rad/s]
     pub rotary_speed: f64,
+    /// W0_max at the base settings.
     pub base: WobMax,
     /// SDM steps × 2
     pub doubled_steps: WobMax,
     /// n_a + `extra_modes`, n_t + `extra_modes`
     pub more_modes: WobMax,
+    /// Relative change of W0_max with doubled SDM steps [-].
     pub change_steps: f64,
+    /// Relative change of W0_max with more modes [-].
     pub change_modes: f64,
 }
 
@@ -100,8 +103,11 @@ pub struct CheckRow {
 /// modes.
 #[derive(Debug, Clone)]
 pub struct ConvergenceCheck {
+    /// Mode counts (n_a, n_t) of the base settings.
     pub base_modes: (usize, usize),
+    /// Mode counts (n_a, n_t) of the more-modes check.
     pub more_modes: (usize, usize),
+    /// One row per checked speed.
     pub rows: Vec<CheckRow>,
     /// Ω_th of the base, doubled-steps and more-modes runs [rad/s].
     pub thresholds: [Option<f64>; 3],
@@ -199,7 +205,9 @@ pub struct TableRow {
     /// Modal rows: the finite-mode model at the row's counts; the exact row: the continuous
     /// string (the counts are those of its SDM checks).
     pub route: Route,
+    /// n_a, the number of axial modes.
     pub axial_modes: usize,
+    /// n_t, the number of torsional modes.
     pub torsional_modes: usize,
     /// SDM steps factor (1 or 2) over the automatic choice.
     pub steps_factor: usize,

@@ -68,17 +68,29 @@ impl Curve {
 #[derive(Debug, thiserror::Error)]
 pub enum StudyError {
     #[error("{what}: {source}")]
+    /// A parameter set of the study cannot be used.
     Params {
+        /// What was being built (the case or variant).
         what: String,
         #[source]
+        /// The parameter error.
         source: ParamError,
     },
     #[error("{what}: {message}")]
-    Invalid { what: String, message: String },
+    /// An invalid study or comparison request.
+    Invalid {
+        /// What was being built.
+        what: String,
+        /// Why it is invalid.
+        message: String,
+    },
     #[error("{what}: {source}")]
+    /// The model of a case failed.
     Model {
+        /// What was being analysed (the case or variant).
         what: String,
         #[source]
+        /// The model error.
         source: ModelError,
     },
 }
@@ -98,7 +110,12 @@ pub enum Comparison {
     /// `damping=xS`: ζ_a, ζ_t and c_r (or α_a, α_t) all × S ("increased damping", docs/parameters.md#the-default-set-rec).
     DampingScale(f64),
     /// `KEY=VALUE`: any parameter override, e.g. `damping.axial_ratio=0.2`.
-    Override { key: String, value: String },
+    Override {
+        /// The parameter key path, e.g. `damping.axial_ratio`.
+        key: String,
+        /// The value, as written.
+        value: String,
+    },
 }
 
 /// What `--compare` accepts, for error messages.
