@@ -8,7 +8,7 @@
 //! There is one parsing and validation path: a file (TOML or JSON) and an override
 //! ([`Params::with_override`]) both become a `toml::Value` tree, which the serde-derived
 //! structs below deserialize (each field declares its unit dimension and sign in its
-//! `deserialize_with` attribute, see [`de`]); [`validate`] then checks what involves more
+//! `deserialize_with` attribute, see `de`); `validate` then checks what involves more
 //! than one field. Errors always name the key path, the offending value and what is
 //! accepted.
 
@@ -40,7 +40,7 @@ pub const MAX_MODES: usize = 200;
 
 /// All model and analysis parameters, in SI units.
 ///
-/// The derived `Deserialize` reads the file layout but does not run [`validate`]; use
+/// The derived `Deserialize` reads the file layout but does not run `validate`; use
 /// [`Params::from_toml_str`], [`Params::from_json_str`] or [`Params::from_path`] for input.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -210,7 +210,7 @@ pub struct Friction {
     #[serde(rename = "kinetic", deserialize_with = "de::number_nonneg")]
     pub kinetic_coefficient: f64,
     /// Key `decay`. Exponential: γ_v [s/rad] ≥ 0; Gaussian: ω_s [rad/s] > 0; Constant:
-    /// ignored (optional, 0 when omitted). Its unit depends on the law: checked in [`validate`].
+    /// ignored (optional, 0 when omitted). Its unit depends on the law: checked in `validate`.
     #[serde(default, deserialize_with = "de::decay")]
     pub decay: f64,
     /// Which WOB the friction acts on (wearflat or total).

@@ -36,7 +36,7 @@ pub struct Line {
     pub points: Vec<(f64, f64)>,
     /// Line colour.
     pub colour: Colour,
-    /// Line width [px].
+    /// Line width \[px\].
     pub width: u32,
     /// Draw a marker at every point.
     pub markers: bool,

@@ -210,7 +210,7 @@ impl From<faer::c64> for Root {
 pub struct SteadyRecord {
     /// Rotary speed Ω [rad/s].
     pub speed_rad_s: f64,
-    /// Rotary speed Ω [rpm].
+    /// Rotary speed Ω \[rpm\].
     pub speed_rpm: f64,
     /// Nominal weight on bit W0 = string weight − hook load \[N\].
     pub wob_N: f64,
@@ -250,7 +250,7 @@ impl From<&SteadyState> for SteadyRecord {
 pub struct PointRecord {
     /// Rotary speed Ω [rad/s].
     pub speed_rad_s: f64,
-    /// Rotary speed Ω [rpm].
+    /// Rotary speed Ω \[rpm\].
     pub speed_rpm: f64,
     /// Nominal weight on bit W0 \[N\].
     pub wob_N: f64,
@@ -343,7 +343,7 @@ pub struct WobLimitRecord {
     pub curve: String,
     /// Rotary speed Ω [rad/s].
     pub speed_rad_s: f64,
-    /// Rotary speed Ω [rpm].
+    /// Rotary speed Ω \[rpm\].
     pub speed_rpm: f64,
     /// What limits the WOB at this speed.
     pub status: LimitStatus,
@@ -407,7 +407,7 @@ pub struct ThresholdRecord {
     /// Ω_th [rad/s] (exact route: to about 1e-7 relative, as W0_max; modal route: of the
     /// finite-mode model, bisected to 1e-7).
     pub speed_rad_s: Option<f64>,
-    /// Ω_th [rpm].
+    /// Ω_th \[rpm\].
     pub speed_rpm: Option<f64>,
     /// The loop that loses stability at Ω_th: `bit-bounce` or `stick-slip`.
     pub mechanism: Option<Mechanism>,
@@ -458,7 +458,7 @@ impl From<Option<&Threshold>> for ThresholdRecord {
 pub struct Peak {
     /// Rotary speed of the peak [rad/s] (one of the computed speeds).
     pub speed_rad_s: f64,
-    /// Rotary speed of the peak [rpm].
+    /// Rotary speed of the peak \[rpm\].
     pub speed_rpm: f64,
     /// W0_max there \[N\].
     pub wob_max_N: f64,
@@ -534,7 +534,7 @@ pub struct SummaryRecord {
     pub curve: String,
     /// Threshold speed [rad/s].
     pub threshold_speed_rad_s: Option<f64>,
-    /// Threshold speed [rpm].
+    /// Threshold speed \[rpm\].
     pub threshold_speed_rpm: Option<f64>,
     /// Mechanism at the threshold.
     pub mechanism: Option<Mechanism>,
@@ -542,7 +542,7 @@ pub struct SummaryRecord {
     pub peak_wob_max_N: Option<f64>,
     /// Its speed [rad/s].
     pub peak_speed_rad_s: Option<f64>,
-    /// Its speed [rpm].
+    /// Its speed \[rpm\].
     pub peak_speed_rpm: Option<f64>,
     /// Stable area [N·rad/s].
     pub stable_area_N_rad_s: f64,
@@ -592,9 +592,9 @@ pub struct ModeRecord {
     pub index: usize,
     /// Natural angular frequency ω_j [rad/s] (roots bracketed to 1e-12 relative).
     pub omega_rad_s: f64,
-    /// Natural frequency f_j = ω_j/2π [Hz].
+    /// Natural frequency f_j = ω_j/2π \[Hz\].
     pub frequency_hz: f64,
-    /// Axial modes: modal mass ∫ρA X² dx [kg]; null for torsional modes.
+    /// Axial modes: modal mass ∫ρA X² dx \[kg\]; null for torsional modes.
     pub modal_mass_kg: Option<f64>,
     /// Torsional modes: modal inertia ∫ρJ Θ² dx [kg·m²]; null for axial modes.
     pub modal_inertia_kg_m2: Option<f64>,
@@ -637,7 +637,7 @@ pub struct ModesResult {
     pub sections: usize,
     /// Total length L \[m\].
     pub length_m: f64,
-    /// Total mass m [kg] (the axial rigid-body mode of the hook model has ω = 0 and
+    /// Total mass m \[kg\] (the axial rigid-body mode of the hook model has ω = 0 and
     /// bit²/modal mass = 1/m).
     pub mass_kg: f64,
     /// Axial modes, free top (hook load), rigid-body mode excluded.
@@ -655,7 +655,7 @@ pub struct ModesResult {
 pub struct SimulationRecord {
     /// Rotary speed Ω [rad/s].
     pub speed_rad_s: f64,
-    /// Rotary speed Ω [rpm].
+    /// Rotary speed Ω \[rpm\].
     pub speed_rpm: f64,
     /// Nominal weight on bit W0 \[N\].
     pub wob_N: f64,
@@ -865,7 +865,7 @@ pub struct VerificationRecord {
     pub role: Option<String>,
     /// Rotary speed Ω [rad/s].
     pub speed_rad_s: f64,
-    /// Rotary speed Ω [rpm].
+    /// Rotary speed Ω \[rpm\].
     pub speed_rpm: f64,
     /// Nominal weight on bit W0 \[N\].
     pub wob_N: f64,
@@ -964,7 +964,7 @@ pub struct BoundaryRow {
     pub polyline: usize,
     /// Rotary speed [rad/s].
     pub speed_rad_s: f64,
-    /// Rotary speed [rpm].
+    /// Rotary speed \[rpm\].
     pub speed_rpm: f64,
     /// WOB \[N\] (interpolated between SDM nodes).
     pub wob_N: f64,
@@ -976,7 +976,7 @@ pub struct BoundaryRow {
 pub struct ExactBoundaryRow {
     /// Rotary speed [rad/s].
     pub speed_rad_s: f64,
-    /// Rotary speed [rpm].
+    /// Rotary speed \[rpm\].
     pub speed_rpm: f64,
     /// W0_max \[N\].
     pub wob_max_N: f64,
@@ -1094,7 +1094,7 @@ pub struct RopRecord {
     pub swept: String,
     /// Rotary speed Ω [rad/s].
     pub speed_rad_s: f64,
-    /// Rotary speed Ω [rpm].
+    /// Rotary speed Ω \[rpm\].
     pub speed_rpm: f64,
     /// Nominal weight on bit W0 \[N\].
     pub wob_N: f64,

@@ -6,7 +6,7 @@
 //! # Same steady state for a different top boundary condition
 //!
 //! docs/model.md#top-boundary-conditions compares the constant-top-velocity model with the hook-load model at the same
-//! steady state (Ω, V0, d0, W̄). The constant-velocity [`Structure`]
+//! steady state (Ω, V0, d0, W̄). The constant-velocity [`Structure`](crate::structure::Structure)
 //! has no rigid-body coordinate and hence no rigid-body drag, so its own nominal WOB is the
 //! bit WOB W̄. [`limit_curve`] therefore re-expresses every W0_max of a non-hook top in
 //! the hook model's nominal W0 at the same depth of cut,
