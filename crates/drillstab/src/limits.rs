@@ -62,8 +62,11 @@ pub enum Limited {
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 #[error("{}", self.message())]
 pub struct LimitError {
+    /// The quantity refused.
     pub quantity: Limited,
+    /// Its value (SI).
     pub value: f64,
+    /// The accepted range (inclusive; `f64::INFINITY` where open).
     pub accepted: (f64, f64),
 }
 
