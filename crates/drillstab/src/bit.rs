@@ -65,17 +65,69 @@ impl BitRock {
         let d = depth_of_cut.max(0.0);
         let w_f = self.wearflat_force();
         let wob = self.cutting_wob_per_depth() * d + w_f;
-        let normal = match self.friction.acts_on {
-            FrictionActsOn::Wearflat => w_f,
-            FrictionActsOn::TotalWob => wob,
-        };
-        let friction = 0.5
-            * self.radius
-            * self.bit_constant
-            * self.friction.coefficient(bit_speed)
-            * normal
-            * bit_speed.signum();
+        let normal = self.friction_normal(w_f, wob);
+        let friction =
+            self.friction_torque(self.friction.coefficient(bit_speed), normal, bit_speed);
         (wob, self.cutting_torque_per_depth() * d + friction)
+    }
+
+    /// ½aγ \[m\]: the friction torque per unit friction coefficient and normal force,
+    /// T_f = ½aγ μ N_f.
+    pub fn friction_arm(&self) -> f64 {
+        0.5 * self.radius * self.bit_constant
+    }
+
+    /// N_f, the normal force friction acts on: the wearflat force W_f, or the whole WOB
+    /// W with `friction.acts_on = total-wob`.
+    pub fn friction_normal(&self, wearflat: f64, wob: f64) -> f64 {
+        match self.friction.acts_on {
+            FrictionActsOn::Wearflat => wearflat,
+            FrictionActsOn::TotalWob => wob,
+        }
+    }
+
+    /// T_f = ½aγ μ N_f sgn(ω_b): the friction torque at coefficient μ, normal force N_f
+    /// and bit speed ω_b.
+    pub fn friction_torque(&self, mu: f64, normal: f64, bit_speed: f64) -> f64 {
+        self.friction_arm() * mu * normal * bit_speed.signum()
+    }
+
+    /// The loads of the simulation's contact law at depth of cut d (docs/model.md#contact-loss-and-stick):
+    /// off bottom (d ≤ 0) everything is 0; in contact the wearflat force rises linearly over
+    /// the regularisation length δ_d, W_f = aσℓ min(d/δ_d, 1), and
+    /// W = aζε d + W_f, T_c = ½a²ε d, N_f = W_f (or W, total-WOB friction).
+    /// For d ≥ δ_d this is [`BitRock::loads`].
+    pub fn contact_loads(&self, depth_of_cut: f64, smoothing: f64) -> ContactLoads {
+        let d = depth_of_cut;
+        if d <= 0.0 {
+            return ContactLoads::default();
+        }
+        let w_f = self.wearflat_force() * (d / smoothing).min(1.0);
+        let wob = self.cutting_wob_per_depth() * d + w_f;
+        ContactLoads {
+            wob,
+            cutting_torque: self.cutting_torque_per_depth() * d,
+            friction_normal: self.friction_normal(w_f, wob),
+        }
+    }
+
+    /// Torque on a sliding bit (ω_b ≠ 0) at friction coefficient μ:
+    /// T = T_c [ω_b > 0] + ½aγ μ N_f sgn(ω_b) (the cutters cut only turning forward).
+    pub fn sliding_torque(&self, c: &ContactLoads, mu: f64, bit_speed: f64) -> f64 {
+        let cutting = if bit_speed > 0.0 {
+            c.cutting_torque
+        } else {
+            0.0
+        };
+        cutting + self.friction_torque(mu, c.friction_normal, bit_speed)
+    }
+
+    /// The torques that can hold a bit at rest (Karnopp stick interval):
+    /// [−½aγμ_s N_f, T_c + ½aγμ_s N_f] with μ_s = μ(0).
+    pub fn stick_interval(&self, c: &ContactLoads) -> (f64, f64) {
+        let static_friction =
+            self.friction_arm() * self.friction.coefficient(0.0) * c.friction_normal;
+        (-static_friction, c.cutting_torque + static_friction)
     }
 
     /// Coefficients of the linearized bit loads about a steady state with bit speed Ω
@@ -120,6 +172,18 @@ impl BitRock {
             friction,
         }
     }
+}
+
+/// The bit loads of the simulation's contact law at one depth of cut
+/// ([`BitRock::contact_loads`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactLoads {
+    /// W \[N\]
+    pub wob: f64,
+    /// T_c = ½a²ε d [N·m], the cutting torque when turning forward
+    pub cutting_torque: f64,
+    /// N_f \[N\], the normal force of the friction torque
+    pub friction_normal: f64,
 }
 
 /// δW = k_w s̃, δT = k_T s̃ + c_μ φ̇_b (docs/model.md#linearisation).
@@ -185,6 +249,33 @@ mod tests {
                 .abs()
                     < 1e-15
             );
+        }
+    }
+
+    #[test]
+    fn contact_law_is_the_steady_law_beyond_the_smoothing_length() {
+        for acts_on in [FrictionActsOn::Wearflat, FrictionActsOn::TotalWob] {
+            let mut b = default_bit();
+            b.friction.acts_on = acts_on;
+            let (delta, w) = (1e-4, 7.5);
+            for d in [1e-4, 3e-3, 0.02] {
+                let c = b.contact_loads(d, delta);
+                let (wob, torque) = b.loads(d, w);
+                assert_eq!(c.wob, wob);
+                assert_eq!(b.sliding_torque(&c, b.friction.coefficient(w), w), torque);
+            }
+            // half the smoothing length: half the wearflat force; off bottom: nothing
+            let c = b.contact_loads(0.5 * delta, delta);
+            let w_f = 0.5 * b.wearflat_force();
+            assert!((c.wob - (b.cutting_wob_per_depth() * 0.5 * delta + w_f)).abs() < 1e-9);
+            assert_eq!(b.contact_loads(-1e-5, delta), ContactLoads::default());
+            let (lo, hi) = b.stick_interval(&c);
+            let mu_s = b.friction.coefficient(0.0);
+            assert!((-lo - b.friction_arm() * mu_s * c.friction_normal).abs() < 1e-12);
+            assert!((hi - c.cutting_torque + lo).abs() < 1e-9);
+            // backwards: friction only, reversed
+            let t_back = b.sliding_torque(&c, 0.6, -1.0);
+            assert!((t_back + b.friction_arm() * 0.6 * c.friction_normal).abs() < 1e-12);
         }
     }
 
