@@ -2,6 +2,11 @@
 //! the same structure, damping and bit–rock law as the linear analysis, with the
 //! state-dependent delay solved at every step, loss of contact and stick.
 //!
+//! The parts: `options` (the checked options and the step), `history` (the delayed state
+//! and the delay search), `stepper` (the right-hand side, RK4 and the stick switch),
+//! `summary` (the statistics of the analysis window); the bit–rock law itself is
+//! [`BitRock::contact_loads`], [`BitRock::sliding_torque`] and [`BitRock::stick_interval`].
+//!
 //! # Equations
 //!
 //! With q_s(t) the steady state of docs/model.md#steady-state (U = U0 + V0 t on the hook model's rigid coordinate,
@@ -71,14 +76,23 @@
 //!   mass-proportional damping, 0 for modal). Lumped model: not defined (NaN; the lumped model
 //!   has no string weight).
 
+mod history;
+mod options;
+mod stepper;
+mod summary;
+
 use crate::analysis::{DrillingModel, ModelError};
 use crate::bit::BitRock;
 use crate::linear::Variants;
 use crate::modes::{Family, ModeSet, ModesError};
-use crate::params::{FrictionActsOn, TopBoundary};
+use crate::params::TopBoundary;
 use crate::steady::SteadyState;
 use crate::structure::{section_props, Structure};
+use history::History;
+use options::Valid;
 use std::f64::consts::PI;
+use stepper::{dot, Rhs, Rk4, State};
+use summary::{Window, WindowSample};
 
 /// Errors of the simulation.
 #[derive(Debug, thiserror::Error)]
@@ -102,54 +116,6 @@ pub enum SimError {
 
 /// Most steps of one run (about ten minutes of work).
 pub const MAX_STEPS: f64 = 2e8;
-
-/// The sizes of a run with automatic step `h_auto`, checked before anything is allocated:
-/// (steps, history nodes before t = 0, history nodes kept). The step is the duration over
-/// the steps, so a duration shorter than one automatic step shrinks it and lengthens the
-/// delay history (4τ0/h nodes) in proportion; every size is computed in `f64` and must fit
-/// [`MAX_STEPS`] and the memory budget.
-fn run_sizes(o: &SimOptions, h_auto: f64, tau0: f64) -> Result<(usize, usize, usize), SimError> {
-    let steps = (o.duration / h_auto).ceil().max(1.0);
-    if steps.is_nan() || steps > MAX_STEPS {
-        return Err(SimError::Invalid {
-            name: "duration",
-            value: o.duration,
-            accepted: "needs more than 2e8 steps at the step the model requires; shorten it",
-        });
-    }
-    let h = o.duration / steps;
-    let pre = (4.0 * tau0 / h).ceil() + 2.0;
-    let keep = (30.0f64.max(200.0 * tau0) / h).ceil() + pre;
-    let nodes = (2.0 * keep).min(steps + pre + 1.0);
-    let rows = if o.output_rows == 0 {
-        steps
-    } else {
-        (o.output_rows as f64).min(steps)
-    } + 2.0;
-    // a node is 6 values plus its stack entry, doubled for the reallocation; a row a Sample
-    let bytes = nodes * 2.0 * (6.0 * 8.0 + 16.0) + rows * std::mem::size_of::<Sample>() as f64;
-    crate::budget::check(
-        bytes,
-        || {
-            format!(
-                "a run of {steps:.0} steps of h = {h:.3e} s with a delay history of \
-                 {nodes:.3e} nodes"
-            )
-        },
-        || {
-            if o.duration < h_auto {
-                format!(
-                    "the duration {:e} s is shorter than one step of the model ({h_auto:.3e} \
-                     s) and shrinks the step with it; give --duration of at least {h_auto:.3e} s",
-                    o.duration
-                )
-            } else {
-                "give a larger --max-step, fewer --rows or a shorter --duration".to_string()
-            }
-        },
-    )?;
-    Ok((steps as usize, pre as usize, keep as usize))
-}
 
 /// The initial disturbance of the steady state at t = 0 (the history for t < 0 is steady).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -430,317 +396,6 @@ impl TopLoads {
     }
 }
 
-/// History of the bit at the step nodes t_i = (i − i0) h, with the suffix-minimum stack
-/// of the absolute bit angle.
-struct History {
-    h: f64,
-    /// global index of the first stored node
-    base: usize,
-    /// global index of the node at t = 0
-    i0: usize,
-    /// per node: ũ, ũ̇, φ̃, φ̃̇, S̃, S̃̇
-    nodes: Vec<[f64; 6]>,
-    /// (global index, Φ_abs) with Φ_abs strictly increasing: node j is in the stack iff
-    /// Φ_j < Φ_m for every later stored m
-    stack: Vec<(usize, f64)>,
-    omega: f64,
-    keep: usize,
-}
-
-/// The current (unstored) point of a stage: time and the node values.
-#[derive(Clone, Copy)]
-struct Point {
-    t: f64,
-    v: [f64; 6],
-}
-
-fn hermite(t0: f64, h: f64, a: &[f64; 6], b: &[f64; 6], t: f64, k: usize) -> (f64, f64) {
-    // value index k (0: ũ, 2: φ̃, 4: S̃) with derivative in k + 1
-    let s = (t - t0) / h;
-    let (y0, d0, y1, d1) = (a[k], a[k + 1] * h, b[k], b[k + 1] * h);
-    let s2 = s * s;
-    let s3 = s2 * s;
-    let v = (2.0 * s3 - 3.0 * s2 + 1.0) * y0
-        + (s3 - 2.0 * s2 + s) * d0
-        + (-2.0 * s3 + 3.0 * s2) * y1
-        + (s3 - s2) * d1;
-    let dv = ((6.0 * s2 - 6.0 * s) * y0
-        + (3.0 * s2 - 4.0 * s + 1.0) * d0
-        + (-6.0 * s2 + 6.0 * s) * y1
-        + (3.0 * s2 - 2.0 * s) * d1)
-        / h;
-    (v, dv)
-}
-
-impl History {
-    fn time(&self, i: usize) -> f64 {
-        (i as f64 - self.i0 as f64) * self.h
-    }
-
-    fn last(&self) -> usize {
-        self.base + self.nodes.len() - 1
-    }
-
-    fn node(&self, i: usize) -> &[f64; 6] {
-        &self.nodes[i - self.base]
-    }
-
-    fn phi_abs(&self, i: usize) -> f64 {
-        self.omega * self.time(i) + self.node(i)[2]
-    }
-
-    fn push(&mut self, v: [f64; 6]) {
-        self.nodes.push(v);
-        let i = self.last();
-        let p = self.phi_abs(i);
-        while let Some(&(_, q)) = self.stack.last() {
-            if q >= p {
-                self.stack.pop();
-            } else {
-                break;
-            }
-        }
-        self.stack.push((i, p));
-        if self.nodes.len() > 2 * self.keep {
-            let drop = self.nodes.len() - self.keep;
-            self.nodes.drain(..drop);
-            self.base += drop;
-            let cut = self.stack.partition_point(|&(j, _)| j < self.base);
-            self.stack.drain(..cut);
-        }
-    }
-
-    /// Interpolated (value, derivative) of channel k at time t (≤ the current point's).
-    fn eval(&self, cur: &Point, t: f64, k: usize) -> (f64, f64) {
-        let last = self.last();
-        let t_last = self.time(last);
-        if t >= t_last {
-            let span = cur.t - t_last;
-            if span <= 0.0 {
-                let n = self.node(last);
-                return (n[k], n[k + 1]);
-            }
-            return hermite(t_last, span, self.node(last), &cur.v, t, k);
-        }
-        let rel = (t / self.h + self.i0 as f64).floor();
-        let j = if rel < self.base as f64 {
-            self.base
-        } else {
-            (rel as usize).min(last - 1)
-        };
-        if j + 1 > last {
-            let n = self.node(last);
-            return (n[k], n[k + 1]);
-        }
-        hermite(self.time(j), self.h, self.node(j), self.node(j + 1), t, k)
-    }
-
-    /// τ with Φ_b(t) − Φ_b(t − τ) = 2π/N at the latest such time, given the current point.
-    fn delay(&self, cur: &Point, sector: f64, guess: f64) -> f64 {
-        let target = self.omega * cur.t + cur.v[2] - sector;
-        let last = self.last();
-        // bracket [t_lo, t_hi] in time
-        let (t_lo, t_hi) = if self.phi_abs(last) <= target {
-            (self.time(last), cur.t)
-        } else {
-            // the latest stack node with Φ ≤ target
-            let pos = self.stack.partition_point(|&(_, p)| p <= target);
-            if pos == 0 {
-                // not in the stored history: the oldest node
-                return cur.t - self.time(self.base);
-            }
-            let j = self.stack[pos - 1].0;
-            (self.time(j), self.time(j + 1).min(cur.t))
-        };
-        let g = |tau: f64| {
-            let (p, dp) = self.eval(cur, cur.t - tau, 2);
-            (
-                self.omega * tau + cur.v[2] - p - sector,
-                self.omega + dp.max(0.0),
-            )
-        };
-        let slack = 1e-9 * self.h;
-        let (mut lo, mut hi) = (cur.t - t_hi - slack, cur.t - t_lo + slack);
-        lo = lo.max(0.0);
-        let mut tau = if guess > lo && guess < hi {
-            guess
-        } else {
-            0.5 * (lo + hi)
-        };
-        for _ in 0..60 {
-            let (gv, dg) = g(tau);
-            if gv == 0.0 {
-                return tau;
-            }
-            if gv < 0.0 {
-                lo = tau;
-            } else {
-                hi = tau;
-            }
-            let newton = if dg > 0.0 { tau - gv / dg } else { f64::NAN };
-            let next = if newton > lo && newton < hi {
-                newton
-            } else {
-                0.5 * (lo + hi)
-            };
-            if (next - tau).abs() <= 4.0 * f64::EPSILON * tau.abs().max(self.h) {
-                return next;
-            }
-            tau = next;
-        }
-        tau
-    }
-}
-
-/// The bit state at one evaluation.
-#[derive(Debug, Clone, Copy)]
-struct BitEval {
-    tau: f64,
-    depth: f64,
-    sigma: f64,
-    sigma_dot: f64,
-    wob: f64,
-    torque: f64,
-    /// the torque that keeps Φ̈_b = 0
-    needed: f64,
-    lo: f64,
-    hi: f64,
-}
-
-struct Sim<'a> {
-    s: &'a Structure,
-    bit: &'a BitRock,
-    variants: Variants,
-    omega: f64,
-    v0: f64,
-    tau0: f64,
-    sector: f64,
-    blades: f64,
-    delta_d: f64,
-    rock_memory: bool,
-    w_bar: f64,
-    t_bar: f64,
-    inv_m: Vec<f64>,
-    /// β_tᵀM⁻¹β_t
-    bt_mb: f64,
-    mu_steady: f64,
-}
-
-impl Sim<'_> {
-    fn mu(&self, speed: f64) -> f64 {
-        if self.variants.velocity_weakening {
-            self.bit.friction.coefficient(speed)
-        } else {
-            self.mu_steady
-        }
-    }
-
-    /// (W, cutting torque available, friction normal force) at depth d.
-    fn normal_loads(&self, d: f64) -> (f64, f64, f64) {
-        if d <= 0.0 {
-            return (0.0, 0.0, 0.0);
-        }
-        let w_f = self.bit.wearflat_force() * (d / self.delta_d).min(1.0);
-        let w = self.bit.cutting_wob_per_depth() * d + w_f;
-        let normal = match self.bit.friction.acts_on {
-            FrictionActsOn::Wearflat => w_f,
-            FrictionActsOn::TotalWob => w,
-        };
-        (w, self.bit.cutting_torque_per_depth() * d, normal)
-    }
-
-    fn friction_scale(&self) -> f64 {
-        0.5 * self.bit.radius * self.bit.bit_constant
-    }
-
-    /// Bit loads and accelerations at (t, y, ẏ).
-    #[allow(clippy::too_many_arguments)]
-    fn eval(
-        &self,
-        hist: &History,
-        t: f64,
-        y: &[f64],
-        yd: &[f64],
-        stuck: bool,
-        tau_guess: f64,
-        acc: &mut [f64],
-    ) -> BitEval {
-        let nq = y.len();
-        let (ba, bt) = (&self.s.bit_axial, &self.s.bit_torsional);
-        let (mut u, mut ud, mut p, mut pd) = (0.0, 0.0, 0.0, 0.0);
-        for i in 0..nq {
-            u += ba[i] * y[i];
-            ud += ba[i] * yd[i];
-            p += bt[i] * y[i];
-            pd += bt[i] * yd[i];
-        }
-        let cur = Point {
-            t,
-            v: [u, ud, p, pd, 0.0, 0.0],
-        };
-        let tau = if self.variants.state_dependent_delay {
-            hist.delay(&cur, self.sector, tau_guess)
-        } else {
-            self.tau0
-        };
-        let channel = if self.rock_memory { 4 } else { 0 };
-        let (s_del, s_del_dot) = hist.eval(&cur, t - tau, channel);
-        let sigma = s_del - self.v0 * tau;
-        let speed = self.omega + pd;
-        // d/dt of σ̃ = S̃(t−τ) − V0τ, with 1 − τ̇ = Φ̇_b(t)/Φ̇_b(t−τ)
-        let (_, pd_del) = hist.eval(&cur, t - tau, 2);
-        let speed_del = self.omega + pd_del;
-        let rho = if self.variants.state_dependent_delay {
-            if speed_del > 1e-12 {
-                (speed / speed_del).max(0.0)
-            } else {
-                0.0
-            }
-        } else {
-            1.0
-        };
-        let sigma_dot = s_del_dot * rho - self.v0 * (1.0 - rho);
-        let depth = self.blades * (u - sigma);
-        let (wob, cut, normal) = self.normal_loads(depth);
-        let fs = self.friction_scale();
-        let static_friction = fs * self.bit.friction.coefficient(0.0) * normal;
-        let (lo, hi) = (-static_friction, cut + static_friction);
-        // other forces F = −Cẏ − Ky − (W − W̄)β_a + T̄β_t, the needed torque and ÿ
-        let c = &self.s.damping;
-        let mut num = 0.0;
-        for i in 0..nq {
-            let mut f = -self.s.stiffness[i] * y[i];
-            for j in 0..nq {
-                f -= c[(i, j)] * yd[j];
-            }
-            f += -(wob - self.w_bar) * ba[i] + self.t_bar * bt[i];
-            acc[i] = f;
-            num += bt[i] * self.inv_m[i] * f;
-        }
-        let needed = num / self.bt_mb;
-        let torque = if stuck || speed.abs() < 1e-12 {
-            needed.clamp(lo, hi)
-        } else {
-            let cutting = if speed > 0.0 { cut } else { 0.0 };
-            cutting + fs * self.mu(speed) * normal * speed.signum()
-        };
-        for i in 0..nq {
-            acc[i] = (acc[i] - torque * bt[i]) * self.inv_m[i];
-        }
-        BitEval {
-            tau,
-            depth,
-            sigma,
-            sigma_dot,
-            wob,
-            torque,
-            needed,
-            lo,
-            hi,
-        }
-    }
-}
-
 /// Simulates a given structure and bit about a steady state (the general entry point; the
 /// structure may be built by hand, e.g. the lumped V6 case). No loads at the top except the
 /// lumped model's top torque.
@@ -754,7 +409,10 @@ pub fn simulate_structure(
     simulate_with_top(structure, bit, variants, steady, options, None)
 }
 
-/// [`simulate_structure`] with the loads at the top computed as `top` says.
+/// [`simulate_structure`] with the loads at the top computed as `top` says: checks the
+/// options, sets up the right-hand side and the step, starts from the kicked steady state
+/// with a steady history, then takes the steps (RK4, stick switch, history node), records
+/// every `stride`-th and accumulates the summary window.
 pub fn simulate_with_top(
     structure: &Structure,
     bit: &BitRock,
@@ -763,407 +421,128 @@ pub fn simulate_with_top(
     options: &SimOptions,
     top: Option<&TopLoads>,
 ) -> Result<SimResult, SimError> {
-    let o = options;
-    if !(o.duration.is_finite() && o.duration > 0.0 && o.duration <= 1e6) {
-        return Err(SimError::Invalid {
-            name: "duration",
-            value: o.duration,
-            accepted: "must be a time > 0 and at most 1e6 s (e.g. \"60 s\", \"2 min\")",
-        });
-    }
-    if !(o.points_per_period.is_finite() && o.points_per_period >= 8.0) {
-        return Err(SimError::Invalid {
-            name: "points per period",
-            value: o.points_per_period,
-            accepted: "must be at least 8 (default 40)",
-        });
-    }
-    if let Some(h) = o.max_step {
-        if !(h.is_finite() && h > 0.0) {
-            return Err(SimError::Invalid {
-                name: "max step",
-                value: h,
-                accepted: "must be a time > 0 (e.g. \"1 ms\")",
-            });
-        }
-    }
-    if !(o.analysis_fraction > 0.0 && o.analysis_fraction <= 1.0) {
-        return Err(SimError::Invalid {
-            name: "analysis fraction",
-            value: o.analysis_fraction,
-            accepted: "must be in (0, 1]",
-        });
-    }
-    if !(o.contact_smoothing.is_finite() && o.contact_smoothing > 0.0) {
-        return Err(SimError::Invalid {
-            name: "contact smoothing",
-            value: o.contact_smoothing,
-            accepted: "must be a length > 0 (e.g. \"0.1 mm\")",
-        });
-    }
-    for (name, v) in [
-        ("bit speed perturbation", o.perturbation.bit_speed),
-        ("axial perturbation", o.perturbation.bit_axial_velocity),
-    ] {
-        if !v.is_finite() {
-            return Err(SimError::Invalid {
-                name,
-                value: v,
-                accepted: "must be finite",
-            });
-        }
-    }
+    let o = Valid::new(options)?;
     if !variants.regenerative {
         return Err(SimError::Unsupported(
             "model.regenerative = false (quasi-static depth of cut) is a linear-analysis \
              variant only; the simulation always uses the regenerative depth of cut",
         ));
     }
-    let nq = structure.n_q();
-    let omega = steady.rotary_speed;
-    let blades = bit.blades as f64;
-    let sector = 2.0 * PI / blades;
-    let tau0 = sector / omega;
-    let v0 = steady.v0;
-    let d0 = blades * v0 * tau0;
-    let delta_d = o.contact_smoothing.min(0.5 * d0);
-    let inv_m: Vec<f64> = structure.mass.iter().map(|m| 1.0 / m).collect();
-    let (ba, bt) = (&structure.bit_axial, &structure.bit_torsional);
-    let bt_mb: f64 = (0..nq).map(|i| bt[i] * bt[i] * inv_m[i]).sum();
-    let ba_mb: f64 = (0..nq).map(|i| ba[i] * ba[i] * inv_m[i]).sum();
-    if !(bt_mb > 0.0 && ba_mb > 0.0) {
-        return Err(SimError::Unsupported(
-            "the structure needs a non-zero axial and torsional bit participation",
-        ));
-    }
-    let mut sim = Sim {
-        s: structure,
-        bit,
-        variants,
-        omega,
-        v0,
-        tau0,
-        sector,
-        blades,
-        delta_d,
-        rock_memory: o.rock_memory,
-        w_bar: 0.0,
-        t_bar: 0.0,
-        inv_m,
-        bt_mb,
-        mu_steady: bit.friction.coefficient(omega),
-    };
-    // W̄, T̄ from the simulation's own law at the steady state (d = N V0 τ0, speed Ω)
-    let (w_bar, cut_bar, normal_bar) = sim.normal_loads(d0);
-    let t_bar = cut_bar + sim.friction_scale() * sim.mu(omega) * normal_bar;
-    sim.w_bar = w_bar;
-    sim.t_bar = t_bar;
-
-    // step: highest retained mode, bit-referred cutting + contact stiffness, damping rates
-    let mut w_max: f64 = 0.0;
-    let mut rate: f64 = 0.0;
-    for i in 0..nq {
-        w_max = w_max.max((structure.stiffness[i] * sim.inv_m[i]).sqrt());
-        rate = rate.max(structure.damping[(i, i)].abs() * sim.inv_m[i]);
-    }
-    let coeffs = bit.linear_coefficients(omega, w_bar);
-    let k_contact = bit.wearflat_force() * blades / delta_d;
-    w_max = w_max.max(((coeffs.k_w + k_contact) * ba_mb).sqrt());
-    w_max = w_max.max((coeffs.k_t * steady.feed_per_radian.abs() * bt_mb).sqrt());
-    rate = rate.max(coeffs.c_mu.abs() * bt_mb);
-    let mut h = (2.0 * PI / w_max.max(1e-9)) / o.points_per_period;
-    h = h.min(tau0 / 10.0);
-    if rate > 0.0 {
-        h = h.min(0.25 / rate);
-    }
-    if let Some(m) = o.max_step {
-        h = h.min(m);
-    }
-    let (steps, pre, keep) = run_sizes(o, h, tau0)?;
-    let h = o.duration / steps as f64;
-    let mut hist = History {
-        h,
-        base: 0,
-        i0: pre,
-        nodes: Vec::with_capacity(keep.min(steps + pre + 1)),
-        stack: Vec::new(),
-        omega,
-        keep,
-    };
-    for _ in 0..pre {
-        hist.push([0.0; 6]);
-    }
-
-    // initial state
-    let mut y = vec![0.0; nq];
-    let mut yd = vec![0.0; nq];
-    for i in 0..nq {
-        yd[i] = sim.inv_m[i]
-            * (bt[i] * o.perturbation.bit_speed / bt_mb
-                + ba[i] * o.perturbation.bit_axial_velocity / ba_mb);
-    }
-    let mut stuck = false;
-    let mut tau = tau0;
-    let mut acc = vec![0.0; nq];
-    let (mut k1, mut k2, mut k3, mut k4) =
-        (vec![0.0; nq], vec![0.0; nq], vec![0.0; nq], vec![0.0; nq]);
-    let (mut ys, mut yds) = (vec![0.0; nq], vec![0.0; nq]);
-    let (mut v1, mut v2, mut v3) = (vec![0.0; nq], vec![0.0; nq], vec![0.0; nq]);
-
-    let stride = if o.output_rows == 0 {
-        1
-    } else {
-        steps.div_ceil(o.output_rows).max(1)
-    };
-    let window_start = o.duration * (1.0 - o.analysis_fraction);
-    let mut samples = Vec::with_capacity(steps / stride + 2);
-    let mut win_speed: Vec<f64> = Vec::new();
-    let mut win_axial: Vec<f64> = Vec::new();
-    let (mut win_stuck, mut win_off, mut win_n) = (0usize, 0usize, 0usize);
-    let mut win_u0: Option<(f64, f64)> = None;
-    let mut win_u1 = (0.0, 0.0);
+    let rhs = Rhs::new(structure, bit, variants, steady, &o)?;
+    let plan = o.plan(&rhs, steady)?;
+    let mut hist = History::steady(plan.h, rhs.omega, plan.pre, plan.keep, plan.steps);
+    let mut rk = Rk4::new(structure.n_q());
+    let mut s = State::kicked(&rhs, &hist, &options.perturbation, &mut rk.acc);
+    let mut samples = Vec::with_capacity(plan.steps / plan.stride + 2);
+    let mut window = Window::new(plan.window_start, plan.h);
     let (mut max_dev, mut max_vel): (f64, f64) = (0.0, 0.0);
-    let lumped = structure.top == TopBoundary::Lumped;
-
-    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, z)| x * z).sum::<f64>();
-    let record =
-        |t: f64, y: &[f64], yd: &[f64], e: &BitEval, stuck: bool, samples: &mut Vec<Sample>| {
-            let top_torque = if lumped {
-                let j = structure.n_axial;
-                t_bar - structure.stiffness[j] * y[j] - structure.damping[(j, j)] * yd[j]
-            } else {
-                match top {
-                    Some(tl) if tl.torque_coeff.len() == y.len() => {
-                        t_bar + tl.torque_offset + dot(&tl.torque_coeff, y)
-                    }
-                    _ => f64::NAN,
-                }
-            };
-            let hook_load = match top.map(|tl| &tl.hook) {
-                Some(HookLoad::Constant(h)) if !lumped => *h,
-                Some(HookLoad::Modal { base, coeff }) if !lumped && coeff.len() == y.len() => {
-                    base - w_bar + dot(coeff, y)
-                }
-                _ => f64::NAN,
-            };
-            samples.push(Sample {
-                time: t,
-                bit_speed: omega + dot(bt, yd),
-                bit_axial_velocity: v0 + dot(ba, yd),
-                depth_of_cut: e.depth,
-                wob_bit: e.wob,
-                torque_on_bit: e.torque,
-                delay: e.tau,
-                bit_axial_deviation: dot(ba, y),
-                bit_angle_deviation: dot(bt, y),
-                top_torque,
-                hook_load,
-                stuck,
-                off_bottom: e.depth <= 0.0,
-            });
-        };
-
-    let mut e = sim.eval(&hist, 0.0, &y, &yd, stuck, tau, &mut acc);
-    record(0.0, &y, &yd, &e, stuck, &mut samples);
+    samples.push(record(&rhs, top, 0.0, &s));
     // the node at t = 0 (the kick is a velocity jump; positions are continuous)
-    let node_of = |y: &[f64], yd: &[f64], e: &BitEval| {
-        let u = dot(ba, y);
-        let ud = dot(ba, yd);
-        let (s, sd) = if u >= e.sigma {
-            (u, ud)
-        } else {
-            (e.sigma, e.sigma_dot)
-        };
-        [u, ud, dot(bt, y), dot(bt, yd), s, sd]
-    };
-    hist.push(node_of(&y, &yd, &e));
-
-    let report_every = (steps / 100).max(1);
-    for n in 0..steps {
+    hist.push(rhs.node(&s.y, &s.yd, &s.e));
+    let report_every = (plan.steps / 100).max(1);
+    for n in 0..plan.steps {
         if n % report_every == 0 {
-            o.progress.report(n as f64 / steps as f64);
+            options.progress.report(n as f64 / plan.steps as f64);
         }
-        let t = n as f64 * h;
-        let speed_prev = omega + dot(bt, &yd);
-        // RK4 on (y, ẏ) with the stick flag held over the step
-        let ea = sim.eval(&hist, t, &y, &yd, stuck, tau, &mut k1);
-        tau = ea.tau;
-        for i in 0..nq {
-            ys[i] = y[i] + 0.5 * h * yd[i];
-            yds[i] = yd[i] + 0.5 * h * k1[i];
-            v1[i] = yds[i];
+        let t_new = advance(&rhs, &mut hist, &mut rk, n, plan.h, &mut s)?;
+        for (y, yd) in s.y.iter().zip(&s.yd) {
+            max_dev = max_dev.max(y.abs());
+            max_vel = max_vel.max(yd.abs());
         }
-        let eb = sim.eval(&hist, t + 0.5 * h, &ys, &yds, stuck, tau, &mut k2);
-        for i in 0..nq {
-            ys[i] = y[i] + 0.5 * h * v1[i];
-            yds[i] = yd[i] + 0.5 * h * k2[i];
-            v2[i] = yds[i];
+        if (n + 1) % plan.stride == 0 || n + 1 == plan.steps {
+            samples.push(record(&rhs, top, t_new, &s));
         }
-        let _ = sim.eval(&hist, t + 0.5 * h, &ys, &yds, stuck, eb.tau, &mut k3);
-        for i in 0..nq {
-            ys[i] = y[i] + h * v2[i];
-            yds[i] = yd[i] + h * k3[i];
-            v3[i] = yds[i];
-        }
-        let _ = sim.eval(&hist, t + h, &ys, &yds, stuck, eb.tau, &mut k4);
-        for i in 0..nq {
-            y[i] += h / 6.0 * (yd[i] + 2.0 * v1[i] + 2.0 * v2[i] + v3[i]);
-            yd[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-        }
-        let t_new = (n + 1) as f64 * h;
-        // switching at the end of the step
-        let speed_new = omega + dot(bt, &yd);
-        e = sim.eval(&hist, t_new, &y, &yd, stuck, tau, &mut acc);
-        if stuck {
-            if e.needed > e.hi || e.needed < e.lo {
-                stuck = false;
-                e = sim.eval(&hist, t_new, &y, &yd, stuck, e.tau, &mut acc);
-            }
-        } else if (speed_prev > 0.0 && speed_new <= 0.0)
-            || (speed_prev < 0.0 && speed_new >= 0.0)
-            || speed_new.abs() < 1e-12
-        {
-            // try to stick: project the bit speed to zero and test the needed torque
-            let mut ydp = yd.clone();
-            for i in 0..nq {
-                ydp[i] -= sim.inv_m[i] * bt[i] * speed_new / bt_mb;
-            }
-            let ep = sim.eval(&hist, t_new, &y, &ydp, true, e.tau, &mut acc);
-            if ep.needed >= ep.lo && ep.needed <= ep.hi {
-                stuck = true;
-                yd = ydp;
-                e = ep;
-            }
-        }
-        tau = e.tau;
-        if !(y.iter().chain(&yd).all(|v| v.is_finite()) && e.tau.is_finite()) {
-            return Err(SimError::Diverged { time: t_new });
-        }
-        for i in 0..nq {
-            max_dev = max_dev.max(y[i].abs());
-            max_vel = max_vel.max(yd[i].abs());
-        }
-        hist.push(node_of(&y, &yd, &e));
-        if (n + 1) % stride == 0 || n + 1 == steps {
-            record(t_new, &y, &yd, &e, stuck, &mut samples);
-        }
-        if t_new >= window_start - 0.5 * h {
-            let sp = omega + dot(bt, &yd);
-            win_speed.push(sp);
-            win_axial.push(v0 + dot(ba, &yd));
-            win_n += 1;
-            win_stuck += stuck as usize;
-            win_off += (e.depth <= 0.0) as usize;
-            let u = (t_new, dot(ba, &y));
-            if win_u0.is_none() {
-                win_u0 = Some(u);
-            }
-            win_u1 = u;
-        }
+        window.push(&window_sample(&rhs, t_new, &s));
     }
-
-    let summary = summarize(
-        &win_speed,
-        &win_axial,
-        win_stuck,
-        win_off,
-        win_n,
-        win_u0,
-        win_u1,
-        v0,
-        h,
-        window_start,
-    );
     Ok(SimResult {
         steady: *steady,
-        wob_bar: w_bar,
-        torque_bar: t_bar,
-        step: h,
-        steps,
+        wob_bar: rhs.w_bar,
+        torque_bar: rhs.t_bar,
+        step: plan.h,
+        steps: plan.steps,
         samples,
-        summary,
+        summary: window.finish(rhs.v0),
         max_deviation: max_dev,
         max_velocity_deviation: max_vel,
     })
 }
 
-#[allow(clippy::too_many_arguments)]
-fn summarize(
-    speed: &[f64],
-    axial: &[f64],
-    stuck: usize,
-    off: usize,
+/// Step n: t_n = n h → t_{n+1} = (n + 1) h by RK4 with the stick flag held, then the
+/// stick switch at t_{n+1}, the divergence check (a non-finite y, ẏ or τ) and the
+/// history node; returns t_{n+1}.
+fn advance(
+    rhs: &Rhs,
+    hist: &mut History,
+    rk: &mut Rk4,
     n: usize,
-    u0: Option<(f64, f64)>,
-    u1: (f64, f64),
-    v0: f64,
     h: f64,
-    window_start: f64,
-) -> Summary {
-    let stats = |x: &[f64]| {
-        let (mut lo, mut hi, mut sum) = (f64::INFINITY, f64::NEG_INFINITY, 0.0);
-        for &v in x {
-            lo = lo.min(v);
-            hi = hi.max(v);
-            sum += v;
-        }
-        (lo, hi, sum / x.len().max(1) as f64)
-    };
-    let (lo, hi, mean) = stats(speed);
-    let (alo, ahi, amean) = stats(axial);
-    let severity = if mean.abs() > 0.0 {
-        (hi - lo) / (2.0 * mean.abs())
-    } else {
-        f64::INFINITY
-    };
-    let axial_severity = if amean.abs() > 0.0 {
-        (ahi - alo) / (2.0 * amean.abs())
-    } else {
-        f64::INFINITY
-    };
-    // dominant frequency from upward crossings of the mean
-    let mut crossings = Vec::new();
-    for i in 1..speed.len() {
-        let (a, b) = (speed[i - 1] - mean, speed[i] - mean);
-        if a < 0.0 && b >= 0.0 {
-            crossings.push((i - 1) as f64 + a / (a - b));
-        }
+    s: &mut State,
+) -> Result<f64, SimError> {
+    let t = n as f64 * h;
+    let speed_prev = rhs.bit_speed(&s.yd);
+    rk.step(rhs, hist, t, h, s);
+    let t_new = (n + 1) as f64 * h;
+    rk.switch_stick(rhs, hist, t_new, speed_prev, s);
+    if !(s.y.iter().chain(&s.yd).all(|v| v.is_finite()) && s.e.tau.is_finite()) {
+        return Err(SimError::Diverged { time: t_new });
     }
-    let dominant_frequency = if crossings.len() >= 2 && hi - lo > 1e-9 * mean.abs().max(1.0) {
-        let span = (crossings[crossings.len() - 1] - crossings[0]) * h;
-        2.0 * PI * (crossings.len() - 1) as f64 / span
+    hist.push(rhs.node(&s.y, &s.yd, &s.e));
+    Ok(t_new)
+}
+
+/// What the summary window takes of the state at t: Φ̇_b = Ω + β_tᵀẏ, U̇_b = V0 + β_aᵀẏ,
+/// ũ = β_aᵀy, stuck, off bottom (d ≤ 0).
+fn window_sample(rhs: &Rhs, t: f64, s: &State) -> WindowSample {
+    WindowSample {
+        time: t,
+        bit_speed: rhs.bit_speed(&s.yd),
+        bit_axial_velocity: rhs.v0 + dot(&rhs.s.bit_axial, &s.yd),
+        bit_axial_deviation: dot(&rhs.s.bit_axial, &s.y),
+        stuck: s.stuck,
+        off_bottom: s.e.depth <= 0.0,
+    }
+}
+
+/// One output row at t: the bit kinematics (Φ̇_b = Ω + β_tᵀẏ, U̇_b = V0 + β_aᵀẏ, ũ = β_aᵀy,
+/// φ̃ = β_tᵀy), the bit loads of the last evaluation, and the loads at the top
+/// (module documentation): top torque T̄ − K_t φ̃_t − C_t φ̃̇_t (lumped; coordinate n_a) or
+/// T̄ + offset + Σ c_i y_i; hook load H constant or base − W̄ + Σ c_i y_i; NaN where not
+/// defined.
+fn record(rhs: &Rhs, top: Option<&TopLoads>, t: f64, s: &State) -> Sample {
+    let (st, y, yd, e) = (rhs.s, &s.y, &s.yd, &s.e);
+    let lumped = st.top == TopBoundary::Lumped;
+    let top_torque = if lumped {
+        let j = st.n_axial;
+        rhs.t_bar - st.stiffness[j] * y[j] - st.damping[(j, j)] * yd[j]
     } else {
-        0.0
+        match top {
+            Some(tl) if tl.torque_coeff.len() == y.len() => {
+                rhs.t_bar + tl.torque_offset + dot(&tl.torque_coeff, y)
+            }
+            _ => f64::NAN,
+        }
     };
-    let nf = n.max(1) as f64;
-    let stuck_fraction = stuck as f64 / nf;
-    let off_bottom_fraction = off as f64 / nf;
-    let mean_rop = match u0 {
-        Some((t0, x0)) if u1.0 > t0 => v0 + (u1.1 - x0) / (u1.0 - t0),
-        _ => amean,
+    let hook_load = match top.map(|tl| &tl.hook) {
+        Some(HookLoad::Constant(h)) if !lumped => *h,
+        Some(HookLoad::Modal { base, coeff }) if !lumped && coeff.len() == y.len() => {
+            base - rhs.w_bar + dot(coeff, y)
+        }
+        _ => f64::NAN,
     };
-    // touching zero speed counts as sticking (within 0.1 % of the mean speed)
-    let sticks = stuck_fraction > 0.0 || lo <= 1e-3 * mean.abs();
-    let bounces = off_bottom_fraction > 0.0;
-    let regime = match (sticks, bounces) {
-        (true, true) => Regime::StickSlipAndBitBounce,
-        (true, false) => Regime::StickSlip,
-        (false, true) => Regime::BitBounce,
-        (false, false) if severity < 0.02 && axial_severity < 0.1 => Regime::Steady,
-        (false, false) => Regime::Oscillation,
-    };
-    Summary {
-        window_start,
-        mean_rop,
-        stick_slip_severity: severity,
-        axial_severity,
-        min_bit_speed: lo,
-        max_bit_speed: hi,
-        mean_bit_speed: mean,
-        stuck_fraction,
-        off_bottom_fraction,
-        dominant_frequency,
-        regime,
+    Sample {
+        time: t,
+        bit_speed: rhs.omega + dot(&st.bit_torsional, yd),
+        bit_axial_velocity: rhs.v0 + dot(&st.bit_axial, yd),
+        depth_of_cut: e.depth,
+        wob_bit: e.wob,
+        torque_on_bit: e.torque,
+        delay: e.tau,
+        bit_axial_deviation: dot(&st.bit_axial, y),
+        bit_angle_deviation: dot(&st.bit_torsional, y),
+        top_torque,
+        hook_load,
+        stuck: s.stuck,
+        off_bottom: e.depth <= 0.0,
     }
 }
 

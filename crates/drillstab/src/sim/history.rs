@@ -1,0 +1,210 @@
+//! The delay history of the bit (docs/model.md#contact-loss-and-stick): the bit state at
+//! every step node, interpolated by cubic Hermite polynomials, and the search for the
+//! state-dependent delay τ.
+//!
+//! # Nodes and interpolation
+//!
+//! Node i sits at t_i = (i − i0) h and stores (ũ, ũ̇, φ̃, φ̃̇, S̃, S̃̇). Between two nodes a
+//! channel is the cubic Hermite interpolant of the two values and derivatives
+//! (O(h⁴), the accuracy of RK4); after the last node it interpolates towards the current
+//! (unstored) point of the stage.
+//!
+//! # Delay
+//!
+//! τ solves Φ_b(t) − Φ_b(t − τ) = 2π/N at the latest such time, with Φ_abs = Ωt + φ̃. A
+//! suffix-minimum stack of Φ_abs (node j is on it iff Φ_j < Φ_m for every later m) brackets
+//! the root in O(log n); safeguarded Newton on the interpolant refines it.
+
+/// History of the bit at the step nodes t_i = (i − i0) h, with the suffix-minimum stack
+/// of the absolute bit angle.
+pub(super) struct History {
+    h: f64,
+    /// global index of the first stored node
+    base: usize,
+    /// global index of the node at t = 0
+    i0: usize,
+    /// per node: ũ, ũ̇, φ̃, φ̃̇, S̃, S̃̇
+    nodes: Vec<[f64; 6]>,
+    /// (global index, Φ_abs) with Φ_abs strictly increasing: node j is in the stack iff
+    /// Φ_j < Φ_m for every later stored m
+    stack: Vec<(usize, f64)>,
+    omega: f64,
+    keep: usize,
+}
+
+/// The current (unstored) point of a stage: time and the node values.
+#[derive(Clone, Copy)]
+pub(super) struct Point {
+    pub t: f64,
+    pub v: [f64; 6],
+}
+
+/// Cubic Hermite interpolant on [t0, t0 + h] of channel k (value in `k`, derivative in
+/// k + 1) between nodes a and b, at t: with s = (t − t0)/h,
+/// y(s) = (2s³ − 3s² + 1) y0 + (s³ − 2s² + s) h y0' + (−2s³ + 3s²) y1 + (s³ − s²) h y1';
+/// returns (y, dy/dt).
+fn hermite(t0: f64, h: f64, a: &[f64; 6], b: &[f64; 6], t: f64, k: usize) -> (f64, f64) {
+    let s = (t - t0) / h;
+    let (y0, d0, y1, d1) = (a[k], a[k + 1] * h, b[k], b[k + 1] * h);
+    let s2 = s * s;
+    let s3 = s2 * s;
+    let v = (2.0 * s3 - 3.0 * s2 + 1.0) * y0
+        + (s3 - 2.0 * s2 + s) * d0
+        + (-2.0 * s3 + 3.0 * s2) * y1
+        + (s3 - s2) * d1;
+    let dv = ((6.0 * s2 - 6.0 * s) * y0
+        + (3.0 * s2 - 4.0 * s + 1.0) * d0
+        + (-6.0 * s2 + 6.0 * s) * y1
+        + (3.0 * s2 - 2.0 * s) * d1)
+        / h;
+    (v, dv)
+}
+
+impl History {
+    /// A history of step `h` whose `pre` nodes before t = 0 are the steady state (all
+    /// zero), keeping at least `keep` nodes (the buffer is trimmed to `keep` when it
+    /// reaches 2·`keep`); room for `steps` more.
+    pub fn steady(h: f64, omega: f64, pre: usize, keep: usize, steps: usize) -> Self {
+        let mut hist = History {
+            h,
+            base: 0,
+            i0: pre,
+            nodes: Vec::with_capacity(keep.min(steps + pre + 1)),
+            stack: Vec::new(),
+            omega,
+            keep,
+        };
+        for _ in 0..pre {
+            hist.push([0.0; 6]);
+        }
+        hist
+    }
+
+    fn time(&self, i: usize) -> f64 {
+        (i as f64 - self.i0 as f64) * self.h
+    }
+
+    fn last(&self) -> usize {
+        self.base + self.nodes.len() - 1
+    }
+
+    fn node(&self, i: usize) -> &[f64; 6] {
+        &self.nodes[i - self.base]
+    }
+
+    fn phi_abs(&self, i: usize) -> f64 {
+        self.omega * self.time(i) + self.node(i)[2]
+    }
+
+    /// Appends the next node and keeps the stack a suffix minimum: pops every entry with
+    /// Φ ≥ Φ_new before pushing; trims the oldest nodes beyond `keep`.
+    pub fn push(&mut self, v: [f64; 6]) {
+        self.nodes.push(v);
+        let i = self.last();
+        let p = self.phi_abs(i);
+        while let Some(&(_, q)) = self.stack.last() {
+            if q >= p {
+                self.stack.pop();
+            } else {
+                break;
+            }
+        }
+        self.stack.push((i, p));
+        if self.nodes.len() > 2 * self.keep {
+            let drop = self.nodes.len() - self.keep;
+            self.nodes.drain(..drop);
+            self.base += drop;
+            let cut = self.stack.partition_point(|&(j, _)| j < self.base);
+            self.stack.drain(..cut);
+        }
+    }
+
+    /// Interpolated (value, derivative) of channel k at time t (≤ the current point's).
+    pub fn eval(&self, cur: &Point, t: f64, k: usize) -> (f64, f64) {
+        let last = self.last();
+        let t_last = self.time(last);
+        if t >= t_last {
+            let span = cur.t - t_last;
+            if span <= 0.0 {
+                let n = self.node(last);
+                return (n[k], n[k + 1]);
+            }
+            return hermite(t_last, span, self.node(last), &cur.v, t, k);
+        }
+        let rel = (t / self.h + self.i0 as f64).floor();
+        let j = if rel < self.base as f64 {
+            self.base
+        } else {
+            (rel as usize).min(last - 1)
+        };
+        if j + 1 > last {
+            let n = self.node(last);
+            return (n[k], n[k + 1]);
+        }
+        hermite(self.time(j), self.h, self.node(j), self.node(j + 1), t, k)
+    }
+
+    /// The time bracket [t_lo, t_hi] of the latest t' with Φ_abs(t') = `target`: after the
+    /// last node if Φ_last ≤ target, else between the latest stack node with Φ ≤ target
+    /// and its successor; None if the target is older than the stored history.
+    fn bracket(&self, cur: &Point, target: f64) -> Option<(f64, f64)> {
+        let last = self.last();
+        if self.phi_abs(last) <= target {
+            return Some((self.time(last), cur.t));
+        }
+        let pos = self.stack.partition_point(|&(_, p)| p <= target);
+        if pos == 0 {
+            return None;
+        }
+        let j = self.stack[pos - 1].0;
+        Some((self.time(j), self.time(j + 1).min(cur.t)))
+    }
+
+    /// τ with Φ_b(t) − Φ_b(t − τ) = 2π/N (`sector`) at the latest such time, given the
+    /// current point: the root of g(τ) = Ωτ + φ̃(t) − φ̃(t − τ) − 2π/N in the bracket,
+    /// by Newton (g' = Ω + max(φ̃̇(t − τ), 0)) safeguarded by bisection, from `guess`.
+    /// If the root is older than the stored history, the age of the oldest node.
+    pub fn delay(&self, cur: &Point, sector: f64, guess: f64) -> f64 {
+        let target = self.omega * cur.t + cur.v[2] - sector;
+        let Some((t_lo, t_hi)) = self.bracket(cur, target) else {
+            return cur.t - self.time(self.base);
+        };
+        let g = |tau: f64| {
+            let (p, dp) = self.eval(cur, cur.t - tau, 2);
+            (
+                self.omega * tau + cur.v[2] - p - sector,
+                self.omega + dp.max(0.0),
+            )
+        };
+        let slack = 1e-9 * self.h;
+        let (mut lo, mut hi) = (cur.t - t_hi - slack, cur.t - t_lo + slack);
+        lo = lo.max(0.0);
+        let mut tau = if guess > lo && guess < hi {
+            guess
+        } else {
+            0.5 * (lo + hi)
+        };
+        for _ in 0..60 {
+            let (gv, dg) = g(tau);
+            if gv == 0.0 {
+                return tau;
+            }
+            if gv < 0.0 {
+                lo = tau;
+            } else {
+                hi = tau;
+            }
+            let newton = if dg > 0.0 { tau - gv / dg } else { f64::NAN };
+            let next = if newton > lo && newton < hi {
+                newton
+            } else {
+                0.5 * (lo + hi)
+            };
+            if (next - tau).abs() <= 4.0 * f64::EPSILON * tau.abs().max(self.h) {
+                return next;
+            }
+            tau = next;
+        }
+        tau
+    }
+}

@@ -1,0 +1,407 @@
+//! The right-hand side of the equations of motion, the RK4 step and the stick switch
+//! (module documentation of [`crate::sim`]).
+//!
+//! # Right-hand side
+//!
+//! ```text
+//! ÿ = M⁻¹ [F − T β_t],   F = −C ẏ − K y − (W − W̄) β_a + T̄ β_t
+//! ```
+//!
+//! with W, T the bit loads of [`BitRock::contact_loads`] at the depth of cut
+//! d = N(ũ − σ̃), σ̃ = S̃(t − τ) − V0 τ. Sliding, T is [`BitRock::sliding_torque`]; stuck (or
+//! at exactly zero speed), T is the needed torque T* = β_tᵀM⁻¹F / β_tᵀM⁻¹β_t (the one that
+//! keeps Φ̈_b = 0) clamped to [`BitRock::stick_interval`].
+
+use super::history::{History, Point};
+use super::options::Valid;
+use super::{Perturbation, SimError};
+use crate::bit::{BitRock, ContactLoads};
+use crate::linear::Variants;
+use crate::steady::SteadyState;
+use crate::structure::Structure;
+use std::f64::consts::PI;
+
+/// aᵀb.
+pub(super) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, z)| x * z).sum::<f64>()
+}
+
+/// The bit state at one evaluation.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct BitEval {
+    pub tau: f64,
+    pub depth: f64,
+    pub sigma: f64,
+    pub sigma_dot: f64,
+    pub wob: f64,
+    pub torque: f64,
+    /// the torque that keeps Φ̈_b = 0
+    pub needed: f64,
+    pub lo: f64,
+    pub hi: f64,
+}
+
+/// The rock surface under the blade: the delay τ and σ̃(t), σ̃̇(t).
+struct Surface {
+    tau: f64,
+    sigma: f64,
+    sigma_dot: f64,
+}
+
+/// The right-hand side: the structure, the bit and the constants of the run.
+pub(super) struct Rhs<'a> {
+    pub s: &'a Structure,
+    pub bit: &'a BitRock,
+    variants: Variants,
+    /// Ω [rad/s]
+    pub omega: f64,
+    /// V0 [m/s]
+    pub v0: f64,
+    /// τ0 = 2π/(NΩ) \[s\]
+    pub tau0: f64,
+    /// 2π/N
+    sector: f64,
+    /// N
+    pub blades: f64,
+    /// δ_d \[m\]
+    pub delta_d: f64,
+    rock_memory: bool,
+    /// W̄, T̄: the bit loads of this law at the steady state
+    pub w_bar: f64,
+    pub t_bar: f64,
+    pub inv_m: Vec<f64>,
+    /// β_tᵀM⁻¹β_t
+    pub bt_mb: f64,
+    /// β_aᵀM⁻¹β_a
+    pub ba_mb: f64,
+    mu_steady: f64,
+}
+
+impl<'a> Rhs<'a> {
+    /// The constants of the run: τ0 = 2π/(NΩ), d0 = N V0 τ0, δ_d, M⁻¹, β_tᵀM⁻¹β_t,
+    /// β_aᵀM⁻¹β_a (both must be > 0), and W̄ = W(d0), T̄ = T_c(d0) + ½aγμ(Ω)N_f(d0).
+    pub fn new(
+        structure: &'a Structure,
+        bit: &'a BitRock,
+        variants: Variants,
+        steady: &SteadyState,
+        o: &Valid,
+    ) -> Result<Self, SimError> {
+        let nq = structure.n_q();
+        let omega = steady.rotary_speed;
+        let blades = bit.blades as f64;
+        let sector = 2.0 * PI / blades;
+        let tau0 = sector / omega;
+        let v0 = steady.v0;
+        let d0 = blades * v0 * tau0;
+        let inv_m: Vec<f64> = structure.mass.iter().map(|m| 1.0 / m).collect();
+        let (ba, bt) = (&structure.bit_axial, &structure.bit_torsional);
+        let bt_mb: f64 = (0..nq).map(|i| bt[i] * bt[i] * inv_m[i]).sum();
+        let ba_mb: f64 = (0..nq).map(|i| ba[i] * ba[i] * inv_m[i]).sum();
+        if !(bt_mb > 0.0 && ba_mb > 0.0) {
+            return Err(SimError::Unsupported(
+                "the structure needs a non-zero axial and torsional bit participation",
+            ));
+        }
+        let mut rhs = Rhs {
+            s: structure,
+            bit,
+            variants,
+            omega,
+            v0,
+            tau0,
+            sector,
+            blades,
+            delta_d: o.contact_smoothing(d0),
+            rock_memory: o.0.rock_memory,
+            w_bar: 0.0,
+            t_bar: 0.0,
+            inv_m,
+            bt_mb,
+            ba_mb,
+            mu_steady: bit.friction.coefficient(omega),
+        };
+        let c = bit.contact_loads(d0, rhs.delta_d);
+        rhs.w_bar = c.wob;
+        rhs.t_bar = c.cutting_torque + bit.friction_arm() * rhs.mu(omega) * c.friction_normal;
+        Ok(rhs)
+    }
+
+    /// μ(Φ̇_b), or μ(Ω) throughout without velocity weakening.
+    fn mu(&self, speed: f64) -> f64 {
+        if self.variants.velocity_weakening {
+            self.bit.friction.coefficient(speed)
+        } else {
+            self.mu_steady
+        }
+    }
+
+    /// ẏ(0) = M⁻¹(β_t ΔΦ̇_b/β_tᵀM⁻¹β_t + β_a ΔU̇_b/β_aᵀM⁻¹β_a): the kick as the response to
+    /// impulses at the bit.
+    pub fn kick(&self, p: &Perturbation) -> Vec<f64> {
+        let (ba, bt) = (&self.s.bit_axial, &self.s.bit_torsional);
+        (0..self.s.n_q())
+            .map(|i| {
+                self.inv_m[i]
+                    * (bt[i] * p.bit_speed / self.bt_mb + ba[i] * p.bit_axial_velocity / self.ba_mb)
+            })
+            .collect()
+    }
+
+    /// Φ̇_b = Ω + β_tᵀẏ.
+    pub fn bit_speed(&self, yd: &[f64]) -> f64 {
+        self.omega + dot(&self.s.bit_torsional, yd)
+    }
+
+    /// The history node of a state: (ũ, ũ̇, φ̃, φ̃̇, S̃, S̃̇) with the rock surface
+    /// S̃ = max(ũ, σ̃) (its derivative from the same branch).
+    pub fn node(&self, y: &[f64], yd: &[f64], e: &BitEval) -> [f64; 6] {
+        let (ba, bt) = (&self.s.bit_axial, &self.s.bit_torsional);
+        let u = dot(ba, y);
+        let ud = dot(ba, yd);
+        let (s, sd) = if u >= e.sigma {
+            (u, ud)
+        } else {
+            (e.sigma, e.sigma_dot)
+        };
+        [u, ud, dot(bt, y), dot(bt, yd), s, sd]
+    }
+
+    /// The current point (t; ũ = β_aᵀy, ũ̇, φ̃ = β_tᵀy, φ̃̇; S̃ unknown yet).
+    fn point(&self, t: f64, y: &[f64], yd: &[f64]) -> Point {
+        let (ba, bt) = (&self.s.bit_axial, &self.s.bit_torsional);
+        let (mut u, mut ud, mut p, mut pd) = (0.0, 0.0, 0.0, 0.0);
+        for i in 0..y.len() {
+            u += ba[i] * y[i];
+            ud += ba[i] * yd[i];
+            p += bt[i] * y[i];
+            pd += bt[i] * yd[i];
+        }
+        Point {
+            t,
+            v: [u, ud, p, pd, 0.0, 0.0],
+        }
+    }
+
+    /// τ (state-dependent, or τ0) and σ̃ = S̃(t − τ) − V0τ, σ̃̇ = S̃̇(t − τ)ρ − V0(1 − ρ) with
+    /// ρ = 1 − τ̇ = max(Φ̇_b(t)/Φ̇_b(t − τ), 0) (0 if the delayed speed is ≤ 1e-12; 1 for a
+    /// constant delay). S̃ is the stored surface with rock memory, ũ without.
+    fn surface(&self, hist: &History, cur: &Point, tau_guess: f64) -> Surface {
+        let t = cur.t;
+        let tau = if self.variants.state_dependent_delay {
+            hist.delay(cur, self.sector, tau_guess)
+        } else {
+            self.tau0
+        };
+        let channel = if self.rock_memory { 4 } else { 0 };
+        let (s_del, s_del_dot) = hist.eval(cur, t - tau, channel);
+        let sigma = s_del - self.v0 * tau;
+        let speed = self.omega + cur.v[3];
+        let (_, pd_del) = hist.eval(cur, t - tau, 2);
+        let speed_del = self.omega + pd_del;
+        let rho = if self.variants.state_dependent_delay {
+            if speed_del > 1e-12 {
+                (speed / speed_del).max(0.0)
+            } else {
+                0.0
+            }
+        } else {
+            1.0
+        };
+        let sigma_dot = s_del_dot * rho - self.v0 * (1.0 - rho);
+        Surface {
+            tau,
+            sigma,
+            sigma_dot,
+        }
+    }
+
+    /// F = −Cẏ − Ky − (W − W̄)β_a + T̄β_t into `acc`; returns the needed torque
+    /// T* = β_tᵀM⁻¹F / β_tᵀM⁻¹β_t.
+    fn other_forces(&self, y: &[f64], yd: &[f64], wob: f64, acc: &mut [f64]) -> f64 {
+        let (ba, bt) = (&self.s.bit_axial, &self.s.bit_torsional);
+        let c = &self.s.damping;
+        let nq = y.len();
+        let mut num = 0.0;
+        for i in 0..nq {
+            let mut f = -self.s.stiffness[i] * y[i];
+            for j in 0..nq {
+                f -= c[(i, j)] * yd[j];
+            }
+            f += -(wob - self.w_bar) * ba[i] + self.t_bar * bt[i];
+            acc[i] = f;
+            num += bt[i] * self.inv_m[i] * f;
+        }
+        num / self.bt_mb
+    }
+
+    /// Bit loads and accelerations ÿ = M⁻¹(F − Tβ_t) at (t, y, ẏ) (module documentation);
+    /// `stuck` holds the bit (T = T* clamped to the stick interval).
+    #[allow(clippy::too_many_arguments)]
+    pub fn eval(
+        &self,
+        hist: &History,
+        t: f64,
+        y: &[f64],
+        yd: &[f64],
+        stuck: bool,
+        tau_guess: f64,
+        acc: &mut [f64],
+    ) -> BitEval {
+        let cur = self.point(t, y, yd);
+        let sf = self.surface(hist, &cur, tau_guess);
+        let speed = self.omega + cur.v[3];
+        let depth = self.blades * (cur.v[0] - sf.sigma);
+        let loads: ContactLoads = self.bit.contact_loads(depth, self.delta_d);
+        let (lo, hi) = self.bit.stick_interval(&loads);
+        let needed = self.other_forces(y, yd, loads.wob, acc);
+        let torque = if stuck || speed.abs() < 1e-12 {
+            needed.clamp(lo, hi)
+        } else {
+            self.bit.sliding_torque(&loads, self.mu(speed), speed)
+        };
+        let bt = &self.s.bit_torsional;
+        for i in 0..y.len() {
+            acc[i] = (acc[i] - torque * bt[i]) * self.inv_m[i];
+        }
+        BitEval {
+            tau: sf.tau,
+            depth,
+            sigma: sf.sigma,
+            sigma_dot: sf.sigma_dot,
+            wob: loads.wob,
+            torque,
+            needed,
+            lo,
+            hi,
+        }
+    }
+}
+
+/// The state of the run: y, ẏ, whether the bit is stuck, the last delay (the guess for
+/// the next search) and the bit state at the last node.
+pub(super) struct State {
+    pub y: Vec<f64>,
+    pub yd: Vec<f64>,
+    pub stuck: bool,
+    pub tau: f64,
+    pub e: BitEval,
+}
+
+impl State {
+    /// The start: the steady state (y = 0) with the kick ẏ = [`Rhs::kick`], sliding, the
+    /// delay guess τ0, and the bit state at t = 0.
+    pub fn kicked(rhs: &Rhs, hist: &History, p: &Perturbation, acc: &mut [f64]) -> Self {
+        let y = vec![0.0; rhs.s.n_q()];
+        let yd = rhs.kick(p);
+        let e = rhs.eval(hist, 0.0, &y, &yd, false, rhs.tau0, acc);
+        State {
+            y,
+            yd,
+            stuck: false,
+            tau: rhs.tau0,
+            e,
+        }
+    }
+}
+
+/// Classical RK4 on (y, ẏ) with its stage buffers.
+pub(super) struct Rk4 {
+    k: [Vec<f64>; 4],
+    v: [Vec<f64>; 3],
+    ys: Vec<f64>,
+    yds: Vec<f64>,
+    /// ÿ of the evaluations outside the stages
+    pub acc: Vec<f64>,
+}
+
+impl Rk4 {
+    pub fn new(nq: usize) -> Self {
+        let z = || vec![0.0; nq];
+        Self {
+            k: [z(), z(), z(), z()],
+            v: [z(), z(), z()],
+            ys: z(),
+            yds: z(),
+            acc: z(),
+        }
+    }
+
+    /// One step t → t + h with the stick flag held over the step:
+    /// k_1 = f(t, x), k_2 = f(t + h/2, x + h/2 k_1), k_3 = f(t + h/2, x + h/2 k_2),
+    /// k_4 = f(t + h, x + h k_3), x ← x + h/6 (k_1 + 2k_2 + 2k_3 + k_4), for x = (y, ẏ).
+    /// The delay guess of stage 1 is the last τ, of stages 3 and 4 the τ of stage 2;
+    /// s.tau becomes the τ of stage 1.
+    pub fn step(&mut self, rhs: &Rhs, hist: &History, t: f64, h: f64, s: &mut State) {
+        let (y, yd) = (&mut s.y, &mut s.yd);
+        let [k1, k2, k3, k4] = &mut self.k;
+        let [v1, v2, v3] = &mut self.v;
+        let (ys, yds) = (&mut self.ys, &mut self.yds);
+        let nq = y.len();
+        s.tau = rhs.eval(hist, t, y, yd, s.stuck, s.tau, k1).tau;
+        for i in 0..nq {
+            ys[i] = y[i] + 0.5 * h * yd[i];
+            yds[i] = yd[i] + 0.5 * h * k1[i];
+            v1[i] = yds[i];
+        }
+        let tau2 = rhs.eval(hist, t + 0.5 * h, ys, yds, s.stuck, s.tau, k2).tau;
+        for i in 0..nq {
+            ys[i] = y[i] + 0.5 * h * v1[i];
+            yds[i] = yd[i] + 0.5 * h * k2[i];
+            v2[i] = yds[i];
+        }
+        let _ = rhs.eval(hist, t + 0.5 * h, ys, yds, s.stuck, tau2, k3);
+        for i in 0..nq {
+            ys[i] = y[i] + h * v2[i];
+            yds[i] = yd[i] + h * k3[i];
+            v3[i] = yds[i];
+        }
+        let _ = rhs.eval(hist, t + h, ys, yds, s.stuck, tau2, k4);
+        for i in 0..nq {
+            y[i] += h / 6.0 * (yd[i] + 2.0 * v1[i] + 2.0 * v2[i] + v3[i]);
+            yd[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+    }
+
+    /// The Karnopp stick switch at the end of a step (t_new, speed before the step
+    /// `speed_prev`), which also sets s.e to the bit state there:
+    /// * stuck: slips when the needed torque T* leaves [T_lo, T_hi];
+    /// * sliding: when the bit speed crossed or reached zero (or |Φ̇_b| < 1e-12), the
+    ///   velocity is projected, ẏ ← ẏ − M⁻¹β_t Φ̇_b/β_tᵀM⁻¹β_t, and the bit sticks if T* of
+    ///   the projected state lies in [T_lo, T_hi] (else the projection is dropped).
+    pub fn switch_stick(
+        &mut self,
+        rhs: &Rhs,
+        hist: &History,
+        t_new: f64,
+        speed_prev: f64,
+        s: &mut State,
+    ) {
+        let speed_new = rhs.bit_speed(&s.yd);
+        let acc = &mut self.acc;
+        let mut e = rhs.eval(hist, t_new, &s.y, &s.yd, s.stuck, s.tau, acc);
+        if s.stuck {
+            if e.needed > e.hi || e.needed < e.lo {
+                s.stuck = false;
+                e = rhs.eval(hist, t_new, &s.y, &s.yd, s.stuck, e.tau, acc);
+            }
+        } else if (speed_prev > 0.0 && speed_new <= 0.0)
+            || (speed_prev < 0.0 && speed_new >= 0.0)
+            || speed_new.abs() < 1e-12
+        {
+            let bt = &rhs.s.bit_torsional;
+            let mut ydp = s.yd.clone();
+            for i in 0..ydp.len() {
+                ydp[i] -= rhs.inv_m[i] * bt[i] * speed_new / rhs.bt_mb;
+            }
+            let ep = rhs.eval(hist, t_new, &s.y, &ydp, true, e.tau, acc);
+            if ep.needed >= ep.lo && ep.needed <= ep.hi {
+                s.stuck = true;
+                s.yd = ydp;
+                e = ep;
+            }
+        }
+        s.tau = e.tau;
+        s.e = e;
+    }
+}
