@@ -1,0 +1,589 @@
+//! Nonlinear time-domain simulation of the reduced model (docs/model.md#reduced-equations-of-motion):
+//! the same structure, damping and bit–rock law as the linear analysis, with the
+//! state-dependent delay solved at every step, loss of contact and stick.
+//!
+//! The parts: `options` (the checked options and the step), `history` (the delayed state
+//! and the delay search), `stepper` (the right-hand side, RK4 and the stick switch),
+//! `summary` (the statistics of the analysis window); the bit–rock law itself is
+//! [`BitRock::contact_loads`], [`BitRock::sliding_torque`] and [`BitRock::stick_interval`].
+//!
+//! # Equations
+//!
+//! With q_s(t) the steady state of docs/model.md#steady-state (U = U0 + V0 t on the hook model's rigid coordinate,
+//! constant elastic offsets q̄, p̄) the motion is written q = q_s(t) + y. Because the
+//! structure is linear, the full nonlinear equations M q̈ + C q̇ + K q = F_static − Wβ_a − Tβ_t
+//! are exactly
+//!
+//! ```text
+//! M ÿ + C ẏ + K y = −(W(t) − W̄) β_a − (T(t) − T̄) β_t
+//! ```
+//!
+//! where W̄, T̄ are the bit loads of the bit law at the steady state, evaluated by the same
+//! code the simulation uses, so y ≡ 0 is an exact equilibrium (to round-off). The hook, the
+//! constant-velocity top (fixed–free axial modes relative to a top moving at V0 t) and the
+//! lumped 2-DOF model all take this form; the static forces only set q̄, p̄.
+//!
+//! Bit kinematics (constant offsets dropped): U_b = V0 t + ũ, ũ = β_aᵀy; Φ_b = Ωt + φ̃,
+//! φ̃ = β_tᵀy; bit speed Φ̇_b = Ω + β_tᵀẏ.
+//!
+//! # Bit–rock law with switching (docs/model.md#contact-loss-and-stick)
+//!
+//! * Delay: the latest t' ≤ t with Φ_b(t') = Φ_b(t) − 2π/N (the last time the bit passed
+//!   that angle, so back-spin is handled); τ = t − t'. Found by a bracket from a
+//!   suffix-minimum stack of the stored angles (O(log n)) and safeguarded Newton on the
+//!   cubic-Hermite interpolant of the history.
+//! * Depth of cut d = N[U_b(t) − σ(t)], σ(t) = the rock surface under the blade. With
+//!   `rock_memory` (default) σ(t) = S(t − τ), S(t) = max(U_b(t), σ(t)): after the bit has
+//!   been off bottom, the next blade meets the rock left by the last blade that cut, not the
+//!   height at which the bit flew. While the bit stays in contact this is exactly
+//!   d = N[U_b(t) − U_b(t − τ)] (set `rock_memory = false` for that literal form always).
+//! * d ≤ 0: off bottom, W = T = 0 (no cutting, no wearflat force). For 0 < d < δ_d the
+//!   wearflat force rises linearly from 0 to aσℓ (a documented regularisation of the
+//!   set-valued W_f ∈ [0, aσℓ]; δ_d = `contact_smoothing`, default 0.1 mm per revolution,
+//!   never more than d0/2 so the steady state is untouched).
+//! * W = aζε max(d, 0) + W_f; the cutting face carries the normal load whether or not the
+//!   bit turns. T = ½a²ε d (forward rotation only) + ½aγμ(Φ̇_b) N_f sgn(Φ̇_b), N_f = W_f (or W
+//!   with `friction.acts_on = total-wob`).
+//! * Stick (Karnopp-type switch, exact constraint): when the bit speed reaches or crosses
+//!   zero at the end of a step and the torque needed to keep the bit at rest lies in
+//!   [−½aγμ_s N_f, T_c + ½aγμ_s N_f], the bit is stuck: its velocity is projected to zero
+//!   (an inelastic, mass-weighted projection, ẏ ← ẏ − M⁻¹β_t (Φ̇_b)/(β_tᵀM⁻¹β_t)) and the bit
+//!   torque is the constraint torque T = β_tᵀM⁻¹F/(β_tᵀM⁻¹β_t) (F = all other forces), so
+//!   Φ̈_b = 0 exactly. It slips again when the needed torque leaves the interval.
+//!
+//! # Integrator and its accuracy
+//!
+//! Classical fixed-step RK4, global error O(h⁴) on smooth stretches. The step is
+//! h = min(T_min/40, τ0/10, 1/(4 ν_max)) where T_min = 2π/ω_max and ω_max is the largest of
+//! the retained natural frequencies, of the bit-referred cutting and contact-regularisation
+//! stiffnesses (√(k Σβ_a,i²/M_i)), and ν_max the largest damping rate C_ii/M_ii; the
+//! step is then shortened so that the duration is a whole number of steps. The history is
+//! stored at every step (values and derivatives) and interpolated by cubic Hermite
+//! polynomials (O(h⁴)), so delayed values are as accurate as the integration. At switching
+//! instants (contact, stick) the local error drops to O(h) (events are not located).
+//!
+//! # Loads at the top ([`TopLoads`])
+//!
+//! * Top torque (the torque the rotary table applies). Lumped model: T̄ − K_t φ̃ − C_t φ̃̇ (the
+//!   spring and dashpot). Continuous models: −G₁J₁ θ_x(0, t) = T̄ + Ω∫c_t dx
+//!   − G₁J₁ Σ_k y_k Θ_k'(0) — the exact static value plus the modal sum of the deviations
+//!   (Θ_k'(0) by `ModeSet::slope(k, 0.0)`). The modal sum of a strain at the clamped end
+//!   converges slowly (terms ∝ 1/k), so the dynamic part is an approximation; on the default
+//!   string a static load at the bit reaches the top to 1.5 % with n_t = 4, 0.4 % with
+//!   n_t = 60 (tests/sim_top_loads.rs; the same holds for the hook load).
+//! * Hook load. Hook model: the constant H = W_s − W0 (W_s = m g). Constant-velocity top:
+//!   H = E₁A₁ u_x(0, t) = W_s − W̄ − C_drag V0 + E₁A₁ Σ_j y_j X_j'(0) (C_drag = α_a m for
+//!   mass-proportional damping, 0 for modal). Lumped model: not defined (NaN; the lumped model
+//!   has no string weight).
+
+mod history;
+mod options;
+mod stepper;
+mod summary;
+
+use crate::analysis::{DrillingModel, ModelError};
+use crate::bit::BitRock;
+use crate::linear::Variants;
+use crate::modes::{Family, ModeSet, ModesError};
+use crate::params::TopBoundary;
+use crate::steady::SteadyState;
+use crate::structure::{section_props, Structure};
+use history::History;
+use options::Valid;
+use std::f64::consts::PI;
+use stepper::{dot, Rhs, Rk4, State};
+use summary::{Window, WindowSample};
+
+/// Errors of the simulation.
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    #[error("{name} = {value}: {accepted}")]
+    Invalid {
+        name: &'static str,
+        value: f64,
+        accepted: &'static str,
+    },
+    #[error("{0}")]
+    Unsupported(&'static str),
+    #[error("the simulation diverged at t = {time} s (non-finite state)")]
+    Diverged { time: f64 },
+    /// Refused before any work: the run does not fit the memory budget.
+    #[error("{0}")]
+    OverBudget(#[from] crate::budget::OverBudget),
+}
+
+/// Most steps of one run (about ten minutes of work).
+pub const MAX_STEPS: f64 = 2e8;
+
+/// The initial disturbance of the steady state at t = 0 (the history for t < 0 is steady).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Perturbation {
+    /// Kick of the bit speed Φ̇_b [rad/s], distributed over the torsional coordinates as
+    /// the response to a torque impulse at the bit (ẏ ∝ M⁻¹β_t).
+    pub bit_speed: f64,
+    /// Kick of the axial bit velocity U̇_b [m/s] (ẏ ∝ M⁻¹β_a).
+    pub bit_axial_velocity: f64,
+}
+
+/// Options of a simulation run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimOptions {
+    /// Simulated time \[s\].
+    pub duration: f64,
+    pub perturbation: Perturbation,
+    /// Steps per shortest period (≥ 8; default 40).
+    pub points_per_period: f64,
+    /// An upper bound on the step \[s\] (None: automatic only).
+    pub max_step: Option<f64>,
+    /// Number of output rows wanted (the samples are every ⌈steps/rows⌉ steps; 0 = every
+    /// step).
+    pub output_rows: usize,
+    /// Fraction of the run, at its end, over which the summary is taken (0 < f ≤ 1).
+    pub analysis_fraction: f64,
+    /// δ_d \[m\]: regularisation length of the wearflat contact in the depth of cut.
+    pub contact_smoothing: f64,
+    /// Rock-surface memory (see the module documentation).
+    pub rock_memory: bool,
+    /// Told the fraction of the run done, about every 1 % of the steps.
+    pub progress: Progress,
+}
+
+/// A callback told the fraction of a run done, in [0, 1] (none by default). It takes no
+/// part in comparisons: two options that differ only in it are equal.
+#[derive(Clone, Default)]
+pub struct Progress(pub Option<std::sync::Arc<dyn Fn(f64) + Send + Sync>>);
+
+impl Progress {
+    /// Reports `fraction` done.
+    pub fn report(&self, fraction: f64) {
+        if let Some(f) = &self.0 {
+            f(fraction);
+        }
+    }
+}
+
+impl std::fmt::Debug for Progress {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(if self.0.is_some() {
+            "Progress(..)"
+        } else {
+            "Progress(None)"
+        })
+    }
+}
+
+impl PartialEq for Progress {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        Self {
+            duration: 60.0,
+            perturbation: Perturbation {
+                bit_speed: 0.1,
+                bit_axial_velocity: 0.0,
+            },
+            points_per_period: 40.0,
+            max_step: None,
+            output_rows: 6000,
+            analysis_fraction: 0.5,
+            contact_smoothing: 1e-4,
+            rock_memory: true,
+            progress: Progress::default(),
+        }
+    }
+}
+
+/// One output row.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// t \[s\]
+    pub time: f64,
+    /// Φ̇_b [rad/s]
+    pub bit_speed: f64,
+    /// U̇_b [m/s]
+    pub bit_axial_velocity: f64,
+    /// d [m per revolution] (negative: off bottom)
+    pub depth_of_cut: f64,
+    /// W \[N\]
+    pub wob_bit: f64,
+    /// T [N·m]
+    pub torque_on_bit: f64,
+    /// τ \[s\]
+    pub delay: f64,
+    /// ũ = U_b − V0 t − const \[m\]
+    pub bit_axial_deviation: f64,
+    /// φ̃ = Φ_b − Ωt − const \[rad\]
+    pub bit_angle_deviation: f64,
+    /// Torque applied at the top [N·m] (NaN when not known: see [`TopLoads`])
+    pub top_torque: f64,
+    /// Hook load H \[N\] (NaN when not defined: see [`TopLoads`])
+    pub hook_load: f64,
+    pub stuck: bool,
+    pub off_bottom: bool,
+}
+
+/// The regime found over the analysis window.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Regime {
+    /// The motion stays at (or returns to) steady drilling.
+    Steady,
+    /// The bit sticks or spins backwards.
+    StickSlip,
+    /// The bit leaves the rock.
+    BitBounce,
+    StickSlipAndBitBounce,
+    /// A sustained oscillation with neither stick nor loss of contact.
+    Oscillation,
+}
+
+impl Regime {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Regime::Steady => "steady",
+            Regime::StickSlip => "stick-slip",
+            Regime::BitBounce => "bit-bounce",
+            Regime::StickSlipAndBitBounce => "stick-slip+bit-bounce",
+            Regime::Oscillation => "oscillation",
+        }
+    }
+}
+
+/// Summary over the analysis window (the last `analysis_fraction` of the run).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Summary {
+    /// Start of the analysis window \[s\].
+    pub window_start: f64,
+    /// Mean rate of penetration [m/s] over the window.
+    pub mean_rop: f64,
+    /// (max − min)/(2 mean) of the bit speed over the window.
+    pub stick_slip_severity: f64,
+    /// (max − min)/(2 mean) of the axial bit velocity over the window.
+    pub axial_severity: f64,
+    pub min_bit_speed: f64,
+    pub max_bit_speed: f64,
+    pub mean_bit_speed: f64,
+    /// Fraction of the window with the bit stuck.
+    pub stuck_fraction: f64,
+    /// Fraction of the window with the bit off bottom (d ≤ 0).
+    pub off_bottom_fraction: f64,
+    /// Dominant angular frequency of the bit speed [rad/s], from its mean crossings (0 if
+    /// fewer than two).
+    pub dominant_frequency: f64,
+    pub regime: Regime,
+}
+
+/// What a simulation returns.
+#[derive(Debug, Clone)]
+pub struct SimResult {
+    pub steady: SteadyState,
+    /// W̄, T̄ of the simulation's bit law at the steady state.
+    pub wob_bar: f64,
+    pub torque_bar: f64,
+    /// Step h \[s\] and number of steps.
+    pub step: f64,
+    pub steps: usize,
+    pub samples: Vec<Sample>,
+    pub summary: Summary,
+    /// Largest |y|, |ẏ| over the run (deviation from the steady state; diagnostics).
+    pub max_deviation: f64,
+    pub max_velocity_deviation: f64,
+}
+
+/// Simulates the drilling model at rotary speed Ω [rad/s] and nominal WOB W0 \[N\], with the
+/// top torque and hook load of [`TopLoads::from_model`].
+pub fn simulate(
+    model: &DrillingModel,
+    rotary_speed: f64,
+    wob: f64,
+    options: &SimOptions,
+) -> Result<SimResult, SimError> {
+    let steady = model.steady(rotary_speed, wob)?;
+    let top = TopLoads::from_model(model, &steady).map_err(ModelError::from)?;
+    simulate_with_top(
+        &model.structure,
+        &model.bit,
+        model.variants,
+        &steady,
+        options,
+        Some(&top),
+    )
+}
+
+/// The hook load of a run (see the module documentation).
+#[derive(Debug, Clone, PartialEq)]
+pub enum HookLoad {
+    /// Not defined (lumped model, hand-built structures).
+    None,
+    /// Held constant \[N\] (hook model: H = W_s − W0).
+    Constant(f64),
+    /// H = base − W̄ + Σ coeff_i y_i (constant-velocity top).
+    Modal { base: f64, coeff: Vec<f64> },
+}
+
+/// How the loads at the top follow from the coordinates of a continuous model: top torque
+/// = T̄ + `torque_offset` + Σ `torque_coeff`_i y_i; the hook load per [`HookLoad`]. The
+/// lumped model's top torque is its spring and dashpot torque whatever this says.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TopLoads {
+    /// Ω∫c_t dx [N·m]: the static drag torque of mass-proportional damping (0 for modal).
+    pub torque_offset: f64,
+    /// −G₁J₁Θ_k'(0) on the torsional coordinates, 0 on the axial ones (length n_q; empty:
+    /// no top torque).
+    pub torque_coeff: Vec<f64>,
+    pub hook: HookLoad,
+}
+
+impl TopLoads {
+    /// From the model's parameters: recomputes the mode sets that `Structure` was built on
+    /// (the same function, so the same modes in the same order).
+    pub fn from_model(model: &DrillingModel, steady: &SteadyState) -> Result<Self, ModesError> {
+        let p = &model.params;
+        let s = &model.structure;
+        let sections = section_props(p);
+        let weight = p.string.gravity * s.total_mass;
+        if s.top == TopBoundary::Lumped {
+            return Ok(Self {
+                torque_offset: 0.0,
+                torque_coeff: Vec::new(),
+                hook: HookLoad::None,
+            });
+        }
+        let first = &sections[0];
+        let nq = s.n_q();
+        let torsion = ModeSet::compute(&sections, Family::TorsionalFixedFree, s.torsional_modes)?;
+        let mut torque_coeff = vec![0.0; nq];
+        let gj = first.shear_modulus * first.polar_moment;
+        for k in 0..s.torsional_modes {
+            torque_coeff[s.n_axial + k] = -gj * torsion.slope(k, 0.0);
+        }
+        let inertia: f64 = sections
+            .iter()
+            .map(|x| x.density * x.polar_moment * x.length)
+            .sum();
+        let (torque_offset, axial_drag) = match p.damping.field() {
+            None => (0.0, 0.0),
+            Some((a, t)) => (
+                t.mass_rate * inertia * steady.rotary_speed,
+                a.mass_rate * s.total_mass,
+            ),
+        };
+        let hook = match s.top {
+            TopBoundary::Hook => HookLoad::Constant(weight - steady.wob),
+            _ => {
+                let axial = ModeSet::compute(&sections, Family::AxialFixedFree, s.axial_modes)?;
+                let ea = first.youngs_modulus * first.area;
+                let mut coeff = vec![0.0; nq];
+                for (j, c) in coeff.iter_mut().enumerate().take(s.axial_modes) {
+                    *c = ea * axial.slope(j, 0.0);
+                }
+                HookLoad::Modal {
+                    base: weight - axial_drag * steady.v0,
+                    coeff,
+                }
+            }
+        };
+        Ok(Self {
+            torque_offset,
+            torque_coeff,
+            hook,
+        })
+    }
+}
+
+/// Simulates a given structure and bit about a steady state (the general entry point; the
+/// structure may be built by hand, e.g. the lumped V6 case). No loads at the top except the
+/// lumped model's top torque.
+pub fn simulate_structure(
+    structure: &Structure,
+    bit: &BitRock,
+    variants: Variants,
+    steady: &SteadyState,
+    options: &SimOptions,
+) -> Result<SimResult, SimError> {
+    simulate_with_top(structure, bit, variants, steady, options, None)
+}
+
+/// [`simulate_structure`] with the loads at the top computed as `top` says: checks the
+/// options, sets up the right-hand side and the step, starts from the kicked steady state
+/// with a steady history, then takes the steps (RK4, stick switch, history node), records
+/// every `stride`-th and accumulates the summary window.
+pub fn simulate_with_top(
+    structure: &Structure,
+    bit: &BitRock,
+    variants: Variants,
+    steady: &SteadyState,
+    options: &SimOptions,
+    top: Option<&TopLoads>,
+) -> Result<SimResult, SimError> {
+    let o = Valid::new(options)?;
+    if !variants.regenerative {
+        return Err(SimError::Unsupported(
+            "model.regenerative = false (quasi-static depth of cut) is a linear-analysis \
+             variant only; the simulation always uses the regenerative depth of cut",
+        ));
+    }
+    let rhs = Rhs::new(structure, bit, variants, steady, &o)?;
+    let plan = o.plan(&rhs, steady)?;
+    let mut hist = History::steady(plan.h, rhs.omega, plan.pre, plan.keep, plan.steps);
+    let mut rk = Rk4::new(structure.n_q());
+    let mut s = State::kicked(&rhs, &hist, &options.perturbation, &mut rk.acc);
+    let mut samples = Vec::with_capacity(plan.steps / plan.stride + 2);
+    let mut window = Window::new(plan.window_start, plan.h);
+    let (mut max_dev, mut max_vel): (f64, f64) = (0.0, 0.0);
+    samples.push(record(&rhs, top, 0.0, &s));
+    // the node at t = 0 (the kick is a velocity jump; positions are continuous)
+    hist.push(rhs.node(&s.y, &s.yd, &s.e));
+    let report_every = (plan.steps / 100).max(1);
+    for n in 0..plan.steps {
+        if n % report_every == 0 {
+            options.progress.report(n as f64 / plan.steps as f64);
+        }
+        let t_new = advance(&rhs, &mut hist, &mut rk, n, plan.h, &mut s)?;
+        for (y, yd) in s.y.iter().zip(&s.yd) {
+            max_dev = max_dev.max(y.abs());
+            max_vel = max_vel.max(yd.abs());
+        }
+        if (n + 1) % plan.stride == 0 || n + 1 == plan.steps {
+            samples.push(record(&rhs, top, t_new, &s));
+        }
+        window.push(&window_sample(&rhs, t_new, &s));
+    }
+    Ok(SimResult {
+        steady: *steady,
+        wob_bar: rhs.w_bar,
+        torque_bar: rhs.t_bar,
+        step: plan.h,
+        steps: plan.steps,
+        samples,
+        summary: window.finish(rhs.v0),
+        max_deviation: max_dev,
+        max_velocity_deviation: max_vel,
+    })
+}
+
+/// Step n: t_n = n h → t_{n+1} = (n + 1) h by RK4 with the stick flag held, then the
+/// stick switch at t_{n+1}, the divergence check (a non-finite y, ẏ or τ) and the
+/// history node; returns t_{n+1}.
+fn advance(
+    rhs: &Rhs,
+    hist: &mut History,
+    rk: &mut Rk4,
+    n: usize,
+    h: f64,
+    s: &mut State,
+) -> Result<f64, SimError> {
+    let t = n as f64 * h;
+    let speed_prev = rhs.bit_speed(&s.yd);
+    rk.step(rhs, hist, t, h, s);
+    let t_new = (n + 1) as f64 * h;
+    rk.switch_stick(rhs, hist, t_new, speed_prev, s);
+    if !(s.y.iter().chain(&s.yd).all(|v| v.is_finite()) && s.e.tau.is_finite()) {
+        return Err(SimError::Diverged { time: t_new });
+    }
+    hist.push(rhs.node(&s.y, &s.yd, &s.e));
+    Ok(t_new)
+}
+
+/// What the summary window takes of the state at t: Φ̇_b = Ω + β_tᵀẏ, U̇_b = V0 + β_aᵀẏ,
+/// ũ = β_aᵀy, stuck, off bottom (d ≤ 0).
+fn window_sample(rhs: &Rhs, t: f64, s: &State) -> WindowSample {
+    WindowSample {
+        time: t,
+        bit_speed: rhs.bit_speed(&s.yd),
+        bit_axial_velocity: rhs.v0 + dot(&rhs.s.bit_axial, &s.yd),
+        bit_axial_deviation: dot(&rhs.s.bit_axial, &s.y),
+        stuck: s.stuck,
+        off_bottom: s.e.depth <= 0.0,
+    }
+}
+
+/// One output row at t: the bit kinematics (Φ̇_b = Ω + β_tᵀẏ, U̇_b = V0 + β_aᵀẏ, ũ = β_aᵀy,
+/// φ̃ = β_tᵀy), the bit loads of the last evaluation, and the loads at the top
+/// (module documentation): top torque T̄ − K_t φ̃_t − C_t φ̃̇_t (lumped; coordinate n_a) or
+/// T̄ + offset + Σ c_i y_i; hook load H constant or base − W̄ + Σ c_i y_i; NaN where not
+/// defined.
+fn record(rhs: &Rhs, top: Option<&TopLoads>, t: f64, s: &State) -> Sample {
+    let (st, y, yd, e) = (rhs.s, &s.y, &s.yd, &s.e);
+    let lumped = st.top == TopBoundary::Lumped;
+    let top_torque = if lumped {
+        let j = st.n_axial;
+        rhs.t_bar - st.stiffness[j] * y[j] - st.damping[(j, j)] * yd[j]
+    } else {
+        match top {
+            Some(tl) if tl.torque_coeff.len() == y.len() => {
+                rhs.t_bar + tl.torque_offset + dot(&tl.torque_coeff, y)
+            }
+            _ => f64::NAN,
+        }
+    };
+    let hook_load = match top.map(|tl| &tl.hook) {
+        Some(HookLoad::Constant(h)) if !lumped => *h,
+        Some(HookLoad::Modal { base, coeff }) if !lumped && coeff.len() == y.len() => {
+            base - rhs.w_bar + dot(coeff, y)
+        }
+        _ => f64::NAN,
+    };
+    Sample {
+        time: t,
+        bit_speed: rhs.omega + dot(&st.bit_torsional, yd),
+        bit_axial_velocity: rhs.v0 + dot(&st.bit_axial, yd),
+        depth_of_cut: e.depth,
+        wob_bit: e.wob,
+        torque_on_bit: e.torque,
+        delay: e.tau,
+        bit_axial_deviation: dot(&st.bit_axial, y),
+        bit_angle_deviation: dot(&st.bit_torsional, y),
+        top_torque,
+        hook_load,
+        stuck: s.stuck,
+        off_bottom: e.depth <= 0.0,
+    }
+}
+
+/// Growth rate and angular frequency of a decaying or growing oscillation x(t), measured
+/// from its envelope: the local maxima of |x| (refined by a parabola through the three
+/// samples around each) in [t_from, t_to], a least-squares line through ln|peak| vs time
+/// (slope = growth rate [1/s]), and the frequency π/(mean spacing of the |x| peaks) (the
+/// peaks of |x| come every half period). Needs at least four peaks.
+pub fn envelope_growth(times: &[f64], x: &[f64], t_from: f64, t_to: f64) -> Option<(f64, f64)> {
+    let mut peaks: Vec<(f64, f64)> = Vec::new();
+    for i in 1..x.len().saturating_sub(1) {
+        let t = times[i];
+        if t < t_from || t > t_to {
+            continue;
+        }
+        let (a, b, c) = (x[i - 1].abs(), x[i].abs(), x[i + 1].abs());
+        if b > a && b >= c {
+            // parabola through the three (uniform spacing assumed locally)
+            let dt = 0.5 * (times[i + 1] - times[i - 1]);
+            let den = a - 2.0 * b + c;
+            let (off, peak) = if den < 0.0 {
+                let off = 0.5 * (a - c) / den;
+                (off, b - 0.25 * (a - c) * off)
+            } else {
+                (0.0, b)
+            };
+            // skip the cusps of |x| at zero crossings (minima, never maxima) and noise
+            if peak > 0.0 {
+                peaks.push((t + off * dt, peak.ln()));
+            }
+        }
+    }
+    if peaks.len() < 4 {
+        return None;
+    }
+    let n = peaks.len() as f64;
+    let mt = peaks.iter().map(|p| p.0).sum::<f64>() / n;
+    let ml = peaks.iter().map(|p| p.1).sum::<f64>() / n;
+    let sxy: f64 = peaks.iter().map(|p| (p.0 - mt) * (p.1 - ml)).sum();
+    let sxx: f64 = peaks.iter().map(|p| (p.0 - mt).powi(2)).sum();
+    let growth = sxy / sxx;
+    let spacing = (peaks[peaks.len() - 1].0 - peaks[0].0) / (n - 1.0);
+    Some((growth, PI / spacing))
+}
