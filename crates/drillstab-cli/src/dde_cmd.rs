@@ -4,13 +4,13 @@ use crate::input_error;
 use anyhow::Context;
 use drillstab::dde::case::DdeCase;
 use drillstab::dde::{analyse, LinearDde, Method, Order, StepChoice, TRIVIAL_TOLERANCE};
-use faer::Mat;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
     /// JSON file: {"A": [[..]], "B": [[[..]], ..], "tau": [..], "name": ".."} (row-major;
-    /// one B and one τ per delay).
+    /// one B and one τ per delay; or factors "b" and "F" with B_j = b_j F_j instead of
+    /// "B"). A B of numerical rank r < n is factored, so its map stores r delayed signals.
     case: PathBuf,
     /// Semi-discretization order: 1 (first), 0 (zeroth, updated) or 0-original.
     #[arg(long, default_value = "1")]
@@ -24,17 +24,6 @@ pub struct Args {
     /// Print machine-readable JSON.
     #[arg(long)]
     json: bool,
-}
-
-fn matrix(what: &str, rows: &[Vec<f64>]) -> anyhow::Result<Mat<f64>> {
-    let ncols = rows.first().map_or(0, Vec::len);
-    if let Some((i, r)) = rows.iter().enumerate().find(|(_, r)| r.len() != ncols) {
-        return Err(input_error(format!(
-            "{what}: row {i} has {} entries, row 0 has {ncols}; a matrix needs rows of equal length",
-            r.len()
-        )));
-    }
-    Ok(Mat::from_fn(rows.len(), ncols, |i, j| rows[i][j]))
 }
 
 pub fn parse_order(s: &str) -> anyhow::Result<Order> {
@@ -53,22 +42,8 @@ fn load(path: &PathBuf) -> anyhow::Result<(LinearDde, Option<String>, bool)> {
         .map_err(|e| input_error(format!("cannot read {}: {e}", path.display())))?;
     let case: DdeCase = serde_json::from_str(&text)
         .map_err(|e| input_error(format!("{}: not a valid DDE case: {e}", path.display())))?;
-    if case.b.len() != case.tau.len() {
-        return Err(input_error(format!(
-            "{}: {} matrices B but {} delays tau; give one tau per B",
-            path.display(),
-            case.b.len(),
-            case.tau.len()
-        )));
-    }
-    let a = matrix("A", &case.a)?;
-    let b = case
-        .b
-        .iter()
-        .enumerate()
-        .map(|(j, m)| matrix(&format!("B[{j}]"), m))
-        .collect::<anyhow::Result<Vec<_>>>()?;
-    let dde = LinearDde::with_delay_matrices(a, b, case.tau)
+    let dde = case
+        .to_dde()
         .map_err(|e| input_error(format!("{}: {e}", path.display())))?;
     Ok((dde, case.name, case.exclude_trivial))
 }
@@ -96,6 +71,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             name: name.clone(),
             dimension: dde.dim(),
             delays_s: dde.terms().iter().map(|t| t.tau).collect(),
+            delay_ranks: dde.signal_widths(),
             order: match order {
                 Order::First => "first",
                 Order::ZerothUpdated => "zeroth-updated",

@@ -9,6 +9,9 @@
 //! with `b_j` of size n×m_j and `F_j` of size m_j×n. A full delay matrix `B_j` is the case
 //! `b_j = B_j`, `F_j = I`; the drilling model has one delay and a scalar delayed signal
 //! (m = 1, docs/model.md#linearisation), for which the semi-discretized map stays of size n + k.
+//! [`LinearDde::with_delay_matrices`] finds the numerical rank of a full `B_j` and factors
+//! it when it is below n ([`lowrank`]), so a rank-one delay matrix given in full takes the
+//! same route.
 //!
 //! The module knows nothing about drilling. Three nouns carry it: a [`LinearDde`] (the
 //! problem), a [`Method`] (order and step), and a [`Mapping`] (the discrete map of the
@@ -18,6 +21,7 @@
 pub mod case;
 mod expm;
 pub mod large;
+pub mod lowrank;
 pub mod ode;
 pub mod roots;
 pub mod sdm;
@@ -175,11 +179,46 @@ impl LinearDde {
         Ok(Self { a, terms })
     }
 
-    /// `x' = A x + Σ_j B_j x(t − τ_j)` with full n×n delay matrices.
+    /// `x' = A x + Σ_j B_j x(t − τ_j)` with n×n delay matrices, each factored as
+    /// B_j = b_j F_j when its numerical rank r_j is below n ([`lowrank::factor`] at
+    /// [`lowrank::DEFAULT_TOLERANCE`]: with tol = max(1e-9, max(n,1)·ε), rank = #{σ_i >
+    /// tol·σ_max}, factors accepted when ‖B_j − b_j F_j‖_F ≤ 4·tol·‖B_j‖_F, else B_j stays
+    /// full). The map then stores r_j delayed signals per step instead of n, and a single
+    /// rank-one term takes the structured route.
     pub fn with_delay_matrices(
         a: Mat<f64>,
         b: Vec<Mat<f64>>,
         tau: Vec<f64>,
+    ) -> Result<Self, DdeError> {
+        Self::from_delay_matrices(a, b, tau, Some(lowrank::DEFAULT_TOLERANCE))
+    }
+
+    /// [`LinearDde::with_delay_matrices`] with the relative rank tolerance `rel` (0: the
+    /// strictest, max(n,1)·ε).
+    pub fn with_delay_matrices_tol(
+        a: Mat<f64>,
+        b: Vec<Mat<f64>>,
+        tau: Vec<f64>,
+        rel: f64,
+    ) -> Result<Self, DdeError> {
+        Self::from_delay_matrices(a, b, tau, Some(rel))
+    }
+
+    /// `x' = A x + Σ_j B_j x(t − τ_j)` with every B_j kept full (b_j = B_j, F_j = I): the
+    /// unstructured reference of [`LinearDde::with_delay_matrices`].
+    pub fn with_full_delay_matrices(
+        a: Mat<f64>,
+        b: Vec<Mat<f64>>,
+        tau: Vec<f64>,
+    ) -> Result<Self, DdeError> {
+        Self::from_delay_matrices(a, b, tau, None)
+    }
+
+    fn from_delay_matrices(
+        a: Mat<f64>,
+        b: Vec<Mat<f64>>,
+        tau: Vec<f64>,
+        rank_tolerance: Option<f64>,
     ) -> Result<Self, DdeError> {
         let n = a.nrows();
         if b.len() != tau.len() {
@@ -204,6 +243,11 @@ impl LinearDde {
                         cols: bj.ncols(),
                         expected: format!("{n}×{n}"),
                     });
+                }
+                if let Some(rel) = rank_tolerance {
+                    if let Some((b, f)) = lowrank::factor(&bj, rel) {
+                        return Ok(DelayTerm { tau, b, f });
+                    }
                 }
                 Ok(DelayTerm {
                     tau,
@@ -239,6 +283,12 @@ impl LinearDde {
             .iter()
             .map(|t| t.tau)
             .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The width m_j of the delayed signal of each term (the rank of a factored B_j, n for
+    /// a full one).
+    pub fn signal_widths(&self) -> Vec<usize> {
+        self.terms.iter().map(|t| t.b.ncols()).collect()
     }
 
     /// The delay matrix `B_j = b_j F_j` of term j (n×n).

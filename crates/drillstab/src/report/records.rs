@@ -808,6 +808,10 @@ pub struct DdeInputs {
     pub dimension: usize,
     /// The delays τ_j \[s\].
     pub delays_s: Vec<f64>,
+    /// Width m_j of the delayed signal of each term: the numerical rank of B_j when it was
+    /// factored (B_j = b_j F_j), the given m_j for factors from the case file, n for a B_j
+    /// kept full.
+    pub delay_ranks: Vec<usize>,
     /// Semi-discretization order: `first`, `zeroth-updated` or `zeroth-original`.
     pub order: String,
     /// A multiplier μ = 1 was removed before stability was judged.
