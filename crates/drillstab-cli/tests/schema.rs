@@ -82,6 +82,7 @@ const DIMENSIONLESS: &[&str] = &[
     "nodes",
     "evaluated_now",
     "dimension",
+    "delay_ranks",
     "polyline",
 ];
 
