@@ -25,6 +25,7 @@ pub struct BitRock {
 }
 
 impl BitRock {
+    /// The bit–rock constants of a parameter set (SI).
     pub fn from_params(p: &Params) -> Self {
         Self {
             radius: p.bit.radius,
@@ -112,7 +113,7 @@ impl BitRock {
     }
 
     /// Torque on a sliding bit (ω_b ≠ 0) at friction coefficient μ:
-    /// T = T_c [ω_b > 0] + ½aγ μ N_f sgn(ω_b) (the cutters cut only turning forward).
+    /// T = T_c ·𝟙(ω_b > 0) + ½aγ μ N_f sgn(ω_b) (the cutters cut only turning forward).
     pub fn sliding_torque(&self, c: &ContactLoads, mu: f64, bit_speed: f64) -> f64 {
         let cutting = if bit_speed > 0.0 {
             c.cutting_torque

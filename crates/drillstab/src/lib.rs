@@ -48,12 +48,8 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
-// documented after the sim/dde refactors land
-#[allow(missing_docs)]
 pub mod bit;
 pub mod budget;
-// documented after the sim/dde refactors land
-#[allow(missing_docs)]
 pub mod dde;
 pub mod limits;
 pub mod linear;
@@ -63,8 +59,6 @@ pub mod numerics;
 pub mod params;
 pub mod receptance;
 pub mod report;
-// documented after the sim/dde refactors land
-#[allow(missing_docs)]
 pub mod sim;
 pub mod sim_verify;
 pub mod steady;

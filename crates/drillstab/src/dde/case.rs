@@ -50,6 +50,8 @@ fn rows(m: &Mat<f64>) -> Vec<Vec<f64>> {
 }
 
 /// What is wrong with a case file, before the engine sees it.
+// the variants and their fields are described by their #[error] messages
+#[allow(missing_docs)]
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum CaseError {
     #[error("{what}: row {row} has {len} entries, row 0 has {first}; a matrix needs rows of equal length")]

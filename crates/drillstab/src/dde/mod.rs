@@ -34,6 +34,8 @@ use faer::Mat;
 
 /// Errors of the DDE engine: always about the shape or values of the problem, or a
 /// numerical failure the caller must hear about.
+// the variants and their fields are described by their #[error] messages
+#[allow(missing_docs)]
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum DdeError {
     #[error("matrix A must be square and non-empty, got {rows}×{cols}")]
@@ -264,10 +266,12 @@ impl LinearDde {
         self.a.nrows()
     }
 
+    /// The matrix A of the undelayed term (n×n).
     pub fn a(&self) -> &Mat<f64> {
         &self.a
     }
 
+    /// The delay terms b_j F_j x(t − τ_j).
     pub fn terms(&self) -> &[DelayTerm] {
         &self.terms
     }
@@ -303,7 +307,9 @@ impl LinearDde {
 pub struct Verdict {
     /// |μ*| < 1 for the semi-discretized map.
     pub stable: bool,
+    /// The dominant multiplier μ*, its growth rate and frequency, and the step.
     pub spectrum: Spectrum,
+    /// Steps per (largest) delay k of the map.
     pub steps_per_delay: usize,
     /// The rightmost root: Newton's result when it converged near the SDM estimate,
     /// else the SDM estimate.

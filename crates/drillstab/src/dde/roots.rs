@@ -8,8 +8,11 @@ use faer::{c64, Mat};
 /// The outcome of Newton's method on det Δ(λ) = 0.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RootRefinement {
+    /// The last iterate λ [1/s].
     pub root: c64,
+    /// |step| fell below the tolerance within the iteration limit.
     pub converged: bool,
+    /// Newton steps taken.
     pub iterations: usize,
     /// |last Newton step|.
     pub last_step: f64,

@@ -30,8 +30,11 @@ pub enum StepChoice {
     /// ⌈τ_max/τ_min⌉). `t_min` is the shortest period to resolve; `None` takes
     /// 2π / max |λ(A)| (no constraint when A is nilpotent).
     Auto {
+        /// Least number of steps per largest delay.
         min_steps: usize,
+        /// Steps per shortest period to resolve.
         points_per_period: f64,
+        /// The shortest period to resolve \[s\]; None: 2π / max |λ(A)|.
         t_min: Option<f64>,
     },
     /// Exactly k steps over the largest delay, h = τ_max/k.
@@ -41,7 +44,9 @@ pub enum StepChoice {
 /// The semi-discretization method: order and step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Method {
+    /// Order of the approximation of the delayed term.
     pub order: Order,
+    /// How the step is chosen.
     pub steps: StepChoice,
 }
 
@@ -60,6 +65,7 @@ impl Default for Method {
 }
 
 impl Method {
+    /// `order` with exactly `steps_per_delay` steps over the largest delay.
     pub fn new(order: Order, steps_per_delay: usize) -> Self {
         Self {
             order,

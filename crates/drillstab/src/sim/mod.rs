@@ -95,6 +95,8 @@ use stepper::{dot, Rhs, Rk4, State};
 use summary::{Window, WindowSample};
 
 /// Errors of the simulation.
+// the variants and their fields are described by their #[error] messages
+#[allow(missing_docs)]
 #[derive(Debug, thiserror::Error)]
 pub enum SimError {
     #[error(transparent)]
@@ -132,6 +134,7 @@ pub struct Perturbation {
 pub struct SimOptions {
     /// Simulated time \[s\].
     pub duration: f64,
+    /// The initial kick away from the steady state.
     pub perturbation: Perturbation,
     /// Steps per shortest period (≥ 8; default 40).
     pub points_per_period: f64,
@@ -224,7 +227,9 @@ pub struct Sample {
     pub top_torque: f64,
     /// Hook load H \[N\] (NaN when not defined: see [`TopLoads`])
     pub hook_load: f64,
+    /// The bit is stuck: the stick constraint holds its speed at 0.
     pub stuck: bool,
+    /// The bit is off bottom (depth of cut ≤ 0).
     pub off_bottom: bool,
 }
 
@@ -237,12 +242,15 @@ pub enum Regime {
     StickSlip,
     /// The bit leaves the rock.
     BitBounce,
+    /// Both: the bit sticks and leaves the rock.
     StickSlipAndBitBounce,
     /// A sustained oscillation with neither stick nor loss of contact.
     Oscillation,
 }
 
 impl Regime {
+    /// The JSON value: `steady`, `stick-slip`, `bit-bounce`, `stick-slip+bit-bounce`,
+    /// `oscillation`.
     pub fn as_str(self) -> &'static str {
         match self {
             Regime::Steady => "steady",
@@ -265,8 +273,11 @@ pub struct Summary {
     pub stick_slip_severity: f64,
     /// (max − min)/(2 mean) of the axial bit velocity over the window.
     pub axial_severity: f64,
+    /// Smallest bit speed over the window [rad/s].
     pub min_bit_speed: f64,
+    /// Largest bit speed over the window [rad/s].
     pub max_bit_speed: f64,
+    /// Mean bit speed over the window [rad/s].
     pub mean_bit_speed: f64,
     /// Fraction of the window with the bit stuck.
     pub stuck_fraction: f64,
@@ -275,23 +286,30 @@ pub struct Summary {
     /// Dominant angular frequency of the bit speed [rad/s], from its mean crossings (0 if
     /// fewer than two).
     pub dominant_frequency: f64,
+    /// The motion over the window.
     pub regime: Regime,
 }
 
 /// What a simulation returns.
 #[derive(Debug, Clone)]
 pub struct SimResult {
+    /// The steady state the run starts from.
     pub steady: SteadyState,
     /// W̄, T̄ of the simulation's bit law at the steady state.
     pub wob_bar: f64,
+    /// T̄ [N·m].
     pub torque_bar: f64,
     /// Step h \[s\] and number of steps.
     pub step: f64,
+    /// Number of steps.
     pub steps: usize,
+    /// The recorded samples (decimated to about `output_rows`).
     pub samples: Vec<Sample>,
+    /// The summary over the analysis window.
     pub summary: Summary,
     /// Largest |y|, |ẏ| over the run (deviation from the steady state; diagnostics).
     pub max_deviation: f64,
+    /// Largest |ẏ| over the run.
     pub max_velocity_deviation: f64,
 }
 
@@ -323,7 +341,12 @@ pub enum HookLoad {
     /// Held constant \[N\] (hook model: H = W_s − W0).
     Constant(f64),
     /// H = base − W̄ + Σ coeff_i y_i (constant-velocity top).
-    Modal { base: f64, coeff: Vec<f64> },
+    Modal {
+        /// W_s − C_drag V0 \[N\].
+        base: f64,
+        /// E₁A₁X_i'(0) per coordinate (0 on the torsional ones) [N per unit coordinate].
+        coeff: Vec<f64>,
+    },
 }
 
 /// How the loads at the top follow from the coordinates of a continuous model: top torque
@@ -336,6 +359,7 @@ pub struct TopLoads {
     /// −G₁J₁Θ_k'(0) on the torsional coordinates, 0 on the axial ones (length n_q; empty:
     /// no top torque).
     pub torque_coeff: Vec<f64>,
+    /// How the hook load follows.
     pub hook: HookLoad,
 }
 
