@@ -1198,6 +1198,7 @@ pub fn json_schema(command: &str) -> Option<serde_json::Value> {
         _ => return None,
     };
     let mut v = serde_json::to_value(schema).ok()?;
+    unescape_descriptions(&mut v);
     if let Some(o) = v.as_object_mut() {
         let title = if command == "linearize" {
             "drillstab DDE case (linearize --json, the input of dde)".to_string()
@@ -1213,6 +1214,26 @@ pub fn json_schema(command: &str) -> Option<serde_json::Value> {
         }
     }
     Some(v)
+}
+
+/// Descriptions come from doc comments, where rustdoc needs units in brackets escaped
+/// (`\[N\]`); the schema shows them as written for a reader (`[N]`).
+fn unescape_descriptions(v: &mut serde_json::Value) {
+    use serde_json::Value;
+    match v {
+        Value::Object(o) => {
+            for (k, x) in o.iter_mut() {
+                match x {
+                    Value::String(s) if k == "description" => {
+                        *s = s.replace("\\[", "[").replace("\\]", "]");
+                    }
+                    _ => unescape_descriptions(x),
+                }
+            }
+        }
+        Value::Array(a) => a.iter_mut().for_each(unescape_descriptions),
+        _ => {}
+    }
 }
 
 #[cfg(test)]
