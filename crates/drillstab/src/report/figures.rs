@@ -9,7 +9,7 @@ use crate::analysis::wob_limit::{Threshold, WobMax};
 use crate::analysis::Mechanism;
 
 /// rpm per rad/s.
-pub const RPM_PER_RAD_S: f64 = 60.0 / (2.0 * std::f64::consts::PI);
+pub use super::units::RPM_PER_RAD_S;
 
 /// Fill colour (RGB) of stable regions.
 pub const STABLE: (u8, u8, u8) = (198, 233, 198);

@@ -7,30 +7,11 @@ use super::plot::{Figure, Line, Marker, MarkerShape, PALETTE};
 use super::units::UnitSystem;
 use crate::analysis::wob_limit::convergence::{ConvergenceCheck, TableRow};
 use crate::analysis::wob_limit::study::Curve;
-use crate::analysis::wob_limit::{LimitMethod, WobLimit, WobMax};
+use crate::analysis::wob_limit::{WobLimit, WobMax};
 use std::fmt::Write as _;
 
 /// rpm per rad/s.
-pub const RPM_PER_RAD_S: f64 = 60.0 / (2.0 * std::f64::consts::PI);
-
-/// Status word of a W0_max result.
-pub fn status(w: &WobMax) -> &'static str {
-    match w {
-        WobMax::Limit { .. } => "limit",
-        WobMax::UnstableAtEveryWob => "unstable-at-every-wob",
-        WobMax::NoLimitBelow { .. } => "no-limit-below-ceiling",
-    }
-}
-
-/// Method word of a W0_max result.
-pub fn method_name(m: LimitMethod) -> &'static str {
-    match m {
-        LimitMethod::Characteristic => "characteristic",
-        LimitMethod::Confirmed => "characteristic+sdm",
-        LimitMethod::SdmBisection => "sdm-bisection",
-        LimitMethod::SdmDisagrees => "characteristic, sdm-disagrees",
-    }
-}
+pub use super::units::RPM_PER_RAD_S;
 
 /// The legend text of a curve, saying how a non-hook top was compared.
 pub fn legend(curve: &Curve) -> String {
@@ -264,7 +245,7 @@ pub fn convergence_csv(check: &ConvergenceCheck) -> String {
             wob_cell(&r.more_modes),
             change_cell(r.change_steps),
             change_cell(r.change_modes),
-            status(&r.base)
+            super::records::LimitStatus::from(&r.base).as_str()
         );
     }
     let cell = |t: Option<f64>| t.map_or(String::new(), |t| format!("{t:.6}"));
@@ -313,7 +294,7 @@ pub fn convergence_table_csv(speeds: &[f64], rows: &[TableRow]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analysis::wob_limit::Threshold;
+    use crate::analysis::wob_limit::{LimitMethod, Threshold};
     use crate::analysis::Mechanism;
     use crate::params::Params;
 
