@@ -514,7 +514,7 @@ impl CurveRecord {
     /// The curve's row of `study.csv`.
     pub fn summary(&self) -> SummaryRecord {
         SummaryRecord {
-            curve: self.legend.clone(),
+            curve: self.curve.clone(),
             threshold_speed_rad_s: self.threshold.speed_rad_s,
             threshold_speed_rpm: self.threshold.speed_rpm,
             mechanism: self.threshold.mechanism,
@@ -530,7 +530,7 @@ impl CurveRecord {
 #[derive(Debug, Clone, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SummaryRecord {
-    /// The curve's legend.
+    /// The curve's name (as `curve` in the JSON and in `wob_limit.csv`).
     pub curve: String,
     /// Threshold speed [rad/s].
     pub threshold_speed_rad_s: Option<f64>,
@@ -558,15 +558,11 @@ pub struct WobLimitResult {
     pub curves: Vec<CurveRecord>,
 }
 
-/// The rows of `wob_limit.csv`: every curve's W0_max rows, curve by curve.
+/// The rows of `wob_limit.csv`: the `limits` of every curve's record, curve by curve.
 pub fn wob_limit_rows(curves: &[Curve]) -> Vec<WobLimitRecord> {
     curves
         .iter()
-        .flat_map(|c| {
-            c.limits
-                .iter()
-                .map(|l| WobLimitRecord::of(l, &super::limit_figures::legend(c)))
-        })
+        .flat_map(|c| CurveRecord::of(c).limits)
         .collect()
 }
 
