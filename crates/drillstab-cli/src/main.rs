@@ -5,10 +5,12 @@ mod chart_cmd;
 mod common;
 mod dde_cmd;
 mod limit_cmd;
+mod map_cmd;
 mod model_cmd;
 mod paper_cmd;
 mod rop_cmd;
 mod simulate_cmd;
+mod sweep_cmd;
 mod verify_cmd;
 
 use clap::{Parser, Subcommand};
@@ -117,6 +119,13 @@ enum Command {
     Threshold(limit_cmd::ThresholdArgs),
     /// Parameter study: W0_max curves and threshold speeds for several values of one key.
     Study(limit_cmd::StudyArgs),
+    /// Nonlinear map: the attractors of the simulated model over a (speed, WOB) grid, two
+    /// starts per point (stable, bistable, unstable), with the linear boundary
+    /// (docs/model.md#nonlinear-maps).
+    Map(map_cmd::Args),
+    /// Hysteresis sweep: WOB (or speed) stepped up and down, each simulation continued from
+    /// the last (docs/model.md#nonlinear-maps).
+    Sweep(sweep_cmd::Args),
     /// The JSON Schema of a command's --json document (docs/schema/), or the list of
     /// commands that have one.
     Schema(model_cmd::SchemaCmd),
@@ -297,6 +306,8 @@ fn main() -> ExitCode {
         Command::WobLimit(args) => limit_cmd::run_wob_limit(args),
         Command::Threshold(args) => limit_cmd::run_threshold(args),
         Command::Study(args) => limit_cmd::run_study(args),
+        Command::Map(args) => map_cmd::run(args),
+        Command::Sweep(args) => sweep_cmd::run(args),
         Command::Schema(args) => model_cmd::schema(args),
     };
     match result {

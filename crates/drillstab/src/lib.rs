@@ -54,6 +54,7 @@ pub mod dde;
 pub mod limits;
 pub mod linear;
 pub mod model;
+pub mod nonlinear;
 pub mod modes;
 pub mod numerics;
 pub mod params;

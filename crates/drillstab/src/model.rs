@@ -121,7 +121,9 @@ impl Motion {
 /// followed continuously to d0 → 0⁺. The energy split of its mode is reported beside it as
 /// the [`Motion`], which is not the same thing (a bit-bounce root drives a torsional motion
 /// through k_T that can carry most of its energy).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, schemars::JsonSchema)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum Mechanism {
     /// The axial loop: regenerative cutting against the axial string.

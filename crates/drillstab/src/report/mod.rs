@@ -3,6 +3,7 @@
 pub mod figures;
 pub mod html;
 pub mod limit_figures;
+pub mod nonlinear_figures;
 pub mod paper;
 pub mod plot;
 pub mod records;

@@ -88,17 +88,19 @@ fn clean_numbers(v: &mut serde_json::Value) {
     }
 }
 
-/// Rows as CSV: the header is the field names (the JSON keys), numbers are cleaned as in
-/// [`to_json`], `null` is an empty cell. Rows must be flat (no nested objects or lists).
+/// Rows as CSV: the header is the field names (the JSON keys; the fields of a nested
+/// object are columns `<key>_<field>`), numbers are cleaned as in [`to_json`], `null` is
+/// an empty cell. Rows hold no lists.
 pub fn to_csv<T: Serialize>(rows: &[T]) -> Result<String, CsvError> {
     use serde_json::Value;
     let mut w = csv::Writer::from_writer(Vec::new());
     for (k, row) in rows.iter().enumerate() {
         let mut v = serde_json::to_value(row)?;
         clean_numbers(&mut v);
-        let Value::Object(fields) = v else {
+        let Value::Object(nested) = v else {
             return Err(CsvError::NotFlat("a row is not an object".into()));
         };
+        let fields = flatten(nested);
         if k == 0 {
             w.write_record(fields.keys())?;
         }
@@ -118,6 +120,25 @@ pub fn to_csv<T: Serialize>(rows: &[T]) -> Result<String, CsvError> {
         .into_inner()
         .map_err(|e| CsvError::Csv(e.into_error().into()))?;
     Ok(String::from_utf8_lossy(&bytes).into_owned())
+}
+
+/// The fields of a row with nested objects flattened: key `a` holding {`b`: x} becomes
+/// `a_b`: x.
+fn flatten(fields: serde_json::Map<String, serde_json::Value>) -> serde_json::Map<String, serde_json::Value> {
+    let mut flat = serde_json::Map::new();
+    for (key, value) in fields {
+        match value {
+            serde_json::Value::Object(inner) => {
+                for (k, v) in flatten(inner) {
+                    flat.insert(format!("{key}_{k}"), v);
+                }
+            }
+            v => {
+                flat.insert(key, v);
+            }
+        }
+    }
+    flat
 }
 
 /// A record that cannot be written as a CSV row (a bug, not an input error).
@@ -1191,6 +1212,8 @@ pub fn json_schema(command: &str) -> Option<serde_json::Value> {
         "wob-limit" => schema_for!(Doc<WobLimitResult>),
         "threshold" => schema_for!(Doc<ThresholdRecord>),
         "study" => schema_for!(Doc<StudyResult>),
+        "map" => schema_for!(Doc<MapResult>),
+        "sweep" => schema_for!(Doc<SweepRecord>),
         _ => return None,
     };
     let mut v = serde_json::to_value(schema).ok()?;
@@ -1210,6 +1233,237 @@ pub fn json_schema(command: &str) -> Option<serde_json::Value> {
         }
     }
     Some(v)
+}
+
+// ---- nonlinear maps and sweeps (crate::nonlinear) ----
+
+/// The end of one run of a map or a sweep.
+#[derive(Debug, Clone, Serialize, serde::Deserialize, JsonSchema)]
+pub struct RunRecord {
+    /// How the run started: `kick` (the steady state with a small kick of the bit speed),
+    /// `stuck-bit` (the bit brought to rest and held), `neighbour` (the end state of the
+    /// neighbouring point's attractor; in a sweep, of the previous point).
+    pub start: crate::nonlinear::StartKind,
+    /// What the run ended on: `steady`, `recurrent` (a limit cycle or a bounded recurrent
+    /// motion: consecutive segments alike), `departing` (the deviation grew over three
+    /// segments from a linearly unstable steady state; the run stops there); null: not
+    /// identified within the longest time.
+    pub end: Option<crate::sim::AttractorKind>,
+    /// The motion over the last segment (`steady`, `stick-slip`, `bit-bounce`,
+    /// `stick-slip+bit-bounce`, `oscillation`); `steady` whenever `end` is.
+    pub regime: String,
+    /// Simulated time \[s\] until the attractor was identified (or the longest time).
+    pub time_s: f64,
+    /// (max − min)/(2 mean) of the bit speed over the last segment.
+    pub stick_slip_severity: f64,
+    /// Smallest bit speed over the last segment [rad/s].
+    pub bit_speed_min_rad_s: f64,
+    /// Largest bit speed over the last segment [rad/s].
+    pub bit_speed_max_rad_s: f64,
+    /// Fraction of the last segment with the bit held at rest.
+    pub stuck_fraction: f64,
+    /// Fraction of the last segment with the bit off bottom.
+    pub off_bottom_fraction: f64,
+    /// Mean rate of penetration over the last segment [m/h].
+    pub mean_rop_m_h: f64,
+}
+
+impl RunRecord {
+    /// The record of a run.
+    pub fn of(o: &crate::nonlinear::Outcome) -> Self {
+        let s = &o.summary;
+        let regime = if o.steady() {
+            "steady"
+        } else {
+            s.regime.as_str()
+        };
+        RunRecord {
+            start: o.start,
+            end: o.attractor,
+            regime: regime.to_string(),
+            time_s: o.time,
+            stick_slip_severity: s.stick_slip_severity,
+            bit_speed_min_rad_s: s.min_bit_speed,
+            bit_speed_max_rad_s: s.max_bit_speed,
+            stuck_fraction: s.stuck_fraction,
+            off_bottom_fraction: s.off_bottom_fraction,
+            mean_rop_m_h: s.mean_rop * 3600.0,
+        }
+    }
+}
+
+/// One point of a map: the linear verdict and the two runs (CSV: the runs' fields as
+/// `kick_<field>` and `large_<field>` columns).
+#[derive(Debug, Clone, Serialize, serde::Deserialize, JsonSchema)]
+pub struct MapRow {
+    /// Rotary speed Ω [rad/s].
+    pub speed_rad_s: f64,
+    /// Rotary speed [rpm].
+    pub speed_rpm: f64,
+    /// Nominal WOB W0 \[N\].
+    pub wob_N: f64,
+    /// The linear verdict: steady drilling locally stable.
+    pub linear_stable: bool,
+    /// Growth rate of the rightmost root of the linearisation \[1/s\].
+    pub growth_rate_1_s: f64,
+    /// The loop the rightmost root comes from, when unstable (`bit-bounce`, `stick-slip`).
+    pub mechanism: Option<Mechanism>,
+    /// `stable` (linearly stable, both runs end steady), `bistable` (linearly stable, the
+    /// small kick ends steady and the large disturbance on another attractor), `unstable`
+    /// (linearly unstable, the small kick leaves the steady state), `undecided` (a run not
+    /// identified, or a simulation contradicting the linear verdict).
+    pub class: crate::nonlinear::Class,
+    /// Run (a): the steady state with a small kick.
+    pub kick: RunRecord,
+    /// Run (b): the large disturbance.
+    pub large: RunRecord,
+}
+
+impl MapRow {
+    /// The row of a map point.
+    pub fn of(n: &crate::nonlinear::MapNode) -> Self {
+        MapRow {
+            speed_rad_s: n.rotary_speed,
+            speed_rpm: n.rotary_speed * RPM_PER_RAD_S,
+            wob_N: n.wob,
+            linear_stable: n.linear.stable,
+            growth_rate_1_s: n.linear.growth_rate,
+            mechanism: n.linear.mechanism,
+            class: n.class,
+            kick: RunRecord::of(&n.small),
+            large: RunRecord::of(&n.large),
+        }
+    }
+}
+
+/// How many points of a map are in each class.
+#[derive(Debug, Clone, Default, Serialize, JsonSchema)]
+pub struct ClassCounts {
+    /// Points of class `stable`.
+    pub stable: usize,
+    /// Points of class `bistable`.
+    pub bistable: usize,
+    /// Points of class `unstable`.
+    pub unstable: usize,
+    /// Points of class `undecided`.
+    pub undecided: usize,
+}
+
+impl ClassCounts {
+    /// The counts of `rows`.
+    pub fn of(rows: &[MapRow]) -> Self {
+        use crate::nonlinear::Class;
+        let count = |c: Class| rows.iter().filter(|r| r.class == c).count();
+        ClassCounts {
+            stable: count(Class::Stable),
+            bistable: count(Class::Bistable),
+            unstable: count(Class::Unstable),
+            undecided: count(Class::Undecided),
+        }
+    }
+}
+
+/// The result of `drillstab map`.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+pub struct MapResult {
+    /// Rotary speeds of the grid [rad/s] (ascending).
+    pub speeds_rad_s: Vec<f64>,
+    /// WOBs of the grid \[N\] (ascending).
+    pub wobs_N: Vec<f64>,
+    /// The longest run \[s\].
+    pub max_time_s: f64,
+    /// The small kick as a fraction of the rotary speed.
+    pub kick_fraction: f64,
+    /// Steps per shortest period of the integration.
+    pub points_per_period: f64,
+    /// Points per class.
+    pub classes: ClassCounts,
+    /// The linear boundary W0_max(Ω) at the grid speeds \[N\] (null where none is found
+    /// below the ceiling), exact to about 1e-7 relative on the exact route.
+    pub wob_max_N: Vec<Option<f64>>,
+    /// The points, speed by speed, each in ascending WOB.
+    pub points: Vec<MapRow>,
+}
+
+/// One run of a sweep.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+pub struct SweepRow {
+    /// `up` or `down`.
+    pub direction: crate::nonlinear::Direction,
+    /// Rotary speed Ω [rad/s].
+    pub speed_rad_s: f64,
+    /// Rotary speed [rpm].
+    pub speed_rpm: f64,
+    /// Nominal WOB W0 \[N\].
+    pub wob_N: f64,
+    /// The linear verdict: steady drilling locally stable.
+    pub linear_stable: bool,
+    /// Growth rate of the rightmost root of the linearisation \[1/s\].
+    pub growth_rate_1_s: f64,
+    /// What the run ended on.
+    pub run: RunRecord,
+}
+
+impl SweepRow {
+    /// The row of a sweep point.
+    pub fn of(p: &crate::nonlinear::SweepPoint) -> Self {
+        SweepRow {
+            direction: p.direction,
+            speed_rad_s: p.rotary_speed,
+            speed_rpm: p.rotary_speed * RPM_PER_RAD_S,
+            wob_N: p.wob,
+            linear_stable: p.linear.stable,
+            growth_rate_1_s: p.linear.growth_rate,
+            run: RunRecord::of(&p.outcome),
+        }
+    }
+}
+
+/// The result of `drillstab sweep`.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+pub struct SweepRecord {
+    /// The swept quantity: `wob` (at fixed speed) or `speed` (at fixed WOB).
+    pub swept: String,
+    /// The fixed rotary speed [rad/s] (a WOB sweep) or null.
+    pub speed_rad_s: Option<f64>,
+    /// The fixed WOB \[N\] (a speed sweep) or null.
+    pub wob_N: Option<f64>,
+    /// The longest run \[s\].
+    pub max_time_s: f64,
+    /// The values (W0 \[N\] or Ω [rad/s]) where the two directions end on different
+    /// attractors: the motion depends on the path there (hysteresis).
+    pub differing: Vec<f64>,
+    /// The values (as `differing`) between which the linear verdict changes: the midpoints
+    /// of the steps of the sweep where it does.
+    pub linear_changes: Vec<f64>,
+    /// The runs: up in ascending value, then down in descending value.
+    pub runs: Vec<SweepRow>,
+}
+
+impl SweepRecord {
+    /// The record of a sweep.
+    pub fn of(r: &crate::nonlinear::SweepResult, max_time: f64) -> Self {
+        use crate::nonlinear::SweepAxis;
+        let (swept, speed, wob) = match r.axis {
+            SweepAxis::Wob { rotary_speed } => ("wob", Some(rotary_speed), None),
+            SweepAxis::Speed { wob } => ("speed", None, Some(wob)),
+        };
+        let linear_changes = r
+            .up
+            .windows(2)
+            .filter(|p| p[0].linear.stable != p[1].linear.stable)
+            .map(|p| 0.5 * (p[0].value + p[1].value))
+            .collect();
+        SweepRecord {
+            swept: swept.to_string(),
+            speed_rad_s: speed,
+            wob_N: wob,
+            max_time_s: max_time,
+            differing: r.differing(),
+            linear_changes,
+            runs: r.up.iter().chain(r.down.iter().rev()).map(SweepRow::of).collect(),
+        }
+    }
 }
 
 /// Descriptions come from doc comments, where rustdoc needs units in brackets escaped

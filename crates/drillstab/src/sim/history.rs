@@ -80,6 +80,63 @@ impl History {
         hist
     }
 
+    /// A history of step `h` that continues an earlier run (its `nodes`, oldest first, of
+    /// step `h_old`, the last at the end of that run, which is t = 0 here): the `pre`
+    /// nodes before t = 0 are the old history at t_j = (j − pre) h, by the cubic Hermite
+    /// interpolant of the old nodes (the oldest node's values before them), with the
+    /// deviations re-referred to this run's steady motion: ũ, S̃ gain ΔV0·t and their
+    /// derivatives ΔV0, φ̃ gains ΔΩ·t and φ̃̇ ΔΩ (`drift` = (ΔV0, ΔΩ) = old − new), so
+    /// the absolute bit motion U_b, Φ_b is the old one.
+    pub fn continued(
+        h: f64,
+        omega: f64,
+        (pre, keep, steps): (usize, usize, usize),
+        old: (&[[f64; 6]], f64),
+        drift: (f64, f64),
+    ) -> Self {
+        let (nodes, h_old) = old;
+        let mut hist = History::steady(h, omega, 0, keep, steps + pre);
+        hist.i0 = pre;
+        let m = nodes.len();
+        for j in 0..pre {
+            let t = (j as f64 - pre as f64) * h;
+            // old node k sits at (k − (m − 1)) h_old
+            let x = t / h_old + (m - 1) as f64;
+            let mut v = if m == 0 {
+                [0.0; 6]
+            } else if x <= 0.0 {
+                let mut v = nodes[0];
+                for k in [1, 3, 5] {
+                    v[k] = 0.0;
+                }
+                v
+            } else {
+                let k = (x.floor() as usize).min(m.saturating_sub(2));
+                let t0 = (k as f64 - (m - 1) as f64) * h_old;
+                let (a, b) = (&nodes[k], &nodes[(k + 1).min(m - 1)]);
+                let mut v = [0.0; 6];
+                for c in [0, 2, 4] {
+                    (v[c], v[c + 1]) = hermite(t0, h_old, a, b, t, c);
+                }
+                v
+            };
+            let (dv, dw) = drift;
+            v[0] += dv * t;
+            v[1] += dv;
+            v[2] += dw * t;
+            v[3] += dw;
+            v[4] += dv * t;
+            v[5] += dv;
+            hist.push(v);
+        }
+        hist
+    }
+
+    /// The stored nodes, oldest first (the last is the latest step).
+    pub fn nodes(&self) -> &[[f64; 6]] {
+        &self.nodes
+    }
+
     fn time(&self, i: usize) -> f64 {
         (i as f64 - self.i0 as f64) * self.h
     }

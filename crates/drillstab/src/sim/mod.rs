@@ -76,6 +76,7 @@
 //!   mass-proportional damping, 0 for modal). Lumped model: not defined (NaN; the lumped model
 //!   has no string weight).
 
+mod attractor;
 mod history;
 mod options;
 mod stepper;
@@ -93,6 +94,9 @@ use options::Valid;
 use std::f64::consts::PI;
 use stepper::{dot, Rhs, Rk4, State};
 use summary::{Window, WindowSample};
+
+pub use attractor::{AttractorKind, AttractorTest};
+use attractor::Detector;
 
 /// Errors of the simulation.
 // the variants and their fields are described by their #[error] messages
@@ -151,6 +155,52 @@ pub struct SimOptions {
     pub rock_memory: bool,
     /// Told the fraction of the run done, about every 1 % of the steps.
     pub progress: Progress,
+    /// Where the run starts (default: the steady state with `perturbation`).
+    pub start: Start,
+    /// Stop once the attractor is identified ([`AttractorTest`]; `duration` is then the
+    /// longest run and the summary is the last segment's); None: run for `duration`.
+    pub stop: Option<AttractorTest>,
+}
+
+/// Where a run starts.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum Start {
+    /// The steady state with the kick [`SimOptions::perturbation`] (the history is steady).
+    #[default]
+    Kick,
+    /// A large torsional disturbance: the steady string with the bit brought to rest
+    /// (Φ̇_b = 0 by the impulse of [`Perturbation`], −Ω) and held if the torque it needs lies
+    /// in the static interval (the history is steady).
+    StuckBit,
+    /// The end of an earlier run ([`SimResult::end`]), perhaps at another operating point:
+    /// the deviations y and the stick flag carry over; the velocities change by the bit
+    /// impulses that keep Φ̇_b and U̇_b continuous (ΔΩ = Ω_old − Ω, ΔV0 = V0_old − V0), and
+    /// the bit's history is re-referred to the new steady motion so that its absolute
+    /// motion U_b, Φ_b is the old one (resampled to the new step by cubic Hermite
+    /// interpolation). Only the operating point steps: the top speed and the hook load.
+    From(std::sync::Arc<EndState>),
+}
+
+/// The state at the end of a run, to continue from ([`Start::From`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EndState {
+    /// Ω [rad/s] and V0 [m/s] of the run.
+    pub rotary_speed: f64,
+    /// V0 [m/s].
+    pub v0: f64,
+    /// Step h \[s\] of the history.
+    pub step: f64,
+    /// y, ẏ.
+    pub y: Vec<f64>,
+    /// ẏ.
+    pub yd: Vec<f64>,
+    /// The bit is held.
+    pub stuck: bool,
+    /// The last delay τ \[s\].
+    pub delay: f64,
+    /// The bit history (ũ, ũ̇, φ̃, φ̃̇, S̃, S̃̇) at the last nodes, oldest first; the last at
+    /// the end time.
+    pub history: Vec<[f64; 6]>,
 }
 
 /// A callback told the fraction of a run done, in [0, 1] (none by default). It takes no
@@ -198,6 +248,8 @@ impl Default for SimOptions {
             contact_smoothing: 1e-4,
             rock_memory: true,
             progress: Progress::default(),
+            start: Start::Kick,
+            stop: None,
         }
     }
 }
@@ -311,6 +363,12 @@ pub struct SimResult {
     pub max_deviation: f64,
     /// Largest |ẏ| over the run.
     pub max_velocity_deviation: f64,
+    /// With [`SimOptions::stop`]: the attractor identified (None: not within the duration).
+    pub attractor: Option<AttractorKind>,
+    /// The simulated time \[s\] (the duration, or less when the attractor was identified).
+    pub time: f64,
+    /// The state at the end, to continue from.
+    pub end: EndState,
 }
 
 /// Simulates the drilling model at rotary speed Ω [rad/s] and nominal WOB W0 \[N\], with the
@@ -454,16 +512,20 @@ pub fn simulate_with_top(
     }
     let rhs = Rhs::new(structure, bit, variants, steady, &o)?;
     let plan = o.plan(&rhs, steady)?;
-    let mut hist = History::steady(plan.h, rhs.omega, plan.pre, plan.keep, plan.steps);
     let mut rk = Rk4::new(structure.n_q());
-    let mut s = State::kicked(&rhs, &hist, &options.perturbation, &mut rk.acc);
+    let (mut hist, mut s) = start(&rhs, &plan, options, &mut rk.acc)?;
     let mut samples = Vec::with_capacity(plan.steps / plan.stride + 2);
     let mut window = Window::new(plan.window_start, plan.h);
+    let mut detector = options.stop.map(|test| {
+        let segment = segment_length(&test, structure);
+        Detector::new(test, segment, plan.h, rhs.omega, rhs.v0)
+    });
     let (mut max_dev, mut max_vel): (f64, f64) = (0.0, 0.0);
     samples.push(record(&rhs, top, 0.0, &s));
     // the node at t = 0 (the kick is a velocity jump; positions are continuous)
     hist.push(rhs.node(&s.y, &s.yd, &s.e));
     let report_every = (plan.steps / 100).max(1);
+    let (mut attractor, mut steps) = (None, plan.steps);
     for n in 0..plan.steps {
         if n % report_every == 0 {
             options.progress.report(n as f64 / plan.steps as f64);
@@ -473,22 +535,103 @@ pub fn simulate_with_top(
             max_dev = max_dev.max(y.abs());
             max_vel = max_vel.max(yd.abs());
         }
-        if (n + 1) % plan.stride == 0 || n + 1 == plan.steps {
+        let sample = window_sample(&rhs, t_new, &s);
+        window.push(&sample);
+        attractor = detector.as_mut().and_then(|d| d.push(&sample));
+        if (n + 1) % plan.stride == 0 || n + 1 == plan.steps || attractor.is_some() {
             samples.push(record(&rhs, top, t_new, &s));
         }
-        window.push(&window_sample(&rhs, t_new, &s));
+        if attractor.is_some() {
+            steps = n + 1;
+            break;
+        }
     }
+    let summary = match detector.and_then(|d| d.last) {
+        Some(segment) => segment,
+        None => window.finish(rhs.v0),
+    };
+    let keep = hist.nodes().len().saturating_sub(plan.keep);
     Ok(SimResult {
         steady: *steady,
         wob_bar: rhs.w_bar,
         torque_bar: rhs.t_bar,
         step: plan.h,
-        steps: plan.steps,
+        steps,
         samples,
-        summary: window.finish(rhs.v0),
+        summary,
         max_deviation: max_dev,
         max_velocity_deviation: max_vel,
+        attractor,
+        time: steps as f64 * plan.h,
+        end: EndState {
+            rotary_speed: rhs.omega,
+            v0: rhs.v0,
+            step: plan.h,
+            stuck: s.stuck,
+            delay: s.tau,
+            history: hist.nodes()[keep..].to_vec(),
+            y: s.y,
+            yd: s.yd,
+        },
     })
+}
+
+/// The history and the state at t = 0 for [`SimOptions::start`]: the steady history with
+/// the kick or the stuck bit, or the continued history and state of an earlier run (its
+/// history back to max(4τ0, its span), at most the nodes kept).
+fn start(
+    rhs: &Rhs,
+    plan: &options::Plan,
+    options: &SimOptions,
+    acc: &mut [f64],
+) -> Result<(History, State), SimError> {
+    let steady = || History::steady(plan.h, rhs.omega, plan.pre, plan.keep, plan.steps);
+    Ok(match &options.start {
+        Start::Kick => {
+            let hist = steady();
+            let s = State::kicked(rhs, &hist, &options.perturbation, acc);
+            (hist, s)
+        }
+        Start::StuckBit => {
+            let hist = steady();
+            let s = State::stuck_bit(rhs, &hist, acc);
+            (hist, s)
+        }
+        Start::From(end) => {
+            if end.y.len() != rhs.s.n_q() || end.yd.len() != rhs.s.n_q() {
+                return Err(SimError::Unsupported(
+                    "the end state to continue from is of another structure (another mode count)",
+                ));
+            }
+            let span = end.history.len().saturating_sub(1) as f64 * end.step;
+            let pre = plan.pre.max((span / plan.h).ceil() as usize).min(plan.keep);
+            let hist = History::continued(
+                plan.h,
+                rhs.omega,
+                (pre, plan.keep, plan.steps),
+                (&end.history, end.step),
+                (end.v0 - rhs.v0, end.rotary_speed - rhs.omega),
+            );
+            let s = State::continued(rhs, &hist, end, acc);
+            (hist, s)
+        }
+    })
+}
+
+/// L of the attractor test: as given, or 4 · 2π/ω_min (ω_min the lowest natural
+/// frequency √(K_ii/M_ii) > 0 of the coordinates), at least 2 s.
+fn segment_length(test: &AttractorTest, structure: &Structure) -> f64 {
+    if test.segment > 0.0 {
+        return test.segment;
+    }
+    let w_min = structure
+        .stiffness
+        .iter()
+        .zip(&structure.mass)
+        .map(|(k, m)| (k / m).sqrt())
+        .filter(|w| *w > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    (4.0 * 2.0 * PI / w_min).max(2.0)
 }
 
 /// Step n: t_n = n h → t_{n+1} = (n + 1) h by RK4 with the stick flag held, then the

@@ -75,6 +75,9 @@ pub(super) struct Rhs<'a> {
     /// β_aᵀM⁻¹β_a
     pub ba_mb: f64,
     mu_steady: f64,
+    /// the non-zero entries of C, row by row: (j, C_ij) (C is diagonal or block
+    /// diagonal; skipping its zeros leaves every sum bit-identical)
+    damping_rows: Vec<Vec<(usize, f64)>>,
 }
 
 impl<'a> Rhs<'a> {
@@ -120,6 +123,14 @@ impl<'a> Rhs<'a> {
             bt_mb,
             ba_mb,
             mu_steady: bit.friction.coefficient(omega),
+            damping_rows: (0..nq)
+                .map(|i| {
+                    (0..nq)
+                        .map(|j| (j, structure.damping[(i, j)]))
+                        .filter(|&(_, c)| c != 0.0)
+                        .collect()
+                })
+                .collect(),
         };
         let c = bit.contact_loads(d0, rhs.delta_d);
         rhs.w_bar = c.wob;
@@ -220,13 +231,12 @@ impl<'a> Rhs<'a> {
     /// T* = β_tᵀM⁻¹F / β_tᵀM⁻¹β_t.
     fn other_forces(&self, y: &[f64], yd: &[f64], wob: f64, acc: &mut [f64]) -> f64 {
         let (ba, bt) = (&self.s.bit_axial, &self.s.bit_torsional);
-        let c = &self.s.damping;
         let nq = y.len();
         let mut num = 0.0;
         for i in 0..nq {
             let mut f = -self.s.stiffness[i] * y[i];
-            for j in 0..nq {
-                f -= c[(i, j)] * yd[j];
+            for &(j, c) in &self.damping_rows[i] {
+                f -= c * yd[j];
             }
             f += -(wob - self.w_bar) * ba[i] + self.t_bar * bt[i];
             acc[i] = f;
@@ -300,6 +310,44 @@ impl State {
             yd,
             stuck: false,
             tau: rhs.tau0,
+            e,
+        }
+    }
+}
+
+impl State {
+    /// [`super::Start::StuckBit`]: the steady state with the bit brought to rest by the
+    /// impulse −Ω ([`Rhs::kick`]), stuck if the torque it needs lies in the stick interval.
+    pub fn stuck_bit(rhs: &Rhs, hist: &History, acc: &mut [f64]) -> Self {
+        let rest = Perturbation {
+            bit_speed: -rhs.omega,
+            bit_axial_velocity: 0.0,
+        };
+        let mut s = Self::kicked(rhs, hist, &rest, acc);
+        let e = rhs.eval(hist, 0.0, &s.y, &s.yd, true, s.tau, acc);
+        if e.needed >= e.lo && e.needed <= e.hi {
+            s.stuck = true;
+            s.e = e;
+        }
+        s
+    }
+
+    /// [`super::Start::From`]: y and the stick flag of `end`, ẏ plus the impulses that keep
+    /// Φ̇_b and U̇_b continuous across the change of Ω and V0 (module documentation of
+    /// [`crate::sim`]).
+    pub fn continued(rhs: &Rhs, hist: &History, end: &super::EndState, acc: &mut [f64]) -> Self {
+        let kick = rhs.kick(&Perturbation {
+            bit_speed: end.rotary_speed - rhs.omega,
+            bit_axial_velocity: end.v0 - rhs.v0,
+        });
+        let y = end.y.clone();
+        let yd: Vec<f64> = end.yd.iter().zip(&kick).map(|(a, b)| a + b).collect();
+        let e = rhs.eval(hist, 0.0, &y, &yd, end.stuck, end.delay, acc);
+        State {
+            y,
+            yd,
+            stuck: end.stuck,
+            tau: e.tau,
             e,
         }
     }

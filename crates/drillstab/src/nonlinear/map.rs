@@ -1,0 +1,96 @@
+//! The map: every operating point of a (speed, WOB) grid from two starts (module
+//! documentation of [`crate::nonlinear`]).
+//!
+//! A speed is one unit of work: its points are run in ascending WOB, each large
+//! disturbance warm-started from the previous point's attractor, so the points of one
+//! speed depend on each other and the speeds do not — they run in parallel, and the map
+//! is the same whatever the thread count or the order in which the speeds are computed.
+
+use super::{linear, run, Class, Linear, NonlinearOptions, Outcome, StartKind};
+use crate::model::DrillingModel;
+use crate::sim::{SimError, Start};
+use rayon::prelude::*;
+
+/// One point of the map.
+#[derive(Debug, Clone)]
+pub struct MapNode {
+    /// Ω [rad/s].
+    pub rotary_speed: f64,
+    /// W0 \[N\].
+    pub wob: f64,
+    /// The linear verdict.
+    pub linear: Linear,
+    /// Run (a): the small kick.
+    pub small: Outcome,
+    /// Run (b): the large disturbance.
+    pub large: Outcome,
+    /// The class.
+    pub class: Class,
+}
+
+/// The points of one speed Ω, in the order of `wobs` (ascending for the warm starts to
+/// follow the attractors up in WOB).
+pub fn map_speed(
+    model: &DrillingModel,
+    rotary_speed: f64,
+    wobs: &[f64],
+    options: &NonlinearOptions,
+) -> Result<Vec<MapNode>, SimError> {
+    let mut nodes: Vec<MapNode> = Vec::with_capacity(wobs.len());
+    for &wob in wobs {
+        let lin = linear(model, rotary_speed, wob)?;
+        let at = (rotary_speed, wob);
+        let small = run(model, at, &lin, (StartKind::Kick, Start::Kick), options)?;
+        let large_start = match nodes.last().and_then(neighbour_attractor) {
+            Some(end) => (StartKind::Neighbour, Start::From(end)),
+            None => (StartKind::StuckBit, Start::StuckBit),
+        };
+        // the large disturbance is followed to its attractor (no stop on departing)
+        let follow = NonlinearOptions {
+            test: crate::sim::AttractorTest {
+                stop_departing: false,
+                ..options.test
+            },
+            ..options.clone()
+        };
+        let large = run(model, at, &lin, large_start, &follow)?;
+        nodes.push(MapNode {
+            rotary_speed,
+            wob,
+            class: Class::of(lin.stable, &small, &large),
+            linear: lin,
+            small,
+            large,
+        });
+    }
+    Ok(nodes)
+}
+
+/// The end state of the point's attractor away from steady (the large run's, else the
+/// small run's), if it found one.
+fn neighbour_attractor(node: &MapNode) -> Option<std::sync::Arc<crate::sim::EndState>> {
+    [&node.large, &node.small]
+        .into_iter()
+        .find(|o: &&Outcome| o.other())
+        .map(|o| o.end.clone())
+}
+
+/// The whole map: [`map_speed`] for every speed, in parallel; `done` is told each speed
+/// finished (from the worker threads).
+pub fn map(
+    model: &DrillingModel,
+    speeds: &[f64],
+    wobs: &[f64],
+    options: &NonlinearOptions,
+    done: &(dyn Fn(usize) + Sync),
+) -> Result<Vec<Vec<MapNode>>, SimError> {
+    speeds
+        .par_iter()
+        .enumerate()
+        .map(|(i, &w)| {
+            let column = map_speed(model, w, wobs, options);
+            done(i);
+            column
+        })
+        .collect()
+}

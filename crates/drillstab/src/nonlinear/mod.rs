@@ -1,0 +1,193 @@
+//! Beyond the linear chart: which attractors the nonlinear model ends on
+//! (docs/model.md#nonlinear-maps). A [`map`] of operating points and hysteresis
+//! [`sweep`]s, each point simulated ([`crate::sim`]) until its attractor is identified
+//! ([`AttractorTest`]) and set beside its linear verdict ([`DrillingModel::point`]).
+//!
+//! # Starts
+//!
+//! At every operating point (Ω, W0) of a map two runs start from
+//!
+//! * (a) **a small kick**: the steady state with the bit speed kicked by κΩ (κ = 1 % by
+//!   default, [`NonlinearOptions::kick`]);
+//! * (b) **a large disturbance**: the end state of the attractor the previous point of the
+//!   same speed (the next lower WOB) ended on, if that was not steady (a warm start from a
+//!   neighbour's attractor, [`Start::From`]), else the bit brought to rest and held
+//!   ([`Start::StuckBit`]).
+//!
+//! Each run stops once its attractor is identified (steady state, or a recurrent motion),
+//! with the point's linear verdict given to the test (a small decaying deviation of a
+//! linearly stable point converges to it; a linearly unstable steady state is never an
+//! attractor), or at [`NonlinearOptions::max_time`] unidentified.
+//!
+//! # Classes
+//!
+//! * **stable**: linearly stable, and both runs end steady;
+//! * **bistable**: linearly stable, run (a) ends steady and run (b) on another attractor
+//!   (two starts, two attractors: both runs are kept in the output);
+//! * **unstable**: linearly unstable, and run (a) leaves the steady state (it departs, or
+//!   ends on another attractor);
+//! * **undecided**: any other outcome — a run not identified within the longest time (a
+//!   slow growth or decay near the boundary), or a simulation that contradicts the linear
+//!   verdict (a small kick of a stable point that does not decay: the kick left the basin).
+
+mod map;
+mod sweep;
+
+pub use map::{map, map_speed, MapNode};
+pub use sweep::{sweep, Direction, SweepAxis, SweepPoint, SweepResult};
+
+use crate::model::{DrillingModel, Mechanism};
+use crate::sim::{simulate, AttractorKind, AttractorTest, Regime, SimError, SimOptions, Start};
+use std::sync::Arc;
+
+/// Options of the nonlinear maps and sweeps.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NonlinearOptions {
+    /// The simulation options of every run (its `duration`, `start` and `stop` are set
+    /// here: use [`NonlinearOptions::max_time`] and [`NonlinearOptions::test`]).
+    pub sim: SimOptions,
+    /// The attractor test (its `linearly_stable` is set per point).
+    pub test: AttractorTest,
+    /// The longest run \[s\] (default 200 s).
+    pub max_time: f64,
+    /// κ: the small kick as a fraction of Ω (default 0.01).
+    pub kick: f64,
+}
+
+impl Default for NonlinearOptions {
+    fn default() -> Self {
+        Self {
+            sim: SimOptions {
+                output_rows: 1,
+                ..SimOptions::default()
+            },
+            test: AttractorTest::default(),
+            max_time: 200.0,
+            kick: 0.01,
+        }
+    }
+}
+
+/// How a run started.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum StartKind {
+    /// The steady state with a small kick of the bit speed.
+    Kick,
+    /// The bit brought to rest and held.
+    StuckBit,
+    /// The end state of the neighbouring point's attractor (or, in a sweep, of the
+    /// previous point).
+    Neighbour,
+}
+
+/// What one run ended on.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    /// How it started.
+    pub start: StartKind,
+    /// The attractor identified (None: not within the longest time).
+    pub attractor: Option<AttractorKind>,
+    /// The simulated time \[s\].
+    pub time: f64,
+    /// The statistics of the last segment (the attractor's, when identified).
+    pub summary: crate::sim::Summary,
+    /// The end state (to continue from).
+    pub end: Arc<crate::sim::EndState>,
+}
+
+impl Outcome {
+    /// Identified as steady.
+    pub fn steady(&self) -> bool {
+        self.attractor == Some(AttractorKind::Steady)
+    }
+
+    /// Identified as a recurrent motion away from the steady state.
+    pub fn other(&self) -> bool {
+        self.attractor == Some(AttractorKind::Recurrent)
+    }
+}
+
+/// The class of an operating point (module documentation).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum Class {
+    /// One attractor, the steady state.
+    Stable,
+    /// Linearly stable, and another attractor exists.
+    Bistable,
+    /// Linearly unstable: the small kick ends on another attractor.
+    Unstable,
+    /// Not identified, or the simulation contradicts the linear verdict.
+    Undecided,
+}
+
+impl Class {
+    /// The class of a point of linear verdict `stable` whose small-kick run ended `small`
+    /// and large-disturbance run `large`.
+    pub fn of(stable: bool, small: &Outcome, large: &Outcome) -> Self {
+        match (stable, small.steady(), small.other(), large.steady(), large.other()) {
+            (true, true, _, true, _) => Class::Stable,
+            (true, true, _, _, true) => Class::Bistable,
+            (false, false, _, _, _) if small.attractor.is_some() => Class::Unstable,
+            _ => Class::Undecided,
+        }
+    }
+}
+
+/// The linear verdict of a point, as the maps keep it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Linear {
+    /// Locally stable.
+    pub stable: bool,
+    /// Growth rate of the rightmost root \[1/s\].
+    pub growth_rate: f64,
+    /// The loop the rightmost root comes from (unstable points).
+    pub mechanism: Option<Mechanism>,
+}
+
+/// One run at (Ω, W0) from `start`, stopped by the test with the linear verdict.
+fn run(
+    model: &DrillingModel,
+    (rotary_speed, wob): (f64, f64),
+    linear: &Linear,
+    start: (StartKind, Start),
+    options: &NonlinearOptions,
+) -> Result<Outcome, SimError> {
+    let mut sim = options.sim.clone();
+    sim.duration = options.max_time;
+    sim.perturbation.bit_speed = options.kick * rotary_speed;
+    sim.perturbation.bit_axial_velocity = 0.0;
+    sim.start = start.1;
+    sim.stop = Some(AttractorTest {
+        linearly_stable: Some(linear.stable),
+        ..options.test
+    });
+    let r = simulate(model, rotary_speed, wob, &sim)?;
+    Ok(Outcome {
+        start: start.0,
+        attractor: r.attractor,
+        time: r.time,
+        summary: r.summary,
+        end: Arc::new(r.end),
+    })
+}
+
+/// The linear verdict at (Ω, W0).
+fn linear(model: &DrillingModel, rotary_speed: f64, wob: f64) -> Result<Linear, SimError> {
+    let v = model.point(rotary_speed, wob)?;
+    Ok(Linear {
+        stable: v.stable,
+        growth_rate: v.growth_rate,
+        mechanism: v.mechanism,
+    })
+}
+
+/// The regime word of an outcome: the attractor's regime when identified.
+pub fn regime(o: &Outcome) -> Option<Regime> {
+    o.attractor.map(|_| o.summary.regime)
+}

@@ -1,0 +1,304 @@
+//! Stopping a run once its attractor is identified ([`AttractorTest`]).
+//!
+//! # Test
+//!
+//! The run is cut into segments of length L (default: four periods of the lowest natural
+//! frequency of the structure, 2π/ω_min, at least 2 s) and each segment is summarised as
+//! the analysis window is ([`Summary`]). After segment k (k ≥ 2) the run stops if
+//!
+//! * **steady**: the bit speed severity s_k = (max − min)/(2 Ω) < ε_s, the axial severity
+//!   < 10 ε_s, no step stuck or off bottom, and the deviation still decays: s_k < s_{k−1}
+//!   (s_0 the severity of the start) — so a slowly growing one is not steady, however
+//!   small. A mixture of a decaying transient and a slowly growing mode can decay over a
+//!   segment or two, so the test takes the linear verdict when it is given
+//!   (`linearly_stable`): Some(true) — a small decaying deviation of a locally stable
+//!   steady state decays to it: s_k < ε_s and one decaying segment, or s_k < 5ε_s and two
+//!   in a row; Some(false) — never steady (it is not an attractor); None — s_k < ε_s/10
+//!   and three segments decaying in a row;
+//! * **departing** (only with Some(false)): no step stuck or off bottom and the bit speed
+//!   range grew over three segments in a row, each by more than ε of itself: the deviation
+//!   leaves the unstable steady state (the run stops there; not an attractor);
+//! * **recurrent**: the segment repeats the previous one: the same regime, |Δ min Φ̇_b| and
+//!   |Δ max Φ̇_b| ≤ ε (max − min)_k, |Δ stuck fraction| and |Δ off-bottom fraction| ≤ ε,
+//!   |Δ mean ROP| ≤ ε |mean ROP| + ε_s V0 — for a motion that sticks or leaves the rock once,
+//!   with 2.5ε (such motions are often irregular) and ε_s Ω added to the speed tolerance;
+//!   for an oscillation without either, twice in a row (three segments alike) and with the
+//!   bit speed range of the three not strictly monotone beyond 1e-3 of itself, so a slowly
+//!   decaying or growing oscillation is not taken for a limit cycle.
+//!
+//! ε = `tolerance` (default 0.02), ε_s = `steady_tolerance` (default 0.01). Otherwise the run
+//! goes on to its duration, and the attractor is not identified.
+
+use super::summary::{Window, WindowSample};
+use super::{Regime, Summary};
+
+/// When a run may stop before its duration (module documentation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AttractorTest {
+    /// Segment length L \[s\] (0: four periods of the lowest natural frequency, ≥ 2 s).
+    pub segment: f64,
+    /// ε: relative agreement of two segments (default 0.02).
+    pub tolerance: f64,
+    /// ε_s: the bit speed severity below which a decaying motion is steady (default 0.01).
+    pub steady_tolerance: f64,
+    /// The linear verdict of the operating point, if known (module documentation).
+    pub linearly_stable: Option<bool>,
+    /// Stop a run that departs from a linearly unstable steady state (default true; a
+    /// sweep, which follows the motion to its attractor, sets false).
+    pub stop_departing: bool,
+}
+
+impl Default for AttractorTest {
+    fn default() -> Self {
+        Self {
+            segment: 0.0,
+            tolerance: 0.02,
+            steady_tolerance: 0.01,
+            linearly_stable: None,
+            stop_departing: true,
+        }
+    }
+}
+
+/// What a run identified.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum AttractorKind {
+    /// The steady state: the deviation decayed below the steady tolerance.
+    Steady,
+    /// A recurrent motion: consecutive segments alike (a limit cycle or a bounded
+    /// recurrent motion).
+    Recurrent,
+    /// Not an attractor: the deviation from a linearly unstable steady state grew over
+    /// three segments in a row (the run stops there).
+    Departing,
+}
+
+/// The segment test of a run: [`Detector::push`] every step.
+pub(super) struct Detector {
+    test: AttractorTest,
+    /// Ω, V0 of the run
+    omega: f64,
+    v0: f64,
+    h: f64,
+    /// steps per segment
+    steps: usize,
+    taken: usize,
+    window: Window,
+    prev: Option<Summary>,
+    /// consecutive segments alike
+    alike: usize,
+    /// the bit speed ranges of the last three segments (oldest first)
+    ranges: [f64; 3],
+    /// s_{k−1} and how many segments in a row decayed
+    severity: f64,
+    decaying: usize,
+    /// the last finished segment
+    pub last: Option<Summary>,
+}
+
+impl Detector {
+    /// The test for a run of step `h` at Ω, V0, with segment length `segment` \[s\].
+    pub fn new(test: AttractorTest, segment: f64, h: f64, omega: f64, v0: f64) -> Self {
+        let steps = (segment / h).round().max(1.0) as usize;
+        Self {
+            test,
+            omega,
+            v0,
+            h,
+            steps,
+            taken: 0,
+            window: Window::new(0.0, h),
+            prev: None,
+            alike: 0,
+            ranges: [f64::NAN; 3],
+            severity: f64::NAN,
+            decaying: 0,
+            last: None,
+        }
+    }
+
+    /// Takes one step (the first is the start); at the end of a segment, the attractor if
+    /// the test passes.
+    pub fn push(&mut self, s: &WindowSample) -> Option<AttractorKind> {
+        if self.severity.is_nan() {
+            self.severity = (s.bit_speed - self.omega).abs() / self.omega;
+        }
+        self.window.push(s);
+        self.taken += 1;
+        if self.taken < self.steps {
+            return None;
+        }
+        let next = Window::new(s.time + 0.5 * self.h, self.h);
+        let cur = std::mem::replace(&mut self.window, next).finish(self.v0);
+        self.taken = 0;
+        let range = cur.max_bit_speed - cur.min_bit_speed;
+        self.ranges = [self.ranges[1], self.ranges[2], range];
+        let found = self
+            .steady(&cur)
+            .or_else(|| self.prev.and_then(|prev| self.recurrent(&prev, &cur)))
+            .or_else(|| self.departing(&cur));
+        self.prev = Some(cur);
+        self.last = Some(cur);
+        found
+    }
+
+    /// The steady test of the module documentation.
+    fn steady(&mut self, cur: &Summary) -> Option<AttractorKind> {
+        let eps_s = self.test.steady_tolerance;
+        let s = (cur.max_bit_speed - cur.min_bit_speed) / (2.0 * self.omega);
+        self.decaying = if s < self.severity { self.decaying + 1 } else { 0 };
+        self.severity = s;
+        let small = cur.axial_severity < 10.0 * eps_s
+            && cur.stuck_fraction == 0.0
+            && cur.off_bottom_fraction == 0.0;
+        let steady = small
+            && match self.test.linearly_stable {
+                Some(true) => {
+                    (s < eps_s && self.decaying >= 1) || (s < 5.0 * eps_s && self.decaying >= 2)
+                }
+                Some(false) => false,
+                None => s < 0.1 * eps_s && self.decaying >= 3,
+            };
+        steady.then_some(AttractorKind::Steady)
+    }
+
+    /// The departure test of the module documentation.
+    fn departing(&self, cur: &Summary) -> Option<AttractorKind> {
+        let [a, b, c] = self.ranges;
+        let eps = self.test.tolerance;
+        let grows = b > a * (1.0 + eps) && c > b * (1.0 + eps);
+        (self.test.linearly_stable == Some(false)
+            && self.test.stop_departing
+            && grows
+            && cur.stuck_fraction == 0.0
+            && cur.off_bottom_fraction == 0.0)
+            .then_some(AttractorKind::Departing)
+    }
+
+    /// The recurrence test of the module documentation.
+    fn recurrent(&mut self, prev: &Summary, cur: &Summary) -> Option<AttractorKind> {
+        let (mut eps, eps_s) = (self.test.tolerance, self.test.steady_tolerance);
+        let range = cur.max_bit_speed - cur.min_bit_speed;
+        let rough = matches!(
+            cur.regime,
+            Regime::StickSlip | Regime::BitBounce | Regime::StickSlipAndBitBounce
+        );
+        let mut speed_tol = eps * range;
+        if rough {
+            eps *= 2.5;
+            speed_tol = eps * range + eps_s * self.omega;
+        }
+        let alike = cur.regime == prev.regime
+            && (cur.min_bit_speed - prev.min_bit_speed).abs() <= speed_tol
+            && (cur.max_bit_speed - prev.max_bit_speed).abs() <= speed_tol
+            && (cur.stuck_fraction - prev.stuck_fraction).abs() <= eps
+            && (cur.off_bottom_fraction - prev.off_bottom_fraction).abs() <= eps
+            && (cur.mean_rop - prev.mean_rop).abs() <= eps * cur.mean_rop.abs() + eps_s * self.v0;
+        self.alike = if alike { self.alike + 1 } else { 0 };
+        let found = if rough {
+            self.alike >= 1
+        } else {
+            self.alike >= 2 && !self.trending()
+        };
+        found.then_some(AttractorKind::Recurrent)
+    }
+
+    /// The last three ranges strictly decrease or increase, each change beyond 1e-3 of
+    /// the range.
+    fn trending(&self) -> bool {
+        let [a, b, c] = self.ranges;
+        let tol = 1e-3 * c;
+        (b - a > tol && c - b > tol) || (a - b > tol && b - c > tol)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    /// Runs the detector on a synthetic bit speed Ω + a(t) sin(ωt) with a(t) given.
+    fn run(amplitude: impl Fn(f64) -> f64, stuck_below: Option<f64>) -> Option<(f64, AttractorKind)> {
+        run_with(AttractorTest::default(), amplitude, stuck_below)
+    }
+
+    fn run_with(
+        test: AttractorTest,
+        amplitude: impl Fn(f64) -> f64,
+        stuck_below: Option<f64>,
+    ) -> Option<(f64, AttractorKind)> {
+        let (h, omega, v0) = (1e-3, 10.0, 0.01);
+        let mut d = Detector::new(test, 4.0, h, omega, v0);
+        let w = 2.0 * PI / 1.3;
+        for i in 0..200_000 {
+            let t = i as f64 * h;
+            let speed = omega + amplitude(t) * (w * t).sin();
+            let s = WindowSample {
+                time: t,
+                bit_speed: speed,
+                bit_axial_velocity: v0,
+                bit_axial_deviation: 0.0,
+                stuck: stuck_below.is_some_and(|b| speed < b),
+                off_bottom: false,
+            };
+            if let Some(k) = d.push(&s) {
+                return Some((t, k));
+            }
+        }
+        None
+    }
+
+    #[test]
+    fn a_decaying_deviation_is_steady_once_small() {
+        // 0.5 e^{−0.5 t} without a linear verdict: s < ε_s/10 = 1e-3 from the segment
+        // [8, 12) on, and three decaying segments in a row from the start at Ω (s_0 = 0):
+        // [4, 8), [8, 12), [12, 16)
+        let (t, k) = run(|t| 0.5 * (-0.5 * t).exp(), None).unwrap();
+        assert_eq!(k, AttractorKind::Steady);
+        assert!((t - 16.0).abs() < 0.01, "{t}");
+    }
+
+    #[test]
+    fn the_linear_verdict_decides_whether_a_small_decay_is_steady() {
+        let decay = |t: f64| 0.05 * (-0.1 * t).exp();
+        // locally stable: one decaying segment below ε_s (s = 0.005 e^{−0.1 t}) suffices;
+        // the first segment does not decay from the start (the synthetic speed starts at
+        // Ω), so the second is the first that counts
+        let test = AttractorTest {
+            linearly_stable: Some(true),
+            ..AttractorTest::default()
+        };
+        let (t, k) = run_with(test, decay, None).unwrap();
+        assert_eq!(k, AttractorKind::Steady);
+        assert!((t - 8.0).abs() < 0.01, "{t}");
+        // locally unstable: never steady
+        let test = AttractorTest {
+            linearly_stable: Some(false),
+            ..AttractorTest::default()
+        };
+        assert_eq!(run_with(test, decay, None), None);
+    }
+
+    #[test]
+    fn a_slowly_growing_deviation_is_never_steady() {
+        assert_eq!(run(|t| 1e-4 * (0.01 * t).exp(), None), None);
+    }
+
+    #[test]
+    fn a_limit_cycle_is_recurrent_and_a_slow_decay_is_not() {
+        // stick-slip-like: once alike suffices (segments 2 and 3)
+        let (t, k) = run(|_| 10.0, Some(0.5)).unwrap();
+        assert_eq!(k, AttractorKind::Recurrent);
+        assert!((t - 8.0).abs() < 0.01, "{t}");
+        // a small oscillation of constant amplitude: three segments alike
+        let (t, k) = run(|_| 1.0, None).unwrap();
+        assert_eq!(k, AttractorKind::Recurrent);
+        assert!((t - 12.0).abs() < 0.01, "{t}");
+        // decaying by 3 % per segment: neither steady (too large within 200 s) nor
+        // recurrent, although two segments agree within ε
+        assert_eq!(run(|t| (-0.0076 * t).exp(), None), None);
+    }
+}
