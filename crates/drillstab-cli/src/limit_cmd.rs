@@ -3,16 +3,23 @@
 
 use crate::common::{progress, ParamsArg};
 use crate::input_error;
+use crate::shard::{ExactF64, Print};
 use anyhow::Context;
 use drillstab::analysis::wob_limit::convergence::{check_convergence, ConvergenceCheck};
-use drillstab::analysis::wob_limit::study::{compare, study, Comparison, Curve, StudyError};
-use drillstab::analysis::wob_limit::{threshold_speed, WobLimitOptions, WobMax};
-use drillstab::params::Params;
+use drillstab::analysis::wob_limit::study::{
+    compare, hook_rigid_body_drag, limits_at_same_steady_state, Comparison, Curve, StudyError,
+};
+use drillstab::analysis::wob_limit::{
+    threshold_speed, LimitMethod, Threshold, WobLimit, WobLimitOptions, WobMax,
+};
+use drillstab::params::{Params, TopBoundary};
 use drillstab::report::limit_figures;
 use drillstab::report::records::{
     to_json, CurveRecord, LimitStatus, Output, StudyResult, ThresholdRecord, WobLimitResult,
 };
+use drillstab::report::units::UnitSystem;
 use drillstab::units::{parse_quantity, parse_range, Dimension};
+use drillstab::{DrillingModel, Mechanism, Motion};
 use std::path::{Path, PathBuf};
 
 use crate::common::RPM_PER_RAD_S as RPM;
@@ -91,6 +98,13 @@ pub struct StudyArgs {
     /// Print the curves as JSON (the document also written to wob_limit.json).
     #[arg(long)]
     json: bool,
+    /// Compute only shard i of N (1 <= i <= N) into --out: its rows and shard.json, no
+    /// figures; `drillstab merge` assembles the shards (docs/sharding.md).
+    #[arg(long, value_name = "i/N")]
+    shard: Option<String>,
+    /// With --shard: continue an interrupted shard in the same --out (same command line).
+    #[arg(long)]
+    resume: bool,
     #[command(flatten)]
     params: ParamsArg,
 }
@@ -163,14 +177,20 @@ fn lock_out(dir: Option<&Path>, command: &str) -> anyhow::Result<Option<crate::c
 }
 
 /// wob_limit.{csv,json,png,svg} into `dir`; `json` is the document of wob_limit.json.
-fn write_curves(dir: &Path, curves: &[Curve], json: &str, title: &str) -> anyhow::Result<()> {
+fn write_curves(
+    dir: &Path,
+    curves: &[Curve],
+    json: &str,
+    title: &str,
+    units: drillstab::report::units::UnitSystem,
+) -> anyhow::Result<()> {
     use crate::common::{write_atomic, write_staged};
     write_atomic(
         &dir.join("wob_limit.csv"),
         limit_figures::wob_limit_csv(curves).as_bytes(),
     )?;
     write_atomic(&dir.join("wob_limit.json"), json.as_bytes())?;
-    let figure = limit_figures::wob_limit_figure(curves, title, crate::common::units());
+    let figure = limit_figures::wob_limit_figure(curves, title, units);
     write_staged(dir, |stage| {
         figure
             .write(&stage.join("wob_limit"))
@@ -411,7 +431,13 @@ pub fn run_wob_limit(args: WobLimitArgs) -> anyhow::Result<()> {
         None
     };
     if let Some(dir) = &args.out {
-        write_curves(dir, &curves, &json, "Maximum allowable WOB W0_max")?;
+        write_curves(
+            dir,
+            &curves,
+            &json,
+            "Maximum allowable WOB W0_max",
+            crate::common::units(),
+        )?;
         if let Some(checks) = &checks {
             write_convergence(dir, &curves[..1], checks)?;
         }
@@ -449,7 +475,442 @@ fn parse_vary(text: &str) -> anyhow::Result<(String, Vec<String>)> {
     Ok((key.to_string(), values))
 }
 
+/// The spec of a study run (crate::shard): everything its files depend on.
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudySpec {
+    /// drillstab's version (the numerics may change between versions).
+    drillstab_version: String,
+    /// The `inputs` echo of the JSON document (parameter file name, overrides, route, …).
+    inputs: serde_json::Value,
+    /// The whole parameter set after --params, --set and --route (SI numbers).
+    parameter_set: serde_json::Value,
+    /// --vary: the key and its values, as written.
+    key: String,
+    values: Vec<String>,
+    /// --speed FROM..TO and --points [rad/s].
+    speed_from_rad_s: ExactF64,
+    speed_to_rad_s: ExactF64,
+    points: usize,
+    /// Not --no-confirm.
+    confirm: bool,
+    /// --check-convergence (never with --shard).
+    check_convergence: bool,
+    /// --units of the figures and the printed summary.
+    units: String,
+}
+
+impl StudySpec {
+    fn speeds(&self) -> Vec<f64> {
+        let (lo, hi, n) = (self.speed_from_rad_s.0, self.speed_to_rad_s.0, self.points);
+        (0..n)
+            .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+            .collect()
+    }
+
+    fn options(&self) -> WobLimitOptions {
+        WobLimitOptions {
+            confirm: self.confirm,
+            wob_ceiling: None,
+        }
+    }
+
+    /// The parameter set (`to_json_value` parses back to exactly the same set).
+    fn params(&self) -> anyhow::Result<Params> {
+        let (p, _) = Params::from_json_str(&self.parameter_set.to_string())
+            .context("the parameter set of the study spec")?;
+        Ok(p)
+    }
+
+    fn label(&self, value: &str) -> String {
+        format!("{} = {value}", self.key)
+    }
+
+    /// The parameter set of the `j`-th value.
+    fn params_of(&self, base: &Params, j: usize) -> anyhow::Result<Params> {
+        let v = &self.values[j];
+        base.with_override(&self.key, v).map_err(|e| {
+            study_error(
+                "--vary",
+                StudyError::Params {
+                    what: self.label(v),
+                    source: e,
+                },
+            )
+        })
+    }
+
+    /// Units per curve: one per speed (its W0_max), then one for the curve itself (the
+    /// threshold speed, W_f and the drag of the same-steady-state reading).
+    fn per_curve(&self) -> usize {
+        self.points + 1
+    }
+}
+
+/// How a study is sharded (crate::shard). A unit is one W0_max(Ω) of one value (each
+/// speed is computed independently of the others: no continuation along Ω, see
+/// `wob_limits`) or the threshold speed of one value; unit u is value u / (points + 1),
+/// speed u % (points + 1) (the last one of each value: its threshold).
+pub struct StudyShards;
+
+/// A W0_max as stored in a shard row.
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
+#[allow(non_snake_case)] // the unit in the key, as in the JSON records
+enum WobMaxRow {
+    Limit {
+        wob_N: ExactF64,
+        depth_of_cut_m: ExactF64,
+    },
+    UnstableAtEveryWob,
+    NoLimitBelow {
+        ceiling_N: ExactF64,
+    },
+}
+
+impl WobMaxRow {
+    fn of(w: &WobMax) -> Self {
+        match *w {
+            WobMax::Limit { wob, depth_of_cut } => Self::Limit {
+                wob_N: ExactF64(wob),
+                depth_of_cut_m: ExactF64(depth_of_cut),
+            },
+            WobMax::UnstableAtEveryWob => Self::UnstableAtEveryWob,
+            WobMax::NoLimitBelow { ceiling } => Self::NoLimitBelow {
+                ceiling_N: ExactF64(ceiling),
+            },
+        }
+    }
+
+    fn value(&self) -> WobMax {
+        match self {
+            Self::Limit {
+                wob_N,
+                depth_of_cut_m,
+            } => WobMax::Limit {
+                wob: wob_N.0,
+                depth_of_cut: depth_of_cut_m.0,
+            },
+            Self::UnstableAtEveryWob => WobMax::UnstableAtEveryWob,
+            Self::NoLimitBelow { ceiling_N } => WobMax::NoLimitBelow {
+                ceiling: ceiling_N.0,
+            },
+        }
+    }
+}
+
+fn mechanism_of(text: &str) -> anyhow::Result<Mechanism> {
+    [Mechanism::BitBounce, Mechanism::StickSlip]
+        .into_iter()
+        .find(|m| m.as_str() == text)
+        .ok_or_else(|| anyhow::anyhow!("{text:?} is not a mechanism"))
+}
+
+fn motion_of(text: &str) -> anyhow::Result<Motion> {
+    [Motion::Axial, Motion::Torsional]
+        .into_iter()
+        .find(|m| m.as_str() == text)
+        .ok_or_else(|| anyhow::anyhow!("{text:?} is not a motion"))
+}
+
+const METHODS: [(LimitMethod, &str); 4] = [
+    (LimitMethod::Characteristic, "characteristic"),
+    (LimitMethod::Confirmed, "sdm-confirmed"),
+    (LimitMethod::SdmBisection, "sdm-bisection"),
+    (LimitMethod::SdmDisagrees, "sdm-disagrees"),
+];
+
+/// One W0_max(Ω) ([`WobLimit`]) as stored in a shard row.
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LimitRow {
+    rotary_speed_rad_s: ExactF64,
+    wob_max: WobMaxRow,
+    frequency_rad_s: Option<ExactF64>,
+    dominant: Option<String>,
+    mechanism: Option<String>,
+    method: String,
+    sdm_wob_max: Option<WobMaxRow>,
+}
+
+impl LimitRow {
+    fn of(l: &WobLimit) -> Self {
+        LimitRow {
+            rotary_speed_rad_s: ExactF64(l.rotary_speed),
+            wob_max: WobMaxRow::of(&l.wob_max),
+            frequency_rad_s: l.frequency.map(ExactF64),
+            dominant: l.dominant.map(|d| d.as_str().to_string()),
+            mechanism: l.mechanism.map(|m| m.as_str().to_string()),
+            method: METHODS
+                .iter()
+                .find(|(m, _)| *m == l.method)
+                .map_or("?", |(_, t)| t)
+                .to_string(),
+            sdm_wob_max: l.sdm_wob_max.as_ref().map(WobMaxRow::of),
+        }
+    }
+
+    fn value(&self) -> anyhow::Result<WobLimit> {
+        Ok(WobLimit {
+            rotary_speed: self.rotary_speed_rad_s.0,
+            wob_max: self.wob_max.value(),
+            frequency: self.frequency_rad_s.map(|f| f.0),
+            dominant: self.dominant.as_deref().map(motion_of).transpose()?,
+            mechanism: self.mechanism.as_deref().map(mechanism_of).transpose()?,
+            method: METHODS
+                .iter()
+                .find(|(_, t)| *t == self.method)
+                .map(|(m, _)| *m)
+                .ok_or_else(|| anyhow::anyhow!("{:?} is not a method", self.method))?,
+            sdm_wob_max: self.sdm_wob_max.as_ref().map(WobMaxRow::value),
+        })
+    }
+}
+
+/// A threshold speed ([`Threshold`]) as stored in a shard row.
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ThresholdRow {
+    rotary_speed_rad_s: ExactF64,
+    mechanism: String,
+    sdm_rotary_speed_rad_s: Option<ExactF64>,
+    frequency_rad_s: ExactF64,
+    bit_bounce_rad_s: Option<ExactF64>,
+    stick_slip_rad_s: Option<ExactF64>,
+    sdm_confirmed: bool,
+}
+
+impl ThresholdRow {
+    fn of(t: &Threshold) -> Self {
+        ThresholdRow {
+            rotary_speed_rad_s: ExactF64(t.rotary_speed),
+            mechanism: t.mechanism.as_str().to_string(),
+            sdm_rotary_speed_rad_s: t.sdm_rotary_speed.map(ExactF64),
+            frequency_rad_s: ExactF64(t.frequency),
+            bit_bounce_rad_s: t.bit_bounce.map(ExactF64),
+            stick_slip_rad_s: t.stick_slip.map(ExactF64),
+            sdm_confirmed: t.sdm_confirmed,
+        }
+    }
+
+    fn value(&self) -> anyhow::Result<Threshold> {
+        Ok(Threshold {
+            rotary_speed: self.rotary_speed_rad_s.0,
+            mechanism: mechanism_of(&self.mechanism)?,
+            sdm_rotary_speed: self.sdm_rotary_speed_rad_s.map(|x| x.0),
+            frequency: self.frequency_rad_s.0,
+            bit_bounce: self.bit_bounce_rad_s.map(|x| x.0),
+            stick_slip: self.stick_slip_rad_s.map(|x| x.0),
+            sdm_confirmed: self.sdm_confirmed,
+        })
+    }
+}
+
+/// The row of one study unit.
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
+#[allow(non_snake_case)] // the unit in the key, as in the JSON records
+pub enum StudyRow {
+    /// W0_max at one speed of one value.
+    Limit(LimitRow),
+    /// The rest of one value's curve.
+    Curve {
+        threshold: Option<ThresholdRow>,
+        wearflat_force_N: ExactF64,
+        same_steady_state_drag_N_s_per_m: Option<ExactF64>,
+    },
+}
+
+impl crate::shard::ShardedCommand for StudyShards {
+    const NAME: &'static str = "study";
+    type Spec = StudySpec;
+    type Row = StudyRow;
+
+    fn units(spec: &StudySpec) -> usize {
+        spec.values.len() * spec.per_curve()
+    }
+
+    fn compute(
+        spec: &StudySpec,
+        units: &[usize],
+        sink: crate::shard::Sink<'_, StudyRow>,
+    ) -> anyhow::Result<()> {
+        use rayon::prelude::*;
+        let base = spec.params()?;
+        let speeds = spec.speeds();
+        let options = spec.options();
+        let per = spec.per_curve();
+        let model_error = |j: usize, e| {
+            study_error(
+                "--vary",
+                StudyError::Model {
+                    what: spec.label(&spec.values[j]),
+                    source: e,
+                },
+            )
+        };
+        // one model per value with work here
+        let mut models = std::collections::BTreeMap::new();
+        for &u in units {
+            let j = u / per;
+            if let std::collections::btree_map::Entry::Vacant(e) = models.entry(j) {
+                let p = spec.params_of(&base, j)?;
+                e.insert(DrillingModel::new(&p).map_err(|e| model_error(j, e))?);
+            }
+        }
+        units.par_iter().try_for_each(|&u| {
+            let (j, k) = (u / per, u % per);
+            let model = &models[&j];
+            let row = if k < speeds.len() {
+                let (limits, _) = limits_at_same_steady_state(model, &speeds[k..=k], &options)
+                    .map_err(|e| model_error(j, e))?;
+                StudyRow::Limit(LimitRow::of(&limits[0]))
+            } else {
+                let threshold = threshold_speed(model).map_err(|e| model_error(j, e))?;
+                let drag = match model.params.model.top {
+                    TopBoundary::Hook => None,
+                    _ => Some(hook_rigid_body_drag(&model.params).map_err(|e| model_error(j, e))?),
+                };
+                StudyRow::Curve {
+                    threshold: threshold.as_ref().map(ThresholdRow::of),
+                    wearflat_force_N: ExactF64(model.bit.wearflat_force()),
+                    same_steady_state_drag_N_s_per_m: drag.map(ExactF64),
+                }
+            };
+            sink(u, row)
+        })
+    }
+
+    fn finish(
+        spec: &StudySpec,
+        rows: Vec<StudyRow>,
+        out: Option<&Path>,
+        print: Print,
+    ) -> anyhow::Result<()> {
+        let units = UnitSystem::parse(&spec.units)
+            .ok_or_else(|| anyhow::anyhow!("unit system {:?} in the spec", spec.units))?;
+        let base = spec.params()?;
+        let speeds = spec.speeds();
+        let options = spec.options();
+        let curves = study_curves(spec, &base, rows)?;
+        let key = &spec.key;
+        if print.text {
+            println!(
+                "parameter study of {key} over {:.2}..{:.2} rad/s ({} speeds)",
+                spec.speed_from_rad_s.0, spec.speed_to_rad_s.0, spec.points
+            );
+            print!("{}", limit_figures::summary_text(&curves, units));
+        }
+        let checks = if spec.check_convergence {
+            Some(convergence(&curves, &speeds, &options)?)
+        } else {
+            None
+        };
+        let json = to_json(&Output::new(
+            "study",
+            &spec.inputs,
+            StudyResult {
+                key: key.clone(),
+                values: spec.values.clone(),
+                curves: curves.iter().map(CurveRecord::of).collect(),
+            },
+        ))?;
+        if print.json {
+            print!("{json}");
+        }
+        if let Some(dir) = out {
+            write_curves(
+                dir,
+                &curves,
+                &json,
+                &format!("W0_max: study of {key}"),
+                units,
+            )?;
+            crate::common::write_atomic(
+                &dir.join("study.csv"),
+                limit_figures::summary_csv(&curves).as_bytes(),
+            )?;
+            if let Some(checks) = &checks {
+                write_convergence(dir, &curves, checks)?;
+            }
+            crate::common::wrote(format!(
+                "{}/study.csv and wob_limit.{{csv, json, png, svg}}{}",
+                dir.display(),
+                if checks.is_some() {
+                    " and convergence.csv"
+                } else {
+                    ""
+                }
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The curves of a study from all its rows in unit order.
+fn study_curves(
+    spec: &StudySpec,
+    base: &Params,
+    rows: Vec<StudyRow>,
+) -> anyhow::Result<Vec<Curve>> {
+    let per = spec.per_curve();
+    let mut curves = Vec::with_capacity(spec.values.len());
+    let mut rows = rows.into_iter();
+    for (j, v) in spec.values.iter().enumerate() {
+        let mut limits = Vec::with_capacity(spec.points);
+        for _ in 0..per - 1 {
+            match rows.next() {
+                Some(StudyRow::Limit(l)) => limits.push(l.value()?),
+                _ => anyhow::bail!("study rows: expected a W0_max row for {}", spec.label(v)),
+            }
+        }
+        let Some(StudyRow::Curve {
+            threshold,
+            wearflat_force_N,
+            same_steady_state_drag_N_s_per_m,
+        }) = rows.next()
+        else {
+            anyhow::bail!("study rows: expected the curve row of {}", spec.label(v));
+        };
+        curves.push(Curve {
+            label: spec.label(v),
+            params: spec.params_of(base, j)?,
+            limits,
+            threshold: threshold.as_ref().map(ThresholdRow::value).transpose()?,
+            wearflat_force: wearflat_force_N.0,
+            same_steady_state_drag: same_steady_state_drag_N_s_per_m.map(|x| x.0),
+        });
+    }
+    Ok(curves)
+}
+
 pub fn run_study(args: StudyArgs) -> anyhow::Result<()> {
+    let shard = args
+        .shard
+        .as_deref()
+        .map(|t| crate::shard::Shard::parse("--shard", t))
+        .transpose()?;
+    if let Some(s) = shard {
+        if args.out.is_none() {
+            return Err(input_error(format!(
+                "--shard {s} needs --out DIR: each shard writes its rows there, for `drillstab merge`"
+            )));
+        }
+        if args.json {
+            return Err(input_error(format!(
+                "--json with --shard {s}: a shard has no document; `drillstab merge` writes wob_limit.json"
+            )));
+        }
+        if args.check_convergence {
+            return Err(input_error(format!(
+                "--check-convergence with --shard {s}: the check recomputes whole curves and is not sharded; run it unsharded"
+            )));
+        }
+    } else if args.resume {
+        return Err(input_error(
+            "--resume continues a shard: give it with --shard i/N and the shard's --out (an unsharded study is not resumable)",
+        ));
+    }
     let (key, values) = parse_vary(&args.vary)?;
     if args.points < 2 {
         return Err(input_error(format!(
@@ -468,9 +929,6 @@ pub fn run_study(args: StudyArgs) -> anyhow::Result<()> {
     crate::common::check_speed("--speed", &args.speed, lo)?;
     crate::common::check_speed("--speed", &args.speed, hi)?;
     crate::common::check_count("--points", args.points, 2..=crate::common::MAX_SPEEDS)?;
-    let speeds: Vec<f64> = (0..args.points)
-        .map(|i| lo + (hi - lo) * i as f64 / (args.points - 1) as f64)
-        .collect();
     let params: Params = args.params.load()?;
     // validate every value before computing anything
     for v in &values {
@@ -478,64 +936,38 @@ pub fn run_study(args: StudyArgs) -> anyhow::Result<()> {
             .with_override(&key, v)
             .map_err(|e| input_error(format!("--vary {key}={v}: {e}")))?;
     }
-    let options = WobLimitOptions {
+    let model = crate::common::build_model(&params)?;
+    let spec = StudySpec {
+        drillstab_version: env!("CARGO_PKG_VERSION").to_string(),
+        inputs: serde_json::to_value(args.params.inputs(&model))?,
+        parameter_set: params.to_json_value(),
+        key,
+        values,
+        speed_from_rad_s: ExactF64(lo),
+        speed_to_rad_s: ExactF64(hi),
+        points: args.points,
         confirm: !args.no_confirm,
-        wob_ceiling: None,
+        check_convergence: args.check_convergence,
+        units: crate::common::units().as_str().to_string(),
     };
     let _lock = lock_out(args.out.as_deref(), "drillstab study")?;
-    let pb = progress("study (curves)");
-    let curves = study(&params, &key, &values, &speeds, &options, &mut |_| {
-        pb.inc(1)
-    })
-    .map_err(|e| study_error("--vary", e))?;
-    pb.finish_and_clear();
-    if !args.json {
-        println!(
-            "parameter study of {key} over {:.2}..{:.2} rad/s ({} speeds)",
-            lo, hi, args.points
-        );
-        print!(
-            "{}",
-            limit_figures::summary_text(&curves, crate::common::units())
-        );
-    }
-    let checks = if args.check_convergence {
-        Some(convergence(&curves, &speeds, &options)?)
+    let pb = progress(if shard.is_some() {
+        "study shard (units)"
     } else {
-        None
-    };
-    let model = crate::common::build_model(&params)?;
-    let json = to_json(&Output::new(
-        "study",
-        args.params.inputs(&model),
-        StudyResult {
-            key: key.clone(),
-            values: values.clone(),
-            curves: curves.iter().map(CurveRecord::of).collect(),
+        "study (units)"
+    });
+    crate::shard::run::<StudyShards>(
+        &spec,
+        shard,
+        args.out.as_deref(),
+        args.resume,
+        Print {
+            text: !args.json,
+            json: args.json,
         },
-    ))?;
-    if args.json {
-        print!("{json}");
-    }
-    if let Some(dir) = &args.out {
-        write_curves(dir, &curves, &json, &format!("W0_max: study of {key}"))?;
-        crate::common::write_atomic(
-            &dir.join("study.csv"),
-            limit_figures::summary_csv(&curves).as_bytes(),
-        )?;
-        if let Some(checks) = &checks {
-            write_convergence(dir, &curves, checks)?;
-        }
-        crate::common::wrote(format!(
-            "{}/study.csv and wob_limit.{{csv, json, png, svg}}{}",
-            dir.display(),
-            if checks.is_some() {
-                " and convergence.csv"
-            } else {
-                ""
-            }
-        ));
-    }
+        &|| pb.inc(1),
+    )?;
+    pb.finish_and_clear();
     Ok(())
 }
 

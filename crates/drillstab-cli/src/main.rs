@@ -8,6 +8,7 @@ mod limit_cmd;
 mod model_cmd;
 mod paper_cmd;
 mod rop_cmd;
+mod shard;
 mod simulate_cmd;
 mod verify_cmd;
 
@@ -117,6 +118,9 @@ enum Command {
     Threshold(limit_cmd::ThresholdArgs),
     /// Parameter study: W0_max curves and threshold speeds for several values of one key.
     Study(limit_cmd::StudyArgs),
+    /// Assemble the shard directories of one `--shard i/N` run (study) into OUT: exactly
+    /// the files the unsharded run writes (docs/sharding.md).
+    Merge(shard::MergeArgs),
     /// The JSON Schema of a command's --json document (docs/schema/), or the list of
     /// commands that have one.
     Schema(model_cmd::SchemaCmd),
@@ -297,6 +301,7 @@ fn main() -> ExitCode {
         Command::WobLimit(args) => limit_cmd::run_wob_limit(args),
         Command::Threshold(args) => limit_cmd::run_threshold(args),
         Command::Study(args) => limit_cmd::run_study(args),
+        Command::Merge(args) => shard::merge(args),
         Command::Schema(args) => model_cmd::schema(args),
     };
     match result {
