@@ -97,7 +97,7 @@ impl Shard {
         }
         if index == 0 || index > count {
             return Err(input_error(format!(
-                "{option} {text:?}: the shard index i = {index} is out of range 1..={count}; \
+                "{option} {text:?}: the shard index i = {index} must be from 1 to N = {count}; \
                  {accepted}"
             )));
         }
@@ -449,7 +449,8 @@ pub fn first_difference(a: &Value, b: &Value, path: &str) -> Option<String> {
 /// `drillstab merge OUT DIR...`
 #[derive(clap::Args)]
 pub struct MergeArgs {
-    /// Directory for the merged outputs (the files an unsharded run writes into --out).
+    /// Directory for the merged outputs (the files an unsharded run writes into --out; its
+    /// figures in the --units the shards were run with).
     #[arg(value_name = "OUT")]
     out: PathBuf,
     /// The shard directories (each a `--shard i/N --out DIR` of the same run), in any order.
