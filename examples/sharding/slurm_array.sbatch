@@ -11,7 +11,7 @@
 # This submits `sbatch --array=1-N` of this file (task i runs
 # `drillstab COMMAND ARGS... --shard i/N --out OUT.shards/i --resume`), then the merge
 # `drillstab merge OUT OUT.shards/1 ... OUT.shards/N` with --dependency=afterok on the array,
-# and prints both job ids. If a task fails, the merge does not start: resubmit the same
+# and prints both job ids. If a task fails, the merge is cancelled: resubmit the same
 # command line (finished shards are kept, unfinished ones continue), or merge by hand:
 #   drillstab merge OUT OUT.shards/*
 #
@@ -47,8 +47,17 @@ case ${DRILLSTAB_SHARD_STEP:-submit} in
         # shellcheck disable=SC2086
         merge=$(DRILLSTAB_SHARD_STEP=merge sbatch --parsable --export=ALL \
             --job-name=drillstab-merge --output="drillstab-merge-%j.log" \
-            --dependency="afterok:$array" "${wait[@]}" ${SBATCH_OPTIONS:-} "$0" "$@")
-        echo "submitted shards: job array $array (1-$shards); merge: job ${merge%%;*} into $out"
+            --dependency="afterok:$array" --kill-on-invalid-dep=yes "${wait[@]}" ${SBATCH_OPTIONS:-} "$0" "$@")
+        merge=${merge%%;*}
+        echo "submitted shards: job array $array (1-$shards); merge: job $merge into $out"
+        if [ ${#wait[@]} -gt 0 ]; then
+            # sbatch --wait returns 0 for a job cancelled before it started (a failed shard)
+            state=$(scontrol show job "$merge" 2>/dev/null | grep -o 'JobState=[A-Z_]*' || true)
+            if [ "$state" != JobState=COMPLETED ]; then
+                echo "error: merge job $merge did not complete (${state:-state unknown}); see drillstab-shard-${array}_*.log" >&2
+                exit 1
+            fi
+        fi
         ;;
     shard)
         shift 3
