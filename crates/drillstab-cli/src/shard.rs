@@ -32,17 +32,22 @@
 //!
 //! # Plugging in a command
 //!
-//! Implement [`ShardedCommand`] (its spec type, unit count, the computation of a list of
-//! units, which hands each row to a sink as soon as it is ready, and `finish`), call
-//! [`run`] from the command (sharded or not), and add one arm to the registry in
-//! [`merge`]:
+//! 1. Implement [`ShardedCommand`]: `NAME`, the `Spec` type (serde; everything the result
+//!    depends on), the `Row` type (serde; floats as [`ExactF64`] when they must come back
+//!    bit for bit), `units(spec)`, `compute(spec, units, sink)` (computes the given units,
+//!    in parallel if it likes, calling `sink(unit, row)` as each one is ready; in a shard
+//!    that appends the row to `rows.jsonl` at once) and `finish(spec, rows, out, print)`
+//!    (all rows in unit order → the command's files and stdout).
+//! 2. In the command: validate the options, build the spec, lock `--out`, then
+//!    `shard::run::<MyShards>(&spec, shard, out, resume, print, &progress)` for both the
+//!    sharded and the unsharded run (`--shard` needs `--out`: check it first).
+//! 3. Register the merge, one line in [`REGISTRY`]:
 //!
 //! ```ignore
-//! match command.as_str() {
-//!     "study" => merge_as::<crate::limit_cmd::StudyShards>(&out, &shards),
-//!     "map" => merge_as::<crate::map_cmd::MapShards>(&out, &shards),
-//!     ...
-//! }
+//! pub const REGISTRY: &[(&str, MergeFn)] = &[
+//!     ("study", merge_as::<crate::limit_cmd::StudyShards>),
+//!     ("map", merge_as::<crate::map_cmd::MapShards>),
+//! ];
 //! ```
 
 use crate::input_error;
@@ -559,16 +564,26 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
     let command = first.manifest.command.clone();
     let first_dir = first.dir.clone();
     shards.sort_by_key(|s| s.shard.index);
-    // the registry: one arm per sharded command
-    match command.as_str() {
-        "study" => merge_as::<crate::limit_cmd::StudyShards>(&args.out, &shards),
-        other => Err(input_error(format!(
-            "merge: {} is a shard of `{other}`, which this drillstab cannot merge (accepted: \
-             study)",
-            first_dir.display()
+    match REGISTRY.iter().find(|(name, _)| *name == command) {
+        Some((_, merge)) => merge(&args.out, &shards),
+        None => Err(input_error(format!(
+            "merge: {} is a shard of `{command}`, which this drillstab cannot merge (accepted: \
+             {})",
+            first_dir.display(),
+            REGISTRY
+                .iter()
+                .map(|(n, _)| *n)
+                .collect::<Vec<_>>()
+                .join(", ")
         ))),
     }
 }
+
+/// The merge of one sharded command.
+pub type MergeFn = fn(&Path, &[ShardDir]) -> anyhow::Result<()>;
+
+/// The sharded commands and their merges: one line per command.
+pub const REGISTRY: &[(&str, MergeFn)] = &[("study", merge_as::<crate::limit_cmd::StudyShards>)];
 
 /// The merge of one command: every shard's rows, checked against its units, in unit order,
 /// then the command's `finish` into `out` (the summary on stdout).
