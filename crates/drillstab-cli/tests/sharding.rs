@@ -388,11 +388,12 @@ fn gnu_parallel_recipe() {
 }
 
 /// examples/sharding/slurm_array.sbatch against a real (single-node) SLURM: runs only where
-/// `sinfo` answers.
+/// `sinfo` reaches a controller with a node up and `sbatch` exists.
 #[test]
 fn slurm_recipe() {
+    // `sinfo` asks the controller (`--version` would not): the nodes that can take a job
     let sinfo = std::process::Command::new("sinfo")
-        .arg("--version")
+        .args(["-h", "-t", "idle,mix,alloc", "-o", "%n"])
         .output();
     match &sinfo {
         Err(_) => {
@@ -400,10 +401,15 @@ fn slurm_recipe() {
             return;
         }
         Ok(o) if !o.status.success() => {
+            let err = String::from_utf8_lossy(&o.stderr);
             eprintln!(
-                "skipped: no working SLURM on this machine (sinfo --version: {})",
-                String::from_utf8_lossy(&o.stderr).trim()
+                "skipped: no working SLURM on this machine (sinfo: {})",
+                err.lines().next().unwrap_or("failed")
             );
+            return;
+        }
+        Ok(o) if o.stdout.iter().all(u8::is_ascii_whitespace) => {
+            eprintln!("skipped: SLURM has no node up (sinfo -t idle,mix,alloc lists none)");
             return;
         }
         Ok(_) => {}
