@@ -9,6 +9,7 @@ mod map_cmd;
 mod model_cmd;
 mod paper_cmd;
 mod rop_cmd;
+mod shard;
 mod simulate_cmd;
 mod sweep_cmd;
 mod verify_cmd;
@@ -126,6 +127,9 @@ enum Command {
     /// Hysteresis sweep: WOB (or speed) stepped up and down, each simulation continued from
     /// the last (docs/model.md#nonlinear-maps).
     Sweep(sweep_cmd::Args),
+    /// Assemble the shard directories of one `--shard i/N` run (study) into OUT: exactly
+    /// the files the unsharded run writes (docs/sharding.md).
+    Merge(shard::MergeArgs),
     /// The JSON Schema of a command's --json document (docs/schema/), or the list of
     /// commands that have one.
     Schema(model_cmd::SchemaCmd),
@@ -308,6 +312,7 @@ fn main() -> ExitCode {
         Command::Study(args) => limit_cmd::run_study(args),
         Command::Map(args) => map_cmd::run(args),
         Command::Sweep(args) => sweep_cmd::run(args),
+        Command::Merge(args) => shard::merge(args),
         Command::Schema(args) => model_cmd::schema(args),
     };
     match result {

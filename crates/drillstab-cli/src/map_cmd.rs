@@ -1,28 +1,33 @@
 //! `drillstab map`: the attractors of the nonlinear model over a (speed, WOB) grid
 //! (docs/model.md#nonlinear-maps), two simulations per point, with the linear boundary.
 //!
-//! Work and files. A speed is one unit of work (its points depend on each other through
-//! the warm starts, the speeds do not). Each finished speed is written at once and
-//! atomically to `DIR/columns/speed_NNNN.json` (its rows, W0_max at that speed, and the
-//! key of the run's specification), so a killed run loses at most the speeds in progress
-//! and `--resume` computes only the missing ones. When every speed is there, the outputs
-//! are made from the column files alone — map.json, map.csv and the figures — the same
-//! bytes whether the speeds were computed in one run, resumed, or in shards and merged.
+//! Work and files. A speed is one unit of work ([`crate::shard`]): its points depend on
+//! each other through the warm starts, the speeds do not. Every finished speed is
+//! appended at once to `DIR/rows.jsonl` (with `DIR/shard.json`, the run's specification),
+//! so a killed run loses at most the speeds in progress and `--resume` computes only the
+//! missing ones; `--shard i/N` computes every N-th speed, and `drillstab merge` assembles
+//! the shards. The outputs — map.json, map.csv and the figures — are made from the spec
+//! and the rows alone: the same bytes whether the speeds were computed in one run,
+//! resumed, or in shards and merged.
 
 use crate::common::{quantity, quantity_range, write_atomic, write_staged, OutLock, ParamsArg};
 use crate::input_error;
+use crate::shard::{Print, Shard, ShardedCommand, Sink};
 use anyhow::Context;
 use drillstab::analysis::wob_limit::{wob_limit_with, WobLimitOptions};
 use drillstab::nonlinear::{map_speed, NonlinearOptions};
+use drillstab::params::Params;
 use drillstab::report::nonlinear_figures::{class_figure, severity_figure};
 use drillstab::report::records::{to_csv, to_json, ClassCounts, MapResult, MapRow, Output};
+use drillstab::report::units::UnitSystem;
 use drillstab::sim::SimOptions;
 use drillstab::units::Dimension;
 use drillstab::DrillingModel;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::Ordering;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 /// Options of every nonlinear run (map and sweep).
 #[derive(clap::Args, Clone, Debug)]
@@ -93,18 +98,23 @@ pub struct Args {
     /// Output directory.
     #[arg(long, default_value = "map")]
     out: PathBuf,
-    /// Continue an interrupted run in --out: the speeds already in DIR/columns are kept.
+    /// Continue an interrupted run (or shard) in --out: the speeds already in
+    /// DIR/rows.jsonl are kept.
     #[arg(long)]
     resume: bool,
+    /// Compute only the i-th of N deterministic parts of the speeds into --out, e.g. "2/8";
+    /// assemble the parts with `drillstab merge OUT DIR...` (docs/sharding.md).
+    #[arg(long, value_name = "i/N")]
+    shard: Option<String>,
     /// Print map.json on stdout.
     #[arg(long)]
     json: bool,
 }
 
-/// Everything the map's result depends on (`DIR/map_spec.json`); its CRC keys the column
-/// files.
+/// Everything the map's result depends on (the `spec` of `DIR/shard.json`).
 #[allow(non_snake_case)]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct MapSpec {
     /// The inputs echoed in map.json.
     pub inputs: serde_json::Value,
@@ -115,18 +125,101 @@ pub struct MapSpec {
     pub max_time_s: f64,
     pub kick_fraction: f64,
     pub points_per_period: f64,
+    /// The unit system of the figures.
+    pub units: String,
+    pub drillstab_version: String,
 }
 
-/// One finished speed (`DIR/columns/speed_NNNN.json`).
+impl MapSpec {
+    fn params(&self) -> anyhow::Result<Params> {
+        let (p, _) = Params::from_json_str(&self.parameters.to_string())
+            .context("the parameter set of the map spec")?;
+        Ok(p)
+    }
+
+    fn options(&self) -> NonlinearOptions {
+        NonlinearOptions {
+            sim: SimOptions {
+                output_rows: 1,
+                points_per_period: self.points_per_period,
+                ..SimOptions::default()
+            },
+            max_time: self.max_time_s,
+            kick: self.kick_fraction,
+            ..NonlinearOptions::default()
+        }
+    }
+}
+
+/// One finished speed: a row of `rows.jsonl`.
 #[allow(non_snake_case)]
 #[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Column {
-    /// CRC-32 of the spec text.
-    pub key: u32,
-    pub index: usize,
     /// W0_max at this speed [N] (None: not found below the ceiling).
     pub wob_max_N: Option<f64>,
+    /// The points in ascending WOB.
     pub rows: Vec<MapRow>,
+}
+
+/// How a map is sharded: a unit is one speed (module documentation).
+pub struct MapShards;
+
+/// Set by SIGINT/SIGTERM: the workers start no new speed.
+static STOP: std::sync::OnceLock<Arc<AtomicBool>> = std::sync::OnceLock::new();
+
+impl ShardedCommand for MapShards {
+    const NAME: &'static str = "map";
+    const CHECKPOINTED: bool = true;
+    type Spec = MapSpec;
+    type Row = Column;
+
+    fn units(spec: &MapSpec) -> usize {
+        spec.speeds_rad_s.len()
+    }
+
+    fn compute(spec: &MapSpec, units: &[usize], sink: Sink<'_, Column>) -> anyhow::Result<()> {
+        let model = crate::common::build_model(&spec.params()?)?;
+        let options = spec.options();
+        units.par_iter().try_for_each(|&i| {
+            if STOP.get().is_some_and(|s| s.load(Ordering::Relaxed)) {
+                return Err(crate::chart_cmd::Interrupted(
+                    "interrupted: the finished speeds are saved in rows.jsonl; continue with \
+                     the same command and --resume"
+                        .to_string(),
+                )
+                .into());
+            }
+            sink(i, compute_column(&model, spec, i, &options)?)
+        })
+    }
+
+    fn finish(
+        spec: &MapSpec,
+        columns: Vec<Column>,
+        out: Option<&Path>,
+        print: Print,
+    ) -> anyhow::Result<()> {
+        let (json, result) = finish(out, spec, &columns)?;
+        if print.json {
+            print!("{json}");
+        }
+        if print.text {
+            let c = &result.classes;
+            println!(
+                "map of {} points ({} speeds x {} WOBs): {} stable, {} bistable, {} unstable, \
+                 {} undecided",
+                result.points.len(),
+                result.speeds_rad_s.len(),
+                result.wobs_N.len(),
+                c.stable,
+                c.bistable,
+                c.unstable,
+                c.undecided
+            );
+        }
+        Ok(())
+    }
 }
 
 /// (start, end) of `n` evenly spaced values from `lo` to `hi` (one value: `lo`).
@@ -189,6 +282,17 @@ fn grid(args: &Args, model: &DrillingModel) -> anyhow::Result<(Vec<f64>, Vec<f64
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
+    let shard = args
+        .shard
+        .as_deref()
+        .map(|t| Shard::parse("--shard", t))
+        .transpose()?;
+    if shard.is_some() && args.json {
+        return Err(input_error(
+            "--json with --shard: a shard has no result of its own; merge the shards and \
+             read OUT/map.json",
+        ));
+    }
     let params = args.params.load()?;
     let model = crate::common::build_model(&params)?;
     let (speeds, wobs) = grid(&args, &model)?;
@@ -196,99 +300,38 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let spec = MapSpec {
         inputs: serde_json::to_value(args.params.inputs(&model))?,
         parameters: params.to_json_value(),
-        speeds_rad_s: speeds.clone(),
-        wobs_N: wobs.clone(),
+        speeds_rad_s: speeds,
+        wobs_N: wobs,
         max_time_s: options.max_time,
         kick_fraction: options.kick,
         points_per_period: options.sim.points_per_period,
+        units: crate::common::units().as_str().to_string(),
+        drillstab_version: env!("CARGO_PKG_VERSION").to_string(),
     };
-    let stop = crate::chart_cmd::stop_flag()?;
+    let _ = STOP.set(crate::chart_cmd::stop_flag()?);
     let _lock = OutLock::acquire("--out", &args.out, "map")?;
-    let (key, done) = prepare(&args.out, &spec, args.resume)?;
-    let todo: Vec<usize> = (0..speeds.len()).filter(|i| !done.contains(i)).collect();
-    let pb = crate::common::bar("map (speeds)", todo.len() as u64);
-    let computed = todo
-        .par_iter()
-        .map(|&i| -> anyhow::Result<()> {
-            if stop.load(Ordering::Relaxed) {
-                return Ok(());
-            }
-            let column = compute_column(&model, &spec, key, i, &options)?;
-            write_column(&args.out, &column)?;
-            pb.inc(1);
-            Ok(())
-        })
-        .collect::<anyhow::Result<Vec<()>>>();
+    let todo = shard.map_or(spec.speeds_rad_s.len(), |s| s.units(spec.speeds_rad_s.len()).len());
+    let pb = crate::common::bar("map (speeds)", todo as u64);
+    let print = Print {
+        text: !args.json,
+        json: args.json,
+    };
+    let done = crate::shard::run::<MapShards>(
+        &spec,
+        shard,
+        Some(&args.out),
+        args.resume,
+        print,
+        &|| pb.inc(1),
+    );
     pb.finish_and_clear();
-    computed?;
-    if stop.load(Ordering::Relaxed) {
-        return Err(crate::chart_cmd::Interrupted(format!(
-            "interrupted: the finished speeds are saved in {}; continue with the same \
-             command and --resume",
-            args.out.join("columns").display()
-        ))
-        .into());
-    }
-    let columns = read_columns(&args.out, &spec, key)?;
-    let (json, result) = finish(&args.out, &spec, &columns)?;
-    if args.json {
-        print!("{json}");
-    } else {
-        let c = &result.classes;
-        println!(
-            "map of {} points ({} speeds x {} WOBs): {} stable, {} bistable, {} unstable, {} \
-             undecided",
-            result.points.len(),
-            result.speeds_rad_s.len(),
-            result.wobs_N.len(),
-            c.stable,
-            c.bistable,
-            c.unstable,
-            c.undecided
-        );
-    }
-    Ok(())
-}
-
-/// Writes the spec and returns its key and the speeds already done: with `resume`, the
-/// column files of the same spec (a spec of another map is refused); without, none (the
-/// old column files are removed).
-fn prepare(
-    dir: &Path,
-    spec: &MapSpec,
-    resume: bool,
-) -> anyhow::Result<(u32, std::collections::BTreeSet<usize>)> {
-    let spec_path = dir.join("map_spec.json");
-    let text = serde_json::to_string_pretty(spec)? + "\n";
-    let key = crc32fast::hash(text.as_bytes());
-    let columns = dir.join("columns");
-    let mut done = std::collections::BTreeSet::new();
-    if resume {
-        if let Ok(old) = std::fs::read_to_string(&spec_path) {
-            if old != text {
-                return Err(input_error(format!(
-                    "--resume: {} was made with other ranges, grid, options or parameters; \
-                     use another --out or drop --resume",
-                    dir.display()
-                )));
-            }
-        }
-        done = read_columns_partial(dir, key)?.into_iter().map(|c| c.index).collect();
-    } else if columns.exists() {
-        std::fs::remove_dir_all(&columns)
-            .with_context(|| format!("cannot clear {}", columns.display()))?;
-    }
-    std::fs::create_dir_all(&columns)
-        .with_context(|| format!("cannot create {}", columns.display()))?;
-    write_atomic(&spec_path, text.as_bytes())?;
-    Ok((key, done))
+    done
 }
 
 /// Speed `index`: W0_max there and the map points in ascending WOB.
 pub fn compute_column(
     model: &DrillingModel,
     spec: &MapSpec,
-    key: u32,
     index: usize,
     options: &NonlinearOptions,
 ) -> anyhow::Result<Column> {
@@ -298,61 +341,15 @@ pub fn compute_column(
     let nodes = map_speed(model, w, &spec.wobs_N, options)
         .with_context(|| format!("map at {w} rad/s"))?;
     Ok(Column {
-        key,
-        index,
         wob_max_N: limit.wob(),
         rows: nodes.iter().map(MapRow::of).collect(),
     })
 }
 
-fn column_path(dir: &Path, index: usize) -> PathBuf {
-    dir.join("columns").join(format!("speed_{index:04}.json"))
-}
-
-/// Writes a column atomically (numbers as in every JSON document of the tool).
-pub fn write_column(dir: &Path, column: &Column) -> anyhow::Result<()> {
-    write_atomic(&column_path(dir, column.index), to_json(column)?.as_bytes())
-}
-
-/// The column files of `dir` with this key (others — another spec, cut short — are
-/// skipped).
-fn read_columns_partial(dir: &Path, key: u32) -> anyhow::Result<Vec<Column>> {
-    let mut out = Vec::new();
-    let Ok(entries) = std::fs::read_dir(dir.join("columns")) else {
-        return Ok(out);
-    };
-    for e in entries {
-        let path = e?.path();
-        let column: Option<Column> = std::fs::read_to_string(&path)
-            .ok()
-            .and_then(|t| serde_json::from_str(&t).ok());
-        if let Some(c) = column.filter(|c| c.key == key) {
-            if column_path(dir, c.index) == path {
-                out.push(c);
-            }
-        }
-    }
-    out.sort_by_key(|c| c.index);
-    Ok(out)
-}
-
-/// Every column of the spec, in speed order; an error names the first missing one.
-pub fn read_columns(dir: &Path, spec: &MapSpec, key: u32) -> anyhow::Result<Vec<Column>> {
-    let columns = read_columns_partial(dir, key)?;
-    let n = spec.speeds_rad_s.len();
-    if let Some(missing) = (0..n).find(|&i| columns.get(i).is_none_or(|c| c.index != i)) {
-        anyhow::bail!(
-            "{}: speed {missing} of {n} is missing; run the map again with --resume",
-            dir.join("columns").display()
-        );
-    }
-    Ok(columns)
-}
-
-/// map.json, map.csv and the figures from the spec and the columns alone; returns the
-/// JSON document and the result.
+/// map.json, map.csv and the figures (into `dir` when given) from the spec and the
+/// columns alone; returns the JSON document and the result.
 pub fn finish(
-    dir: &Path,
+    dir: Option<&Path>,
     spec: &MapSpec,
     columns: &[Column],
 ) -> anyhow::Result<(String, MapResult)> {
@@ -368,9 +365,13 @@ pub fn finish(
         points,
     };
     let json = to_json(&Output::new("map", &spec.inputs, &result))?;
+    let Some(dir) = dir else {
+        return Ok((json, result));
+    };
     write_atomic(&dir.join("map.json"), json.as_bytes())?;
     write_atomic(&dir.join("map.csv"), to_csv(&result.points)?.as_bytes())?;
-    let units = crate::common::units();
+    let units = UnitSystem::parse(&spec.units)
+        .ok_or_else(|| anyhow::anyhow!("unit system {:?} in the map spec", spec.units))?;
     let (class, severity) = (class_figure(&result, units), severity_figure(&result, units));
     write_staged(dir, |stage| {
         class.write(&stage.join("map_class"))?;
@@ -378,7 +379,8 @@ pub fn finish(
         Ok(())
     })?;
     crate::common::wrote(format!(
-        "{}/{{map.json, map.csv, map_class.png, map_class.svg, map_severity.png, map_severity.svg}}",
+        "{}/{{map.json, map.csv, map_class.png, map_class.svg, map_severity.png, \
+         map_severity.svg}}",
         dir.display()
     ));
     Ok((json, result))

@@ -153,7 +153,10 @@ fn print_table(r: &SweepRecord, units: drillstab::report::units::UnitSystem) {
             sp.of(u.speed_rad_s)
         };
         let cell = |x: &drillstab::report::records::SweepRow| {
-            format!("{} ({:.2})", x.run.regime, x.run.stick_slip_severity)
+            match x.run.stick_slip_severity {
+                Some(s) => format!("{} ({s:.2})", x.run.regime),
+                None => format!("{} (-)", x.run.regime),
+            }
         };
         println!(
             "{v:>12.2}  {:<8}  {:<24}  {:<24}",
@@ -168,11 +171,11 @@ fn print_table(r: &SweepRecord, units: drillstab::report::units::UnitSystem) {
         let vals: Vec<String> = r
             .differing
             .iter()
-            .map(|&v| {
+            .map(|p| {
                 if by_wob {
-                    format!("{:.2}", f.of(v))
+                    format!("{:.2}", f.of(p.wob_N))
                 } else {
-                    format!("{:.2}", sp.of(v))
+                    format!("{:.2}", sp.of(p.speed_rad_s))
                 }
             })
             .collect();

@@ -84,6 +84,12 @@ const DIMENSIONLESS: &[&str] = &[
     "dimension",
     "delay_ranks",
     "polyline",
+    "kick_fraction",
+    "points_per_period",
+    "stable",
+    "bistable",
+    "unstable",
+    "undecided",
 ];
 
 /// Unit suffixes of keys (SI, plus rpm and Hz).
@@ -155,6 +161,7 @@ fn every_json_document_validates_against_its_schema() {
     let case_path = out("case.json");
     std::fs::write(&case_path, &case).unwrap();
     let (chart, sim, paper, rop) = (out("chart"), out("sim"), out("paper"), out("rop"));
+    let (map, sweep) = (out("map"), out("sweep"));
     let runs: Vec<(&str, Vec<&str>)> = vec![
         ("dde", vec!["dde", &case_path, "--json"]),
         ("modes", vec!["modes", "--json"]),
@@ -246,6 +253,40 @@ fn every_json_document_validates_against_its_schema() {
                 "--points",
                 "2",
                 "--no-confirm",
+                "--json",
+            ],
+        ),
+        (
+            "map",
+            vec![
+                "map",
+                "--grid",
+                "2x2",
+                "--speed",
+                "150 rpm..250 rpm",
+                "--wob",
+                "60 kN..220 kN",
+                "--max-time",
+                "20 s",
+                "--out",
+                &map,
+                "--json",
+            ],
+        ),
+        (
+            "sweep",
+            vec![
+                "sweep",
+                "--speed",
+                "200 rpm",
+                "--wob",
+                "60 kN..100 kN",
+                "--steps",
+                "2",
+                "--max-time",
+                "20 s",
+                "--out",
+                &sweep,
                 "--json",
             ],
         ),

@@ -57,7 +57,7 @@ pub fn map_speed(
         nodes.push(MapNode {
             rotary_speed,
             wob,
-            class: Class::of(lin.stable, &small, &large),
+            class: Class::of(&lin, &small, &large),
             linear: lin,
             small,
             large,

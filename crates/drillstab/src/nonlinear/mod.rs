@@ -23,7 +23,12 @@
 //!
 //! * **stable**: linearly stable, and both runs end steady;
 //! * **bistable**: linearly stable, run (a) ends steady and run (b) on another attractor
-//!   (two starts, two attractors: both runs are kept in the output);
+//!   (two starts, two attractors: both runs are kept in the output). The other attractor
+//!   must stick or leave the rock, or the run must have lasted at least one linear
+//!   e-folding time (|σ| t ≥ 1, σ the growth rate of the rightmost root): at a point
+//!   so close to the boundary that a small oscillation barely decays over the run
+//!   (|σ| t < 1), a slow decay and a limit cycle cannot be told apart, and the point is
+//!   undecided;
 //! * **unstable**: linearly unstable, and run (a) leaves the steady state (it departs, or
 //!   ends on another attractor);
 //! * **undecided**: any other outcome — a run not identified within the longest time (a
@@ -127,12 +132,23 @@ pub enum Class {
 }
 
 impl Class {
-    /// The class of a point of linear verdict `stable` whose small-kick run ended `small`
-    /// and large-disturbance run `large`.
-    pub fn of(stable: bool, small: &Outcome, large: &Outcome) -> Self {
-        match (stable, small.steady(), small.other(), large.steady(), large.other()) {
+    /// The class of a point of linear verdict `linear` whose small-kick run ended `small`
+    /// and large-disturbance run `large` (module documentation).
+    pub fn of(linear: &Linear, small: &Outcome, large: &Outcome) -> Self {
+        let rough = matches!(
+            large.summary.regime,
+            Regime::StickSlip | Regime::BitBounce | Regime::StickSlipAndBitBounce
+        );
+        let told_apart = rough || linear.growth_rate.abs() * large.time >= 1.0;
+        match (
+            linear.stable,
+            small.steady(),
+            small.other(),
+            large.steady(),
+            large.other(),
+        ) {
             (true, true, _, true, _) => Class::Stable,
-            (true, true, _, _, true) => Class::Bistable,
+            (true, true, _, _, true) if told_apart => Class::Bistable,
             (false, false, _, _, _) if small.attractor.is_some() => Class::Unstable,
             _ => Class::Undecided,
         }

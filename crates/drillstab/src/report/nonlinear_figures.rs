@@ -98,21 +98,19 @@ pub fn class_figure(r: &MapResult, units: UnitSystem) -> Figure {
 
 /// The bins of the severity map: (upper bound, label, colour).
 const SEVERITY_BINS: [(f64, &str, (u8, u8, u8)); 5] = [
-    (0.05, "severity < 0.05 (steady)", (240, 240, 240)),
+    (0.05, "(max − min)/(2 mean) < 0.05", (240, 240, 240)),
     (0.5, "0.05–0.5", (253, 204, 138)),
-    (1.0, "0.5–1 (stick-slip onset)", (252, 141, 89)),
+    (1.0, "0.5–1", (252, 141, 89)),
     (1.5, "1–1.5", (215, 48, 31)),
-    (f64::INFINITY, "≥ 1.5 (with bit bounce)", (127, 0, 0)),
+    (f64::INFINITY, "≥ 1.5", (127, 0, 0)),
 ];
 
 /// The severity map: the larger stick-slip severity (max − min)/(2 mean) of the bit speed
 /// of the two runs' attractors, in bins, with W0_max(Ω).
 pub fn severity_figure(r: &MapResult, units: UnitSystem) -> Figure {
     let colour = |row: &MapRow| {
-        let s = row
-            .kick
-            .stick_slip_severity
-            .max(row.large.stick_slip_severity);
+        let severity = |r: &super::records::RunRecord| r.stick_slip_severity.unwrap_or(f64::INFINITY);
+        let s = severity(&row.kick).max(severity(&row.large));
         SEVERITY_BINS
             .iter()
             .find(|b| s < b.0)
@@ -121,7 +119,7 @@ pub fn severity_figure(r: &MapResult, units: UnitSystem) -> Figure {
     map_figure(
         r,
         units,
-        "Stick-slip severity (the worse of the two starts)",
+        "Stick-slip severity (max − min)/(2 mean) of the bit speed, the worse of two starts",
         colour,
         SEVERITY_BINS
             .iter()
@@ -147,7 +145,7 @@ pub fn sweep_figure(r: &SweepRecord, units: UnitSystem, rop: bool) -> Figure {
         if rop {
             units.rop().of(row.run.mean_rop_m_h / 3600.0)
         } else {
-            row.run.stick_slip_severity
+            row.run.stick_slip_severity.unwrap_or(f64::NAN)
         }
     };
     let mut lines = Vec::new();
@@ -177,9 +175,13 @@ pub fn sweep_figure(r: &SweepRecord, units: UnitSystem, rop: bool) -> Figure {
         }
     }
     let ys: Vec<f64> = r.runs.iter().map(y).collect();
-    let top = ys.iter().cloned().fold(0.0, f64::max).max(1e-3) * 1.05;
-    for (k, &v) in r.linear_changes.iter().enumerate() {
-        let xv = if by_wob { f.of(v) } else { sp.of(v) };
+    let top = ys.iter().copied().filter(|v| v.is_finite()).fold(0.0, f64::max).max(1e-3) * 1.05;
+    for (k, p) in r.linear_changes.iter().enumerate() {
+        let xv = if by_wob {
+            f.of(p.wob_N)
+        } else {
+            sp.of(p.speed_rad_s)
+        };
         lines.push(Line {
             label: (k == 0).then(|| "linear stability changes".to_string()),
             points: vec![(xv, 0.0), (xv, top)],

@@ -1190,6 +1190,8 @@ pub const JSON_COMMANDS: &[&str] = &[
     "wob-limit",
     "threshold",
     "study",
+    "map",
+    "sweep",
 ];
 
 /// The JSON Schema (draft 2020-12) of the `--json` document of `command`; None for a
@@ -1254,8 +1256,9 @@ pub struct RunRecord {
     pub regime: String,
     /// Simulated time \[s\] until the attractor was identified (or the longest time).
     pub time_s: f64,
-    /// (max − min)/(2 mean) of the bit speed over the last segment.
-    pub stick_slip_severity: f64,
+    /// (max − min)/(2 mean) of the bit speed over the last segment (null when the mean is
+    /// zero).
+    pub stick_slip_severity: Option<f64>,
     /// Smallest bit speed over the last segment [rad/s].
     pub bit_speed_min_rad_s: f64,
     /// Largest bit speed over the last segment [rad/s].
@@ -1282,7 +1285,7 @@ impl RunRecord {
             end: o.attractor,
             regime: regime.to_string(),
             time_s: o.time,
-            stick_slip_severity: s.stick_slip_severity,
+            stick_slip_severity: Some(s.stick_slip_severity).filter(|v| v.is_finite()),
             bit_speed_min_rad_s: s.min_bit_speed,
             bit_speed_max_rad_s: s.max_bit_speed,
             stuck_fraction: s.stuck_fraction,
@@ -1419,6 +1422,28 @@ impl SweepRow {
     }
 }
 
+/// An operating point.
+#[derive(Debug, Clone, Copy, Serialize, JsonSchema)]
+pub struct OperatingPoint {
+    /// Rotary speed Ω [rad/s].
+    pub speed_rad_s: f64,
+    /// Rotary speed [rpm].
+    pub speed_rpm: f64,
+    /// Nominal WOB W0 \[N\].
+    pub wob_N: f64,
+}
+
+impl OperatingPoint {
+    /// (Ω [rad/s], W0 \[N\]).
+    pub fn of((speed, wob): (f64, f64)) -> Self {
+        OperatingPoint {
+            speed_rad_s: speed,
+            speed_rpm: speed * RPM_PER_RAD_S,
+            wob_N: wob,
+        }
+    }
+}
+
 /// The result of `drillstab sweep`.
 #[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct SweepRecord {
@@ -1430,12 +1455,12 @@ pub struct SweepRecord {
     pub wob_N: Option<f64>,
     /// The longest run \[s\].
     pub max_time_s: f64,
-    /// The values (W0 \[N\] or Ω [rad/s]) where the two directions end on different
-    /// attractors: the motion depends on the path there (hysteresis).
-    pub differing: Vec<f64>,
-    /// The values (as `differing`) between which the linear verdict changes: the midpoints
-    /// of the steps of the sweep where it does.
-    pub linear_changes: Vec<f64>,
+    /// The points where the two directions end on different attractors: the motion depends
+    /// on the path there (hysteresis).
+    pub differing: Vec<OperatingPoint>,
+    /// Where the linear verdict changes: the midpoints of the steps of the sweep where it
+    /// does.
+    pub linear_changes: Vec<OperatingPoint>,
     /// The runs: up in ascending value, then down in descending value.
     pub runs: Vec<SweepRow>,
 }
@@ -1448,18 +1473,19 @@ impl SweepRecord {
             SweepAxis::Wob { rotary_speed } => ("wob", Some(rotary_speed), None),
             SweepAxis::Speed { wob } => ("speed", None, Some(wob)),
         };
+        let at = |v: f64| OperatingPoint::of(r.axis.point(v));
         let linear_changes = r
             .up
             .windows(2)
             .filter(|p| p[0].linear.stable != p[1].linear.stable)
-            .map(|p| 0.5 * (p[0].value + p[1].value))
+            .map(|p| at(0.5 * (p[0].value + p[1].value)))
             .collect();
         SweepRecord {
             swept: swept.to_string(),
             speed_rad_s: speed,
             wob_N: wob,
             max_time_s: max_time,
-            differing: r.differing(),
+            differing: r.differing().into_iter().map(at).collect(),
             linear_changes,
             runs: r.up.iter().chain(r.down.iter().rev()).map(SweepRow::of).collect(),
         }
