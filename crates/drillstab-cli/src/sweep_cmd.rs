@@ -153,9 +153,10 @@ fn print_table(r: &SweepRecord, units: drillstab::report::units::UnitSystem) {
             sp.of(u.speed_rad_s)
         };
         let cell = |x: &drillstab::report::records::SweepRow| {
+            let mark = if x.run.end.is_none() { "?" } else { "" };
             match x.run.stick_slip_severity {
-                Some(s) => format!("{} ({s:.2})", x.run.regime),
-                None => format!("{} (-)", x.run.regime),
+                Some(s) => format!("{}{mark} ({s:.2})", x.run.regime),
+                None => format!("{}{mark} (-)", x.run.regime),
             }
         };
         println!(
@@ -163,6 +164,12 @@ fn print_table(r: &SweepRecord, units: drillstab::report::units::UnitSystem) {
             if u.linear_stable { "stable" } else { "unstable" },
             cell(u),
             cell(d)
+        );
+    }
+    if r.runs.iter().any(|x| x.run.end.is_none()) {
+        println!(
+            "?: not identified within --max-time {} s (the motion over its last segment)",
+            r.max_time_s
         );
     }
     if r.differing.is_empty() {

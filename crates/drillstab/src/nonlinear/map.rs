@@ -1,7 +1,7 @@
 //! The map: every operating point of a (speed, WOB) grid from two starts (module
 //! documentation of [`crate::nonlinear`]).
 //!
-//! A speed is one unit of work: its points are run in ascending WOB, each large
+//! A speed is one unit of work: its points are run in descending WOB, each large
 //! disturbance warm-started from the previous point's attractor, so the points of one
 //! speed depend on each other and the speeds do not — they run in parallel, and the map
 //! is the same whatever the thread count or the order in which the speeds are computed.
@@ -28,8 +28,8 @@ pub struct MapNode {
     pub class: Class,
 }
 
-/// The points of one speed Ω, in the order of `wobs` (ascending for the warm starts to
-/// follow the attractors up in WOB).
+/// The points of one speed Ω at `wobs` (ascending), computed from the highest WOB down
+/// (module documentation of [`crate::nonlinear`]); returned in the order of `wobs`.
 pub fn map_speed(
     model: &DrillingModel,
     rotary_speed: f64,
@@ -37,7 +37,7 @@ pub fn map_speed(
     options: &NonlinearOptions,
 ) -> Result<Vec<MapNode>, SimError> {
     let mut nodes: Vec<MapNode> = Vec::with_capacity(wobs.len());
-    for &wob in wobs {
+    for &wob in wobs.iter().rev() {
         let lin = linear(model, rotary_speed, wob)?;
         let at = (rotary_speed, wob);
         let small = run(model, at, &lin, (StartKind::Kick, Start::Kick), options)?;
@@ -63,6 +63,7 @@ pub fn map_speed(
             large,
         });
     }
+    nodes.reverse();
     Ok(nodes)
 }
 

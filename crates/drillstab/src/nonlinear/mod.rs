@@ -9,10 +9,12 @@
 //!
 //! * (a) **a small kick**: the steady state with the bit speed kicked by κΩ (κ = 1 % by
 //!   default, [`NonlinearOptions::kick`]);
-//! * (b) **a large disturbance**: the end state of the attractor the previous point of the
-//!   same speed (the next lower WOB) ended on, if that was not steady (a warm start from a
-//!   neighbour's attractor, [`Start::From`]), else the bit brought to rest and held
-//!   ([`Start::StuckBit`]).
+//! * (b) **a large disturbance**: the end state of the attractor the neighbouring point of
+//!   the same speed at the next higher WOB ended on, if that was not steady (a warm start
+//!   from a neighbour's attractor, [`Start::From`]), else the bit brought to rest and held
+//!   ([`Start::StuckBit`]). The points of a speed are run from the highest WOB down, so a
+//!   stick-slip cycle of the unstable region is followed down into the linearly stable one
+//!   for as long as it exists: that is where bistability lives (a subcritical onset).
 //!
 //! Each run stops once its attractor is identified (steady state, or a recurrent motion),
 //! with the point's linear verdict given to the test (a small decaying deviation of a

@@ -13,11 +13,13 @@
 //!   segment or two, so the test takes the linear verdict when it is given
 //!   (`linearly_stable`): Some(true) — a small decaying deviation of a locally stable
 //!   steady state decays to it: s_k < ε_s and one decaying segment, or s_k < 5ε_s and two
-//!   in a row; Some(false) — never steady (it is not an attractor); None — s_k < ε_s/10
+//!   in a row, or — a larger smooth motion (no step stuck or off bottom) — three segments
+//!   in a row each decaying by more than ε (s_k < (1 − ε) s_{k−1}); Some(false) — never steady (it is not an attractor); None — s_k < ε_s/10
 //!   and three segments decaying in a row;
-//! * **departing** (only with Some(false)): no step stuck or off bottom and the bit speed
-//!   range grew over three segments in a row, each by more than ε of itself: the deviation
-//!   leaves the unstable steady state (the run stops there; not an attractor);
+//! * **departing** (only with Some(false) and `stop_departing`): the bit speed range grew
+//!   over three segments in a row, each by more than ε of itself, or the bit stuck or left
+//!   the rock in the segment: the deviation has left the unstable steady state (the run
+//!   stops there; not an attractor);
 //! * **recurrent**: the segment repeats the previous one: the same regime, |Δ min Φ̇_b| and
 //!   |Δ max Φ̇_b| ≤ ε (max − min)_k, |Δ stuck fraction| and |Δ off-bottom fraction| ≤ ε,
 //!   |Δ mean ROP| ≤ ε |mean ROP| + ε_s V0 — for a motion that sticks or leaves the rock once,
@@ -92,9 +94,10 @@ pub(super) struct Detector {
     alike: usize,
     /// the bit speed ranges of the last three segments (oldest first)
     ranges: [f64; 3],
-    /// s_{k−1} and how many segments in a row decayed
+    /// s_{k−1}, how many segments in a row decayed, and by more than ε
     severity: f64,
     decaying: usize,
+    decaying_fast: usize,
     /// the last finished segment
     pub last: Option<Summary>,
 }
@@ -116,6 +119,7 @@ impl Detector {
             ranges: [f64::NAN; 3],
             severity: f64::NAN,
             decaying: 0,
+            decaying_fast: 0,
             last: None,
         }
     }
@@ -150,18 +154,26 @@ impl Detector {
         let eps_s = self.test.steady_tolerance;
         let s = (cur.max_bit_speed - cur.min_bit_speed) / (2.0 * self.omega);
         self.decaying = if s < self.severity { self.decaying + 1 } else { 0 };
+        self.decaying_fast = if s < (1.0 - self.test.tolerance) * self.severity {
+            self.decaying_fast + 1
+        } else {
+            0
+        };
         self.severity = s;
-        let small = cur.axial_severity < 10.0 * eps_s
-            && cur.stuck_fraction == 0.0
-            && cur.off_bottom_fraction == 0.0;
-        let steady = small
-            && match self.test.linearly_stable {
-                Some(true) => {
-                    (s < eps_s && self.decaying >= 1) || (s < 5.0 * eps_s && self.decaying >= 2)
-                }
-                Some(false) => false,
-                None => s < 0.1 * eps_s && self.decaying >= 3,
-            };
+        let smooth = cur.stuck_fraction == 0.0 && cur.off_bottom_fraction == 0.0;
+        let small = smooth && cur.axial_severity < 10.0 * eps_s;
+        let steady = match self.test.linearly_stable {
+            Some(true) => {
+                (small && s < eps_s && self.decaying >= 1)
+                    || (small && s < 5.0 * eps_s && self.decaying >= 2)
+                    || (smooth && self.decaying_fast >= 3)
+            }
+            _ => small
+                && match self.test.linearly_stable {
+                    Some(false) => false,
+                    _ => s < 0.1 * eps_s && self.decaying >= 3,
+                },
+        };
         steady.then_some(AttractorKind::Steady)
     }
 
@@ -170,11 +182,8 @@ impl Detector {
         let [a, b, c] = self.ranges;
         let eps = self.test.tolerance;
         let grows = b > a * (1.0 + eps) && c > b * (1.0 + eps);
-        (self.test.linearly_stable == Some(false)
-            && self.test.stop_departing
-            && grows
-            && cur.stuck_fraction == 0.0
-            && cur.off_bottom_fraction == 0.0)
+        let rough = cur.stuck_fraction > 0.0 || cur.off_bottom_fraction > 0.0;
+        (self.test.linearly_stable == Some(false) && self.test.stop_departing && (grows || rough))
             .then_some(AttractorKind::Departing)
     }
 
