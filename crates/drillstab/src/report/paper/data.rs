@@ -1,0 +1,454 @@
+//! The report's data: every number the paper shows, computed through the library calls the
+//! CLI uses ([`threshold_speed`], [`trace_chart`] with [`DrillingModel::chart_node`],
+//! [`exact_boundary`], [`compare`], [`study`], [`rop_curves`], [`convergence_table`],
+//! [`DrillingModel::point`] and [`simulate`]). Nothing here formats text; the rendering is
+//! in [`super::render`].
+//!
+//! Adding a section: a field of [`PaperData`] filled by one function called from
+//! [`PaperData::compute`], and a render function listed in [`super::render::SECTIONS`].
+
+use super::{PaperError, PaperOptions};
+use crate::analysis::chart::{trace_chart, Chart, ChartSpec};
+use crate::analysis::rop::{rop_curves, RopCurves};
+use crate::analysis::wob_limit::convergence::{convergence_table, TableRow};
+use crate::analysis::wob_limit::study::{compare, study, Comparison, Curve};
+use crate::analysis::wob_limit::{exact_boundary, threshold_speed, Threshold, WobLimitOptions};
+use crate::analysis::{DrillingModel, ModelError, PointVerdict};
+use crate::params::{Params, Route, TopBoundary};
+use crate::sim::{simulate, SimOptions, SimResult};
+use crate::steady::SteadyState;
+use std::collections::BTreeMap;
+
+/// Everything the report shows, section by section.
+pub struct PaperData {
+    /// The parameter set of the report.
+    pub params: Params,
+    /// Its model.
+    pub model: DrillingModel,
+    /// Ω_th, the speed the report's axes are built around.
+    pub threshold: Threshold,
+    /// The speed range of the W0_max curves, (0.6 Ω_th, max(3.3 Ω_th, 0.6 Ω_th + 1)) [rad/s].
+    pub speed_range: (f64, f64),
+    /// The speeds of every W0_max curve [rad/s].
+    pub speeds: Vec<f64>,
+    /// The stability chart.
+    pub chart: ChartData,
+    /// W0_max for damping × 1, × 2, × 3 (the first is the baseline).
+    pub damping: Vec<Curve>,
+    /// The hook-load baseline and the constant-top-velocity model at the same steady state.
+    pub top: [Curve; 2],
+    /// The full model, then velocity weakening, regeneration and the state-dependent delay
+    /// switched off in turn.
+    pub variants: Vec<Curve>,
+    /// The parameter studies.
+    pub studies: Vec<StudyData>,
+    /// The steady axial speed.
+    pub rop: RopData,
+    /// The convergence table.
+    pub convergence: ConvergenceData,
+    /// The time-domain pair (None: no WOB limit at the simulation speed).
+    pub time_domain: Option<TimeDomain>,
+}
+
+/// The stability chart and, on the exact route, the exact W0_max(Ω) over it.
+pub struct ChartData {
+    /// The traced chart.
+    pub chart: Chart,
+    /// The exact boundary (Ω, W0_max) at the chart's finest speed grid (exact route only).
+    pub exact: Option<Vec<(f64, f64)>>,
+}
+
+/// One parameter study: its key path, its name and its curves (75 %, 100 %, 125 %).
+pub struct StudyData {
+    /// The parameter key path, e.g. `rock.contact_strength`.
+    pub key: String,
+    /// Its name in the report, e.g. "contact strength σ".
+    pub name: String,
+    /// The values as the report writes them, e.g. "40 MPa".
+    pub values: Vec<String>,
+    /// One curve per value, labelled "NAME = VALUE".
+    pub curves: Vec<Curve>,
+}
+
+/// ROP curves and the reference steady state of the findings (2 Ω_th, 100 kN).
+pub struct RopData {
+    /// ROP vs speed at 50, 100, 150 kN and vs WOB at 1, 2, 3 × Ω_th.
+    pub curves: RopCurves,
+    /// The steady state at 2 Ω_th and 100 kN.
+    pub reference: SteadyState,
+}
+
+/// W0_max and Ω_th against the mode counts and the SDM steps.
+pub struct ConvergenceData {
+    /// The probe speeds 1.25, 1.65 and 2.5 × Ω_th [rad/s].
+    pub probe: [f64; 3],
+    /// The rows of [`convergence_table`].
+    pub table: Vec<TableRow>,
+}
+
+/// Two simulations at 1.65 Ω_th: below and above W0_max.
+pub struct TimeDomain {
+    /// The speed of both runs (the grid speed at or above 1.65 Ω_th) [rad/s].
+    pub speed: f64,
+    /// The stable run, then the unstable one.
+    pub runs: Vec<SimRun>,
+}
+
+/// One simulation of the time-domain pair.
+pub struct SimRun {
+    /// "stable" or "unstable" (by the linear analysis).
+    pub label: &'static str,
+    /// W0 \[N\].
+    pub wob: f64,
+    /// The linear verdict at (speed, W0).
+    pub verdict: PointVerdict,
+    /// The simulated time \[s\].
+    pub duration: f64,
+    /// The simulation.
+    pub result: SimResult,
+}
+
+impl PaperData {
+    /// Runs the report's whole analysis; `progress` names each stage as it starts.
+    pub fn compute(
+        params: &Params,
+        options: &PaperOptions,
+        progress: &dyn Fn(&str),
+    ) -> Result<Self, PaperError> {
+        let model = DrillingModel::new(params)?;
+        progress("threshold speed");
+        let th = threshold_speed(&model)?.ok_or(PaperError::NoThreshold)?;
+        let lo = 0.6 * th.rotary_speed;
+        let hi = (3.3 * th.rotary_speed).max(lo + 1.0);
+        let n = options.curve_points.max(3);
+        let speeds: Vec<f64> = (0..n)
+            .map(|k| lo + (hi - lo) * k as f64 / (n - 1) as f64)
+            .collect();
+        progress("stability chart");
+        let chart = chart(&model, &th, hi, options.chart_levels)?;
+        let Variants {
+            damping,
+            top,
+            variants,
+        } = model_variants(params, &speeds, progress)?;
+        progress("parameter studies");
+        let studies = parameter_studies(params, &speeds)?;
+        progress("steady axial speed");
+        let rop = rop(&model, &th, hi)?;
+        progress("convergence table");
+        let convergence = convergence(params, &th)?;
+        progress("time-domain simulations");
+        let time_domain = time_domain(&model, &th, &speeds, &damping[0], options)?;
+        Ok(Self {
+            params: params.clone(),
+            model,
+            threshold: th,
+            speed_range: (lo, hi),
+            speeds,
+            chart,
+            damping,
+            top,
+            variants,
+            studies,
+            rop,
+            convergence,
+            time_domain,
+        })
+    }
+}
+
+/// The chart over (0.5 Ω_th, `hi`) × (0.5 W_f, max(300 kN, 4 W_f)), as `drillstab chart`.
+fn chart(
+    model: &DrillingModel,
+    th: &Threshold,
+    hi: f64,
+    levels: u32,
+) -> Result<ChartData, ModelError> {
+    let wearflat = model.bit.wearflat_force();
+    let spec = ChartSpec {
+        speed: (0.5 * th.rotary_speed, hi),
+        wob: (0.5 * wearflat, 300e3_f64.max(4.0 * wearflat)),
+        coarse_cells: 16,
+        levels,
+    };
+    let chart = trace_chart(
+        &spec,
+        &BTreeMap::new(),
+        |s, wob| model.chart_node(s, wob),
+        |_| Ok::<(), ModelError>(()),
+    )?;
+    let exact = match model.route() {
+        Route::Exact => Some(exact_boundary(
+            model,
+            chart.spec.speed,
+            chart.spec.finest_cells() as usize + 1,
+        )?),
+        Route::Modal => None,
+    };
+    Ok(ChartData { chart, exact })
+}
+
+/// The model comparisons of sections 2–4, as `drillstab compare` (one baseline):
+/// (damping × 1, 2, 3), (hook, constant top velocity), (full model, no velocity weakening,
+/// no regeneration, constant delay), labelled for the report.
+fn model_variants(
+    params: &Params,
+    speeds: &[f64],
+    progress: &dyn Fn(&str),
+) -> Result<Variants, PaperError> {
+    use Comparison::*;
+    let comparisons = [
+        DampingScale(2.0),
+        DampingScale(3.0),
+        Top(TopBoundary::ConstantVelocity),
+        NoVelocityWeakening,
+        NoRegeneration,
+        ConstantDelay,
+    ];
+    // the stage that starts after each curve
+    let stages = [
+        "",
+        "",
+        "",
+        "hook-load vs constant-top-velocity model",
+        "velocity weakening, regeneration, state-dependent delay",
+    ];
+    progress("W0_max for three damping levels");
+    let mut done = 0;
+    let curves = compare(
+        params,
+        None,
+        &comparisons,
+        speeds,
+        &WobLimitOptions::default(),
+        &mut |_| {
+            done += 1;
+            if let Some(s) = stages.get(done).filter(|s| !s.is_empty()) {
+                progress(s);
+            }
+        },
+    )?;
+    let regeneration = match params.analysis.route {
+        // the quasi-static cut has no exact route: the comparison is the finite-mode model
+        Route::Exact => "no regeneration (quasi-static depth of cut; finite-mode model)",
+        Route::Modal => "no regeneration (quasi-static depth of cut)",
+    };
+    let labelled = |k: usize, label: &str| Curve {
+        label: label.into(),
+        ..curves[k].clone()
+    };
+    let damping = vec![
+        labelled(0, "baseline damping"),
+        labelled(1, "damping × 2"),
+        labelled(2, "damping × 3"),
+    ];
+    let top = [
+        labelled(0, "hook load (axial rigid-body dynamics)"),
+        labelled(3, "constant top velocity"),
+    ];
+    let variants = vec![
+        labelled(0, "full model"),
+        labelled(4, "no velocity weakening (μ' = 0)"),
+        labelled(5, regeneration),
+        labelled(6, "constant delay (r = 0)"),
+    ];
+    Ok(Variants {
+        damping,
+        top,
+        variants,
+    })
+}
+
+/// The curves of sections 2–4 ([`PaperData::damping`], `top` and `variants`).
+struct Variants {
+    damping: Vec<Curve>,
+    top: [Curve; 2],
+    variants: Vec<Curve>,
+}
+
+/// One parameter study to run: key path, name, values (label, SI value).
+struct StudySpec {
+    key: String,
+    name: &'static str,
+    values: Vec<(String, f64)>,
+}
+
+/// ε, σ, ζ, ℓ, the drill-pipe and BHA lengths at 75 %, 100 %, 125 %, the BHA outer
+/// diameter at 92 %, 100 %, 108 %.
+fn study_specs(params: &Params) -> Vec<StudySpec> {
+    let last = params.string.sections.len();
+    let bha = &params.string.sections[last - 1];
+    let spec = |key: &str, name, values| StudySpec {
+        key: key.to_string(),
+        name,
+        values,
+    };
+    let rock = &params.rock;
+    vec![
+        spec(
+            "rock.intrinsic_specific_energy",
+            "intrinsic specific energy ε",
+            scaled(rock.intrinsic_specific_energy, 1e-6, "MPa"),
+        ),
+        spec(
+            "rock.contact_strength",
+            "contact strength σ",
+            scaled(rock.contact_strength, 1e-6, "MPa"),
+        ),
+        spec(
+            "rock.cutting_force_ratio",
+            "cutting-force ratio ζ",
+            scaled(rock.cutting_force_ratio, 1.0, ""),
+        ),
+        spec(
+            "rock.wearflat_length",
+            "wearflat length ℓ",
+            scaled(rock.wearflat_length, 1e3, "mm"),
+        ),
+        spec(
+            "string.section.1.length",
+            "drill-pipe length L1",
+            scaled(params.string.sections[0].length, 1.0, "m"),
+        ),
+        spec(
+            &format!("string.section.{last}.length"),
+            "BHA length",
+            scaled(bha.length, 1.0, "m"),
+        ),
+        spec(
+            &format!("string.section.{last}.outer_diameter"),
+            "BHA outer diameter",
+            [0.92, 1.0, 1.08]
+                .iter()
+                .map(|f| {
+                    (
+                        format!("{:.1} mm", f * bha.outer_diameter * 1e3),
+                        f * bha.outer_diameter,
+                    )
+                })
+                .collect(),
+        ),
+    ]
+}
+
+/// Every study of [`study_specs`], as `drillstab study`, labelled "NAME = VALUE UNIT".
+fn parameter_studies(params: &Params, speeds: &[f64]) -> Result<Vec<StudyData>, PaperError> {
+    study_specs(params)
+        .into_iter()
+        .map(|s| {
+            let values: Vec<String> = s.values.iter().map(|(_, v)| format!("{v}")).collect();
+            let curves = study(
+                params,
+                &s.key,
+                &values,
+                speeds,
+                &WobLimitOptions::default(),
+                &mut |_| {},
+            )?;
+            let curves = curves
+                .into_iter()
+                .zip(&s.values)
+                .map(|(c, (label, _))| Curve {
+                    label: format!("{} = {label}", s.name),
+                    ..c
+                })
+                .collect();
+            Ok(StudyData {
+                key: s.key,
+                name: s.name.to_string(),
+                values: s.values.into_iter().map(|(label, _)| label).collect(),
+                curves,
+            })
+        })
+        .collect()
+}
+
+/// 75 %, 100 %, 125 % of an SI value, labelled in `unit` (`factor` converts SI to it).
+fn scaled(v: f64, factor: f64, unit: &str) -> Vec<(String, f64)> {
+    [0.75, 1.0, 1.25]
+        .iter()
+        .map(|f| {
+            let label = format!("{} {unit}", fmt_sig(f * v * factor));
+            (label.trim().to_string(), f * v)
+        })
+        .collect()
+}
+
+/// At most 4 decimals, without trailing zeros.
+fn fmt_sig(x: f64) -> String {
+    let s = format!("{x:.4}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// ROP over 2–100 % of `hi` at 50, 100, 150 kN and over 0–300 kN at 1, 2, 3 × Ω_th, as
+/// `drillstab rop`.
+fn rop(model: &DrillingModel, th: &Threshold, hi: f64) -> Result<RopData, ModelError> {
+    let speeds: Vec<f64> = (0..41)
+        .map(|k| hi * (0.02 + 0.98 * k as f64 / 40.0))
+        .collect();
+    let wobs: Vec<f64> = (0..41).map(|k| 300e3 * k as f64 / 40.0).collect();
+    let w = th.rotary_speed;
+    let curves = rop_curves(
+        model,
+        &speeds,
+        &[50e3, 100e3, 150e3],
+        &wobs,
+        &[w, 2.0 * w, 3.0 * w],
+    )?;
+    let reference = model.steady_or_idle(w * 2.0, 100e3)?;
+    Ok(RopData { curves, reference })
+}
+
+/// The convergence table at 1.25, 1.65 and 2.5 × Ω_th, as `drillstab study
+/// --check-convergence`.
+fn convergence(params: &Params, th: &Threshold) -> Result<ConvergenceData, ModelError> {
+    let w = th.rotary_speed;
+    let probe = [1.25 * w, 1.65 * w, 2.5 * w];
+    let table = convergence_table(params, &probe)?;
+    Ok(ConvergenceData { probe, table })
+}
+
+/// At the first grid speed at or above 1.65 Ω_th: W0 = W_f + 0.6 (W0_max − W_f) and
+/// W_f + 1.3 (W0_max − W_f), kicked by 0.5 rad/s at the bit; an unstable run lasts until
+/// the perturbation has grown about e¹² times (within [duration, 600 s]).
+fn time_domain(
+    model: &DrillingModel,
+    th: &Threshold,
+    speeds: &[f64],
+    baseline: &Curve,
+    options: &PaperOptions,
+) -> Result<Option<TimeDomain>, PaperError> {
+    let k = speeds
+        .iter()
+        .position(|&s| s >= 1.65 * th.rotary_speed)
+        .unwrap_or(0);
+    let Some(limit) = baseline.limits.get(k).and_then(|l| l.wob()) else {
+        return Ok(None);
+    };
+    let speed = baseline.limits[k].rotary_speed;
+    let wearflat = model.bit.wearflat_force();
+    let mut runs = Vec::new();
+    for (label, share) in [("stable", 0.6), ("unstable", 1.3)] {
+        let wob = wearflat + share * (limit - wearflat);
+        let verdict = model.point(speed, wob)?;
+        let duration = if verdict.stable {
+            options.sim_duration
+        } else {
+            (12.0 / verdict.growth_rate.max(1e-9)).clamp(options.sim_duration, 600.0)
+        };
+        let mut opts = SimOptions {
+            duration,
+            ..SimOptions::default()
+        };
+        opts.perturbation.bit_speed = 0.5;
+        let result = simulate(model, speed, wob, &opts)?;
+        runs.push(SimRun {
+            label,
+            wob,
+            verdict,
+            duration,
+            result,
+        });
+    }
+    Ok(Some(TimeDomain { speed, runs }))
+}
