@@ -1,4 +1,115 @@
-//! Small scalar numerics shared by the modules.
+//! Small scalar numerics shared by the modules: Brent's root finder and the argument
+//! principle.
+//!
+//! # The argument principle
+//!
+//! For f meromorphic inside and on a closed contour C traversed once counterclockwise, with
+//! no zero or pole on C,
+//!
+//! ```text
+//! N − P = (1/2π) Δ_C arg f,
+//! ```
+//!
+//! N and P the numbers of zeros and poles inside C (with multiplicity): the winding number of
+//! the curve f(C) around 0. [`arg_change`] measures the continuous change of arg f(p(t))
+//! along a parametrized path p(t) from samples. Between two samples it takes the principal
+//! value of arg(f(b)/f(a)), which is the true change exactly when that change lies in (−π, π).
+//! Refinement rule: an interval is accepted when its principal step is below
+//! [`ArgStep::max_turn`] (δ < π), otherwise it is halved (at most
+//! [`ArgStep::max_halvings`] times). A winding is missed only if arg f turns by 2π − δ or
+//! more inside an accepted interval; that cannot happen when the partition resolves f, i.e.
+//! |d arg f(p(t))/dt| · h < 2π − δ on every accepted interval of length h. Callers supply
+//! partitions that resolve their functions (at least 64 samples on a circle; steps of a
+//! fraction of the bandwidth near each resonance on the imaginary axis); near a zero on the
+//! contour the halving does not end and the count is refused (None) rather than guessed.
+
+use faer::c64;
+use std::f64::consts::PI;
+
+/// The refinement rule of [`arg_change`] (module documentation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArgStep {
+    /// δ: an interval is accepted when the principal value of its phase step is below this
+    /// (0 < δ < π) \[rad\].
+    pub max_turn: f64,
+    /// Halvings of one initial interval, at most; deeper: None (a zero on or grazing the
+    /// path).
+    pub max_halvings: u32,
+    /// |f| at or below this counts as a zero on the path: None.
+    pub min_modulus: f64,
+}
+
+/// Continuous change of arg g(t) over [a.0, b.0], from the end values a.1 = g(a.0) and
+/// b.1 = g(b.0), by the refinement rule `rule`. None when g is not finite, or |g| ≤
+/// `rule.min_modulus`, at a sample, or the rule's halvings run out.
+pub fn arg_change(
+    g: &dyn Fn(f64) -> c64,
+    a: (f64, c64),
+    b: (f64, c64),
+    rule: &ArgStep,
+) -> Option<f64> {
+    arg_change_at_depth(g, a, b, rule, 0)
+}
+
+fn arg_change_at_depth(
+    g: &dyn Fn(f64) -> c64,
+    (ta, ga): (f64, c64),
+    (tb, gb): (f64, c64),
+    rule: &ArgStep,
+    depth: u32,
+) -> Option<f64> {
+    let usable = |z: c64| z.norm().is_finite() && z.norm() > rule.min_modulus;
+    if !(usable(ga) && usable(gb)) {
+        return None;
+    }
+    let step = (gb * ga.conj()).arg();
+    if step.abs() < rule.max_turn {
+        return Some(step);
+    }
+    if depth >= rule.max_halvings {
+        return None;
+    }
+    let tm = 0.5 * (ta + tb);
+    let m = (tm, g(tm));
+    Some(
+        arg_change_at_depth(g, (ta, ga), m, rule, depth + 1)?
+            + arg_change_at_depth(g, m, (tb, gb), rule, depth + 1)?,
+    )
+}
+
+/// Continuous change of arg g along the partition t_0, t_1, …, t_m (each node evaluated
+/// once, in order, each interval refined by [`arg_change`]); None as there, or for fewer
+/// than two nodes.
+pub fn arg_change_along(
+    g: &dyn Fn(f64) -> c64,
+    nodes: impl IntoIterator<Item = f64>,
+    rule: &ArgStep,
+) -> Option<f64> {
+    let mut nodes = nodes.into_iter();
+    let t0 = nodes.next()?;
+    let mut prev = (t0, g(t0));
+    let mut total = None;
+    for t in nodes {
+        let next = (t, g(t));
+        *total.get_or_insert(0.0) += arg_change(g, prev, next, rule)?;
+        prev = next;
+    }
+    total
+}
+
+/// N − P = (1/2π) Δarg f along a closed contour: the winding number of g(t) = f(p(t))
+/// around 0, with the partition `nodes` running once around the contour (last node = first
+/// point), counterclockwise. None when [`arg_change_along`] fails or the count is not
+/// within `tolerance` of an integer.
+pub fn winding_number(
+    g: &dyn Fn(f64) -> c64,
+    nodes: impl IntoIterator<Item = f64>,
+    rule: &ArgStep,
+    tolerance: f64,
+) -> Option<i64> {
+    let w = arg_change_along(g, nodes, rule)? / (2.0 * PI);
+    ((w - w.round()).abs() < tolerance).then_some(w.round() as i64)
+}
 
 /// Brent's root finder on `[a, b]` (`f(a)`, `f(b)` of opposite signs), absolute tolerance `tol`.
 pub fn brent(f: impl Fn(f64) -> f64, a: f64, b: f64, tol: f64, max_iter: usize) -> Option<f64> {
@@ -86,5 +197,56 @@ mod tests {
         let r = brent(|x| x * x * x - 2.0, 0.0, 5.0, 1e-16, 100).unwrap();
         assert!((r - 2f64.cbrt()).abs() < 1e-15);
         assert!(brent(|x| x * x + 1.0, -1.0, 1.0, 1e-12, 100).is_none());
+    }
+
+    const RULE: ArgStep = ArgStep {
+        max_turn: PI / 4.0,
+        max_halvings: 40,
+        min_modulus: 0.0,
+    };
+
+    /// N − P of f inside the circle |z − c| = r, from `m` initial samples.
+    fn count_in_circle(f: impl Fn(c64) -> c64, c: c64, r: f64, m: usize) -> Option<i64> {
+        let g = |t: f64| f(c + c64::from_polar(r, t));
+        let nodes = (0..=m).map(|k| 2.0 * PI * k as f64 / m as f64);
+        winding_number(&g, nodes, &RULE, 0.05)
+    }
+
+    /// p(z) = (z − 0.5)(z + 0.3i)(z − 2)(z + 3): two roots inside |z| = 1, four inside |z| = 4,
+    /// one inside |z − 2| = 0.5, none inside |z + 1| = 0.5.
+    #[test]
+    fn winding_counts_the_zeros_of_a_polynomial_inside_the_contour() {
+        let one = c64::new(1.0, 0.0);
+        let p =
+            |z: c64| (z - 0.5 * one) * (z + c64::new(0.0, 0.3)) * (z - 2.0 * one) * (z + 3.0 * one);
+        let origin = c64::new(0.0, 0.0);
+        assert_eq!(count_in_circle(p, origin, 1.0, 8), Some(2));
+        assert_eq!(count_in_circle(p, origin, 4.0, 8), Some(4));
+        assert_eq!(count_in_circle(p, 2.0 * one, 0.5, 8), Some(1));
+        assert_eq!(count_in_circle(p, -one, 0.5, 8), Some(0));
+        // z³ from 4 samples (3π/2 per interval): the halving finds every turn
+        assert_eq!(count_in_circle(|z| z.powi(3), origin, 1.0, 4), Some(3));
+        // z²⁰ needs a partition that resolves it (< 2π − δ per interval): 64 samples count
+        // 20; 4 samples see f = 1 at every node and miss all turns (the rule's precondition)
+        assert_eq!(count_in_circle(|z| z.powi(20), origin, 1.0, 64), Some(20));
+        assert_eq!(count_in_circle(|z| z.powi(20), origin, 1.0, 4), Some(0));
+    }
+
+    /// f(z) = (z − 0.5)/(z + 0.2)²: one zero and a double pole inside |z| = 1 (N − P = −1);
+    /// only the zero inside |z − 0.5| = 0.3 (1); a zero on the contour is refused.
+    #[test]
+    fn winding_counts_zeros_minus_poles_and_refuses_a_zero_on_the_contour() {
+        let one = c64::new(1.0, 0.0);
+        let f = |z: c64| (z - 0.5 * one) / ((z + 0.2 * one) * (z + 0.2 * one));
+        assert_eq!(count_in_circle(f, c64::new(0.0, 0.0), 1.0, 16), Some(-1));
+        assert_eq!(count_in_circle(f, 0.5 * one, 0.3, 16), Some(1));
+        // z − 1 on |z| = 1: the sample at t = 0 is the zero
+        assert_eq!(
+            count_in_circle(|z| z - one, c64::new(0.0, 0.0), 1.0, 16),
+            None
+        );
+        // a non-closing path: arg z along the upper half circle turns by π
+        let half = arg_change_along(&|t| c64::from_polar(1.0, t), [0.0, PI], &RULE).unwrap();
+        assert!((half - PI).abs() < 1e-12, "{half}");
     }
 }

@@ -36,6 +36,7 @@ pub mod study;
 use super::{
     axial_energy_share, DrillingModel, Mechanism, ModelError, Motion, PointVerdict, Receptances,
 };
+use crate::numerics::{arg_change_along, ArgStep};
 use crate::params::Route;
 use crate::receptance::Resonance;
 use crate::steady::OperatingPointError;
@@ -451,80 +452,43 @@ pub fn d_subdivision(h: impl Fn(f64) -> c64, grid: &[f64]) -> Vec<Crossing> {
     out
 }
 
-/// Principal arg(b/a).
-fn arg_step(a: c64, b: c64) -> f64 {
-    (b * a.conj()).arg()
-}
-
-/// Continuous change of arg f along the path p(t), t ∈ [t0, t1], subdividing until every
-/// step turns by less than 0.4 rad. None if f vanishes or is not finite.
-fn arg_change(f: &dyn Fn(c64) -> c64, p: &dyn Fn(f64) -> c64, t0: f64, t1: f64) -> Option<f64> {
-    let (f0, f1) = (f(p(t0)), f(p(t1)));
-    arg_change_rec(f, p, t0, t1, f0, f1, 0)
-}
-
-fn arg_change_rec(
-    f: &dyn Fn(c64) -> c64,
-    p: &dyn Fn(f64) -> c64,
-    t0: f64,
-    t1: f64,
-    f0: c64,
-    f1: c64,
-    depth: usize,
-) -> Option<f64> {
-    if !(f0.norm() > 0.0 && f0.norm().is_finite() && f1.norm() > 0.0 && f1.norm().is_finite()) {
-        return None;
-    }
-    let step = arg_step(f0, f1);
-    if step.abs() < 0.4 {
-        return Some(step);
-    }
-    if depth >= 30 {
-        return None;
-    }
-    let tm = 0.5 * (t0 + t1);
-    let fm = f(p(tm));
-    Some(
-        arg_change_rec(f, p, t0, tm, f0, fm, depth + 1)?
-            + arg_change_rec(f, p, tm, t1, fm, f1, depth + 1)?,
-    )
-}
+/// The refinement rule of the D-contour counts: every accepted step turns by less than
+/// 0.4 rad, at most 30 halvings.
+const RHP_RULE: ArgStep = ArgStep {
+    max_turn: 0.4,
+    max_halvings: 30,
+    min_modulus: 0.0,
+};
 
 /// Number of zeros of f in the open right half-plane, for f real on the real axis,
 /// analytic in Re λ > 0 except perhaps a pole at λ = 0, and f → 1 as |λ| → ∞ there.
 ///
-/// Argument principle on the D-contour indented to the right of 0 by ρ = `grid[0]`:
-/// Z = −(Δarg f)/(2π), and by conjugate symmetry Δarg f is twice the change along the
+/// Argument principle ([`crate::numerics`]) on the D-contour indented to the right of 0 by
+/// ρ = `grid[0]`: Z = −(Δarg f)/(2π) (the contour runs clockwise; no pole inside), and by conjugate symmetry Δarg f is twice the change along the
 /// quarter circle ρe^{iθ} (θ: 0 → π/2), then the imaginary axis from iρ up to where
 /// |f − 1| < ½ (beyond the grid, ω doubles), then the last arg f back to 0.
 /// None when the count is not within 0.05 of an integer (a root on or very near the axis).
 pub fn rhp_zeros(f: impl Fn(c64) -> c64, grid: &[f64]) -> Option<usize> {
     let rho = *grid.first()?;
-    let f: &dyn Fn(c64) -> c64 = &f;
-    let arc = |t: f64| c64::new(0.0, t).exp() * rho;
-    let axis = |w: f64| c64::new(0.0, w);
-    let mut total = arg_change(f, &arc, 0.0, 0.5 * PI)?;
-    for pair in grid.windows(2) {
-        total += arg_change(f, &axis, pair[0], pair[1])?;
+    let on_arc = |t: f64| f(c64::new(0.0, t).exp() * rho);
+    let on_axis = |w: f64| f(c64::new(0.0, w));
+    let mut total = arg_change_along(&on_arc, [0.0, 0.5 * PI], &RHP_RULE)?;
+    if grid.len() > 1 {
+        total += arg_change_along(&on_axis, grid.iter().copied(), &RHP_RULE)?;
     }
     let mut w = *grid.last()?;
     let mut doublings = 0;
-    while (f(axis(w)) - c64::new(1.0, 0.0)).norm() >= 0.5 {
+    while (on_axis(w) - c64::new(1.0, 0.0)).norm() >= 0.5 {
         if doublings > 20 {
             return None;
         }
         let n = 64;
-        for k in 0..n {
-            let (a, b) = (
-                w * (1.0 + k as f64 / n as f64),
-                w * (1.0 + (k + 1) as f64 / n as f64),
-            );
-            total += arg_change(f, &axis, a, b)?;
-        }
+        let nodes = (0..=n).map(|k| w * (1.0 + k as f64 / n as f64));
+        total += arg_change_along(&on_axis, nodes, &RHP_RULE)?;
         w *= 2.0;
         doublings += 1;
     }
-    total -= f(axis(w)).arg();
+    total -= on_axis(w).arg();
     let z = -total / PI;
     let rounded = z.round();
     if (z - rounded).abs() > 0.05 || rounded < -0.5 {

@@ -26,6 +26,7 @@
 
 use super::sdm::{dominant, Mapping, Method, Spectrum, StepChoice};
 use super::DdeError;
+use crate::numerics::{winding_number, ArgStep};
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
 use std::f64::consts::PI;
@@ -118,9 +119,9 @@ impl Characteristic {
         None
     }
 
-    /// Winding number of q around 0 along |μ| = ρ, by adaptive sampling (every step turns
-    /// the phase by less than π/4); None if the contour runs (numerically) through a zero
-    /// or a pole.
+    /// Winding number of q around 0 along |μ| = ρ ([`crate::numerics::winding_number`]
+    /// from `initial` (at least 64) samples, every accepted step turning the phase by less
+    /// than π/4); None if the contour runs (numerically) through a zero or a pole.
     ///
     /// At most [`MAX_REFINEMENTS`] × the initial samples are evaluated (a contour that
     /// grazes a zero would otherwise halve its arcs without end): beyond, None.
@@ -135,42 +136,13 @@ impl Characteristic {
             left.set(left.get() - 1);
             self.eval(c64::from_polar(rho, t)).0
         };
-        let mut total = 0.0;
-        let mut prev_t = 0.0;
-        let mut prev_q = at(0.0);
-        for k in 1..=m {
-            let t = 2.0 * PI * k as f64 / m as f64;
-            let qt = at(t);
-            total += self.arc(&at, prev_t, prev_q, t, qt, 0)?;
-            prev_t = t;
-            prev_q = qt;
-        }
-        let w = total / (2.0 * PI);
-        ((w - w.round()).abs() < 0.05).then_some(w.round() as i64)
-    }
-
-    fn arc(
-        &self,
-        at: &dyn Fn(f64) -> c64,
-        ta: f64,
-        qa: c64,
-        tb: f64,
-        qb: c64,
-        depth: u32,
-    ) -> Option<f64> {
-        if !(qa.norm() > 1e-300 && qb.norm() > 1e-300) {
-            return None;
-        }
-        let d = (qb / qa).arg();
-        if d.abs() < PI / 4.0 {
-            return Some(d);
-        }
-        if depth > 48 {
-            return None;
-        }
-        let tm = 0.5 * (ta + tb);
-        let qm = at(tm);
-        Some(self.arc(at, ta, qa, tm, qm, depth + 1)? + self.arc(at, tm, qm, tb, qb, depth + 1)?)
+        let rule = ArgStep {
+            max_turn: PI / 4.0,
+            max_halvings: 49,
+            min_modulus: 1e-300,
+        };
+        let nodes = (0..=m).map(|k| 2.0 * PI * k as f64 / m as f64);
+        winding_number(&at, nodes, &rule, 0.05)
     }
 
     /// Z_out(ρ) = #{λ_i outside ρ} − W(q, ρ).
