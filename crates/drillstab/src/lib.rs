@@ -36,6 +36,15 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
+//! # Parallelism
+//!
+//! Sweeps over operating points (W0_max curves, charts, studies) run in parallel with
+//! rayon. The library never sets faer's global parallelism: that is the host program's
+//! choice. The CLI and the Python module call `faer::set_global_parallelism(faer::Par::Seq)`
+//! once at start-up, so that faer runs sequentially inside the workers and every number is
+//! the same whatever the thread count; a host that leaves faer's parallel default gets the
+//! same answers to rounding.
+//!
 //! # Layout
 //!
 //! The modules follow the data: [`params`] → [`structure`] (with [`modes`] and the bit

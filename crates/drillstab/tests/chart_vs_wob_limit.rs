@@ -24,6 +24,8 @@ fn boundary_wobs_at(boundary: &[Vec<(f64, f64)>], speed: f64) -> Vec<f64> {
 
 #[test]
 fn chart_boundary_matches_wob_limit_within_the_resolution() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let model = DrillingModel::new(&Params::truncated(8, 4)).unwrap();
     let spec = ChartSpec {
         speed: (10.0, 40.0),

@@ -21,6 +21,8 @@ fn rel(a: f64, b: f64) -> f64 {
 /// the free–free modes converges to it (the tail falls like 1/K).
 #[test]
 fn v8_static_flexibility_of_the_free_free_string() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let sections = section_props(&Params::default());
     let g = static_flexibility(&sections, Family::AxialFreeFree);
     assert!(rel(g, 1.318474e-7) < 1e-6, "G_a = {g:e}");
@@ -46,6 +48,8 @@ fn v8_static_flexibility_of_the_free_free_string() {
 /// 131.9 at 40), to the precision they are quoted.
 #[test]
 fn default_set_continuum_values() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let model = DrillingModel::new(&Params::default()).unwrap();
     assert_eq!(model.route(), Route::Exact);
     let th = threshold_speed(&model).unwrap().unwrap();
@@ -95,6 +99,8 @@ fn thresholds(p: &Params) -> (f64, f64) {
 /// family: modal sum with tail correction) and Rayleigh damping (transfer matrices).
 #[test]
 fn modal_route_extrapolated_in_the_mode_count_agrees_with_the_exact_route() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let rayleigh = rayleigh();
     for (name, base, tolerance) in [
         ("modal ratios", Params::default(), 5e-3),
@@ -135,6 +141,8 @@ fn modal_route_extrapolated_in_the_mode_count_agrees_with_the_exact_route() {
 /// coordinate of `"auto"` counts than without it.
 #[test]
 fn finite_mode_receptance_converges_to_the_transfer_matrix() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let base = rayleigh();
     let exact = DrillingModel::new(&base).unwrap();
     let lambda = c64::new(0.2, 7.0);
@@ -165,6 +173,8 @@ fn finite_mode_receptance_converges_to_the_transfer_matrix() {
 /// the same loop, whatever the share of the mode's energy that is axial.
 #[test]
 fn one_mechanism_label_for_the_same_point() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let model = DrillingModel::new(&Params::default()).unwrap();
     let options = WobLimitOptions::default();
     for speed in [13.0, 20.0, 30.0] {
@@ -204,6 +214,8 @@ fn one_mechanism_label_for_the_same_point() {
 /// The undamped string cannot go the exact route (poles on the axis): a clear error.
 #[test]
 fn undamped_modes_refused_on_the_exact_route() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let p = Params::default()
         .with_override("damping.torsional_ratio", "0")
         .unwrap();

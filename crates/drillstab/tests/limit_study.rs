@@ -54,6 +54,8 @@ fn threshold(c: &Curve) -> f64 {
 /// the hook model falls by more than 15 % from its peak.
 #[test]
 fn c4_constant_top_velocity_halves_w0_max_at_the_same_steady_state() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let s = speeds(12.5, 40.0, 23);
     let c = curves(&Params::truncated(8, 4), &["top=constant-velocity"], &s);
     let (hook, cv) = (&c[0], &c[1]);
@@ -88,6 +90,8 @@ fn c4_constant_top_velocity_halves_w0_max_at_the_same_steady_state() {
 /// (monotone decrease); a constant delay removes every WOB limit above the threshold.
 #[test]
 fn c5_regeneration_velocity_weakening_and_delay_variants() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let s = speeds(13.0, 40.0, 10);
     let base = Params::truncated(8, 4);
     let c = curves(
@@ -124,6 +128,8 @@ fn c5_regeneration_velocity_weakening_and_delay_variants() {
 /// (C2); `damping=x2` is the transition (a bump of less than 5 %).
 #[test]
 fn c3_damping_x3_shortcut_makes_w0_max_monotone() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let base = Params::truncated(8, 4);
     let c = curves(&base, &["damping=x2", "damping=x3"], &[20.0]);
     let th3 = threshold(&c[2]);
@@ -154,6 +160,8 @@ fn c3_damping_x3_shortcut_makes_w0_max_monotone() {
 /// W0_max − W_f grows with ε (docs/model.md#why-the-defaults-are-what-they-are: ∝ ε²).
 #[test]
 fn study_has_one_curve_per_value() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let values: Vec<String> = ["40 MPa", "60 MPa", "80 MPa"]
         .iter()
         .map(|s| s.to_string())
@@ -205,6 +213,8 @@ fn study_has_one_curve_per_value() {
 /// (towards ≈ 11 rad/s, docs/validation.md#the-papers-claims-c1-to-c6), staying within 11–12.5 rad/s from (8, 4) on.
 #[test]
 fn convergence_table_changes_little_above_the_threshold() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let s = [13.0, 14.0, 15.0, 20.0, 30.0, 40.0];
     let rows = convergence_table(&Params::truncated(8, 4), &s).unwrap();
     assert_eq!(rows.len(), 2 * TABLE_MODES.len() + 1);
@@ -257,6 +267,8 @@ fn convergence_table_changes_little_above_the_threshold() {
 /// steps; the threshold by < 0.1 % with the steps.
 #[test]
 fn check_convergence_reports_small_changes() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let s = speeds(13.0, 40.0, 8);
     let k = check_convergence(
         &Params::truncated(8, 4),

@@ -7,6 +7,8 @@ use drillstab::report::paper::{write_paper, PaperOptions};
 
 #[test]
 fn report_has_every_section_with_content() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let dir = std::env::temp_dir().join(format!("drillstab-paper-{}", std::process::id()));
     let summary = write_paper(
         &Params::truncated(8, 4),
@@ -60,6 +62,8 @@ fn report_has_every_section_with_content() {
 
 #[test]
 fn c6_steady_axial_speed() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     // V0 = Ω(W0 − W_f)/(2πaζε + c_rΩ): zero for W0 ≤ W_f, ∝ Ω and affine in W0 when c_r = 0
     let model = DrillingModel::new(&Params::truncated(8, 4)).unwrap();
     let w_f = model.bit.wearflat_force();

@@ -37,6 +37,8 @@ fn static_ratios(m: &DrillingModel) -> (f64, f64) {
 
 #[test]
 fn modal_sums_have_the_right_sign_and_converge() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     // the strain at the clamped top converges like an alternating 1/k series: 60 modes give
     // the static transmission of a bit load to the top to < 1 %; the default n = 4 to ≈ 2 %
     let (t60, h60) = static_ratios(&model("constant-velocity", 60));
@@ -51,6 +53,8 @@ fn modal_sums_have_the_right_sign_and_converge() {
 
 #[test]
 fn loads_at_the_top_are_exact_at_the_steady_state() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let opts = SimOptions {
         duration: 5.0,
         perturbation: Perturbation::default(),
@@ -80,6 +84,8 @@ fn loads_at_the_top_are_exact_at_the_steady_state() {
 
 #[test]
 fn perturbed_top_torque_oscillates_about_the_bit_torque() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     // a stable point: a kick makes the top torque ring and die out towards T̄
     let m = model("constant-velocity", 4);
     let opts = SimOptions {

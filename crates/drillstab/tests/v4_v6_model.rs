@@ -27,6 +27,8 @@ fn rigid_body_growth(bit: &BitRock, m: f64, speed: f64, k: usize) -> f64 {
 
 #[test]
 fn v4_rigid_body_threshold_speed() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let params = Params::d0();
     let bit = BitRock::from_params(&params);
     let m = 56_680.3;
@@ -65,6 +67,8 @@ fn v6_root(variants: Variants) -> c64 {
 
 #[test]
 fn v6_state_dependent_delay_linearization() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     // linearized rightmost root −0.05877 + 3.40852 i (SDM k = 100, Newton-refined here)
     let root = v6_root(Variants::default());
     assert!((root.re + 0.05877).abs() < 5e-5, "{root}");
@@ -80,6 +84,8 @@ fn v6_state_dependent_delay_linearization() {
 
 #[test]
 fn splitting_a_section_into_identical_halves_changes_no_verdict() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     use drillstab::analysis::DrillingModel;
     let base = Params::truncated(8, 4);
     let mut split = base.clone();

@@ -78,6 +78,8 @@ fn variants() -> Vec<(&'static str, Params)> {
 /// imaginary axis.
 #[test]
 fn depth_of_cut_factorization_matches_the_full_determinant() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     for (name, p) in variants() {
         let m = model(&p);
         let speed = 17.0;
@@ -125,6 +127,8 @@ fn depth_of_cut_factorization_matches_the_full_determinant() {
 /// and reproduce the tabulated b to its 6 digits.
 #[test]
 fn v3_d_subdivision_helper_reproduces_the_exact_boundary() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let kappa = 0.1;
     for (delta, b_table, w_table) in [(0.277417, 0.102078, 0.6), (1.732240, -0.136690, 1.3)] {
         let h = |w: f64| {
@@ -158,6 +162,8 @@ fn v3_d_subdivision_helper_reproduces_the_exact_boundary() {
 /// Observed: ~5e-6 relative (the SDM's discretization error).
 #[test]
 fn characteristic_w0_max_agrees_with_sdm_bisection() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let m = model(&Params::truncated(8, 4));
     let ceiling = default_wob_ceiling(&m);
     for speed in [15.0, 20.0, 30.0] {
@@ -186,6 +192,8 @@ fn characteristic_w0_max_agrees_with_sdm_bisection() {
 /// "stable" exactly when the SDM does at W0 = W_f(1 + 1e-6).
 #[test]
 fn zero_depth_root_counts_agree_with_the_sdm() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let m = model(&Params::truncated(8, 4));
     for speed in [3.0, 6.0, 9.0, 10.0, 11.0, 12.0, 12.3, 14.0, 25.0, 60.0] {
         let ch = DepthOfCutCharacteristic::new(&m, speed).unwrap();
@@ -204,6 +212,8 @@ fn zero_depth_root_counts_agree_with_the_sdm() {
 /// bounce, with the stick-slip threshold just below.
 #[test]
 fn c1_threshold_speed_is_about_12_rad_s_and_axial() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let m = model(&Params::truncated(8, 4));
     let th = threshold_speed(&m).unwrap().expect("a threshold");
     let (a, f) = (th.bit_bounce.unwrap(), th.stick_slip.unwrap());
@@ -241,6 +251,8 @@ fn sweep(m: &DrillingModel, from: f64, to: f64, n: usize) -> Vec<WobLimit> {
 /// 170 kN near 20 rad/s) and then falls (docs/validation.md says by ~30 % at 40 rad/s).
 #[test]
 fn c2_w0_max_rises_then_falls() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let m = model(&Params::truncated(8, 4));
     let limits = sweep(&m, 12.5, 40.0, 56);
     let w: Vec<f64> = limits.iter().map(|l| l.wob().unwrap()).collect();
@@ -275,6 +287,8 @@ fn c2_w0_max_rises_then_falls() {
 /// C3: with ζ_a, ζ_t × 3, W0_max(Ω) decreases monotonically over the whole stable range.
 #[test]
 fn c3_tripled_damping_only_falls() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let m = model(&scaled_damping(3.0));
     let th = threshold_speed(&m).unwrap().unwrap();
     let limits = sweep(&m, th.rotary_speed * 1.001, 40.0, 60);
@@ -301,6 +315,8 @@ fn c3_tripled_damping_only_falls() {
 /// threshold.
 #[test]
 fn c5_velocity_weakening_and_state_dependent_delay_matter() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let base = model(&Params::truncated(8, 4));
     let th = threshold_speed(&base).unwrap().unwrap().rotary_speed;
     let just_above = th + 0.5;
@@ -341,6 +357,8 @@ fn c5_velocity_weakening_and_state_dependent_delay_matter() {
 /// thresholds (an SDM disagreement would show as `SdmBisection`).
 #[test]
 fn variants_are_confirmed_by_the_sdm() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     for (name, p) in variants() {
         let m = model(&p);
         for speed in [20.0, 35.0] {
@@ -357,6 +375,8 @@ fn variants_are_confirmed_by_the_sdm() {
 /// A rayon sweep gives bitwise identical results on 1 and 2 threads.
 #[test]
 fn sweeps_do_not_depend_on_the_thread_count() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let m = model(&Params::truncated(8, 4));
     let speeds: Vec<f64> = (0..12).map(|i| 8.0 + 3.0 * i as f64).collect();
     let opts = WobLimitOptions::default();

@@ -159,6 +159,8 @@ mod tests {
     /// the steady state's, and both verdicts occur.
     #[test]
     fn stability_flags_follow_wob_max_at_each_speed() {
+        // faer's parallelism is the host's choice: sequential, as in the CLI
+        faer::set_global_parallelism(faer::Par::Seq);
         let model = DrillingModel::new(&Params::default()).unwrap();
         let w_f = model.bit.wearflat_force();
         let speeds: Vec<f64> = (1..=8).map(|k| 4.0 * k as f64).collect();

@@ -724,14 +724,14 @@ pub fn wob_limit_sdm(
     ))
 }
 
-/// [`wob_limit_with`] at every speed, in parallel (rayon); the numbers do not depend on the
-/// thread count (faer runs sequentially inside the workers, each speed is independent).
+/// [`wob_limit_with`] at every speed, in parallel (rayon); each speed is independent, so
+/// the numbers do not depend on the thread count when faer runs sequentially inside the
+/// workers (the host's choice, see the crate documentation on parallelism).
 pub fn wob_limits(
     model: &DrillingModel,
     speeds: &[f64],
     options: &WobLimitOptions,
 ) -> Result<Vec<WobLimit>, ModelError> {
-    faer::set_global_parallelism(faer::Par::Seq);
     speeds
         .par_iter()
         .map(|&w| wob_limit_with(model, w, options))
@@ -1021,7 +1021,6 @@ pub fn threshold_speed_in(
     lo: f64,
     hi: f64,
 ) -> Result<Option<Threshold>, ModelError> {
-    faer::set_global_parallelism(faer::Par::Seq);
     let sdm_unstable = |w: f64| sdm_unstable_at_zero(model, w);
     let (bit_bounce, stick_slip) = loop_thresholds(model, lo, hi)?;
     let characteristic = match (bit_bounce, stick_slip) {

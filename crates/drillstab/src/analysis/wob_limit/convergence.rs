@@ -46,7 +46,6 @@ fn curve_with_steps(
     if factor == 1 {
         return limit_curve(label, params, speeds, options);
     }
-    faer::set_global_parallelism(faer::Par::Seq);
     let per_speed = speeds
         .par_iter()
         .map(|&w| {
