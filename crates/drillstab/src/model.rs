@@ -6,10 +6,10 @@
 //! [`crate::sim`]. This module sits below both.
 
 use crate::bit::BitRock;
-use crate::dde::{DdeError, Method, Order, StepChoice};
+use crate::dde::{DdeError, Method, StepChoice};
 use crate::linear::{linearize, Linearization, Variants};
 use crate::modes::ModesError;
-use crate::params::{Params, SdmOrder};
+use crate::params::Params;
 use crate::params::{Route, TopBoundary};
 use crate::receptance::{self, BitReceptance, Coordinates, ReceptanceError};
 use crate::steady::{steady_state, OperatingPointError, SteadyState};
@@ -264,11 +264,7 @@ impl DrillingModel {
     /// with T_min = 2π/ω_max of the retained modes unless `steps_per_delay` is given
     /// (docs/parameters.md#the-default-set-rec).
     pub fn method(&self) -> Method {
-        let order = match self.params.analysis.sdm_order {
-            SdmOrder::First => Order::First,
-            SdmOrder::ZerothUpdated => Order::ZerothUpdated,
-            SdmOrder::ZerothOriginal => Order::ZerothOriginal,
-        };
+        let order = self.params.analysis.sdm_order;
         let steps = match self.params.analysis.steps_per_delay {
             Some(k) => StepChoice::StepsPerDelay(k),
             None => StepChoice::Auto {

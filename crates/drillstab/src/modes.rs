@@ -470,6 +470,7 @@ impl ModeSet {
             .map(|(i, s)| (i, (x - s.x0).clamp(0.0, s.len)))
     }
 
+    #[cfg(test)]
     /// `X_j(x)` (axial) or `Θ_j(x)` (torsion), `x` measured down from the top, `0 ≤ x ≤ L`.
     /// Returns NaN if `j` is not a mode index or `x` is outside the string.
     pub fn shape(&self, j: usize, x: f64) -> f64 {
@@ -501,6 +502,7 @@ impl ModeSet {
             .sum()
     }
 
+    #[cfg(test)]
     /// Generic Gauss–Legendre matrix `∫ w(i, x) f_p f_q dx` over the basis (optionally with
     /// the constant function 1 first); `deriv` uses slopes instead of values.
     fn quad_matrix(
@@ -568,6 +570,7 @@ impl ModeSet {
         }
     }
 
+    #[cfg(test)]
     /// `C_ij = ∫_0^L c(x) X_i X_j dx` (docs/model.md#modes-of-the-stepped-string), Gauss–Legendre per section; `c(section, x)`
     /// receives the section index and the global `x` (it should be smooth within a section;
     /// jumps belong at section boundaries). With `with_rigid`, index 0 is the
@@ -589,12 +592,14 @@ impl ModeSet {
         out
     }
 
+    #[cfg(test)]
     /// `∫ ρA X_i X_j dx` (axial) or `∫ ρJ Θ_i Θ_j dx` (torsion) by quadrature (index 0 = the
     /// constant function with `with_rigid`); should equal `diag(m, m_1, …)` (docs/model.md#modes-of-the-stepped-string).
     pub fn mass_matrix_quadrature(&self, with_rigid: bool) -> Vec<Vec<f64>> {
         self.quad_matrix(|i, _| self.segments[i].inertia, with_rigid, false)
     }
 
+    #[cfg(test)]
     /// `∫ EA X_i' X_j' dx` or `∫ GJ Θ_i' Θ_j' dx` by quadrature; should equal
     /// `diag(0, m_1 ω_1², …)` (docs/model.md#modes-of-the-stepped-string).
     pub fn stiffness_matrix_quadrature(&self, with_rigid: bool) -> Vec<Vec<f64>> {

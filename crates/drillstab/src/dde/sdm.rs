@@ -11,7 +11,7 @@ use faer::{c64, Mat};
 use std::sync::OnceLock;
 
 /// How the delayed signal is approximated on each step (docs/model.md#the-modal-route-and-semi-discretization).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Order {
     /// Piecewise constant, the single sample nearest to the delayed point
     /// (Insperger & Stépán 2002).
@@ -21,6 +21,23 @@ pub enum Order {
     ZerothUpdated,
     /// Piecewise linear between the delayed step ends (Insperger, Stépán & Turi 2008).
     First,
+}
+
+impl Order {
+    /// Its name: `first`, `zeroth-updated` or `zeroth-original`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Order::First => "first",
+            Order::ZerothUpdated => "zeroth-updated",
+            Order::ZerothOriginal => "zeroth-original",
+        }
+    }
+}
+
+impl std::fmt::Display for Order {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
 }
 
 /// How the step h is chosen.

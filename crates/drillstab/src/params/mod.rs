@@ -382,41 +382,18 @@ pub struct ModelOptions {
     pub regenerative: bool,
 }
 
-/// Order of the semi-discretization (docs/model.md#the-modal-route-and-semi-discretization).
-/// In files 1 or "first", 0 or "zeroth" / "zeroth-updated", "zeroth-original".
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum SdmOrder {
-    /// First-order semi-discretization (key `first`, or 1).
-    First,
-    /// Zeroth-order semi-discretization, updated form (key `zeroth-updated`, `zeroth` or 0).
-    ZerothUpdated,
-    /// Zeroth-order semi-discretization, original form (key `zeroth-original`).
-    ZerothOriginal,
-}
+/// Order of the semi-discretization: the engine's [`crate::dde::Order`]
+/// (docs/model.md#the-modal-route-and-semi-discretization). In files 1 or "first", 0 or
+/// "zeroth" / "zeroth-updated", "zeroth-original".
+pub use crate::dde::Order as SdmOrder;
 
-impl SdmOrder {
-    /// The names accepted in files (`zeroth` is an alias of `zeroth-updated`).
-    const CHOICES: &'static [(&'static str, SdmOrder)] = &[
-        ("first", SdmOrder::First),
-        ("zeroth", SdmOrder::ZerothUpdated),
-        ("zeroth-updated", SdmOrder::ZerothUpdated),
-        ("zeroth-original", SdmOrder::ZerothOriginal),
-    ];
-    /// The name used in files (`zeroth-updated` rather than its alias `zeroth`).
-    pub fn as_str(self) -> &'static str {
-        match self {
-            SdmOrder::First => "first",
-            SdmOrder::ZerothUpdated => "zeroth-updated",
-            SdmOrder::ZerothOriginal => "zeroth-original",
-        }
-    }
-}
-
-impl fmt::Display for SdmOrder {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
-    }
-}
+/// The SDM order names accepted in files (`zeroth` is an alias of `zeroth-updated`).
+const SDM_ORDER_CHOICES: &[(&str, SdmOrder)] = &[
+    ("first", SdmOrder::First),
+    ("zeroth", SdmOrder::ZerothUpdated),
+    ("zeroth-updated", SdmOrder::ZerothUpdated),
+    ("zeroth-original", SdmOrder::ZerothOriginal),
+];
 
 impl Serialize for SdmOrder {
     fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
@@ -426,7 +403,7 @@ impl Serialize for SdmOrder {
 
 impl<'de> Deserialize<'de> for SdmOrder {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
-        de::sdm_order(d, Self::CHOICES)
+        de::sdm_order(d, SDM_ORDER_CHOICES)
     }
 }
 

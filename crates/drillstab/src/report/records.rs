@@ -325,13 +325,9 @@ impl From<&WobMax> for LimitStatus {
 }
 
 impl LimitStatus {
-    /// The JSON/CSV value.
+    /// The JSON/CSV value: its serde name.
     pub fn as_str(self) -> &'static str {
-        match self {
-            LimitStatus::Limit => "limit",
-            LimitStatus::UnstableAtEveryWob => "unstable-at-every-wob",
-            LimitStatus::NoLimitBelowCeiling => "no-limit-below-ceiling",
-        }
+        super::unit_variant_name(&self)
     }
 }
 
