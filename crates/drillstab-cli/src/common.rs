@@ -2,7 +2,8 @@
 
 use crate::input_error;
 use anyhow::Context;
-use drillstab::params::Params;
+use drillstab::analysis::wob_limit::study::Comparison;
+use drillstab::params::{Params, TopBoundary};
 use drillstab::units::{parse_quantity, Dimension};
 use std::path::{Path, PathBuf};
 
@@ -426,5 +427,84 @@ impl OutLock {
         write!(file, "pid {}, drillstab {command}", std::process::id())?;
         file.flush()?;
         Ok(Self { _file: file })
+    }
+}
+
+/// What `--compare` accepts, for error messages.
+pub const COMPARISON_SYNTAX: &str = "top=constant-velocity (or top=hook, top=lumped), \
+no-velocity-weakening, no-regeneration, constant-delay, damping=xS (S > 0, e.g. damping=x2, \
+damping=x3), or a parameter override KEY=VALUE with a key path such as \
+damping.axial_ratio=0.2 or rock.intrinsic_specific_energy=\"80 MPa\"";
+
+/// Parses one `--compare` value ([`COMPARISON_SYNTAX`]). Overrides are checked only when
+/// applied ([`Comparison::apply`]).
+pub fn parse_comparison(text: &str) -> Result<Comparison, String> {
+    let t = text.trim();
+    match t {
+        "no-velocity-weakening" => return Ok(Comparison::NoVelocityWeakening),
+        "no-regeneration" => return Ok(Comparison::NoRegeneration),
+        "constant-delay" => return Ok(Comparison::ConstantDelay),
+        _ => {}
+    }
+    let Some((key, value)) = t.split_once('=') else {
+        return Err(format!("unknown comparison; accepted: {COMPARISON_SYNTAX}"));
+    };
+    let (key, value) = (key.trim(), value.trim());
+    match key {
+        "top" | "model.top" => match value {
+            "constant-velocity" => Ok(Comparison::Top(TopBoundary::ConstantVelocity)),
+            "hook" => Ok(Comparison::Top(TopBoundary::Hook)),
+            "lumped" => Ok(Comparison::Top(TopBoundary::Lumped)),
+            _ => Err(format!(
+                "top={value}: the top boundary is one of constant-velocity, hook, lumped"
+            )),
+        },
+        "damping" => {
+            let factor = value
+                .strip_prefix(['x', 'X', '*', '×'])
+                .and_then(|s| s.trim().parse::<f64>().ok())
+                .filter(|s| s.is_finite() && *s > 0.0);
+            factor.map(Comparison::DampingScale).ok_or_else(|| {
+                format!("damping={value}: write damping=xS with a factor S > 0, e.g. damping=x2")
+            })
+        }
+        _ if key.contains('.') && !value.is_empty() => Ok(Comparison::Override {
+            key: key.to_string(),
+            value: value.to_string(),
+        }),
+        _ => Err(format!(
+            "{t:?} is not a comparison; accepted: {COMPARISON_SYNTAX}"
+        )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn comparison_syntax() {
+        assert_eq!(
+            parse_comparison("top=constant-velocity"),
+            Ok(Comparison::Top(TopBoundary::ConstantVelocity))
+        );
+        assert_eq!(
+            parse_comparison("damping=x3"),
+            Ok(Comparison::DampingScale(3.0))
+        );
+        assert_eq!(
+            parse_comparison("no-regeneration"),
+            Ok(Comparison::NoRegeneration)
+        );
+        assert_eq!(
+            parse_comparison("damping.axial_ratio=0.2"),
+            Ok(Comparison::Override {
+                key: "damping.axial_ratio".into(),
+                value: "0.2".into()
+            })
+        );
+        for bad in ["", "fast", "damping=2", "damping=x0", "top=floating", "x=1"] {
+            assert!(parse_comparison(bad).is_err(), "{bad}");
+        }
     }
 }

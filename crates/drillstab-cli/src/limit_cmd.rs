@@ -142,7 +142,10 @@ fn speeds(values: &[String], points: usize) -> anyhow::Result<Vec<f64>> {
 fn parse_comparisons(values: &[String]) -> anyhow::Result<Vec<Comparison>> {
     values
         .iter()
-        .map(|t| Comparison::parse(t).map_err(|e| input_error(format!("--compare {t:?}: {e}"))))
+        .map(|t| {
+            crate::common::parse_comparison(t)
+                .map_err(|e| input_error(format!("--compare {t:?}: {e}")))
+        })
         .collect()
 }
 

@@ -17,15 +17,11 @@ fn speeds(lo: f64, hi: f64, n: usize) -> Vec<f64> {
         .collect()
 }
 
-fn curves(base: &Params, specs: &[&str], speeds: &[f64]) -> Vec<Curve> {
-    let cmp: Vec<Comparison> = specs
-        .iter()
-        .map(|s| Comparison::parse(s).unwrap())
-        .collect();
+fn curves(base: &Params, cmp: &[Comparison], speeds: &[f64]) -> Vec<Curve> {
     compare(
         base,
         None,
-        &cmp,
+        cmp,
         speeds,
         &WobLimitOptions::default(),
         &mut |_| {},
@@ -57,7 +53,11 @@ fn c4_constant_top_velocity_halves_w0_max_at_the_same_steady_state() {
     // faer's parallelism is the host's choice: sequential, as in the CLI
     faer::set_global_parallelism(faer::Par::Seq);
     let s = speeds(12.5, 40.0, 23);
-    let c = curves(&Params::truncated(8, 4), &["top=constant-velocity"], &s);
+    let c = curves(
+        &Params::truncated(8, 4),
+        &[Comparison::Top(TopBoundary::ConstantVelocity)],
+        &s,
+    );
     let (hook, cv) = (&c[0], &c[1]);
     assert_eq!(cv.params.model.top, TopBoundary::ConstantVelocity);
     // the default set has c_r = 0: the same steady state means the same nominal W0
@@ -96,7 +96,11 @@ fn c5_regeneration_velocity_weakening_and_delay_variants() {
     let base = Params::truncated(8, 4);
     let c = curves(
         &base,
-        &["no-regeneration", "no-velocity-weakening", "constant-delay"],
+        &[
+            Comparison::NoRegeneration,
+            Comparison::NoVelocityWeakening,
+            Comparison::ConstantDelay,
+        ],
         &s,
     );
     let (b, noregen, novw, cdelay) = (&c[0], &c[1], &c[2], &c[3]);
@@ -107,7 +111,7 @@ fn c5_regeneration_velocity_weakening_and_delay_variants() {
     );
     assert!(threshold(noregen) < threshold(b) - 1.0);
     let x3 = Comparison::DampingScale(3.0).apply(&base).unwrap();
-    let c3 = curves(&x3, &["no-regeneration"], &[20.0]);
+    let c3 = curves(&x3, &[Comparison::NoRegeneration], &[20.0]);
     println!(
         "C5 thresholds at damping x3: {:.4}, no regeneration {:.4} rad/s",
         threshold(&c3[0]),
@@ -131,14 +135,18 @@ fn c3_damping_x3_shortcut_makes_w0_max_monotone() {
     // faer's parallelism is the host's choice: sequential, as in the CLI
     faer::set_global_parallelism(faer::Par::Seq);
     let base = Params::truncated(8, 4);
-    let c = curves(&base, &["damping=x2", "damping=x3"], &[20.0]);
+    let c = curves(
+        &base,
+        &[Comparison::DampingScale(2.0), Comparison::DampingScale(3.0)],
+        &[20.0],
+    );
     let th3 = threshold(&c[2]);
     let th2 = threshold(&c[1]);
     let s3 = speeds(th3 + 0.05, 40.0, 25);
-    let w3 = wobs(&curves(&base, &["damping=x3"], &s3)[1]);
+    let w3 = wobs(&curves(&base, &[Comparison::DampingScale(3.0)], &s3)[1]);
     assert!(w3.windows(2).all(|p| p[1] < p[0]), "{w3:?}");
     let s2 = speeds(th2 + 0.05, 40.0, 25);
-    let w2 = wobs(&curves(&base, &["damping=x2"], &s2)[1]);
+    let w2 = wobs(&curves(&base, &[Comparison::DampingScale(2.0)], &s2)[1]);
     let peak = w2.iter().copied().fold(0.0, f64::max);
     println!("C3 damping x2: bump {:.2} %", 100.0 * (peak / w2[0] - 1.0));
     assert!(peak / w2[0] - 1.0 < 0.05);

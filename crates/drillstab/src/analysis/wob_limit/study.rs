@@ -95,21 +95,22 @@ pub enum StudyError {
     },
 }
 
-/// One model variant to put next to the baseline (docs/model.md#model-variants).
+/// One model variant to put next to the baseline (docs/model.md#model-variants). The CLI's
+/// `--compare` spells each as written in brackets.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Comparison {
-    /// `top=constant-velocity` (or `top=hook`, `top=lumped`): `model.top`, compared at the
+    /// `model.top` (`top=constant-velocity`, `top=hook`, `top=lumped`), compared at the
     /// same steady state.
     Top(TopBoundary),
-    /// `no-velocity-weakening`: `model.velocity_weakening = false` (μ' = 0).
+    /// `model.velocity_weakening = false` (μ' = 0) (`no-velocity-weakening`).
     NoVelocityWeakening,
-    /// `no-regeneration`: `model.regenerative = false` (quasi-static depth of cut).
+    /// `model.regenerative = false` (quasi-static depth of cut) (`no-regeneration`).
     NoRegeneration,
-    /// `constant-delay`: `model.state_dependent_delay = false` (r = 0).
+    /// `model.state_dependent_delay = false` (r = 0) (`constant-delay`).
     ConstantDelay,
-    /// `damping=xS`: ζ_a, ζ_t and c_r (or α_a, α_t) all × S ("increased damping", docs/parameters.md#the-default-set-rec).
+    /// ζ_a, ζ_t and c_r (or α_a, α_t) all × S ("increased damping", docs/parameters.md#the-default-set-rec) (`damping=xS`).
     DampingScale(f64),
-    /// `KEY=VALUE`: any parameter override, e.g. `damping.axial_ratio=0.2`.
+    /// Any parameter override, e.g. `damping.axial_ratio` = `0.2` (`KEY=VALUE`).
     Override {
         /// The parameter key path, e.g. `damping.axial_ratio`.
         key: String,
@@ -118,57 +119,7 @@ pub enum Comparison {
     },
 }
 
-/// What `--compare` accepts, for error messages.
-pub const COMPARISON_SYNTAX: &str = "top=constant-velocity (or top=hook, top=lumped), \
-no-velocity-weakening, no-regeneration, constant-delay, damping=xS (S > 0, e.g. damping=x2, \
-damping=x3), or a parameter override KEY=VALUE with a key path such as \
-damping.axial_ratio=0.2 or rock.intrinsic_specific_energy=\"80 MPa\"";
-
 impl Comparison {
-    /// Parses the `--compare` syntax ([`COMPARISON_SYNTAX`]). Overrides are checked only
-    /// when applied ([`Comparison::apply`]).
-    pub fn parse(text: &str) -> Result<Self, String> {
-        let t = text.trim();
-        match t {
-            "no-velocity-weakening" => return Ok(Self::NoVelocityWeakening),
-            "no-regeneration" => return Ok(Self::NoRegeneration),
-            "constant-delay" => return Ok(Self::ConstantDelay),
-            _ => {}
-        }
-        let Some((key, value)) = t.split_once('=') else {
-            return Err(format!("unknown comparison; accepted: {COMPARISON_SYNTAX}"));
-        };
-        let (key, value) = (key.trim(), value.trim());
-        match key {
-            "top" | "model.top" => match value {
-                "constant-velocity" => Ok(Self::Top(TopBoundary::ConstantVelocity)),
-                "hook" => Ok(Self::Top(TopBoundary::Hook)),
-                "lumped" => Ok(Self::Top(TopBoundary::Lumped)),
-                _ => Err(format!(
-                    "top={value}: the top boundary is one of constant-velocity, hook, lumped"
-                )),
-            },
-            "damping" => {
-                let factor = value
-                    .strip_prefix(['x', 'X', '*', '×'])
-                    .and_then(|s| s.trim().parse::<f64>().ok())
-                    .filter(|s| s.is_finite() && *s > 0.0);
-                factor.map(Self::DampingScale).ok_or_else(|| {
-                    format!(
-                        "damping={value}: write damping=xS with a factor S > 0, e.g. damping=x2"
-                    )
-                })
-            }
-            _ if key.contains('.') && !value.is_empty() => Ok(Self::Override {
-                key: key.to_string(),
-                value: value.to_string(),
-            }),
-            _ => Err(format!(
-                "{t:?} is not a comparison; accepted: {COMPARISON_SYNTAX}"
-            )),
-        }
-    }
-
     /// Legend text.
     pub fn label(&self) -> String {
         match self {
@@ -375,32 +326,6 @@ pub fn study(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn comparison_syntax() {
-        assert_eq!(
-            Comparison::parse("top=constant-velocity"),
-            Ok(Comparison::Top(TopBoundary::ConstantVelocity))
-        );
-        assert_eq!(
-            Comparison::parse("damping=x3"),
-            Ok(Comparison::DampingScale(3.0))
-        );
-        assert_eq!(
-            Comparison::parse("no-regeneration"),
-            Ok(Comparison::NoRegeneration)
-        );
-        assert_eq!(
-            Comparison::parse("damping.axial_ratio=0.2"),
-            Ok(Comparison::Override {
-                key: "damping.axial_ratio".into(),
-                value: "0.2".into()
-            })
-        );
-        for bad in ["", "fast", "damping=2", "damping=x0", "top=floating", "x=1"] {
-            assert!(Comparison::parse(bad).is_err(), "{bad}");
-        }
-    }
 
     #[test]
     fn damping_scale_scales_every_coefficient() {
