@@ -6,12 +6,11 @@ use crate::common::{
 };
 use crate::input_error;
 use anyhow::Context;
-use drillstab::analysis::chart::{
-    chart_key, trace_chart, ChartNode, ChartSpec, NodeValue, POINTS_HEADER,
-};
+use drillstab::analysis::chart::{trace_chart, ChartNode, ChartSpec, NodeValue};
 use drillstab::analysis::wob_limit::exact_boundary;
 use drillstab::analysis::DrillingModel;
 use drillstab::params::TopBoundary;
+use drillstab::report::chart_points::{self, POINTS_HEADER};
 use drillstab::report::figures::chart_figure;
 use drillstab::report::records::{to_csv, to_json, ChartResult, Output};
 use drillstab::units::Dimension;
@@ -99,7 +98,7 @@ fn read_known(path: &Path, spec: &ChartSpec, key: u32) -> anyhow::Result<(Known,
             }
             continue;
         }
-        match ChartNode::from_csv_row_keyed(&line, key) {
+        match chart_points::from_row(&line, key) {
             Some(n) if spec.holds(&n) => {
                 known.entry((n.i, n.j)).or_insert(n.value);
             }
@@ -206,7 +205,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "coarse": args.coarse, "levels": args.levels, "params": p.to_json_value(),
     });
     let spec_text = serde_json::to_string_pretty(&spec_json)?;
-    let key = chart_key(&spec_text);
+    let key = chart_points::chart_key(&spec_text);
     let points_path = args.out.join("points.csv");
     let known = if args.resume && points_path.exists() {
         resume_known(&spec_path, &spec_json, &points_path, &spec, key)?
@@ -224,7 +223,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             wob: spec.wob_at(j),
             value: *v,
         };
-        text.push_str(&n.csv_row_keyed(key));
+        text.push_str(&chart_points::to_row(&n, key));
         text.push('\n');
     }
     write_atomic(&points_path, text.as_bytes())?;
@@ -252,7 +251,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         },
         |batch| -> anyhow::Result<()> {
             for n in batch {
-                writeln!(out, "{}", n.csv_row_keyed(key))?;
+                writeln!(out, "{}", chart_points::to_row(n, key))?;
             }
             out.flush()?;
             saved.set(saved.get() + batch.len());

@@ -3,6 +3,7 @@
 //! run; torn, altered and foreign rows are dropped and recomputed; a second writer of the
 //! same --out is refused; SIGINT stops at a resumable state.
 
+use drillstab::report::chart_points;
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -130,24 +131,23 @@ fn torn_altered_and_foreign_rows_are_dropped_and_recomputed() {
     // chart (another key: the same node with its check recomputed for key 1), a grid
     // index far outside, and a last row torn inside its last field
     let n = damaged.len();
-    let key = drillstab::analysis::chart::chart_key(&read(&reference.join("chart_spec.json")));
-    let node = drillstab::analysis::chart::ChartNode::from_csv_row_keyed(lines[5], key)
-        .expect("the reference rows verify");
+    let key = chart_points::chart_key(&read(&reference.join("chart_spec.json")));
+    let node = chart_points::from_row(lines[5], key).expect("the reference rows verify");
     // a number changed (the check no longer matches)
     let mut f: Vec<String> = damaged[3].split(',').map(str::to_string).collect();
     f[3].push('1');
     damaged[3] = f.join(",");
     // the same node written for another chart (another key)
-    damaged[5] = node.csv_row_keyed(1);
+    damaged[5] = chart_points::to_row(&node, 1);
     // a row with a valid check but a grid index far outside this chart
     let mut outside = node;
     outside.j = 99999;
-    damaged.push(outside.csv_row_keyed(key));
+    damaged.push(chart_points::to_row(&outside, key));
     // NaN growth rate for a drilling node, with a valid check
     let mut nan = node;
     nan.i += 1;
     nan.value.growth_rate = f64::NAN;
-    damaged.push(nan.csv_row_keyed(key));
+    damaged.push(chart_points::to_row(&nan, key));
     // the last original row torn inside its last field
     let torn = damaged[n - 1].len() - 3;
     damaged[n - 1].truncate(torn);

@@ -73,100 +73,6 @@ pub struct ChartNode {
     pub value: NodeValue,
 }
 
-/// Header of a chart's `points.csv` (one [`ChartNode::csv_row`] per line).
-pub const POINTS_HEADER: &str = "speed_rpm,speed_rad_s,wob_kN,growth_rate_1_s,frequency_rad_s,stable,dominant,grid_i,grid_j,check";
-
-impl ChartNode {
-    /// The node as a `points.csv` row: speed \[rpm, rad/s\], WOB \[kN\], growth rate
-    /// \[1/s\], frequency \[rad/s\], stable (empty for no drilling), dominant motion,
-    /// grid indices, and a check field. Numbers in shortest round-trip form, so a row reads
-    /// back exactly. See [`ChartNode::csv_row_keyed`].
-    pub fn csv_row(&self) -> String {
-        self.csv_row_keyed(0)
-    }
-
-    /// [`ChartNode::csv_row`] whose last field is the CRC-32 (8 hex digits) of `key` and
-    /// the row before it: a row cut short, changed or written for another chart (another
-    /// key, e.g. the CRC of the chart's specification) fails the check on read-back.
-    pub fn csv_row_keyed(&self, key: u32) -> String {
-        let (stable, dominant) = match self.value.class {
-            NodeClass::Stable => ("true", "none"),
-            NodeClass::UnstableAxial => ("false", "axial"),
-            NodeClass::UnstableTorsional => ("false", "torsional"),
-            NodeClass::NoDrilling => ("", "no-drilling"),
-        };
-        let body = format!(
-            "{},{},{},{},{},{},{},{},{}",
-            self.speed * 60.0 / (2.0 * std::f64::consts::PI),
-            self.speed,
-            self.wob / 1e3,
-            self.value.growth_rate,
-            self.value.frequency,
-            stable,
-            dominant,
-            self.i,
-            self.j
-        );
-        format!("{body},{:08x}", row_check(key, &body))
-    }
-
-    /// Reads a [`ChartNode::csv_row`] back; None for a malformed, truncated or altered row.
-    pub fn from_csv_row(line: &str) -> Option<Self> {
-        Self::from_csv_row_keyed(line, 0)
-    }
-
-    /// Reads a [`ChartNode::csv_row_keyed`] row back: None unless the check field matches
-    /// `key` and the row, every field parses, and the numbers fit the class (finite growth
-    /// rate and frequency for a drilling node, NaN for no drilling).
-    pub fn from_csv_row_keyed(line: &str, key: u32) -> Option<Self> {
-        let (body, check) = line.rsplit_once(',')?;
-        if check.len() != 8 || u32::from_str_radix(check, 16).ok()? != row_check(key, body) {
-            return None;
-        }
-        let f: Vec<&str> = body.split(',').collect();
-        if f.len() != 9 {
-            return None;
-        }
-        let class = match (f[5], f[6]) {
-            ("true", "none") => NodeClass::Stable,
-            ("false", "axial") => NodeClass::UnstableAxial,
-            ("false", "torsional") => NodeClass::UnstableTorsional,
-            ("", "no-drilling") => NodeClass::NoDrilling,
-            _ => return None,
-        };
-        let value = NodeValue {
-            growth_rate: f[3].parse().ok()?,
-            frequency: f[4].parse().ok()?,
-            class,
-        };
-        let finite = value.growth_rate.is_finite() && value.frequency.is_finite();
-        if finite == (class == NodeClass::NoDrilling) {
-            return None;
-        }
-        Some(Self {
-            i: f[7].parse().ok()?,
-            j: f[8].parse().ok()?,
-            speed: f[1].parse().ok()?,
-            wob: f[2].parse::<f64>().ok()? * 1e3,
-            value,
-        })
-    }
-}
-
-/// The key of a chart's rows ([`ChartNode::csv_row_keyed`]): the CRC-32 of a text that
-/// describes the chart completely (ranges, resolution, parameters).
-pub fn chart_key(description: &str) -> u32 {
-    crc32fast::hash(description.as_bytes())
-}
-
-/// CRC-32 of `key` (little-endian) followed by `body`.
-fn row_check(key: u32, body: &str) -> u32 {
-    let mut h = crc32fast::Hasher::new();
-    h.update(&key.to_le_bytes());
-    h.update(body.as_bytes());
-    h.finalize()
-}
-
 /// The chart's extent and resolution. Both axes are linear.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ChartSpec {
@@ -665,25 +571,6 @@ mod tests {
         assert_eq!(resumed.evaluations, full.evaluations - known.len());
         assert_eq!(resumed.boundary, full.boundary);
         assert_eq!(resumed.nodes, full.nodes);
-    }
-
-    #[test]
-    fn csv_rows_read_back_exactly_and_truncated_rows_are_refused() {
-        let chart = trace_chart(&spec(), &BTreeMap::new(), circle(0.4, 0.6, 0.2), |_| {
-            Ok::<(), ()>(())
-        })
-        .unwrap();
-        for n in &chart.nodes {
-            let row = n.csv_row();
-            let back = ChartNode::from_csv_row(&row).unwrap();
-            assert_eq!((back.i, back.j, back.value), (n.i, n.j, n.value));
-            // cutting the grid indices off leaves 8 fields
-            assert!(
-                ChartNode::from_csv_row(&row[..row.len() - 4]).is_none(),
-                "{row}"
-            );
-        }
-        assert!(ChartNode::from_csv_row("120,12.5,10").is_none());
     }
 
     #[test]

@@ -1,5 +1,6 @@
 //! Plots and reports.
 
+pub mod chart_points;
 pub mod figures;
 pub mod html;
 pub mod limit_figures;

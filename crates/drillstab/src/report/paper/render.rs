@@ -10,6 +10,7 @@ use crate::analysis::wob_limit::study::Curve;
 use crate::analysis::wob_limit::WobMax;
 use crate::analysis::DrillingModel;
 use crate::params::{Damping, FrictionLaw, Params, Route};
+use crate::report::chart_points::{self, POINTS_HEADER};
 use crate::report::figures::{chart_figure, rop_figure, RPM_PER_RAD_S};
 use crate::report::html::{self, escape, Section};
 use crate::report::limit_figures::{
@@ -203,9 +204,9 @@ fn curves_figure(
 /// 1. The stability chart.
 fn chart(d: &PaperData, w: &mut Writer) -> Result<Rendered, PaperError> {
     let chart = &d.chart.chart;
-    let mut csv = format!("{}\n", crate::analysis::chart::POINTS_HEADER);
+    let mut csv = format!("{POINTS_HEADER}\n");
     for nd in &chart.nodes {
-        csv.push_str(&nd.csv_row());
+        csv.push_str(&chart_points::to_row(nd, 0));
         csv.push('\n');
     }
     let files = vec![
