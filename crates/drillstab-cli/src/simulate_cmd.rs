@@ -64,6 +64,30 @@ fn load_params(args: &Args) -> anyhow::Result<Params> {
     params.load()
 }
 
+/// The library's option check ([`SimError::Invalid`]) as the user wrote it: the flag and
+/// its text, then what is accepted (exit 2). Options without a flag keep the library's
+/// message.
+fn invalid_option(args: &Args, e: &SimError) -> anyhow::Error {
+    let SimError::Invalid { name, accepted, .. } = e else {
+        return input_error(e.to_string());
+    };
+    let written = match *name {
+        "duration" => Some(("--duration", format!("{:?}", args.duration))),
+        "analysis fraction" => Some(("--window", args.window.to_string())),
+        "max step" => args
+            .max_step
+            .as_ref()
+            .map(|t| ("--max-step", format!("{t:?}"))),
+        "bit speed perturbation" => Some(("--perturb", format!("{:?}", args.perturb))),
+        "axial perturbation" => Some(("--perturb-axial", format!("{:?}", args.perturb_axial))),
+        _ => None,
+    };
+    match written {
+        Some((flag, text)) => input_error(format!("{flag} {text}: {accepted}")),
+        None => input_error(e.to_string()),
+    }
+}
+
 fn csv_number(x: f64) -> String {
     if x.is_finite() {
         format!("{x:.9e}")
@@ -78,32 +102,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let wob = quantity("--wob", &args.wob, Dimension::Force)?;
     let wob = check_wob("--wob", &args.wob, wob)?;
     let duration = quantity("--duration", &args.duration, Dimension::Time)?;
-    if !(duration > 0.0 && duration <= 1e6) {
-        return Err(input_error(format!(
-            "--duration {:?}: must be a time > 0 and at most 1e6 s (e.g. \"60 s\")",
-            args.duration
-        )));
-    }
     let kick = quantity("--perturb", &args.perturb, Dimension::AngularVelocity)?;
     let kick_axial = quantity("--perturb-axial", &args.perturb_axial, Dimension::Velocity)?;
-    if !(args.window > 0.0 && args.window <= 1.0) {
-        return Err(input_error(format!(
-            "--window {}: accepted is a fraction in (0, 1], e.g. 0.5",
-            args.window
-        )));
-    }
-    let max_step = match &args.max_step {
-        Some(t) => {
-            let h = quantity("--max-step", t, Dimension::Time)?;
-            if h <= 0.0 {
-                return Err(input_error(format!(
-                    "--max-step {t:?}: must be a time > 0 (e.g. \"0.5 ms\")"
-                )));
-            }
-            Some(h)
-        }
-        None => None,
-    };
+    let max_step = args
+        .max_step
+        .as_ref()
+        .map(|t| quantity("--max-step", t, Dimension::Time))
+        .transpose()?;
     let params = load_params(&args)?;
     let model = crate::common::build_model(&params)?;
     let options = SimOptions {
@@ -134,9 +139,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Err(SimError::Model(drillstab::analysis::ModelError::OperatingPoint(e))) => {
             return Err(input_error(format!("--speed/--wob: {e}")))
         }
-        Err(
-            e @ (SimError::Invalid { .. } | SimError::Unsupported(_) | SimError::OverBudget(_)),
-        ) => return Err(input_error(e.to_string())),
+        Err(e @ SimError::Invalid { .. }) => return Err(invalid_option(&args, &e)),
+        Err(e @ (SimError::Unsupported(_) | SimError::OverBudget(_))) => {
+            return Err(input_error(e.to_string()))
+        }
         Err(e) => return Err(anyhow::Error::new(e).context("simulation failed")),
     };
     let _lock = OutLock::acquire("--out", &args.out, "simulate")?;
