@@ -17,15 +17,11 @@ fn speeds(lo: f64, hi: f64, n: usize) -> Vec<f64> {
         .collect()
 }
 
-fn curves(base: &Params, specs: &[&str], speeds: &[f64]) -> Vec<Curve> {
-    let cmp: Vec<Comparison> = specs
-        .iter()
-        .map(|s| Comparison::parse(s).unwrap())
-        .collect();
+fn curves(base: &Params, cmp: &[Comparison], speeds: &[f64]) -> Vec<Curve> {
     compare(
         base,
         None,
-        &cmp,
+        cmp,
         speeds,
         &WobLimitOptions::default(),
         &mut |_| {},
@@ -54,8 +50,14 @@ fn threshold(c: &Curve) -> f64 {
 /// the hook model falls by more than 15 % from its peak.
 #[test]
 fn c4_constant_top_velocity_halves_w0_max_at_the_same_steady_state() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let s = speeds(12.5, 40.0, 23);
-    let c = curves(&Params::truncated(8, 4), &["top=constant-velocity"], &s);
+    let c = curves(
+        &Params::truncated(8, 4),
+        &[Comparison::Top(TopBoundary::ConstantVelocity)],
+        &s,
+    );
     let (hook, cv) = (&c[0], &c[1]);
     assert_eq!(cv.params.model.top, TopBoundary::ConstantVelocity);
     // the default set has c_r = 0: the same steady state means the same nominal W0
@@ -88,11 +90,17 @@ fn c4_constant_top_velocity_halves_w0_max_at_the_same_steady_state() {
 /// (monotone decrease); a constant delay removes every WOB limit above the threshold.
 #[test]
 fn c5_regeneration_velocity_weakening_and_delay_variants() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let s = speeds(13.0, 40.0, 10);
     let base = Params::truncated(8, 4);
     let c = curves(
         &base,
-        &["no-regeneration", "no-velocity-weakening", "constant-delay"],
+        &[
+            Comparison::NoRegeneration,
+            Comparison::NoVelocityWeakening,
+            Comparison::ConstantDelay,
+        ],
         &s,
     );
     let (b, noregen, novw, cdelay) = (&c[0], &c[1], &c[2], &c[3]);
@@ -103,7 +111,7 @@ fn c5_regeneration_velocity_weakening_and_delay_variants() {
     );
     assert!(threshold(noregen) < threshold(b) - 1.0);
     let x3 = Comparison::DampingScale(3.0).apply(&base).unwrap();
-    let c3 = curves(&x3, &["no-regeneration"], &[20.0]);
+    let c3 = curves(&x3, &[Comparison::NoRegeneration], &[20.0]);
     println!(
         "C5 thresholds at damping x3: {:.4}, no regeneration {:.4} rad/s",
         threshold(&c3[0]),
@@ -124,15 +132,21 @@ fn c5_regeneration_velocity_weakening_and_delay_variants() {
 /// (C2); `damping=x2` is the transition (a bump of less than 5 %).
 #[test]
 fn c3_damping_x3_shortcut_makes_w0_max_monotone() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let base = Params::truncated(8, 4);
-    let c = curves(&base, &["damping=x2", "damping=x3"], &[20.0]);
+    let c = curves(
+        &base,
+        &[Comparison::DampingScale(2.0), Comparison::DampingScale(3.0)],
+        &[20.0],
+    );
     let th3 = threshold(&c[2]);
     let th2 = threshold(&c[1]);
     let s3 = speeds(th3 + 0.05, 40.0, 25);
-    let w3 = wobs(&curves(&base, &["damping=x3"], &s3)[1]);
+    let w3 = wobs(&curves(&base, &[Comparison::DampingScale(3.0)], &s3)[1]);
     assert!(w3.windows(2).all(|p| p[1] < p[0]), "{w3:?}");
     let s2 = speeds(th2 + 0.05, 40.0, 25);
-    let w2 = wobs(&curves(&base, &["damping=x2"], &s2)[1]);
+    let w2 = wobs(&curves(&base, &[Comparison::DampingScale(2.0)], &s2)[1]);
     let peak = w2.iter().copied().fold(0.0, f64::max);
     println!("C3 damping x2: bump {:.2} %", 100.0 * (peak / w2[0] - 1.0));
     assert!(peak / w2[0] - 1.0 < 0.05);
@@ -154,6 +168,8 @@ fn c3_damping_x3_shortcut_makes_w0_max_monotone() {
 /// W0_max − W_f grows with ε (docs/model.md#why-the-defaults-are-what-they-are: ∝ ε²).
 #[test]
 fn study_has_one_curve_per_value() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let values: Vec<String> = ["40 MPa", "60 MPa", "80 MPa"]
         .iter()
         .map(|s| s.to_string())
@@ -205,6 +221,8 @@ fn study_has_one_curve_per_value() {
 /// (towards ≈ 11 rad/s, docs/validation.md#the-papers-claims-c1-to-c6), staying within 11–12.5 rad/s from (8, 4) on.
 #[test]
 fn convergence_table_changes_little_above_the_threshold() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let s = [13.0, 14.0, 15.0, 20.0, 30.0, 40.0];
     let rows = convergence_table(&Params::truncated(8, 4), &s).unwrap();
     assert_eq!(rows.len(), 2 * TABLE_MODES.len() + 1);
@@ -257,6 +275,8 @@ fn convergence_table_changes_little_above_the_threshold() {
 /// steps; the threshold by < 0.1 % with the steps.
 #[test]
 fn check_convergence_reports_small_changes() {
+    // faer's parallelism is the host's choice: sequential, as in the CLI
+    faer::set_global_parallelism(faer::Par::Seq);
     let s = speeds(13.0, 40.0, 8);
     let k = check_convergence(
         &Params::truncated(8, 4),
