@@ -310,20 +310,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let _ = STOP.set(crate::chart_cmd::stop_flag()?);
     let _lock = OutLock::acquire("--out", &args.out, "map")?;
-    let todo = shard.map_or(spec.speeds_rad_s.len(), |s| s.units(spec.speeds_rad_s.len()).len());
+    let todo = shard.map_or(spec.speeds_rad_s.len(), |s| {
+        s.units(spec.speeds_rad_s.len()).len()
+    });
     let pb = crate::common::bar("map (speeds)", todo as u64);
     let print = Print {
         text: !args.json,
         json: args.json,
     };
-    let done = crate::shard::run::<MapShards>(
-        &spec,
-        shard,
-        Some(&args.out),
-        args.resume,
-        print,
-        &|| pb.inc(1),
-    );
+    let done =
+        crate::shard::run::<MapShards>(&spec, shard, Some(&args.out), args.resume, print, &|| {
+            pb.inc(1)
+        });
     pb.finish_and_clear();
     done
 }
@@ -338,8 +336,8 @@ pub fn compute_column(
     let w = spec.speeds_rad_s[index];
     let limit = wob_limit_with(model, w, &WobLimitOptions::default())
         .map_err(crate::common::model_error)?;
-    let nodes = map_speed(model, w, &spec.wobs_N, options)
-        .with_context(|| format!("map at {w} rad/s"))?;
+    let nodes =
+        map_speed(model, w, &spec.wobs_N, options).with_context(|| format!("map at {w} rad/s"))?;
     Ok(Column {
         wob_max_N: limit.wob(),
         rows: nodes.iter().map(MapRow::of).collect(),
@@ -372,7 +370,10 @@ pub fn finish(
     write_atomic(&dir.join("map.csv"), to_csv(&result.points)?.as_bytes())?;
     let units = UnitSystem::parse(&spec.units)
         .ok_or_else(|| anyhow::anyhow!("unit system {:?} in the map spec", spec.units))?;
-    let (class, severity) = (class_figure(&result, units), severity_figure(&result, units));
+    let (class, severity) = (
+        class_figure(&result, units),
+        severity_figure(&result, units),
+    );
     write_staged(dir, |stage| {
         class.write(&stage.join("map_class"))?;
         severity.write(&stage.join("map_severity"))?;

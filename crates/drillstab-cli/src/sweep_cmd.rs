@@ -100,11 +100,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .map_err(|e| anyhow::Error::from(e).context("sweep"))?;
     pb.finish_and_clear();
     let record = SweepRecord::of(&result, options.max_time);
-    let json = to_json(&Output::new(
-        "sweep",
-        args.params.inputs(&model),
-        &record,
-    ))?;
+    let json = to_json(&Output::new("sweep", args.params.inputs(&model), &record))?;
     let dir = &args.out;
     write_atomic(&dir.join("sweep.json"), json.as_bytes())?;
     write_atomic(&dir.join("sweep.csv"), to_csv(&record.runs)?.as_bytes())?;
@@ -161,7 +157,11 @@ fn print_table(r: &SweepRecord, units: drillstab::report::units::UnitSystem) {
         };
         println!(
             "{v:>12.2}  {:<8}  {:<24}  {:<24}",
-            if u.linear_stable { "stable" } else { "unstable" },
+            if u.linear_stable {
+                "stable"
+            } else {
+                "unstable"
+            },
             cell(u),
             cell(d)
         );
