@@ -22,8 +22,9 @@
 //!   stops there; not an attractor);
 //! * **recurrent**: the segment repeats the previous one: the same regime, |Δ min Φ̇_b| and
 //!   |Δ max Φ̇_b| ≤ ε (max − min)_k, |Δ stuck fraction| and |Δ off-bottom fraction| ≤ ε,
-//!   |Δ mean ROP| ≤ ε |mean ROP| + ε_s V0 — for a motion that sticks or leaves the rock once,
-//!   with 2.5ε (such motions are often irregular) and ε_s Ω added to the speed tolerance;
+//!   |Δ mean ROP| ≤ ε |mean ROP| + ε_s V0 — for a motion that sticks or leaves the rock once
+//!   (twice in a row at a linearly stable point, where it claims a second attractor), with
+//!   2.5ε (such motions are often irregular) and ε_s Ω added to the speed tolerance;
 //!   for an oscillation without either, twice in a row (three segments alike) and with the
 //!   bit speed range of the three not strictly monotone beyond 1e-3 of itself, so a slowly
 //!   decaying or growing oscillation is not taken for a limit cycle.
@@ -213,8 +214,10 @@ impl Detector {
             && (cur.off_bottom_fraction - prev.off_bottom_fraction).abs() <= eps
             && (cur.mean_rop - prev.mean_rop).abs() <= eps * cur.mean_rop.abs() + eps_s * self.v0;
         self.alike = if alike { self.alike + 1 } else { 0 };
+        // at a linearly stable point a rough motion is the claim of a second attractor:
+        // it must repeat twice (a slowly dying stick-slip transient can repeat once)
         let found = if rough {
-            self.alike >= 1
+            self.alike >= 1 + usize::from(self.test.linearly_stable == Some(true))
         } else {
             self.alike >= 2 && !self.trending()
         };
