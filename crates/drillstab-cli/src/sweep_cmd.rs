@@ -99,7 +99,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let result = sweep(&model, axis, &values, &options, &mut |_| pb.inc(1))
         .map_err(|e| anyhow::Error::from(e).context("sweep"))?;
     pb.finish_and_clear();
-    let record = SweepRecord::of(&result, options.max_time);
+    let wob_max = match axis {
+        SweepAxis::Wob { rotary_speed } => drillstab::wob_limit(&model, rotary_speed)
+            .map_err(crate::common::model_error)?
+            .wob(),
+        SweepAxis::Speed { .. } => None,
+    };
+    let record = SweepRecord::of(&result, options.max_time, wob_max);
     let json = to_json(&Output::new("sweep", args.params.inputs(&model), &record))?;
     let dir = &args.out;
     write_atomic(&dir.join("sweep.json"), json.as_bytes())?;

@@ -3,7 +3,7 @@
 //! sweep (severity and mean ROP against the swept value, up and down).
 
 use super::figures::{AXIAL, NO_DRILLING, STABLE};
-use super::plot::{Figure, Line, Marker, MarkerShape, Rect, PALETTE};
+use super::plot::{Figure, Line, Rect, PALETTE};
 use super::records::{MapResult, MapRow, SweepRecord};
 use super::units::UnitSystem;
 use crate::nonlinear::{Class, Direction};
@@ -128,8 +128,8 @@ pub fn severity_figure(r: &MapResult, units: UnitSystem) -> Figure {
 }
 
 /// The sweep figure: the stick-slip severity of each run against the swept value, up and
-/// down (markers: triangles up, squares down), with the values where the linear verdict changes as
-/// vertical lines.
+/// down (solid up, dashed down, a marker at every run), with W0_max (a WOB sweep) or the
+/// values where the linear verdict changes (a speed sweep) as vertical lines.
 pub fn sweep_figure(r: &SweepRecord, units: UnitSystem, rop: bool) -> Figure {
     let (sp, f) = (units.speed(), units.force());
     let by_wob = r.swept == "wob";
@@ -148,7 +148,6 @@ pub fn sweep_figure(r: &SweepRecord, units: UnitSystem, rop: bool) -> Figure {
         }
     };
     let mut lines = Vec::new();
-    let mut markers = Vec::new();
     for (k, dir) in [Direction::Up, Direction::Down].into_iter().enumerate() {
         let rows: Vec<_> = r.runs.iter().filter(|row| row.direction == dir).collect();
         let name = if dir == Direction::Up { "up" } else { "down" };
@@ -157,21 +156,9 @@ pub fn sweep_figure(r: &SweepRecord, units: UnitSystem, rop: bool) -> Figure {
             points: rows.iter().map(|row| (x(row), y(row))).collect(),
             colour: PALETTE[k],
             width: 2,
+            markers: true,
             dashed: dir == Direction::Down,
-            ..Default::default()
         });
-        for row in rows {
-            markers.push(Marker {
-                label: String::new(),
-                point: (x(row), y(row)),
-                colour: PALETTE[k],
-                shape: if dir == Direction::Up {
-                    MarkerShape::Triangle
-                } else {
-                    MarkerShape::Square
-                },
-            });
-        }
     }
     let ys: Vec<f64> = r.runs.iter().map(y).collect();
     let top = ys
@@ -181,14 +168,28 @@ pub fn sweep_figure(r: &SweepRecord, units: UnitSystem, rop: bool) -> Figure {
         .fold(0.0, f64::max)
         .max(1e-3)
         * 1.05;
-    for (k, p) in r.linear_changes.iter().enumerate() {
-        let xv = if by_wob {
-            f.of(p.wob_N)
-        } else {
-            sp.of(p.speed_rad_s)
-        };
+    let changes: Vec<f64> = match r.wob_max_N {
+        Some(w) if by_wob => vec![f.of(w)],
+        _ => r
+            .linear_changes
+            .iter()
+            .map(|p| {
+                if by_wob {
+                    f.of(p.wob_N)
+                } else {
+                    sp.of(p.speed_rad_s)
+                }
+            })
+            .collect(),
+    };
+    let label = if by_wob && r.wob_max_N.is_some() {
+        "linear boundary W0_max"
+    } else {
+        "linear stability changes (between steps)"
+    };
+    for (k, &xv) in changes.iter().enumerate() {
         lines.push(Line {
-            label: (k == 0).then(|| "linear stability changes".to_string()),
+            label: (k == 0).then(|| label.to_string()),
             points: vec![(xv, 0.0), (xv, top)],
             colour: (0, 0, 0),
             width: 1,
@@ -219,7 +220,6 @@ pub fn sweep_figure(r: &SweepRecord, units: UnitSystem, rop: bool) -> Figure {
         x_range: None,
         y_range: Some((0.0, top)),
         lines,
-        markers,
         ..Default::default()
     }
 }

@@ -1459,13 +1459,16 @@ pub struct SweepRecord {
     /// Where the linear verdict changes: the midpoints of the steps of the sweep where it
     /// does.
     pub linear_changes: Vec<OperatingPoint>,
+    /// A WOB sweep: the linear boundary W0_max at its speed \[N\] (exact to about 1e-7
+    /// relative on the exact route; null when none is found, and for a speed sweep).
+    pub wob_max_N: Option<f64>,
     /// The runs: up in ascending value, then down in descending value.
     pub runs: Vec<SweepRow>,
 }
 
 impl SweepRecord {
     /// The record of a sweep.
-    pub fn of(r: &crate::nonlinear::SweepResult, max_time: f64) -> Self {
+    pub fn of(r: &crate::nonlinear::SweepResult, max_time: f64, wob_max: Option<f64>) -> Self {
         use crate::nonlinear::SweepAxis;
         let (swept, speed, wob) = match r.axis {
             SweepAxis::Wob { rotary_speed } => ("wob", Some(rotary_speed), None),
@@ -1483,6 +1486,7 @@ impl SweepRecord {
             wob_N: wob,
             max_time_s: max_time,
             differing: r.differing().into_iter().map(at).collect(),
+            wob_max_N: wob_max,
             linear_changes,
             runs: r
                 .up
