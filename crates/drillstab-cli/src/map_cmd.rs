@@ -34,13 +34,13 @@ use std::sync::Arc;
 pub struct RunArgs {
     /// The longest simulated time of one run, e.g. "200 s" (a run stops earlier once its
     /// attractor is identified).
-    #[arg(long, default_value = "200 s")]
+    #[arg(long, default_value = "200 s", allow_hyphen_values = true)]
     pub max_time: String,
     /// The small kick of the bit speed, as a fraction of the rotary speed (0 < k ≤ 0.5).
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
     pub kick: f64,
     /// Integration steps per shortest period of the model (8..=200).
-    #[arg(long, default_value_t = 40.0)]
+    #[arg(long, default_value_t = 40.0, allow_hyphen_values = true)]
     pub points_per_period: f64,
 }
 
@@ -91,7 +91,7 @@ pub struct Args {
     #[arg(long, default_value = "25 kN..300 kN")]
     wob: String,
     /// Points of the grid: speeds x WOBs, e.g. "16x12" (each 1..=256, at most 16384 in all).
-    #[arg(long, default_value = "16x12")]
+    #[arg(long, default_value = "16x12", allow_hyphen_values = true)]
     grid: String,
     #[command(flatten)]
     run: RunArgs,
@@ -104,7 +104,7 @@ pub struct Args {
     resume: bool,
     /// Compute only the i-th of N deterministic parts of the speeds into --out, e.g. "2/8";
     /// assemble the parts with `drillstab merge OUT DIR...` (docs/sharding.md).
-    #[arg(long, value_name = "i/N")]
+    #[arg(long, value_name = "i/N", allow_hyphen_values = true)]
     shard: Option<String>,
     /// Print map.json on stdout.
     #[arg(long)]
@@ -278,7 +278,31 @@ fn grid(args: &Args, model: &DrillingModel) -> anyhow::Result<(Vec<f64>, Vec<f64
             wf / 1e3
         )));
     }
+    check_weight("--wob", &args.wob, model, wob.1)?;
     Ok((linspace(speed.0, speed.1, n), linspace(wob.0, wob.1, m)))
+}
+
+/// With a hook or constant-velocity top, a WOB `wob` \[N\] (given as `text` to `option`)
+/// must not exceed the string weight m·g (the hook load would be negative): an input
+/// error, found before any simulation.
+pub fn check_weight(
+    option: &str,
+    text: &str,
+    model: &DrillingModel,
+    wob: f64,
+) -> anyhow::Result<()> {
+    let weight = model.params.string.gravity * model.structure.total_mass;
+    if model.structure.top != drillstab::params::TopBoundary::Lumped && weight > 0.0 && wob > weight
+    {
+        return Err(input_error(format!(
+            "{option} {text:?}: {:.3} kN is above the string weight m·g = {:.3} kN (the hook \
+             load would be negative); stay at or below {:.3} kN",
+            wob / 1e3,
+            weight / 1e3,
+            weight / 1e3
+        )));
+    }
+    Ok(())
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
@@ -310,20 +334,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let _ = STOP.set(crate::chart_cmd::stop_flag()?);
     let _lock = OutLock::acquire("--out", &args.out, "map")?;
-    let todo = shard.map_or(spec.speeds_rad_s.len(), |s| s.units(spec.speeds_rad_s.len()).len());
+    let todo = shard.map_or(spec.speeds_rad_s.len(), |s| {
+        s.units(spec.speeds_rad_s.len()).len()
+    });
     let pb = crate::common::bar("map (speeds)", todo as u64);
     let print = Print {
         text: !args.json,
         json: args.json,
     };
-    let done = crate::shard::run::<MapShards>(
-        &spec,
-        shard,
-        Some(&args.out),
-        args.resume,
-        print,
-        &|| pb.inc(1),
-    );
+    let done =
+        crate::shard::run::<MapShards>(&spec, shard, Some(&args.out), args.resume, print, &|| {
+            pb.inc(1)
+        });
     pb.finish_and_clear();
     done
 }
@@ -338,8 +360,8 @@ pub fn compute_column(
     let w = spec.speeds_rad_s[index];
     let limit = wob_limit_with(model, w, &WobLimitOptions::default())
         .map_err(crate::common::model_error)?;
-    let nodes = map_speed(model, w, &spec.wobs_N, options)
-        .with_context(|| format!("map at {w} rad/s"))?;
+    let nodes =
+        map_speed(model, w, &spec.wobs_N, options).with_context(|| format!("map at {w} rad/s"))?;
     Ok(Column {
         wob_max_N: limit.wob(),
         rows: nodes.iter().map(MapRow::of).collect(),
@@ -372,7 +394,10 @@ pub fn finish(
     write_atomic(&dir.join("map.csv"), to_csv(&result.points)?.as_bytes())?;
     let units = UnitSystem::parse(&spec.units)
         .ok_or_else(|| anyhow::anyhow!("unit system {:?} in the map spec", spec.units))?;
-    let (class, severity) = (class_figure(&result, units), severity_figure(&result, units));
+    let (class, severity) = (
+        class_figure(&result, units),
+        severity_figure(&result, units),
+    );
     write_staged(dir, |stage| {
         class.write(&stage.join("map_class"))?;
         severity.write(&stage.join("map_severity"))?;

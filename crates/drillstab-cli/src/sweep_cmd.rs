@@ -23,7 +23,7 @@ pub struct Args {
     #[arg(long)]
     wob: String,
     /// Values of the swept range (2..=200), each run up and down.
-    #[arg(long, default_value_t = 12)]
+    #[arg(long, default_value_t = 12, allow_hyphen_values = true)]
     steps: usize,
     #[command(flatten)]
     run: RunArgs,
@@ -36,7 +36,8 @@ pub struct Args {
 }
 
 /// The axis and the swept values, checked.
-fn axis(args: &Args, wearflat: f64) -> anyhow::Result<(SweepAxis, Vec<f64>)> {
+fn axis(args: &Args, model: &drillstab::DrillingModel) -> anyhow::Result<(SweepAxis, Vec<f64>)> {
+    let wearflat = model.bit.wearflat_force();
     let (speed_range, wob_range) = (args.speed.contains(".."), args.wob.contains(".."));
     crate::common::check_count("--steps", args.steps, 2..=200)?;
     let steps = |lo: f64, hi: f64| -> Vec<f64> {
@@ -53,7 +54,7 @@ fn axis(args: &Args, wearflat: f64) -> anyhow::Result<(SweepAxis, Vec<f64>)> {
                 wearflat / 1e3
             )));
         }
-        Ok(())
+        crate::map_cmd::check_weight("--wob", text, model, w)
     };
     let check_speed = |text: &str, s: f64| -> anyhow::Result<()> {
         crate::common::check_speed("--speed", text, s)?;
@@ -92,7 +93,7 @@ fn axis(args: &Args, wearflat: f64) -> anyhow::Result<(SweepAxis, Vec<f64>)> {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let params = args.params.load()?;
     let model = crate::common::build_model(&params)?;
-    let (axis, values) = axis(&args, model.bit.wearflat_force())?;
+    let (axis, values) = axis(&args, &model)?;
     let options = args.run.options()?;
     let _lock = OutLock::acquire("--out", &args.out, "sweep")?;
     let pb = crate::common::bar("sweep (runs up and down)", 2 * values.len() as u64);
@@ -100,11 +101,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .map_err(|e| anyhow::Error::from(e).context("sweep"))?;
     pb.finish_and_clear();
     let record = SweepRecord::of(&result, options.max_time);
-    let json = to_json(&Output::new(
-        "sweep",
-        args.params.inputs(&model),
-        &record,
-    ))?;
+    let json = to_json(&Output::new("sweep", args.params.inputs(&model), &record))?;
     let dir = &args.out;
     write_atomic(&dir.join("sweep.json"), json.as_bytes())?;
     write_atomic(&dir.join("sweep.csv"), to_csv(&record.runs)?.as_bytes())?;
@@ -161,7 +158,11 @@ fn print_table(r: &SweepRecord, units: drillstab::report::units::UnitSystem) {
         };
         println!(
             "{v:>12.2}  {:<8}  {:<24}  {:<24}",
-            if u.linear_stable { "stable" } else { "unstable" },
+            if u.linear_stable {
+                "stable"
+            } else {
+                "unstable"
+            },
             cell(u),
             cell(d)
         );
