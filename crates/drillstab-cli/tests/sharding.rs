@@ -273,23 +273,32 @@ fn merge_refuses_shards_that_do_not_make_one_run() {
     }
     let err = refused(&merge(&out, &[&s[0], &forged, &s[2]]));
     assert!(err.contains("different commands (study vs map)"), "{err}");
-    // ... which this drillstab cannot merge
-    let mut all = Vec::new();
-    for (i, d) in s.iter().enumerate() {
-        let f = t.path().join(format!("forged{i}"));
-        std::fs::create_dir(&f).unwrap();
-        for name in ["rows.jsonl", "shard.json"] {
-            let text = std::fs::read_to_string(d.join(name)).unwrap();
-            std::fs::write(
-                f.join(name),
-                text.replace("\"command\": \"study\"", "\"command\": \"map\""),
-            )
-            .unwrap();
+    // a command this drillstab cannot merge; a study's spec under the name of a command
+    // it can merge (map) is not that command's spec
+    for (command, needle) in [
+        ("nosuch", "cannot merge (accepted: study, map)"),
+        ("map", "not a `map` spec"),
+    ] {
+        let mut all = Vec::new();
+        for (i, d) in s.iter().enumerate() {
+            let f = t.path().join(format!("forged_{command}{i}"));
+            std::fs::create_dir(&f).unwrap();
+            for name in ["rows.jsonl", "shard.json"] {
+                let text = std::fs::read_to_string(d.join(name)).unwrap();
+                std::fs::write(
+                    f.join(name),
+                    text.replace(
+                        "\"command\": \"study\"",
+                        &format!("\"command\": \"{command}\""),
+                    ),
+                )
+                .unwrap();
+            }
+            all.push(f);
         }
-        all.push(f);
+        let err = refused(&merge(&out, &all.iter().collect::<Vec<_>>()));
+        assert!(err.contains(needle), "{err}");
     }
-    let err = refused(&merge(&out, &all.iter().collect::<Vec<_>>()));
-    assert!(err.contains("cannot merge (accepted: study)"), "{err}");
     // an incomplete shard: the manifest says so
     let m = std::fs::read_to_string(s[1].join("shard.json")).unwrap();
     std::fs::write(
