@@ -208,12 +208,28 @@ pub fn run<C: ShardedCommand>(
     let spec: C::Spec = serde_json::from_value(spec_value.clone()).context("decoding the spec")?;
     let units = C::units(&spec);
     match (shard, out) {
-        (Some(shard), Some(dir)) => {
-            run_shard::<C>(&spec, &spec_value, units, shard, dir, resume, progress, true)
-        }
+        (Some(shard), Some(dir)) => run_shard::<C>(
+            &spec,
+            &spec_value,
+            units,
+            shard,
+            dir,
+            resume,
+            progress,
+            true,
+        ),
         (None, Some(dir)) if C::CHECKPOINTED => {
             let whole = Shard { index: 1, count: 1 };
-            run_shard::<C>(&spec, &spec_value, units, whole, dir, resume, progress, false)?;
+            run_shard::<C>(
+                &spec,
+                &spec_value,
+                units,
+                whole,
+                dir,
+                resume,
+                progress,
+                false,
+            )?;
             let (lines, _) = read_rows(&dir.join(ROWS))?;
             let rows = decode_rows::<C::Row>(units, lines, "the checkpointed run")?;
             C::finish(&spec, rows, out, print)

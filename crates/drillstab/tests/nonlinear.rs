@@ -34,7 +34,13 @@ fn a_continued_run_is_the_same_run() {
     let m = model();
     let (w, wob) = (20.0, 200e3);
     let first = simulate(&m, w, wob, &options(30.0, Start::StuckBit)).unwrap();
-    let next = simulate(&m, w, wob, &options(10.0, Start::From(Arc::new(first.end.clone())))).unwrap();
+    let next = simulate(
+        &m,
+        w,
+        wob,
+        &options(10.0, Start::From(Arc::new(first.end.clone()))),
+    )
+    .unwrap();
     let direct = simulate(&m, w, wob, &options(40.0, Start::StuckBit)).unwrap();
     assert_eq!((first.step, next.step, direct.step), (STEP, STEP, STEP));
     let tail = &direct.samples[direct.samples.len() - next.samples.len()..];
@@ -44,8 +50,15 @@ fn a_continued_run_is_the_same_run() {
         worst = worst.max((a.bit_speed - b.bit_speed).abs());
     }
     // a large motion (the test means something), retraced to 1e-9 Ω (4e-14 rad/s seen)
-    assert!(direct.summary.stick_slip_severity > 0.1, "{:?}", direct.summary);
-    assert!(worst < 1e-9 * w, "largest bit speed difference {worst} rad/s");
+    assert!(
+        direct.summary.stick_slip_severity > 0.1,
+        "{:?}",
+        direct.summary
+    );
+    assert!(
+        worst < 1e-9 * w,
+        "largest bit speed difference {worst} rad/s"
+    );
 }
 
 /// A new operating point continues the bit's motion: Φ̇_b and U̇_b at the start of the
@@ -56,10 +69,18 @@ fn a_new_operating_point_keeps_the_bit_motion_continuous() {
     let first = simulate(&m, 20.0, 200e3, &options(20.0, Start::Kick)).unwrap();
     let last = first.samples.last().unwrap();
     for (w, wob) in [(22.0, 200e3), (20.0, 150e3)] {
-        let next =
-            simulate(&m, w, wob, &options(1.0, Start::From(Arc::new(first.end.clone())))).unwrap();
+        let next = simulate(
+            &m,
+            w,
+            wob,
+            &options(1.0, Start::From(Arc::new(first.end.clone()))),
+        )
+        .unwrap();
         let start = &next.samples[0];
-        assert!((start.bit_speed - last.bit_speed).abs() < 1e-9 * w, "{start:?} vs {last:?}");
+        assert!(
+            (start.bit_speed - last.bit_speed).abs() < 1e-9 * w,
+            "{start:?} vs {last:?}"
+        );
         assert!(
             (start.bit_axial_velocity - last.bit_axial_velocity).abs() < 1e-9,
             "{start:?} vs {last:?}"

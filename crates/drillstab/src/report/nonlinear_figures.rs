@@ -52,9 +52,7 @@ fn map_figure(
         .zip(&r.wob_max_N)
         .map(|(&w, m)| (sp.of(w), m.map_or(f64::NAN, |m| f.of(m))))
         .collect();
-    let range = |v: &[f64], u: super::units::DisplayUnit| {
-        (u.of(v[0]), u.of(v[v.len().max(1) - 1]))
-    };
+    let range = |v: &[f64], u: super::units::DisplayUnit| (u.of(v[0]), u.of(v[v.len().max(1) - 1]));
     Figure {
         title: title.to_string(),
         x_label: format!("rotary speed [{}]", sp.symbol),
@@ -109,7 +107,8 @@ const SEVERITY_BINS: [(f64, &str, (u8, u8, u8)); 5] = [
 /// of the two runs' attractors, in bins, with W0_max(Ω).
 pub fn severity_figure(r: &MapResult, units: UnitSystem) -> Figure {
     let colour = |row: &MapRow| {
-        let severity = |r: &super::records::RunRecord| r.stick_slip_severity.unwrap_or(f64::INFINITY);
+        let severity =
+            |r: &super::records::RunRecord| r.stick_slip_severity.unwrap_or(f64::INFINITY);
         let s = severity(&row.kick).max(severity(&row.large));
         SEVERITY_BINS
             .iter()
@@ -175,7 +174,13 @@ pub fn sweep_figure(r: &SweepRecord, units: UnitSystem, rop: bool) -> Figure {
         }
     }
     let ys: Vec<f64> = r.runs.iter().map(y).collect();
-    let top = ys.iter().copied().filter(|v| v.is_finite()).fold(0.0, f64::max).max(1e-3) * 1.05;
+    let top = ys
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max)
+        .max(1e-3)
+        * 1.05;
     for (k, p) in r.linear_changes.iter().enumerate() {
         let xv = if by_wob {
             f.of(p.wob_N)

@@ -124,7 +124,9 @@ pub fn to_csv<T: Serialize>(rows: &[T]) -> Result<String, CsvError> {
 
 /// The fields of a row with nested objects flattened: key `a` holding {`b`: x} becomes
 /// `a_b`: x.
-fn flatten(fields: serde_json::Map<String, serde_json::Value>) -> serde_json::Map<String, serde_json::Value> {
+fn flatten(
+    fields: serde_json::Map<String, serde_json::Value>,
+) -> serde_json::Map<String, serde_json::Value> {
     let mut flat = serde_json::Map::new();
     for (key, value) in fields {
         match value {
@@ -1470,12 +1472,11 @@ impl SweepRecord {
             SweepAxis::Speed { wob } => ("speed", None, Some(wob)),
         };
         let at = |v: f64| OperatingPoint::of(r.axis.point(v));
-        let linear_changes = r
-            .up
-            .windows(2)
-            .filter(|p| p[0].linear.stable != p[1].linear.stable)
-            .map(|p| at(0.5 * (p[0].value + p[1].value)))
-            .collect();
+        let linear_changes =
+            r.up.windows(2)
+                .filter(|p| p[0].linear.stable != p[1].linear.stable)
+                .map(|p| at(0.5 * (p[0].value + p[1].value)))
+                .collect();
         SweepRecord {
             swept: swept.to_string(),
             speed_rad_s: speed,
@@ -1483,7 +1484,12 @@ impl SweepRecord {
             max_time_s: max_time,
             differing: r.differing().into_iter().map(at).collect(),
             linear_changes,
-            runs: r.up.iter().chain(r.down.iter().rev()).map(SweepRow::of).collect(),
+            runs: r
+                .up
+                .iter()
+                .chain(r.down.iter().rev())
+                .map(SweepRow::of)
+                .collect(),
         }
     }
 }

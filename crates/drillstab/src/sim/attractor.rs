@@ -153,7 +153,11 @@ impl Detector {
     fn steady(&mut self, cur: &Summary) -> Option<AttractorKind> {
         let eps_s = self.test.steady_tolerance;
         let s = (cur.max_bit_speed - cur.min_bit_speed) / (2.0 * self.omega);
-        self.decaying = if s < self.severity { self.decaying + 1 } else { 0 };
+        self.decaying = if s < self.severity {
+            self.decaying + 1
+        } else {
+            0
+        };
         self.decaying_fast = if s < (1.0 - self.test.tolerance) * self.severity {
             self.decaying_fast + 1
         } else {
@@ -168,11 +172,13 @@ impl Detector {
                     || (small && s < 5.0 * eps_s && self.decaying >= 2)
                     || (smooth && self.decaying_fast >= 3)
             }
-            _ => small
-                && match self.test.linearly_stable {
-                    Some(false) => false,
-                    _ => s < 0.1 * eps_s && self.decaying >= 3,
-                },
+            _ => {
+                small
+                    && match self.test.linearly_stable {
+                        Some(false) => false,
+                        _ => s < 0.1 * eps_s && self.decaying >= 3,
+                    }
+            }
         };
         steady.then_some(AttractorKind::Steady)
     }
@@ -230,7 +236,10 @@ mod tests {
     use std::f64::consts::PI;
 
     /// Runs the detector on a synthetic bit speed Ω + a(t) sin(ωt) with a(t) given.
-    fn run(amplitude: impl Fn(f64) -> f64, stuck_below: Option<f64>) -> Option<(f64, AttractorKind)> {
+    fn run(
+        amplitude: impl Fn(f64) -> f64,
+        stuck_below: Option<f64>,
+    ) -> Option<(f64, AttractorKind)> {
         run_with(AttractorTest::default(), amplitude, stuck_below)
     }
 

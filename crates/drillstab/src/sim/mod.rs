@@ -95,8 +95,8 @@ use std::f64::consts::PI;
 use stepper::{dot, Rhs, Rk4, State};
 use summary::{Window, WindowSample};
 
-pub use attractor::{AttractorKind, AttractorTest};
 use attractor::Detector;
+pub use attractor::{AttractorKind, AttractorTest};
 
 /// Errors of the simulation.
 // the variants and their fields are described by their #[error] messages
