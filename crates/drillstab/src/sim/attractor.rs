@@ -217,7 +217,12 @@ impl Detector {
         // at a linearly stable point a rough motion is the claim of a second attractor:
         // it must repeat twice (a slowly dying stick-slip transient can repeat once)
         let found = if rough {
-            self.alike >= 1 + usize::from(self.test.linearly_stable == Some(true))
+            let repeats = if self.test.linearly_stable == Some(true) {
+                2
+            } else {
+                1
+            };
+            self.alike >= repeats
         } else {
             self.alike >= 2 && !self.trending()
         };
