@@ -188,7 +188,9 @@ impl History {
             }
             return hermite(t_last, span, self.node(last), &cur.v, t, k);
         }
-        let rel = (t / self.h + self.i0 as f64).floor();
+        // truncation is the floor here: rel ≥ base ≥ 0 where it is used (and `as` avoids
+        // a libm call on the baseline x86-64 target)
+        let rel = t / self.h + self.i0 as f64;
         let j = if rel < self.base as f64 {
             self.base
         } else {
