@@ -32,6 +32,7 @@ fn report_has_every_section_with_content() {
         "fig-rop",
         "tab-convergence",
         "fig-time",
+        "fig-nonlinear",
     ];
     for id in sections {
         let start = html

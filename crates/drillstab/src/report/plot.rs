@@ -88,7 +88,7 @@ impl MarkerShape {
 /// A single labelled point.
 #[derive(Debug, Clone, Default)]
 pub struct Marker {
-    /// Legend label.
+    /// Legend label; empty: not in the legend.
     pub label: String,
     /// Position (x, y).
     pub point: (f64, f64),
@@ -421,7 +421,7 @@ impl Figure {
                 ));
             }
         }
-        for m in &self.markers {
+        for m in self.markers.iter().filter(|m| !m.label.is_empty()) {
             out.push((m.label.clone(), Glyph::Marker(m.colour, m.shape)));
         }
         out

@@ -1,8 +1,9 @@
 //! The report's data: every number the paper shows, computed through the library calls the
 //! CLI uses ([`threshold_speed`], [`trace_chart`] with [`DrillingModel::chart_node`],
 //! [`exact_boundary`], [`compare`], [`study`], [`rop_curves`], [`convergence_table`],
-//! [`DrillingModel::point`] and [`simulate`]). Nothing here formats text; the rendering is
-//! in [`super::render`].
+//! [`DrillingModel::point`], [`simulate`], and the nonlinear [`map`] and [`sweep`] with the
+//! records the CLI writes of them). Nothing here formats text; the rendering is in
+//! [`super::render`].
 //!
 //! Adding a section: a field of [`PaperData`] filled by one function called from
 //! [`PaperData::compute`], and a render function listed in [`super::render::SECTIONS`].
@@ -12,9 +13,12 @@ use crate::analysis::chart::{trace_chart, Chart, ChartSpec};
 use crate::analysis::rop::{rop_curves, RopCurves};
 use crate::analysis::wob_limit::convergence::{convergence_table, TableRow};
 use crate::analysis::wob_limit::study::{compare, study, Comparison, Curve};
+use crate::analysis::wob_limit::wob_limit_with;
 use crate::analysis::wob_limit::{exact_boundary, threshold_speed, Threshold, WobLimitOptions};
 use crate::analysis::{DrillingModel, ModelError, PointVerdict};
+use crate::nonlinear::{map, sweep, NonlinearOptions, SweepAxis};
 use crate::params::{Params, Route, TopBoundary};
+use crate::report::records::{ClassCounts, MapResult, MapRow, SweepRecord};
 use crate::sim::{simulate, SimOptions, SimResult};
 use crate::steady::SteadyState;
 use std::collections::BTreeMap;
@@ -48,6 +52,30 @@ pub struct PaperData {
     pub convergence: ConvergenceData,
     /// The time-domain pair (None: no WOB limit at the simulation speed).
     pub time_domain: Option<TimeDomain>,
+    /// The nonlinear class map and the hysteresis sweep.
+    pub nonlinear: NonlinearData,
+}
+
+/// The nonlinear map of the attractors over (Ω_th, 3 Ω_th) × (max(0.2 W_top, 1.5 W_f),
+/// W_top), W_top = max(300 kN, 4 W_f) the chart's top, as `drillstab map`; and a WOB sweep
+/// at 2 Ω_th over W_f + (0.25 … 1.35)(W0_max − W_f), as `drillstab sweep`.
+pub struct NonlinearData {
+    /// The map, as `drillstab map` records it (with W0_max at its speeds).
+    pub map: MapResult,
+    /// The sweep (None: no WOB limit at its speed, so no boundary to sweep across).
+    pub sweep: Option<SweepData>,
+    /// The grid is too coarse to locate the bistable band (`paper --quick`).
+    pub coarse: bool,
+}
+
+/// A hysteresis sweep over WOB at a fixed speed.
+pub struct SweepData {
+    /// The sweep, as `drillstab sweep` records it.
+    pub record: SweepRecord,
+    /// The fixed speed [rad/s].
+    pub speed: f64,
+    /// W0_max at that speed \[N\].
+    pub wob_max: f64,
 }
 
 /// The stability chart and, on the exact route, the exact W0_max(Ω) over it.
@@ -139,6 +167,8 @@ impl PaperData {
         let convergence = convergence(params, &th)?;
         progress("time-domain simulations");
         let time_domain = time_domain(&model, &th, &speeds, &damping[0], options)?;
+        progress("nonlinear map and hysteresis sweep");
+        let nonlinear = nonlinear(&model, &th, options)?;
         Ok(Self {
             params: params.clone(),
             model,
@@ -153,6 +183,7 @@ impl PaperData {
             rop,
             convergence,
             time_domain,
+            nonlinear,
         })
     }
 }
@@ -451,4 +482,83 @@ fn time_domain(
         });
     }
     Ok(Some(TimeDomain { speed, runs }))
+}
+
+/// The map and the sweep of [`NonlinearData`], computed side by side (the map is parallel
+/// over its speeds, the sweep is one chain of runs).
+fn nonlinear(
+    model: &DrillingModel,
+    th: &Threshold,
+    options: &PaperOptions,
+) -> Result<NonlinearData, PaperError> {
+    let m = &options.nonlinear;
+    let run = NonlinearOptions {
+        max_time: m.max_time,
+        ..NonlinearOptions::default()
+    };
+    let limit = |w: f64| -> Result<Option<f64>, ModelError> {
+        Ok(wob_limit_with(model, w, &WobLimitOptions::default())?.wob())
+    };
+    let wearflat = model.bit.wearflat_force();
+    let w = th.rotary_speed;
+    let top = 300e3_f64.max(4.0 * wearflat);
+    let speeds = linspace(w, 3.0 * w, m.grid.0);
+    let wobs = linspace((0.2 * top).max(1.5 * wearflat), top, m.grid.1);
+    let sweep_speed = 2.0 * w;
+    let (nodes, swept) = rayon::join(
+        || map(model, &speeds, &wobs, &run, &|_| {}),
+        || -> Result<Option<SweepData>, PaperError> {
+            let Some(wob_max) = limit(sweep_speed)? else {
+                return Ok(None);
+            };
+            let excess = wob_max - wearflat;
+            let values = linspace(
+                wearflat + 0.25 * excess,
+                wearflat + 1.35 * excess,
+                m.sweep_steps,
+            );
+            let axis = SweepAxis::Wob {
+                rotary_speed: sweep_speed,
+            };
+            let r = sweep(model, axis, &values, &run, &mut |_| {})?;
+            Ok(Some(SweepData {
+                record: SweepRecord::of(&r, run.max_time),
+                speed: sweep_speed,
+                wob_max,
+            }))
+        },
+    );
+    let points: Vec<MapRow> = nodes?.iter().flatten().map(MapRow::of).collect();
+    let wob_max = speeds
+        .iter()
+        .map(|&s| limit(s))
+        .collect::<Result<Vec<_>, _>>()?;
+    let map = MapResult {
+        speeds_rad_s: speeds,
+        wobs_N: wobs,
+        max_time_s: run.max_time,
+        kick_fraction: run.kick,
+        points_per_period: run.sim.points_per_period,
+        classes: ClassCounts::of(&points),
+        wob_max_N: wob_max,
+        points,
+    };
+    Ok(NonlinearData {
+        map,
+        sweep: swept?,
+        coarse: m.grid.0 < 4 || m.grid.1 < 4,
+    })
+}
+
+/// `n` evenly spaced values from `lo` to `hi` (one value: `lo`).
+fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|k| {
+            if n == 1 {
+                lo
+            } else {
+                lo + (hi - lo) * k as f64 / (n - 1) as f64
+            }
+        })
+        .collect()
 }

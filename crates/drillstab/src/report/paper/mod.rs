@@ -63,6 +63,20 @@ pub struct PaperOptions {
     pub sim_duration: f64,
     /// Units of the figures' axes and labels.
     pub units: UnitSystem,
+    /// The nonlinear map and sweep.
+    pub nonlinear: NonlinearPaperOptions,
+}
+
+/// Resolution of the nonlinear section (the class map and the hysteresis sweep).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NonlinearPaperOptions {
+    /// Points of the map: (speeds, WOBs).
+    pub grid: (usize, usize),
+    /// The longest run of the map and the sweep \[s\] (each stops once its attractor is
+    /// identified).
+    pub max_time: f64,
+    /// Values of the WOB sweep (each run up and down).
+    pub sweep_steps: usize,
 }
 
 impl Default for PaperOptions {
@@ -72,6 +86,11 @@ impl Default for PaperOptions {
             chart_levels: 3,
             sim_duration: 60.0,
             units: UnitSystem::Si,
+            nonlinear: NonlinearPaperOptions {
+                grid: (7, 6),
+                max_time: 150.0,
+                sweep_steps: 9,
+            },
         }
     }
 }
@@ -84,6 +103,11 @@ impl PaperOptions {
             chart_levels: 1,
             sim_duration: 10.0,
             units: UnitSystem::Si,
+            nonlinear: NonlinearPaperOptions {
+                grid: (2, 2),
+                max_time: 40.0,
+                sweep_steps: 3,
+            },
         }
     }
 }

@@ -4,20 +4,21 @@
 //! Adding a section: a render function of type [`SectionFn`] appended to [`SECTIONS`] (and
 //! its data, see [`super::data`]).
 
-use super::data::{PaperData, SimRun, StudyData};
+use super::data::{NonlinearData, PaperData, SimRun, StudyData, SweepData};
 use super::PaperError;
 use crate::analysis::wob_limit::study::Curve;
 use crate::analysis::wob_limit::WobMax;
 use crate::analysis::DrillingModel;
 use crate::params::{Damping, FrictionLaw, Params, Route};
 use crate::report::chart_points::{self, POINTS_HEADER};
-use crate::report::figures::{chart_figure, rop_figure, RPM_PER_RAD_S};
+use crate::report::figures::{chart_figure, num, rop_figure, RPM_PER_RAD_S};
 use crate::report::html::{self, escape, Section};
 use crate::report::limit_figures::{
     convergence_table_csv, wearflat_caption, wob_limit_csv, wob_limit_figure,
 };
+use crate::report::nonlinear_figures::{class_figure, severity_figure, sweep_figure};
 use crate::report::plot::Figure;
-use crate::report::records::{to_csv, RopRecord};
+use crate::report::records::{to_csv, MapRow, OperatingPoint, RopRecord, SweepRow};
 use crate::report::sim_figures::{operating_point_label, sim_figures};
 use crate::report::units::UnitSystem;
 use std::fmt::Write as _;
@@ -85,6 +86,7 @@ pub const SECTIONS: &[SectionFn] = &[
     rop,
     convergence,
     time_domain,
+    nonlinear,
 ];
 
 /// Writes every section's files and `report.html`; returns the findings.
@@ -602,6 +604,416 @@ fn time_domain(d: &PaperData, w: &mut Writer) -> Result<Rendered, PaperError> {
     ];
     section.table = html::table(&header, &rows);
     Ok(Rendered { section, findings })
+}
+
+/// 9. The nonlinear class map and the hysteresis sweep.
+fn nonlinear(d: &PaperData, w: &mut Writer) -> Result<Rendered, PaperError> {
+    let nl = &d.nonlinear;
+    let m = &nl.map;
+    let u = w.units;
+    let mut files = vec![w.text("map.csv", &to_csv(&m.points).expect("map rows are flat"))?];
+    let mut figures = vec![
+        w.figure("map_class", &class_figure(m, u))?,
+        w.figure("map_severity", &severity_figure(m, u))?,
+    ];
+    files.extend(["map_class.png".into(), "map_severity.png".into()]);
+    let mut table = String::new();
+    let mut findings = map_findings(nl, u);
+    let sweep_text = match &nl.sweep {
+        Some(s) => {
+            files.push(w.text(
+                "sweep.csv",
+                &to_csv(&s.record.runs).expect("sweep rows are flat"),
+            )?);
+            // the first change of the linear verdict drawn at W0_max itself, not at the
+            // midpoint of the sweep's step across it
+            let mut drawn = s.record.clone();
+            drawn.linear_changes = std::iter::once(OperatingPoint::of((s.speed, s.wob_max)))
+                .chain(s.record.linear_changes.iter().skip(1).copied())
+                .collect();
+            figures.push(w.figure("sweep_severity", &sweep_figure(&drawn, u, false))?);
+            figures.push(w.figure("sweep_rop", &sweep_figure(&drawn, u, true))?);
+            files.extend(["sweep_severity.png".into(), "sweep_rop.png".into()]);
+            table = sweep_table(s, u);
+            findings.push(sweep_finding(s, u));
+            format!(
+                "The sweep steps W0 at {} up from the kicked steady state at its lowest value and then back down, every run continued from the end of the previous one (markers: triangles up, squares down; the dashed vertical line is W0_max, where the linear verdict changes; the table marks a run not identified within {} s with ?).",
+                escape(&crate::report::figures::speed_text(u, s.speed)),
+                num(m.max_time_s)
+            )
+        }
+        None => {
+            "No hysteresis sweep: there is no WOB limit at 2 Ω_th, so no boundary to sweep across."
+                .into()
+        }
+    };
+    let coarse = if nl.coarse {
+        format!(
+            " <b>This map is coarse</b> ({}×{} points, as <code>paper --quick</code> computes it): too few points to locate a bistable band; the full report (without --quick) or <code>drillstab map</code> with a finer grid resolves it.",
+            m.speeds_rad_s.len(),
+            m.wobs_N.len()
+        )
+    } else {
+        String::new()
+    };
+    let intro = format!(
+        "<p>The linear chart says whether steady drilling is locally stable; this section asks where the nonlinear model (the simulation of the previous section) ends after a disturbance (docs/model.md#nonlinear-maps). Every point of the map is simulated from two starts: (a) the steady state with a small kick of the bit speed ({} % of Ω); (b) a large disturbance: the end state of the attractor of the point at the next higher WOB of the same speed if that one did not end steady (the points of a speed are run from the highest WOB down, so a stick-slip cycle is followed into the linearly stable region for as long as it exists), else the bit brought to rest. Each run stops once its attractor is identified (steady, or a recurrent motion such as a stick-slip cycle), or after {} s. Classes: <b>stable</b>, linearly stable and both runs end steady; <b>bistable</b>, linearly stable and the kick decays, but the large disturbance ends on another attractor, so a real disturbance can throw steady drilling into stick-slip that then persists; <b>unstable</b>, linearly unstable and the kick leaves the steady state; <b>undecided</b>, a run not identified in time, or a decay too slow to be told from a cycle. The black line is the linear boundary W0_max(Ω). The severity map shows (max − min)/(2 mean) of the bit speed on the worse of the two runs' attractors (about 1 or more: the bit stops in every cycle).{coarse}</p>\n<p>{sweep_text}</p>",
+        num(100.0 * m.kick_fraction),
+        num(m.max_time_s),
+    );
+    let section = Section {
+        id: "fig-nonlinear".into(),
+        title:
+            "Beyond the linear chart: attractors of the nonlinear model, bistability and hysteresis"
+                .into(),
+        intro,
+        figures,
+        table,
+        files,
+        ..Default::default()
+    };
+    Ok(Rendered { section, findings })
+}
+
+/// "60–300 kN" in the display unit.
+fn force_range(units: UnitSystem, lo: f64, hi: f64) -> String {
+    let f = units.force();
+    format!("{}–{} {}", num(f.of(lo)), num(f.of(hi)), f.symbol)
+}
+
+/// "100–300 rpm".
+fn speed_range(units: UnitSystem, lo: f64, hi: f64) -> String {
+    let s = units.speed();
+    format!("{:.0}–{:.0} {}", s.of(lo), s.of(hi), s.symbol)
+}
+
+/// (min, max) of `values` (None: empty).
+fn extent(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    values.fold(None, |acc, v| match acc {
+        None => Some((v, v)),
+        Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
+    })
+}
+
+/// Why a map point is undecided, from its runs.
+fn undecided_reason(r: &MapRow, max_time: f64) -> String {
+    use crate::sim::AttractorKind::{Recurrent, Steady};
+    if r.kick.end.is_none() {
+        format!("the kick run not identified in {} s", num(max_time))
+    } else if r.linear_stable && r.kick.end != Some(Steady) {
+        "the kick of a linearly stable point did not decay".into()
+    } else if r.large.end.is_none() {
+        format!(
+            "the large disturbance not identified in {} s",
+            num(max_time)
+        )
+    } else if r.linear_stable && r.large.end == Some(Recurrent) {
+        "a decay too slow to be told from a cycle".into()
+    } else {
+        "the runs contradict the linear verdict".into()
+    }
+}
+
+/// The map's findings: the classes and the bistable points; the agreement of the classes
+/// with the linear verdict away from the boundary.
+fn map_findings(nl: &NonlinearData, u: UnitSystem) -> Vec<String> {
+    use crate::nonlinear::Class;
+    let m = &nl.map;
+    let (f, sp) = (u.force(), u.speed());
+    let point = |r: &MapRow| {
+        format!(
+            "{:.0} {}, {}",
+            sp.of(r.speed_rad_s),
+            sp.symbol,
+            num(f.of(r.wob_N))
+        )
+    };
+    let nw = m.wobs_N.len().max(1);
+    let limit_of = |k: usize| m.wob_max_N.get(k / nw).copied().flatten();
+    let c = &m.classes;
+    let mut first = format!(
+        "The nonlinear map ({}×{} points over {} and W0 = {}, runs of at most {} s{}) classes {} points stable, {} bistable, {} unstable and {} undecided.",
+        m.speeds_rad_s.len(),
+        m.wobs_N.len(),
+        speed_range(u, m.speeds_rad_s[0], *m.speeds_rad_s.last().unwrap_or(&0.0)),
+        force_range(u, m.wobs_N[0], *m.wobs_N.last().unwrap_or(&0.0)),
+        num(m.max_time_s),
+        if nl.coarse { "; a coarse grid" } else { "" },
+        c.stable,
+        c.bistable,
+        c.unstable,
+        c.undecided
+    );
+    let bistable: Vec<(usize, &MapRow)> = m
+        .points
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| r.class == Class::Bistable)
+        .collect();
+    if bistable.is_empty() {
+        first.push_str(" No bistable point at this resolution.");
+    } else {
+        let list: Vec<String> = bistable
+            .iter()
+            .map(|(_, r)| {
+                format!(
+                    "({} {}: {}, severity {:.2})",
+                    point(r),
+                    f.symbol,
+                    r.large.regime,
+                    r.large.stick_slip_severity.unwrap_or(f64::NAN)
+                )
+            })
+            .collect();
+        let (s0, s1) = extent(bistable.iter().map(|(_, r)| r.speed_rad_s)).unwrap();
+        let (w0, w1) = extent(bistable.iter().map(|(_, r)| r.wob_N)).unwrap();
+        let share = extent(
+            bistable
+                .iter()
+                .filter_map(|(k, r)| Some(100.0 * r.wob_N / limit_of(*k)?)),
+        );
+        first.push_str(&format!(
+            " The bistable points (linearly stable, the kick decays, the large disturbance ends on another attractor) are at {}: {} and W0 = {}{}.",
+            list.join(", "),
+            speed_range(u, s0, s1),
+            force_range(u, w0, w1),
+            share.map_or(String::new(), |(a, b)| format!(
+                ", {:.0}–{:.0} % of W0_max at their speed",
+                a, b
+            ))
+        ));
+    }
+    // away from the boundary: no W0_max at the speed, or |W0 − W0_max| ≥ 25 % of it
+    let away: Vec<&MapRow> = m
+        .points
+        .iter()
+        .enumerate()
+        .filter(|(k, r)| limit_of(*k).is_none_or(|l| (r.wob_N - l).abs() >= 0.25 * l))
+        .map(|(_, r)| r)
+        .collect();
+    let unstable: Vec<_> = away.iter().filter(|r| !r.linear_stable).collect();
+    let stable: Vec<_> = away.iter().filter(|r| r.linear_stable).collect();
+    let agree_u = unstable
+        .iter()
+        .filter(|r| r.class == Class::Unstable)
+        .count();
+    let agree_s = stable
+        .iter()
+        .filter(|r| matches!(r.class, Class::Stable | Class::Bistable))
+        .count();
+    let others: Vec<String> = away
+        .iter()
+        .filter(|r| {
+            !(r.class == Class::Unstable && !r.linear_stable
+                || matches!(r.class, Class::Stable | Class::Bistable) && r.linear_stable)
+        })
+        .map(|r| {
+            format!(
+                "({} {}, linearly {}: {:?}, {})",
+                point(r),
+                f.symbol,
+                if r.linear_stable {
+                    "stable"
+                } else {
+                    "unstable"
+                },
+                r.class,
+                undecided_reason(r, m.max_time_s)
+            )
+            .replace("Undecided", "undecided")
+        })
+        .collect();
+    let near = m.points.len() - away.len();
+    let mut second = format!(
+        "Away from the linear boundary (|W0 − W0_max| ≥ 25 % of W0_max: {} of the {} points), the map classes {} of the {} linearly unstable points unstable and {} of the {} linearly stable points stable or bistable",
+        away.len(),
+        m.points.len(),
+        agree_u,
+        unstable.len(),
+        agree_s,
+        stable.len()
+    );
+    if others.is_empty() {
+        second.push_str(": the map agrees with the linear chart at every such point.");
+    } else {
+        second.push_str(&format!("; the others: {}.", others.join(", ")));
+    }
+    if near > 0 {
+        let near_class = |c: Class| {
+            m.points
+                .iter()
+                .enumerate()
+                .filter(|(k, r)| {
+                    r.class == c && limit_of(*k).is_some_and(|l| (r.wob_N - l).abs() < 0.25 * l)
+                })
+                .count()
+        };
+        second.push_str(&format!(
+            " Within 25 % of W0_max ({} points): {} stable, {} bistable, {} unstable, {} undecided.",
+            near,
+            near_class(Class::Stable),
+            near_class(Class::Bistable),
+            near_class(Class::Unstable),
+            near_class(Class::Undecided)
+        ));
+    }
+    vec![first, second]
+}
+
+/// The up and down runs of a sweep, in ascending value.
+fn legs(s: &SweepData) -> (Vec<&SweepRow>, Vec<&SweepRow>) {
+    use crate::nonlinear::Direction;
+    let leg = |dir: Direction| {
+        let mut rows: Vec<&SweepRow> = s
+            .record
+            .runs
+            .iter()
+            .filter(|r| r.direction == dir)
+            .collect();
+        rows.sort_by(|a, b| a.wob_N.total_cmp(&b.wob_N));
+        rows
+    };
+    (leg(Direction::Up), leg(Direction::Down))
+}
+
+/// The sweep's finding: where steady drilling is locally stable, whether the way up stays
+/// steady there, and how far down the cycle followed from above persists.
+fn sweep_finding(s: &SweepData, u: UnitSystem) -> String {
+    use crate::sim::AttractorKind::{Recurrent, Steady};
+    let ft = |x: f64| crate::report::figures::force_text(u, x);
+    let (up, down) = legs(s);
+    let at = crate::report::figures::speed_text(u, s.speed);
+    let mut text = format!("Hysteresis sweep at {at} (W0_max = {}): ", ft(s.wob_max));
+    let stable: Vec<&SweepRow> = up.iter().copied().filter(|r| r.linear_stable).collect();
+    match extent(stable.iter().map(|r| r.wob_N)) {
+        Some((a, b)) => {
+            let left: Vec<String> = stable
+                .iter()
+                .filter(|r| r.run.end != Some(Steady))
+                .map(|r| ft(r.wob_N))
+                .collect();
+            text.push_str(&format!(
+                "steady drilling is locally stable at every swept WOB from {} to {}, and the sweep up {}",
+                ft(a),
+                ft(b),
+                if left.is_empty() {
+                    "stays steady there".to_string()
+                } else {
+                    format!("leaves steady at {}", left.join(", "))
+                }
+            ));
+        }
+        None => text.push_str("no swept WOB is linearly stable"),
+    }
+    // the way up above W0_max: the first run on a cycle, and the unidentified ones before it
+    let above: Vec<&SweepRow> = up.iter().copied().filter(|r| !r.linear_stable).collect();
+    if let Some(k) = above.iter().position(|r| r.run.end == Some(Recurrent)) {
+        text.push_str(&format!(
+            "; above W0_max it reaches {} at {}",
+            above[k].run.regime,
+            ft(above[k].wob_N)
+        ));
+        let slow = above[..k].iter().filter(|r| r.run.end.is_none()).count();
+        if slow > 0 {
+            text.push_str(&format!(
+                " ({slow} run{} just above W0_max not identified within {} s: the growth is slow there)",
+                if slow == 1 { "" } else { "s" },
+                num(s.record.max_time_s)
+            ));
+        }
+    }
+    // the way down: the runs on a cycle from the top down
+    let on: Vec<&SweepRow> = down
+        .iter()
+        .rev()
+        .copied()
+        .take_while(|r| r.run.end == Some(Recurrent))
+        .collect();
+    let Some(lowest) = on.last() else {
+        let top = down
+            .last()
+            .map_or(String::new(), |r| format!(" at {}", ft(r.wob_N)));
+        text.push_str(&format!(
+            ". The sweep down does not start on a cycle (its first run{top} did not end on one within {} s), so it cannot show hysteresis.",
+            num(s.record.max_time_s)
+        ));
+        return text;
+    };
+    let below = down.iter().rev().nth(on.len());
+    text.push_str(&format!(
+        ". The {} cycle followed down from {} persists down to {} (severity {:.2}){}",
+        on[0].run.regime,
+        ft(on[0].wob_N),
+        ft(lowest.wob_N),
+        lowest.run.stick_slip_severity.unwrap_or(f64::NAN),
+        match below {
+            Some(r) if r.run.end == Some(Steady) =>
+                format!(" and returns to steady at {}", ft(r.wob_N)),
+            Some(r) => format!(" ({} at {})", r.run.regime, ft(r.wob_N)),
+            None => ", the lowest WOB of the sweep".to_string(),
+        }
+    ));
+    let both: Vec<f64> = up
+        .iter()
+        .zip(&down)
+        .filter(|(a, b)| {
+            a.linear_stable && a.run.end == Some(Steady) && b.run.end == Some(Recurrent)
+        })
+        .map(|(a, _)| a.wob_N)
+        .collect();
+    match extent(both.iter().copied()) {
+        Some((lo, _)) => text.push_str(&format!(
+            ": steady drilling and a {} cycle coexist (bistable) from {} up to W0_max = {}, although the linear chart calls steady drilling stable there.",
+            lowest.run.regime,
+            ft(lo),
+            ft(s.wob_max)
+        )),
+        None => text.push_str(": no linearly stable WOB of the sweep has both a steady state and a cycle."),
+    }
+    text
+}
+
+/// The sweep as a table: per WOB, the linear verdict and the regime up and down.
+fn sweep_table(s: &SweepData, u: UnitSystem) -> String {
+    let (up, down) = legs(s);
+    let cell = |r: &SweepRow| {
+        let mark = if r.run.end.is_none() { "?" } else { "" };
+        match r.run.stick_slip_severity {
+            Some(v) => format!("{}{mark} ({v:.2})", r.run.regime),
+            None => format!("{}{mark}", r.run.regime),
+        }
+    };
+    let rows: Vec<Vec<String>> = up
+        .iter()
+        .zip(&down)
+        .map(|(a, b)| {
+            vec![
+                num(u.force().of(a.wob_N)),
+                if a.linear_stable {
+                    "stable"
+                } else {
+                    "unstable"
+                }
+                .to_string(),
+                cell(a),
+                cell(b),
+                format!(
+                    "{:.1} / {:.1}",
+                    u.rop().of(a.run.mean_rop_m_h / 3600.0),
+                    u.rop().of(b.run.mean_rop_m_h / 3600.0)
+                ),
+            ]
+        })
+        .collect();
+    let head = [
+        format!("W0 [{}]", u.force().symbol),
+        "linear verdict".into(),
+        "up: regime (severity)".into(),
+        "down: regime (severity)".into(),
+        format!("mean ROP up / down [{}]", u.rop().symbol),
+    ];
+    let head: Vec<&str> = head.iter().map(String::as_str).collect();
+    html::table(&head, &rows)
 }
 
 /// The bit speed, WOB and torque histories and the phase portrait of one run, and its
