@@ -53,6 +53,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 .map(|f| f.display().to_string())
                 .collect(),
             threshold: Some(&summary.threshold).into(),
+            nonlinear: summary.nonlinear.clone(),
         };
         crate::common::print_json("paper", args.params.inputs(&model), result)?;
     } else {

@@ -1102,6 +1102,50 @@ pub struct PaperResult {
     pub files: Vec<String>,
     /// The baseline threshold speed.
     pub threshold: ThresholdRecord,
+    /// The nonlinear section: the class map and the hysteresis sweep.
+    pub nonlinear: PaperNonlinearRecord,
+}
+
+/// The numbers of the paper's nonlinear section (docs/model.md#nonlinear-maps).
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PaperNonlinearRecord {
+    /// Points per class of the map.
+    pub classes: ClassCounts,
+    /// The map is coarse (`paper --quick`): too few points to locate a bistable band.
+    pub coarse: bool,
+    /// The bistable points of the map: linearly stable, the small kick decays, the large
+    /// disturbance ends on another attractor.
+    pub bistable: Vec<OperatingPoint>,
+    /// The points away from the linear boundary (|W0 − W0_max| ≥ 25 % of W0_max) whose
+    /// class is not the linear verdict's (`unstable` where linearly unstable, `stable` or
+    /// `bistable` where linearly stable): undecided points, or contradictions.
+    pub disagreeing_away: Vec<OperatingPoint>,
+    /// The WOB sweep at 2 Ω_th (null: no WOB limit there).
+    pub sweep: Option<PaperSweepRecord>,
+}
+
+/// The hysteresis sweep of the paper's nonlinear section.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PaperSweepRecord {
+    /// The fixed rotary speed [rad/s].
+    pub speed_rad_s: f64,
+    /// The fixed rotary speed \[rpm\].
+    pub speed_rpm: f64,
+    /// W0_max at that speed \[N\].
+    pub wob_max_N: f64,
+    /// The lowest WOB down to which the sweep down stays off the steady state, starting on
+    /// a recurrent attractor at the top (every run from the top down to here neither
+    /// identified as steady nor steady over its last segment) \[N\]; null: its first run
+    /// does not end on a recurrent attractor.
+    pub cycle_down_to_N: Option<f64>,
+    /// The lowest linearly stable WOB of the sweep where the sweep up ends steady and the
+    /// sweep down on a recurrent attractor: bistable from here up to W0_max \[N\]; null:
+    /// no such WOB.
+    pub bistable_from_N: Option<f64>,
+    /// The points where the two directions end on different attractors.
+    pub differing: Vec<OperatingPoint>,
 }
 
 /// One point of a steady-ROP curve: a row of `rop_vs_speed.csv` / `rop_vs_wob.csv`.

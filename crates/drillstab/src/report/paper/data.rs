@@ -18,7 +18,10 @@ use crate::analysis::wob_limit::{exact_boundary, threshold_speed, Threshold, Wob
 use crate::analysis::{DrillingModel, ModelError, PointVerdict};
 use crate::nonlinear::{map, sweep, NonlinearOptions, SweepAxis};
 use crate::params::{Params, Route, TopBoundary};
-use crate::report::records::{ClassCounts, MapResult, MapRow, SweepRecord};
+use crate::report::records::{
+    ClassCounts, MapResult, MapRow, OperatingPoint, PaperNonlinearRecord, PaperSweepRecord,
+    SweepRecord, SweepRow,
+};
 use crate::sim::{simulate, SimOptions, SimResult};
 use crate::steady::SteadyState;
 use std::collections::BTreeMap;
@@ -482,6 +485,115 @@ fn time_domain(
         });
     }
     Ok(Some(TimeDomain { speed, runs }))
+}
+
+/// Points within this share of W0_max from it are near the boundary (as in the test of
+/// the map against the linear verdict, `tests/nonlinear.rs`).
+pub const NEAR_BOUNDARY: f64 = 0.25;
+
+impl NonlinearData {
+    /// W0_max at the speed of the map's `k`-th point \[N\].
+    pub fn limit_of(&self, k: usize) -> Option<f64> {
+        let nw = self.map.wobs_N.len().max(1);
+        self.map.wob_max_N.get(k / nw).copied().flatten()
+    }
+
+    /// Whether the map's `k`-th point is away from the linear boundary: no W0_max at its
+    /// speed, or |W0 − W0_max| ≥ [`NEAR_BOUNDARY`] W0_max.
+    pub fn away(&self, k: usize) -> bool {
+        let w = self.map.points[k].wob_N;
+        self.limit_of(k)
+            .is_none_or(|l| (w - l).abs() >= NEAR_BOUNDARY * l)
+    }
+
+    /// The point's class is the linear verdict's: `unstable` where linearly unstable,
+    /// `stable` or `bistable` where linearly stable.
+    pub fn agrees(r: &MapRow) -> bool {
+        use crate::nonlinear::Class;
+        if r.linear_stable {
+            matches!(r.class, Class::Stable | Class::Bistable)
+        } else {
+            r.class == Class::Unstable
+        }
+    }
+
+    /// The numbers of the section for `paper --json`.
+    pub fn record(&self) -> PaperNonlinearRecord {
+        let at = |r: &MapRow| OperatingPoint::of((r.speed_rad_s, r.wob_N));
+        let points = &self.map.points;
+        PaperNonlinearRecord {
+            classes: self.map.classes.clone(),
+            coarse: self.coarse,
+            bistable: points
+                .iter()
+                .filter(|r| r.class == crate::nonlinear::Class::Bistable)
+                .map(at)
+                .collect(),
+            disagreeing_away: (0..points.len())
+                .filter(|&k| self.away(k) && !Self::agrees(&points[k]))
+                .map(|k| at(&points[k]))
+                .collect(),
+            sweep: self.sweep.as_ref().map(|s| PaperSweepRecord {
+                speed_rad_s: s.speed,
+                speed_rpm: s.speed * crate::report::units::RPM_PER_RAD_S,
+                wob_max_N: s.wob_max,
+                cycle_down_to_N: s.on_cycle_down().last().map(|r| r.wob_N),
+                bistable_from_N: s.bistable_from(),
+                differing: s.record.differing.clone(),
+            }),
+        }
+    }
+}
+
+impl SweepData {
+    /// The up and down runs, each in ascending WOB.
+    pub fn legs(&self) -> (Vec<&SweepRow>, Vec<&SweepRow>) {
+        use crate::nonlinear::Direction;
+        let leg = |dir: Direction| {
+            let mut rows: Vec<&SweepRow> = self
+                .record
+                .runs
+                .iter()
+                .filter(|r| r.direction == dir)
+                .collect();
+            rows.sort_by(|a, b| a.wob_N.total_cmp(&b.wob_N));
+            rows
+        };
+        (leg(Direction::Up), leg(Direction::Down))
+    }
+
+    /// The runs of the sweep down from the top that stay off the steady state (not
+    /// identified as steady, and not steady over their last segment), in descending WOB, up
+    /// to the first that returns to it; empty when the first run does not end on a
+    /// recurrent attractor.
+    pub fn on_cycle_down(&self) -> Vec<&SweepRow> {
+        use crate::sim::AttractorKind::{Recurrent, Steady};
+        let (_, down) = self.legs();
+        let on: Vec<&SweepRow> = down
+            .into_iter()
+            .rev()
+            .take_while(|r| r.run.end != Some(Steady) && r.run.regime != "steady")
+            .collect();
+        if on.first().is_some_and(|r| r.run.end == Some(Recurrent)) {
+            on
+        } else {
+            Vec::new()
+        }
+    }
+
+    /// The lowest linearly stable WOB where the sweep up ends steady and the sweep down on
+    /// a recurrent attractor \[N\].
+    pub fn bistable_from(&self) -> Option<f64> {
+        use crate::sim::AttractorKind::{Recurrent, Steady};
+        let (up, down) = self.legs();
+        up.iter()
+            .zip(&down)
+            .filter(|(a, b)| {
+                a.linear_stable && a.run.end == Some(Steady) && b.run.end == Some(Recurrent)
+            })
+            .map(|(a, _)| a.wob_N)
+            .reduce(f64::min)
+    }
 }
 
 /// The map and the sweep of [`NonlinearData`], computed side by side (the map is parallel

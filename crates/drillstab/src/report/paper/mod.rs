@@ -88,7 +88,7 @@ impl Default for PaperOptions {
             units: UnitSystem::Si,
             nonlinear: NonlinearPaperOptions {
                 grid: (7, 6),
-                max_time: 150.0,
+                max_time: 200.0,
                 sweep_steps: 9,
             },
         }
@@ -121,6 +121,8 @@ pub struct PaperSummary {
     pub files: Vec<PathBuf>,
     /// The threshold speed the report is built around.
     pub threshold: Threshold,
+    /// The numbers of the nonlinear section.
+    pub nonlinear: crate::report::records::PaperNonlinearRecord,
 }
 
 /// Runs the whole analysis and writes `report.html` and every figure into `out`.
@@ -144,6 +146,7 @@ pub fn write_paper(
     Ok(PaperSummary {
         findings,
         files: w.files,
+        nonlinear: data.nonlinear.record(),
         threshold: data.threshold,
     })
 }

@@ -4,7 +4,7 @@
 //! Adding a section: a render function of type [`SectionFn`] appended to [`SECTIONS`] (and
 //! its data, see [`super::data`]).
 
-use super::data::{NonlinearData, PaperData, SimRun, StudyData, SweepData};
+use super::data::{NonlinearData, PaperData, SimRun, StudyData, SweepData, NEAR_BOUNDARY};
 use super::PaperError;
 use crate::analysis::wob_limit::study::Curve;
 use crate::analysis::wob_limit::WobMax;
@@ -675,16 +675,26 @@ fn nonlinear(d: &PaperData, w: &mut Writer) -> Result<Rendered, PaperError> {
     Ok(Rendered { section, findings })
 }
 
-/// "60–300 kN" in the display unit.
+/// "60–300 kN" in the display unit ("156 kN" when both ends print alike).
 fn force_range(units: UnitSystem, lo: f64, hi: f64) -> String {
     let f = units.force();
-    format!("{}–{} {}", num(f.of(lo)), num(f.of(hi)), f.symbol)
+    let (a, b) = (num(f.of(lo)), num(f.of(hi)));
+    if a == b {
+        format!("{a} {}", f.symbol)
+    } else {
+        format!("{a}–{b} {}", f.symbol)
+    }
 }
 
-/// "100–300 rpm".
+/// "100–300 rpm" ("200 rpm" when both ends print alike).
 fn speed_range(units: UnitSystem, lo: f64, hi: f64) -> String {
     let s = units.speed();
-    format!("{:.0}–{:.0} {}", s.of(lo), s.of(hi), s.symbol)
+    let (a, b) = (format!("{:.0}", s.of(lo)), format!("{:.0}", s.of(hi)));
+    if a == b {
+        format!("{a} {}", s.symbol)
+    } else {
+        format!("{a}–{b} {}", s.symbol)
+    }
 }
 
 /// (min, max) of `values` (None: empty).
@@ -722,14 +732,13 @@ fn map_findings(nl: &NonlinearData, u: UnitSystem) -> Vec<String> {
     let (f, sp) = (u.force(), u.speed());
     let point = |r: &MapRow| {
         format!(
-            "{:.0} {}, {}",
+            "{:.0} {}, {} {}",
             sp.of(r.speed_rad_s),
             sp.symbol,
-            num(f.of(r.wob_N))
+            num(f.of(r.wob_N)),
+            f.symbol
         )
     };
-    let nw = m.wobs_N.len().max(1);
-    let limit_of = |k: usize| m.wob_max_N.get(k / nw).copied().flatten();
     let c = &m.classes;
     let mut first = format!(
         "The nonlinear map ({}×{} points over {} and W0 = {}, runs of at most {} s{}) classes {} points stable, {} bistable, {} unstable and {} undecided.",
@@ -744,94 +753,82 @@ fn map_findings(nl: &NonlinearData, u: UnitSystem) -> Vec<String> {
         c.unstable,
         c.undecided
     );
-    let bistable: Vec<(usize, &MapRow)> = m
-        .points
-        .iter()
-        .enumerate()
-        .filter(|(_, r)| r.class == Class::Bistable)
+    let bistable: Vec<usize> = (0..m.points.len())
+        .filter(|&k| m.points[k].class == Class::Bistable)
         .collect();
     if bistable.is_empty() {
         first.push_str(" No bistable point at this resolution.");
     } else {
         let list: Vec<String> = bistable
             .iter()
-            .map(|(_, r)| {
+            .map(|&k| {
+                let r = &m.points[k];
                 format!(
-                    "({} {}: {}, severity {:.2})",
+                    "({}: {}, severity {:.2})",
                     point(r),
-                    f.symbol,
                     r.large.regime,
                     r.large.stick_slip_severity.unwrap_or(f64::NAN)
                 )
             })
             .collect();
-        let (s0, s1) = extent(bistable.iter().map(|(_, r)| r.speed_rad_s)).unwrap();
-        let (w0, w1) = extent(bistable.iter().map(|(_, r)| r.wob_N)).unwrap();
+        let rows = || bistable.iter().map(|&k| &m.points[k]);
+        let (s0, s1) = extent(rows().map(|r| r.speed_rad_s)).unwrap_or_default();
+        let (w0, w1) = extent(rows().map(|r| r.wob_N)).unwrap_or_default();
         let share = extent(
             bistable
                 .iter()
-                .filter_map(|(k, r)| Some(100.0 * r.wob_N / limit_of(*k)?)),
+                .filter_map(|&k| Some(100.0 * m.points[k].wob_N / nl.limit_of(k)?)),
         );
         first.push_str(&format!(
             " The bistable points (linearly stable, the kick decays, the large disturbance ends on another attractor) are at {}: {} and W0 = {}{}.",
             list.join(", "),
             speed_range(u, s0, s1),
             force_range(u, w0, w1),
-            share.map_or(String::new(), |(a, b)| format!(
-                ", {:.0}–{:.0} % of W0_max at their speed",
-                a, b
-            ))
+            share.map_or(String::new(), |(a, b)| if format!("{a:.0}") == format!("{b:.0}") {
+                format!(", {a:.0} % of W0_max at their speed")
+            } else {
+                format!(", {a:.0}–{b:.0} % of W0_max at their speed")
+            })
         ));
     }
-    // away from the boundary: no W0_max at the speed, or |W0 − W0_max| ≥ 25 % of it
-    let away: Vec<&MapRow> = m
-        .points
-        .iter()
-        .enumerate()
-        .filter(|(k, r)| limit_of(*k).is_none_or(|l| (r.wob_N - l).abs() >= 0.25 * l))
-        .map(|(_, r)| r)
+    let away: Vec<&MapRow> = (0..m.points.len())
+        .filter(|&k| nl.away(k))
+        .map(|k| &m.points[k])
         .collect();
-    let unstable: Vec<_> = away.iter().filter(|r| !r.linear_stable).collect();
-    let stable: Vec<_> = away.iter().filter(|r| r.linear_stable).collect();
-    let agree_u = unstable
-        .iter()
-        .filter(|r| r.class == Class::Unstable)
-        .count();
-    let agree_s = stable
-        .iter()
-        .filter(|r| matches!(r.class, Class::Stable | Class::Bistable))
-        .count();
+    let unstable = away.iter().filter(|r| !r.linear_stable).count();
+    let stable = away.len() - unstable;
+    let agree = |lin: bool| {
+        away.iter()
+            .filter(|r| r.linear_stable == lin && NonlinearData::agrees(r))
+            .count()
+    };
     let others: Vec<String> = away
         .iter()
-        .filter(|r| {
-            !(r.class == Class::Unstable && !r.linear_stable
-                || matches!(r.class, Class::Stable | Class::Bistable) && r.linear_stable)
-        })
+        .filter(|r| !NonlinearData::agrees(r))
         .map(|r| {
             format!(
-                "({} {}, linearly {}: {:?}, {})",
+                "({}, linearly {}: {}, {})",
                 point(r),
-                f.symbol,
                 if r.linear_stable {
                     "stable"
                 } else {
                     "unstable"
                 },
-                r.class,
+                class_name(r.class),
                 undecided_reason(r, m.max_time_s)
             )
-            .replace("Undecided", "undecided")
         })
         .collect();
     let near = m.points.len() - away.len();
     let mut second = format!(
-        "Away from the linear boundary (|W0 − W0_max| ≥ 25 % of W0_max: {} of the {} points), the map classes {} of the {} linearly unstable points unstable and {} of the {} linearly stable points stable or bistable",
+        "Away from the linear boundary (|W0 − W0_max| ≥ {:.0} % of W0_max: {} of the {} points), the map classes {} of the {} linearly unstable points unstable and {} of the {} linearly stable points stable or bistable",
+        100.0 * NEAR_BOUNDARY,
         away.len(),
         m.points.len(),
-        agree_u,
-        unstable.len(),
-        agree_s,
-        stable.len()
+        agree(false),
+        unstable,
+        agree(true),
+        stable
     );
     if others.is_empty() {
         second.push_str(": the map agrees with the linear chart at every such point.");
@@ -840,16 +837,13 @@ fn map_findings(nl: &NonlinearData, u: UnitSystem) -> Vec<String> {
     }
     if near > 0 {
         let near_class = |c: Class| {
-            m.points
-                .iter()
-                .enumerate()
-                .filter(|(k, r)| {
-                    r.class == c && limit_of(*k).is_some_and(|l| (r.wob_N - l).abs() < 0.25 * l)
-                })
+            (0..m.points.len())
+                .filter(|&k| m.points[k].class == c && !nl.away(k))
                 .count()
         };
         second.push_str(&format!(
-            " Within 25 % of W0_max ({} points): {} stable, {} bistable, {} unstable, {} undecided.",
+            " Within {:.0} % of W0_max ({} points): {} stable, {} bistable, {} unstable, {} undecided.",
+            100.0 * NEAR_BOUNDARY,
             near,
             near_class(Class::Stable),
             near_class(Class::Bistable),
@@ -860,20 +854,15 @@ fn map_findings(nl: &NonlinearData, u: UnitSystem) -> Vec<String> {
     vec![first, second]
 }
 
-/// The up and down runs of a sweep, in ascending value.
-fn legs(s: &SweepData) -> (Vec<&SweepRow>, Vec<&SweepRow>) {
-    use crate::nonlinear::Direction;
-    let leg = |dir: Direction| {
-        let mut rows: Vec<&SweepRow> = s
-            .record
-            .runs
-            .iter()
-            .filter(|r| r.direction == dir)
-            .collect();
-        rows.sort_by(|a, b| a.wob_N.total_cmp(&b.wob_N));
-        rows
-    };
-    (leg(Direction::Up), leg(Direction::Down))
+/// The word of a class.
+fn class_name(c: crate::nonlinear::Class) -> &'static str {
+    use crate::nonlinear::Class;
+    match c {
+        Class::Stable => "stable",
+        Class::Bistable => "bistable",
+        Class::Unstable => "unstable",
+        Class::Undecided => "undecided",
+    }
 }
 
 /// The sweep's finding: where steady drilling is locally stable, whether the way up stays
@@ -881,7 +870,7 @@ fn legs(s: &SweepData) -> (Vec<&SweepRow>, Vec<&SweepRow>) {
 fn sweep_finding(s: &SweepData, u: UnitSystem) -> String {
     use crate::sim::AttractorKind::{Recurrent, Steady};
     let ft = |x: f64| crate::report::figures::force_text(u, x);
-    let (up, down) = legs(s);
+    let (up, down) = s.legs();
     let at = crate::report::figures::speed_text(u, s.speed);
     let mut text = format!("Hysteresis sweep at {at} (W0_max = {}): ", ft(s.wob_max));
     let stable: Vec<&SweepRow> = up.iter().copied().filter(|r| r.linear_stable).collect();
@@ -922,13 +911,8 @@ fn sweep_finding(s: &SweepData, u: UnitSystem) -> String {
             ));
         }
     }
-    // the way down: the runs on a cycle from the top down
-    let on: Vec<&SweepRow> = down
-        .iter()
-        .rev()
-        .copied()
-        .take_while(|r| r.run.end == Some(Recurrent))
-        .collect();
+    // the way down: the runs off the steady state from the top down
+    let on = s.on_cycle_down();
     let Some(lowest) = on.last() else {
         let top = down
             .last()
@@ -940,42 +924,46 @@ fn sweep_finding(s: &SweepData, u: UnitSystem) -> String {
         return text;
     };
     let below = down.iter().rev().nth(on.len());
+    let unidentified: Vec<String> = on
+        .iter()
+        .filter(|r| r.run.end.is_none())
+        .map(|r| ft(r.wob_N))
+        .collect();
     text.push_str(&format!(
-        ". The {} cycle followed down from {} persists down to {} (severity {:.2}){}",
+        ". The {} cycle followed down from {} persists down to {} (severity {:.2}){}{}",
         on[0].run.regime,
         ft(on[0].wob_N),
         ft(lowest.wob_N),
         lowest.run.stick_slip_severity.unwrap_or(f64::NAN),
         match below {
-            Some(r) if r.run.end == Some(Steady) =>
-                format!(" and returns to steady at {}", ft(r.wob_N)),
-            Some(r) => format!(" ({} at {})", r.run.regime, ft(r.wob_N)),
+            Some(r) => format!(" and returns to steady at {}", ft(r.wob_N)),
             None => ", the lowest WOB of the sweep".to_string(),
+        },
+        if unidentified.is_empty() {
+            String::new()
+        } else {
+            format!(
+                " (at {} still off steady after {} s, not identified as a recurrent motion)",
+                unidentified.join(", "),
+                num(s.record.max_time_s)
+            )
         }
     ));
-    let both: Vec<f64> = up
-        .iter()
-        .zip(&down)
-        .filter(|(a, b)| {
-            a.linear_stable && a.run.end == Some(Steady) && b.run.end == Some(Recurrent)
-        })
-        .map(|(a, _)| a.wob_N)
-        .collect();
-    match extent(both.iter().copied()) {
-        Some((lo, _)) => text.push_str(&format!(
-            ": steady drilling and a {} cycle coexist (bistable) from {} up to W0_max = {}, although the linear chart calls steady drilling stable there.",
-            lowest.run.regime,
+    match s.bistable_from() {
+        Some(lo) => text.push_str(&format!(
+            ". Steady drilling and a {} cycle identified as recurrent coexist (bistable) from {} up to W0_max = {}, although the linear chart calls steady drilling stable there.",
+            on[0].run.regime,
             ft(lo),
             ft(s.wob_max)
         )),
-        None => text.push_str(": no linearly stable WOB of the sweep has both a steady state and a cycle."),
+        None => text.push_str(". No linearly stable WOB of the sweep has both a steady state and a cycle identified as recurrent."),
     }
     text
 }
 
 /// The sweep as a table: per WOB, the linear verdict and the regime up and down.
 fn sweep_table(s: &SweepData, u: UnitSystem) -> String {
-    let (up, down) = legs(s);
+    let (up, down) = s.legs();
     let cell = |r: &SweepRow| {
         let mark = if r.run.end.is_none() { "?" } else { "" };
         match r.run.stick_slip_severity {
