@@ -103,12 +103,22 @@ const SEVERITY_BINS: [(f64, &str, (u8, u8, u8)); 5] = [
     (f64::INFINITY, "≥ 1.5", (127, 0, 0)),
 ];
 
+/// The severity of a run's attractor: 0 when the run was identified as steady (its last
+/// segment is then a decaying transient, not the attractor), else that of its last segment;
+/// `missing` when the mean bit speed is zero.
+fn attractor_severity(r: &super::records::RunRecord, missing: f64) -> f64 {
+    if r.end == Some(crate::sim::AttractorKind::Steady) {
+        0.0
+    } else {
+        r.stick_slip_severity.unwrap_or(missing)
+    }
+}
+
 /// The severity map: the larger stick-slip severity (max − min)/(2 mean) of the bit speed
 /// of the two runs' attractors, in bins, with W0_max(Ω).
 pub fn severity_figure(r: &MapResult, units: UnitSystem) -> Figure {
     let colour = |row: &MapRow| {
-        let severity =
-            |r: &super::records::RunRecord| r.stick_slip_severity.unwrap_or(f64::INFINITY);
+        let severity = |r| attractor_severity(r, f64::INFINITY);
         let s = severity(&row.kick).max(severity(&row.large));
         SEVERITY_BINS
             .iter()
@@ -144,7 +154,7 @@ pub fn sweep_figure(r: &SweepRecord, units: UnitSystem, rop: bool) -> Figure {
         if rop {
             units.rop().of(row.run.mean_rop_m_h / 3600.0)
         } else {
-            row.run.stick_slip_severity.unwrap_or(f64::NAN)
+            attractor_severity(&row.run, f64::NAN)
         }
     };
     let mut lines = Vec::new();

@@ -612,10 +612,14 @@ fn nonlinear(d: &PaperData, w: &mut Writer) -> Result<Rendered, PaperError> {
     let m = &nl.map;
     let u = w.units;
     let mut files = vec![w.text("map.csv", &to_csv(&m.points).expect("map rows are flat"))?];
-    let mut figures = vec![
-        w.figure("map_class", &class_figure(m, u))?,
-        w.figure("map_severity", &severity_figure(m, u))?,
-    ];
+    let mut figures = Vec::new();
+    for (stem, mut fig) in [
+        ("map_class", class_figure(m, u)),
+        ("map_severity", severity_figure(m, u)),
+    ] {
+        exact_boundary_on(&mut fig, d, u);
+        figures.push(w.figure(stem, &fig)?);
+    }
     files.extend(["map_class.png".into(), "map_severity.png".into()]);
     let mut table = String::new();
     let mut findings = map_findings(nl, u);
@@ -657,7 +661,7 @@ fn nonlinear(d: &PaperData, w: &mut Writer) -> Result<Rendered, PaperError> {
         String::new()
     };
     let intro = format!(
-        "<p>The linear chart says whether steady drilling is locally stable; this section asks where the nonlinear model (the simulation of the previous section) ends after a disturbance (docs/model.md#nonlinear-maps). Every point of the map is simulated from two starts: (a) the steady state with a small kick of the bit speed ({} % of Ω); (b) a large disturbance: the end state of the attractor of the point at the next higher WOB of the same speed if that one did not end steady (the points of a speed are run from the highest WOB down, so a stick-slip cycle is followed into the linearly stable region for as long as it exists), else the bit brought to rest. Each run stops once its attractor is identified (steady, or a recurrent motion such as a stick-slip cycle), or after {} s. Classes: <b>stable</b>, linearly stable and both runs end steady; <b>bistable</b>, linearly stable and the kick decays, but the large disturbance ends on another attractor, so a real disturbance can throw steady drilling into stick-slip that then persists; <b>unstable</b>, linearly unstable and the kick leaves the steady state; <b>undecided</b>, a run not identified in time, or a decay too slow to be told from a cycle. The black line is the linear boundary W0_max(Ω). The severity map shows (max − min)/(2 mean) of the bit speed on the worse of the two runs' attractors (about 1 or more: the bit stops in every cycle).{coarse}</p>\n<p>{sweep_text}</p>",
+        "<p>The linear chart says whether steady drilling is locally stable; this section asks where the nonlinear model (the simulation of the previous section) ends after a disturbance (docs/model.md#nonlinear-maps). Every point of the map is simulated from two starts: (a) the steady state with a small kick of the bit speed ({} % of Ω); (b) a large disturbance: the end state of the attractor of the point at the next higher WOB of the same speed if that one did not end steady (the points of a speed are run from the highest WOB down, so a stick-slip cycle is followed into the linearly stable region for as long as it exists), else the bit brought to rest. Each run stops once its attractor is identified (steady, or a recurrent motion such as a stick-slip cycle), or after {} s. Classes: <b>stable</b>, linearly stable and both runs end steady; <b>bistable</b>, linearly stable and the kick decays, but the large disturbance ends on another attractor, so a real disturbance can throw steady drilling into stick-slip that then persists; <b>unstable</b>, linearly unstable and the kick leaves the steady state; <b>undecided</b>, a run not identified in time, or a decay too slow to be told from a cycle. The black line is the linear boundary W0_max(Ω) (exact route: at the chart's speed grid). The severity map shows (max − min)/(2 mean) of the bit speed on the worse of the two runs' attractors (about 1 or more: the bit stops in every cycle).{coarse}</p>\n<p>{sweep_text}</p>",
         num(100.0 * m.kick_fraction),
         num(m.max_time_s),
     );
@@ -673,6 +677,38 @@ fn nonlinear(d: &PaperData, w: &mut Writer) -> Result<Rendered, PaperError> {
         ..Default::default()
     };
     Ok(Rendered { section, findings })
+}
+
+/// On the exact route, the map figure's W0_max line (a polyline through the map's few
+/// speeds) replaced by the exact boundary at the chart's finest speed grid.
+fn exact_boundary_on(fig: &mut Figure, d: &PaperData, u: UnitSystem) {
+    let Some(exact) = &d.chart.exact else {
+        return;
+    };
+    let (sp, f) = (u.speed(), u.force());
+    if let Some(line) = fig.lines.iter_mut().find(|l| {
+        l.label
+            .as_deref()
+            .is_some_and(|t| t.starts_with("linear boundary"))
+    }) {
+        // within the map's axes only (a point outside would be drawn at the axis' edge)
+        let m = &d.nonlinear.map;
+        let inside = |v: f64, r: &[f64]| {
+            r.first().is_some_and(|&lo| v >= lo) && r.last().is_some_and(|&hi| v <= hi)
+        };
+        line.points = exact
+            .iter()
+            .filter(|&&(w, _)| inside(w, &m.speeds_rad_s))
+            .map(|&(w, wob)| {
+                let y = if inside(wob, &m.wobs_N) {
+                    f.of(wob)
+                } else {
+                    f64::NAN
+                };
+                (sp.of(w), y)
+            })
+            .collect();
+    }
 }
 
 /// "60–300 kN" in the display unit ("156 kN" when both ends print alike).
@@ -964,11 +1000,12 @@ fn sweep_finding(s: &SweepData, u: UnitSystem) -> String {
 /// The sweep as a table: per WOB, the linear verdict and the regime up and down.
 fn sweep_table(s: &SweepData, u: UnitSystem) -> String {
     let (up, down) = s.legs();
+    // a run identified as steady has no severity: its last segment is a decaying transient
     let cell = |r: &SweepRow| {
         let mark = if r.run.end.is_none() { "?" } else { "" };
         match r.run.stick_slip_severity {
-            Some(v) => format!("{}{mark} ({v:.2})", r.run.regime),
-            None => format!("{}{mark}", r.run.regime),
+            Some(v) if r.run.regime != "steady" => format!("{}{mark} ({v:.2})", r.run.regime),
+            _ => format!("{}{mark}", r.run.regime),
         }
     };
     let rows: Vec<Vec<String>> = up
