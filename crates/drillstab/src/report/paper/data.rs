@@ -1,8 +1,9 @@
 //! The report's data: every number the paper shows, computed through the library calls the
 //! CLI uses ([`threshold_speed`], [`trace_chart`] with [`DrillingModel::chart_node`],
 //! [`exact_boundary`], [`compare`], [`study`], [`rop_curves`], [`convergence_table`],
-//! [`DrillingModel::point`] and [`simulate`]). Nothing here formats text; the rendering is
-//! in [`super::render`].
+//! [`DrillingModel::point`], [`simulate`], and the nonlinear [`map`] and [`sweep`] with the
+//! records the CLI writes of them). Nothing here formats text; the rendering is in
+//! [`super::render`].
 //!
 //! Adding a section: a field of [`PaperData`] filled by one function called from
 //! [`PaperData::compute`], and a render function listed in [`super::render::SECTIONS`].
@@ -12,9 +13,15 @@ use crate::analysis::chart::{trace_chart, Chart, ChartSpec};
 use crate::analysis::rop::{rop_curves, RopCurves};
 use crate::analysis::wob_limit::convergence::{convergence_table, TableRow};
 use crate::analysis::wob_limit::study::{compare, study, Comparison, Curve};
+use crate::analysis::wob_limit::wob_limit_with;
 use crate::analysis::wob_limit::{exact_boundary, threshold_speed, Threshold, WobLimitOptions};
 use crate::analysis::{DrillingModel, ModelError, PointVerdict};
+use crate::nonlinear::{map, sweep, NonlinearOptions, SweepAxis};
 use crate::params::{Params, Route, TopBoundary};
+use crate::report::records::{
+    ClassCounts, MapResult, MapRow, OperatingPoint, PaperNonlinearRecord, PaperSweepRecord,
+    SweepRecord, SweepRow,
+};
 use crate::sim::{simulate, SimOptions, SimResult};
 use crate::steady::SteadyState;
 use std::collections::BTreeMap;
@@ -48,6 +55,30 @@ pub struct PaperData {
     pub convergence: ConvergenceData,
     /// The time-domain pair (None: no WOB limit at the simulation speed).
     pub time_domain: Option<TimeDomain>,
+    /// The nonlinear class map and the hysteresis sweep.
+    pub nonlinear: NonlinearData,
+}
+
+/// The nonlinear map of the attractors over (Ω_th, 3 Ω_th) × (max(0.2 W_top, 1.5 W_f),
+/// W_top), W_top = max(300 kN, 4 W_f) the chart's top, as `drillstab map`; and a WOB sweep
+/// at 2 Ω_th over W_f + (0.25 … 1.35)(W0_max − W_f), as `drillstab sweep`.
+pub struct NonlinearData {
+    /// The map, as `drillstab map` records it (with W0_max at its speeds).
+    pub map: MapResult,
+    /// The sweep (None: no WOB limit at its speed, so no boundary to sweep across).
+    pub sweep: Option<SweepData>,
+    /// The grid is too coarse to locate the bistable band (`paper --quick`).
+    pub coarse: bool,
+}
+
+/// A hysteresis sweep over WOB at a fixed speed.
+pub struct SweepData {
+    /// The sweep, as `drillstab sweep` records it.
+    pub record: SweepRecord,
+    /// The fixed speed [rad/s].
+    pub speed: f64,
+    /// W0_max at that speed \[N\].
+    pub wob_max: f64,
 }
 
 /// The stability chart and, on the exact route, the exact W0_max(Ω) over it.
@@ -139,6 +170,8 @@ impl PaperData {
         let convergence = convergence(params, &th)?;
         progress("time-domain simulations");
         let time_domain = time_domain(&model, &th, &speeds, &damping[0], options)?;
+        progress("nonlinear map and hysteresis sweep");
+        let nonlinear = nonlinear(&model, &th, options)?;
         Ok(Self {
             params: params.clone(),
             model,
@@ -153,6 +186,7 @@ impl PaperData {
             rop,
             convergence,
             time_domain,
+            nonlinear,
         })
     }
 }
@@ -451,4 +485,192 @@ fn time_domain(
         });
     }
     Ok(Some(TimeDomain { speed, runs }))
+}
+
+/// Points within this share of W0_max from it are near the boundary (as in the test of
+/// the map against the linear verdict, `tests/nonlinear.rs`).
+pub const NEAR_BOUNDARY: f64 = 0.25;
+
+impl NonlinearData {
+    /// W0_max at the speed of the map's `k`-th point \[N\].
+    pub fn limit_of(&self, k: usize) -> Option<f64> {
+        let nw = self.map.wobs_N.len().max(1);
+        self.map.wob_max_N.get(k / nw).copied().flatten()
+    }
+
+    /// Whether the map's `k`-th point is away from the linear boundary: no W0_max at its
+    /// speed, or |W0 − W0_max| ≥ [`NEAR_BOUNDARY`] W0_max.
+    pub fn away(&self, k: usize) -> bool {
+        let w = self.map.points[k].wob_N;
+        self.limit_of(k)
+            .is_none_or(|l| (w - l).abs() >= NEAR_BOUNDARY * l)
+    }
+
+    /// The point's class is the linear verdict's: `unstable` where linearly unstable,
+    /// `stable` or `bistable` where linearly stable.
+    pub fn agrees(r: &MapRow) -> bool {
+        use crate::nonlinear::Class;
+        if r.linear_stable {
+            matches!(r.class, Class::Stable | Class::Bistable)
+        } else {
+            r.class == Class::Unstable
+        }
+    }
+
+    /// The numbers of the section for `paper --json`.
+    pub fn record(&self) -> PaperNonlinearRecord {
+        let at = |r: &MapRow| OperatingPoint::of((r.speed_rad_s, r.wob_N));
+        let points = &self.map.points;
+        PaperNonlinearRecord {
+            classes: self.map.classes.clone(),
+            coarse: self.coarse,
+            bistable: points
+                .iter()
+                .filter(|r| r.class == crate::nonlinear::Class::Bistable)
+                .map(at)
+                .collect(),
+            disagreeing_away: (0..points.len())
+                .filter(|&k| self.away(k) && !Self::agrees(&points[k]))
+                .map(|k| at(&points[k]))
+                .collect(),
+            sweep: self.sweep.as_ref().map(|s| PaperSweepRecord {
+                speed_rad_s: s.speed,
+                speed_rpm: s.speed * crate::report::units::RPM_PER_RAD_S,
+                wob_max_N: s.wob_max,
+                cycle_down_to_N: s.on_cycle_down().last().map(|r| r.wob_N),
+                bistable_from_N: s.bistable_from(),
+                differing: s.record.differing.clone(),
+            }),
+        }
+    }
+}
+
+impl SweepData {
+    /// The up and down runs, each in ascending WOB.
+    pub fn legs(&self) -> (Vec<&SweepRow>, Vec<&SweepRow>) {
+        use crate::nonlinear::Direction;
+        let leg = |dir: Direction| {
+            let mut rows: Vec<&SweepRow> = self
+                .record
+                .runs
+                .iter()
+                .filter(|r| r.direction == dir)
+                .collect();
+            rows.sort_by(|a, b| a.wob_N.total_cmp(&b.wob_N));
+            rows
+        };
+        (leg(Direction::Up), leg(Direction::Down))
+    }
+
+    /// The runs of the sweep down from the top that stay off the steady state (not
+    /// identified as steady, and not steady over their last segment), in descending WOB, up
+    /// to the first that returns to it; empty when the first run does not end on a
+    /// recurrent attractor.
+    pub fn on_cycle_down(&self) -> Vec<&SweepRow> {
+        use crate::sim::AttractorKind::{Recurrent, Steady};
+        let (_, down) = self.legs();
+        let on: Vec<&SweepRow> = down
+            .into_iter()
+            .rev()
+            .take_while(|r| r.run.end != Some(Steady) && r.run.regime != "steady")
+            .collect();
+        if on.first().is_some_and(|r| r.run.end == Some(Recurrent)) {
+            on
+        } else {
+            Vec::new()
+        }
+    }
+
+    /// The lowest linearly stable WOB where the sweep up ends steady and the sweep down on
+    /// a recurrent attractor \[N\].
+    pub fn bistable_from(&self) -> Option<f64> {
+        use crate::sim::AttractorKind::{Recurrent, Steady};
+        let (up, down) = self.legs();
+        up.iter()
+            .zip(&down)
+            .filter(|(a, b)| {
+                a.linear_stable && a.run.end == Some(Steady) && b.run.end == Some(Recurrent)
+            })
+            .map(|(a, _)| a.wob_N)
+            .reduce(f64::min)
+    }
+}
+
+/// The map and the sweep of [`NonlinearData`], computed side by side (the map is parallel
+/// over its speeds, the sweep is one chain of runs).
+fn nonlinear(
+    model: &DrillingModel,
+    th: &Threshold,
+    options: &PaperOptions,
+) -> Result<NonlinearData, PaperError> {
+    let m = &options.nonlinear;
+    let run = NonlinearOptions {
+        max_time: m.max_time,
+        ..NonlinearOptions::default()
+    };
+    let limit = |w: f64| -> Result<Option<f64>, ModelError> {
+        Ok(wob_limit_with(model, w, &WobLimitOptions::default())?.wob())
+    };
+    let wearflat = model.bit.wearflat_force();
+    let w = th.rotary_speed;
+    let top = 300e3_f64.max(4.0 * wearflat);
+    let speeds = linspace(w, 3.0 * w, m.grid.0);
+    let wobs = linspace((0.2 * top).max(1.5 * wearflat), top, m.grid.1);
+    let sweep_speed = 2.0 * w;
+    let (nodes, swept) = rayon::join(
+        || map(model, &speeds, &wobs, &run, &|_| {}),
+        || -> Result<Option<SweepData>, PaperError> {
+            let Some(wob_max) = limit(sweep_speed)? else {
+                return Ok(None);
+            };
+            let excess = wob_max - wearflat;
+            let values = linspace(
+                wearflat + 0.25 * excess,
+                wearflat + 1.35 * excess,
+                m.sweep_steps,
+            );
+            let axis = SweepAxis::Wob {
+                rotary_speed: sweep_speed,
+            };
+            let r = sweep(model, axis, &values, &run, &mut |_| {})?;
+            Ok(Some(SweepData {
+                record: SweepRecord::of(&r, run.max_time),
+                speed: sweep_speed,
+                wob_max,
+            }))
+        },
+    );
+    let points: Vec<MapRow> = nodes?.iter().flatten().map(MapRow::of).collect();
+    let wob_max = speeds
+        .iter()
+        .map(|&s| limit(s))
+        .collect::<Result<Vec<_>, _>>()?;
+    let map = MapResult {
+        speeds_rad_s: speeds,
+        wobs_N: wobs,
+        max_time_s: run.max_time,
+        kick_fraction: run.kick,
+        points_per_period: run.sim.points_per_period,
+        classes: ClassCounts::of(&points),
+        wob_max_N: wob_max,
+        points,
+    };
+    Ok(NonlinearData {
+        map,
+        sweep: swept?,
+        coarse: m.grid.0 < 4 || m.grid.1 < 4,
+    })
+}
+
+/// `n` evenly spaced values from `lo` to `hi` (one value: `lo`).
+fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|k| {
+            if n == 1 {
+                lo
+            } else {
+                lo + (hi - lo) * k as f64 / (n - 1) as f64
+            }
+        })
+        .collect()
 }
