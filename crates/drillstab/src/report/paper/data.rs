@@ -634,7 +634,7 @@ fn nonlinear(
             };
             let r = sweep(model, axis, &values, &run, &mut |_| {})?;
             Ok(Some(SweepData {
-                record: SweepRecord::of(&r, run.max_time),
+                record: SweepRecord::of(&r, run.max_time, Some(wob_max)),
                 speed: sweep_speed,
                 wob_max,
             }))

@@ -18,7 +18,7 @@ use crate::report::limit_figures::{
 };
 use crate::report::nonlinear_figures::{class_figure, severity_figure, sweep_figure};
 use crate::report::plot::Figure;
-use crate::report::records::{to_csv, MapRow, OperatingPoint, RopRecord, SweepRow};
+use crate::report::records::{to_csv, MapRow, RopRecord, SweepRow};
 use crate::report::sim_figures::{operating_point_label, sim_figures};
 use crate::report::units::UnitSystem;
 use std::fmt::Write as _;
@@ -629,19 +629,14 @@ fn nonlinear(d: &PaperData, w: &mut Writer) -> Result<Rendered, PaperError> {
                 "sweep.csv",
                 &to_csv(&s.record.runs).expect("sweep rows are flat"),
             )?);
-            // the first change of the linear verdict drawn at W0_max itself, not at the
-            // midpoint of the sweep's step across it
-            let mut drawn = s.record.clone();
-            drawn.linear_changes = std::iter::once(OperatingPoint::of((s.speed, s.wob_max)))
-                .chain(s.record.linear_changes.iter().skip(1).copied())
-                .collect();
-            figures.push(w.figure("sweep_severity", &sweep_figure(&drawn, u, false))?);
-            figures.push(w.figure("sweep_rop", &sweep_figure(&drawn, u, true))?);
+            // the record carries W0_max at the sweep's speed: the figures draw it there
+            figures.push(w.figure("sweep_severity", &sweep_figure(&s.record, u, false))?);
+            figures.push(w.figure("sweep_rop", &sweep_figure(&s.record, u, true))?);
             files.extend(["sweep_severity.png".into(), "sweep_rop.png".into()]);
             table = sweep_table(s, u);
             findings.push(sweep_finding(s, u));
             format!(
-                "The sweep steps W0 at {} up from the kicked steady state at its lowest value and then back down, every run continued from the end of the previous one (markers: triangles up, squares down; the dashed vertical line is W0_max, where the linear verdict changes; the table marks a run not identified within {} s with ?).",
+                "The sweep steps W0 at {} up from the kicked steady state at its lowest value and then back down, every run continued from the end of the previous one (solid up, dashed down, a marker at every run; the dashed vertical line is W0_max, where the linear verdict changes; the table marks a run not identified within {} s with ?).",
                 escape(&crate::report::figures::speed_text(u, s.speed)),
                 num(m.max_time_s)
             )
