@@ -1343,7 +1343,7 @@ impl RunRecord {
 pub struct MapRow {
     /// Rotary speed Ω [rad/s].
     pub speed_rad_s: f64,
-    /// Rotary speed [rpm].
+    /// Rotary speed \[rpm\].
     pub speed_rpm: f64,
     /// Nominal WOB W0 \[N\].
     pub wob_N: f64,
@@ -1437,7 +1437,7 @@ pub struct SweepRow {
     pub direction: crate::nonlinear::Direction,
     /// Rotary speed Ω [rad/s].
     pub speed_rad_s: f64,
-    /// Rotary speed [rpm].
+    /// Rotary speed \[rpm\].
     pub speed_rpm: f64,
     /// Nominal WOB W0 \[N\].
     pub wob_N: f64,
@@ -1469,7 +1469,7 @@ impl SweepRow {
 pub struct OperatingPoint {
     /// Rotary speed Ω [rad/s].
     pub speed_rad_s: f64,
-    /// Rotary speed [rpm].
+    /// Rotary speed \[rpm\].
     pub speed_rpm: f64,
     /// Nominal WOB W0 \[N\].
     pub wob_N: f64,
