@@ -1,6 +1,6 @@
 //! The cost of a map point (crate::nonlinear): one speed of the default set (200 rpm) with
-//! three WOBs — a stable point (60 kN), a bistable one (135 kN; its large disturbance
-//! follows the stick-slip cycle of the point above) and an unstable one (220 kN) — each
+//! three WOBs — a stable point (60 kN), one just below W0_max (135 kN; its large
+//! disturbance follows the stick-slip cycle of the point above) and an unstable one (220 kN) — each
 //! with its two runs until their attractors are identified; with the default step (40
 //! points per period) and with 20. The per-point cost is the median over 3.
 

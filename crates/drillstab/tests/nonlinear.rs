@@ -121,14 +121,15 @@ fn the_map_agrees_with_the_linear_verdict_away_from_the_boundary() {
     }
 }
 
-/// A bistable point of the default set just below W0_max (197 rpm, 135 kN; W0_max is
-/// 170.6 kN at 20 rad/s): the small kick decays to the steady state, the stick-slip cycle
+/// A bistable point of the default set below W0_max (162.86 rpm, 135 kN; W0_max is
+/// 166.5 kN there): the small kick decays to the steady state, the stick-slip cycle
 /// followed down from 300 kN persists — two runs, two attractors — and it stays stick-slip
 /// when continued for another 30 s.
 #[test]
 fn a_bistable_point_has_two_runs_on_two_attractors() {
     let m = model();
-    let w = 197.0 / drillstab::report::units::RPM_PER_RAD_S;
+    // the fourth speed of the default 8-speed map over 60–300 rpm (162.86 rpm)
+    let w = (60.0 + 240.0 * 3.0 / 7.0) / drillstab::report::units::RPM_PER_RAD_S;
     let wobs = [135e3, 190e3, 245e3, 300e3];
     let nodes = map_speed(&m, w, &wobs, &NonlinearOptions::default()).unwrap();
     let n = &nodes[0];
