@@ -143,7 +143,7 @@ fn speeds(values: &[String], points: usize) -> anyhow::Result<Vec<f64>> {
         if hi <= lo {
             return Err(crate::common::reversed_range("--speed", text));
         }
-        out.extend((0..points).map(|i| lo + (hi - lo) * i as f64 / (points - 1) as f64));
+        out.extend(drillstab::numerics::linspace(lo, hi, points));
         crate::common::check_count(
             "speeds in all --speed",
             out.len(),
@@ -506,9 +506,7 @@ pub struct StudySpec {
 impl StudySpec {
     fn speeds(&self) -> Vec<f64> {
         let (lo, hi, n) = (self.speed_from_rad_s.0, self.speed_to_rad_s.0, self.points);
-        (0..n)
-            .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
-            .collect()
+        drillstab::numerics::linspace(lo, hi, n)
     }
 
     fn options(&self) -> WobLimitOptions {

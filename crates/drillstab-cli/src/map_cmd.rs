@@ -222,19 +222,6 @@ impl ShardedCommand for MapShards {
     }
 }
 
-/// (start, end) of `n` evenly spaced values from `lo` to `hi` (one value: `lo`).
-fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
-    (0..n)
-        .map(|i| {
-            if n == 1 {
-                lo
-            } else {
-                lo + (hi - lo) * i as f64 / (n - 1) as f64
-            }
-        })
-        .collect()
-}
-
 /// "NxM" → (N, M), each in 1..=256, N·M ≤ 16384.
 fn parse_grid(text: &str) -> anyhow::Result<(usize, usize)> {
     let bad = || {
@@ -279,6 +266,7 @@ fn grid(args: &Args, model: &DrillingModel) -> anyhow::Result<(Vec<f64>, Vec<f64
         )));
     }
     check_weight("--wob", &args.wob, model, wob.1)?;
+    use drillstab::numerics::linspace;
     Ok((linspace(speed.0, speed.1, n), linspace(wob.0, wob.1, m)))
 }
 

@@ -42,24 +42,14 @@ fn list(option: &str, text: &str, dim: Dimension) -> anyhow::Result<Vec<f64>> {
         .collect()
 }
 
-fn linspace((a, b): (f64, f64), n: usize) -> Vec<f64> {
-    (0..n)
-        .map(|k| a + (b - a) * k as f64 / (n - 1) as f64)
-        .collect()
-}
-
 pub fn run(args: Args) -> anyhow::Result<()> {
     let p = args.params.load()?;
     let model = crate::common::build_model(&p)?;
     crate::common::check_count("--points", args.points, 2..=100_000)?;
-    let speeds = linspace(
-        quantity_range("--speed", &args.speed, Dimension::AngularVelocity)?,
-        args.points,
-    );
-    let wobs = linspace(
-        quantity_range("--wob", &args.wob, Dimension::Force)?,
-        args.points,
-    );
+    let (s0, s1) = quantity_range("--speed", &args.speed, Dimension::AngularVelocity)?;
+    let (w0, w1) = quantity_range("--wob", &args.wob, Dimension::Force)?;
+    let speeds = drillstab::numerics::linspace(s0, s1, args.points);
+    let wobs = drillstab::numerics::linspace(w0, w1, args.points);
     let wob_levels = list("--wob-levels", &args.wob_levels, Dimension::Force)?;
     let speed_levels = list(
         "--speed-levels",

@@ -40,11 +40,7 @@ fn axis(args: &Args, model: &drillstab::DrillingModel) -> anyhow::Result<(SweepA
     let wearflat = model.bit.wearflat_force();
     let (speed_range, wob_range) = (args.speed.contains(".."), args.wob.contains(".."));
     crate::common::check_count("--steps", args.steps, 2..=200)?;
-    let steps = |lo: f64, hi: f64| -> Vec<f64> {
-        (0..args.steps)
-            .map(|i| lo + (hi - lo) * i as f64 / (args.steps - 1) as f64)
-            .collect()
-    };
+    let steps = |lo: f64, hi: f64| drillstab::numerics::linspace(lo, hi, args.steps);
     let check_wob = |text: &str, w: f64| -> anyhow::Result<()> {
         crate::common::check_wob("--wob", text, w)?;
         if w <= wearflat {

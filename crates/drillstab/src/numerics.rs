@@ -1,5 +1,5 @@
-//! Small scalar numerics shared by the modules: Brent's root finder and the argument
-//! principle.
+//! Small scalar numerics shared by the modules: evenly spaced values ([`linspace`]),
+//! Brent's root finder and the argument principle.
 //!
 //! # The argument principle
 //!
@@ -186,9 +186,34 @@ pub fn brent(f: impl Fn(f64) -> f64, a: f64, b: f64, tol: f64, max_iter: usize) 
     None
 }
 
+/// `n` evenly spaced values from `lo` to `hi`, both included: x_i = lo + (hi − lo)·i/(n − 1)
+/// (one value: `lo`; none for n = 0).
+pub fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| {
+            if n == 1 {
+                lo
+            } else {
+                lo + (hi - lo) * i as f64 / (n - 1) as f64
+            }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Both ends exactly, the spacing, and the degenerate counts.
+    #[test]
+    fn linspace_includes_both_ends() {
+        let x = linspace(1.5, 4.0, 6);
+        assert_eq!(x.len(), 6);
+        assert_eq!((x[0], x[5]), (1.5, 4.0));
+        assert!(x.windows(2).all(|w| (w[1] - w[0] - 0.5).abs() < 1e-15));
+        assert_eq!(linspace(2.0, 3.0, 1), vec![2.0]);
+        assert!(linspace(2.0, 3.0, 0).is_empty());
+    }
 
     #[test]
     fn brent_finds_dottie_number_and_rejects_non_brackets() {

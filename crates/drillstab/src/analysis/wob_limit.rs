@@ -746,9 +746,7 @@ pub fn exact_boundary(
     speeds: (f64, f64),
     n: usize,
 ) -> Result<Vec<(f64, f64)>, ModelError> {
-    let grid: Vec<f64> = (0..n.max(2))
-        .map(|i| speeds.0 + (speeds.1 - speeds.0) * i as f64 / (n.max(2) - 1) as f64)
-        .collect();
+    let grid = crate::numerics::linspace(speeds.0, speeds.1, n.max(2));
     let options = WobLimitOptions {
         confirm: false,
         wob_ceiling: None,

@@ -17,6 +17,7 @@ use crate::analysis::wob_limit::wob_limit_with;
 use crate::analysis::wob_limit::{exact_boundary, threshold_speed, Threshold, WobLimitOptions};
 use crate::analysis::{DrillingModel, ModelError, PointVerdict};
 use crate::nonlinear::{map, sweep, NonlinearOptions, SweepAxis};
+use crate::numerics::linspace;
 use crate::params::{Params, Route, TopBoundary};
 use crate::report::records::{
     ClassCounts, MapResult, MapRow, OperatingPoint, PaperNonlinearRecord, PaperSweepRecord,
@@ -152,9 +153,7 @@ impl PaperData {
         let lo = 0.6 * th.rotary_speed;
         let hi = (3.3 * th.rotary_speed).max(lo + 1.0);
         let n = options.curve_points.max(3);
-        let speeds: Vec<f64> = (0..n)
-            .map(|k| lo + (hi - lo) * k as f64 / (n - 1) as f64)
-            .collect();
+        let speeds = linspace(lo, hi, n);
         progress("stability chart");
         let chart = chart(&model, &th, hi, options.chart_levels)?;
         let Variants {
@@ -660,17 +659,4 @@ fn nonlinear(
         sweep: swept?,
         coarse: m.grid.0 < 4 || m.grid.1 < 4,
     })
-}
-
-/// `n` evenly spaced values from `lo` to `hi` (one value: `lo`).
-fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
-    (0..n)
-        .map(|k| {
-            if n == 1 {
-                lo
-            } else {
-                lo + (hi - lo) * k as f64 / (n - 1) as f64
-            }
-        })
-        .collect()
 }
