@@ -20,7 +20,6 @@ use drillstab::params::Params;
 use drillstab::report::nonlinear_figures::{class_figure, severity_figure};
 use drillstab::report::records::{to_csv, to_json, ClassCounts, MapResult, MapRow, Output};
 use drillstab::report::units::UnitSystem;
-use drillstab::sim::SimOptions;
 use drillstab::units::Dimension;
 use drillstab::DrillingModel;
 use rayon::prelude::*;
@@ -66,16 +65,11 @@ impl RunArgs {
                 self.points_per_period
             )));
         }
-        Ok(NonlinearOptions {
-            sim: SimOptions {
-                output_rows: 1,
-                points_per_period: self.points_per_period,
-                ..SimOptions::default()
-            },
+        Ok(NonlinearOptions::with(
             max_time,
-            kick: self.kick,
-            ..NonlinearOptions::default()
-        })
+            self.kick,
+            self.points_per_period,
+        ))
     }
 }
 
@@ -138,16 +132,7 @@ impl MapSpec {
     }
 
     fn options(&self) -> NonlinearOptions {
-        NonlinearOptions {
-            sim: SimOptions {
-                output_rows: 1,
-                points_per_period: self.points_per_period,
-                ..SimOptions::default()
-            },
-            max_time: self.max_time_s,
-            kick: self.kick_fraction,
-            ..NonlinearOptions::default()
-        }
+        NonlinearOptions::with(self.max_time_s, self.kick_fraction, self.points_per_period)
     }
 }
 

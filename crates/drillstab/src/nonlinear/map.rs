@@ -37,6 +37,8 @@ pub fn map_speed(
     options: &NonlinearOptions,
 ) -> Result<Vec<MapNode>, SimError> {
     let mut nodes: Vec<MapNode> = Vec::with_capacity(wobs.len());
+    // the large disturbance is followed to its attractor
+    let follow = options.following();
     for &wob in wobs.iter().rev() {
         let lin = linear(model, rotary_speed, wob)?;
         let at = (rotary_speed, wob);
@@ -44,14 +46,6 @@ pub fn map_speed(
         let large_start = match nodes.last().and_then(neighbour_attractor) {
             Some(end) => (StartKind::Neighbour, Start::From(end)),
             None => (StartKind::StuckBit, Start::StuckBit),
-        };
-        // the large disturbance is followed to its attractor (no stop on departing)
-        let follow = NonlinearOptions {
-            test: crate::sim::AttractorTest {
-                stop_departing: false,
-                ..options.test
-            },
-            ..options.clone()
         };
         let large = run(model, at, &lin, large_start, &follow)?;
         nodes.push(MapNode {

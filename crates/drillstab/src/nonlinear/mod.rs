@@ -61,6 +61,28 @@ pub struct NonlinearOptions {
     pub kick: f64,
 }
 
+impl NonlinearOptions {
+    /// The defaults with the longest run `max_time` \[s\], the kick fraction `kick` and
+    /// `points_per_period` steps per shortest period.
+    pub fn with(max_time: f64, kick: f64, points_per_period: f64) -> Self {
+        let mut o = Self {
+            max_time,
+            kick,
+            ..Self::default()
+        };
+        o.sim.points_per_period = points_per_period;
+        o
+    }
+
+    /// The same options for a run followed to its attractor: no stop on departing (the
+    /// large disturbance of a map, every run of a sweep).
+    pub fn following(&self) -> Self {
+        let mut o = self.clone();
+        o.test.stop_departing = false;
+        o
+    }
+}
+
 impl Default for NonlinearOptions {
     fn default() -> Self {
         Self {
@@ -203,9 +225,4 @@ fn linear(model: &DrillingModel, rotary_speed: f64, wob: f64) -> Result<Linear, 
         growth_rate: v.growth_rate,
         mechanism: v.mechanism,
     })
-}
-
-/// The regime word of an outcome: the attractor's regime when identified.
-pub fn regime(o: &Outcome) -> Option<Regime> {
-    o.attractor.map(|_| o.summary.regime)
 }

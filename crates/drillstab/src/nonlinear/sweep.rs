@@ -100,13 +100,7 @@ pub fn sweep(
     options: &NonlinearOptions,
     done: &mut dyn FnMut(usize),
 ) -> Result<SweepResult, SimError> {
-    let options = &NonlinearOptions {
-        test: crate::sim::AttractorTest {
-            stop_departing: false,
-            ..options.test
-        },
-        ..options.clone()
-    };
+    let options = &options.following();
     let mut runs = 0;
     let mut leg = |order: &mut dyn Iterator<Item = &f64>,
                    direction: Direction,

@@ -173,13 +173,8 @@ impl Detector {
                     || (small && s < 5.0 * eps_s && self.decaying >= 2)
                     || (smooth && self.decaying_fast >= 3)
             }
-            _ => {
-                small
-                    && match self.test.linearly_stable {
-                        Some(false) => false,
-                        _ => s < 0.1 * eps_s && self.decaying >= 3,
-                    }
-            }
+            Some(false) => false,
+            None => small && s < 0.1 * eps_s && self.decaying >= 3,
         };
         steady.then_some(AttractorKind::Steady)
     }
