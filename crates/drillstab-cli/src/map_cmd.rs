@@ -38,8 +38,9 @@ pub struct RunArgs {
     /// The small kick of the bit speed, as a fraction of the rotary speed (0 < k ≤ 0.5).
     #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
     pub kick: f64,
-    /// Integration steps per shortest period of the model (8..=200).
-    #[arg(long, default_value_t = 40.0, allow_hyphen_values = true)]
+    /// Integration steps per shortest resolved period of the model: the highest mode or the
+    /// cutting stiffness at the bit (8..=200; docs/model.md#the-integrator-and-its-step).
+    #[arg(long, default_value_t = 80.0, allow_hyphen_values = true)]
     pub points_per_period: f64,
 }
 
@@ -61,7 +62,7 @@ impl RunArgs {
         }
         if !(8.0..=200.0).contains(&self.points_per_period) {
             return Err(input_error(format!(
-                "--points-per-period {}: must be in 8..=200 (default 40)",
+                "--points-per-period {}: must be in 8..=200 (default 80)",
                 self.points_per_period
             )));
         }

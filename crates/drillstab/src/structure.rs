@@ -99,6 +99,13 @@ impl Structure {
     pub fn is_axial(&self, i: usize) -> bool {
         i < self.n_axial
     }
+
+    /// Whether coordinate i is a residual-flexibility coordinate (the last of its block
+    /// when [`Structure::residual`] says the block has one): a quasi-static carrier of
+    /// the modes left out, whose own frequency is not a vibration of the string.
+    pub fn is_residual(&self, i: usize) -> bool {
+        (self.residual[0] && i + 1 == self.n_axial) || (self.residual[1] && i + 1 == self.n_q())
+    }
 }
 
 /// The section properties of the parameter set, top down.

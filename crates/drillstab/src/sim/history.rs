@@ -19,6 +19,7 @@
 /// of the absolute bit angle.
 pub(super) struct History {
     h: f64,
+    inv_h: f64,
     /// global index of the first stored node
     base: usize,
     /// global index of the node at t = 0
@@ -28,6 +29,8 @@ pub(super) struct History {
     /// (global index, Φ_abs) with Φ_abs strictly increasing: node j is in the stack iff
     /// Φ_j < Φ_m for every later stored m
     stack: Vec<(usize, f64)>,
+    /// where the last delay search ended in the stack (a hint for the next)
+    hint: std::cell::Cell<usize>,
     omega: f64,
     keep: usize,
 }
@@ -39,25 +42,107 @@ pub(super) struct Point {
     pub v: [f64; 6],
 }
 
-/// Cubic Hermite interpolant on [t0, t0 + h] of channel k (value in `k`, derivative in
-/// k + 1) between nodes a and b, at t: with s = (t − t0)/h,
-/// y(s) = (2s³ − 3s² + 1) y0 + (s³ − 2s² + s) h y0' + (−2s³ + 3s²) y1 + (s³ − s²) h y1';
-/// returns (y, dy/dt).
+/// The cubic Hermite basis on [t0, t0 + h] at t: with s = (t − t0)/h,
+/// y(s) = (2s³ − 3s² + 1) y0 + (s³ − 2s² + s) h y0' + (−2s³ + 3s²) y1 + (s³ − s²) h y1',
+/// the four weights of (y0, h y0', y1, h y1') for y and for dy/dt.
+struct Basis {
+    h: f64,
+    inv_h: f64,
+    w: [f64; 4],
+    dw: [f64; 4],
+}
+
+impl Basis {
+    fn new(iv: &Interval, t: f64) -> Self {
+        let s = (t - iv.t0) * iv.inv_h;
+        let s2 = s * s;
+        let s3 = s2 * s;
+        Basis {
+            h: iv.h,
+            inv_h: iv.inv_h,
+            w: [
+                2.0 * s3 - 3.0 * s2 + 1.0,
+                s3 - 2.0 * s2 + s,
+                -2.0 * s3 + 3.0 * s2,
+                s3 - s2,
+            ],
+            dw: [
+                6.0 * s2 - 6.0 * s,
+                3.0 * s2 - 4.0 * s + 1.0,
+                -6.0 * s2 + 6.0 * s,
+                3.0 * s2 - 2.0 * s,
+            ],
+        }
+    }
+
+    /// (y, dy/dt) of channel k (value in `k`, derivative in k + 1) between nodes a and b.
+    fn apply(&self, a: &[f64; 6], b: &[f64; 6], k: usize) -> (f64, f64) {
+        let (y0, d0, y1, d1) = (a[k], a[k + 1] * self.h, b[k], b[k + 1] * self.h);
+        let (w, dw) = (&self.w, &self.dw);
+        let v = w[0] * y0 + w[1] * d0 + w[2] * y1 + w[3] * d1;
+        let dv = (dw[0] * y0 + dw[1] * d0 + dw[2] * y1 + dw[3] * d1) * self.inv_h;
+        (v, dv)
+    }
+}
+
+/// One interval of the history, [t0, t0 + h] between the nodes a and b (or the last node
+/// and the current point), on which a channel is the cubic Hermite interpolant.
+#[derive(Clone, Copy)]
+pub(super) struct Interval<'a> {
+    t0: f64,
+    h: f64,
+    inv_h: f64,
+    a: &'a [f64; 6],
+    b: &'a [f64; 6],
+}
+
+impl<'a> Interval<'a> {
+    fn new(t0: f64, h: f64, inv_h: f64, a: &'a [f64; 6], b: &'a [f64; 6]) -> Self {
+        Interval { t0, h, inv_h, a, b }
+    }
+
+    /// (value, derivative) of channel k at t.
+    fn channel(&self, t: f64, k: usize) -> (f64, f64) {
+        Basis::new(self, t).apply(self.a, self.b, k)
+    }
+
+    /// [`Interval::channel`] of two channels at the same t (one basis).
+    pub fn pair(&self, t: f64, k: [usize; 2]) -> [(f64, f64); 2] {
+        let basis = Basis::new(self, t);
+        [
+            basis.apply(self.a, self.b, k[0]),
+            basis.apply(self.a, self.b, k[1]),
+        ]
+    }
+}
+
+/// Cubic Hermite interpolant on [t0, t0 + h] of channel k between nodes a and b, at t
+/// ([`Basis`]); returns (y, dy/dt).
 fn hermite(t0: f64, h: f64, a: &[f64; 6], b: &[f64; 6], t: f64, k: usize) -> (f64, f64) {
-    let s = (t - t0) / h;
-    let (y0, d0, y1, d1) = (a[k], a[k + 1] * h, b[k], b[k + 1] * h);
-    let s2 = s * s;
-    let s3 = s2 * s;
-    let v = (2.0 * s3 - 3.0 * s2 + 1.0) * y0
-        + (s3 - 2.0 * s2 + s) * d0
-        + (-2.0 * s3 + 3.0 * s2) * y1
-        + (s3 - s2) * d1;
-    let dv = ((6.0 * s2 - 6.0 * s) * y0
-        + (3.0 * s2 - 4.0 * s + 1.0) * d0
-        + (-6.0 * s2 + 6.0 * s) * y1
-        + (3.0 * s2 - 2.0 * s) * d1)
-        / h;
-    (v, dv)
+    Interval::new(t0, h, 1.0 / h, a, b).channel(t, k)
+}
+
+/// Where a time falls in the history: on a node (no interval to interpolate over), or in
+/// an interval.
+enum Located<'a> {
+    Node(&'a [f64; 6]),
+    Between(Interval<'a>),
+}
+
+impl Located<'_> {
+    fn pair(&self, t: f64, k: [usize; 2]) -> [(f64, f64); 2] {
+        match self {
+            Located::Node(n) => [(n[k[0]], n[k[0] + 1]), (n[k[1]], n[k[1] + 1])],
+            Located::Between(iv) => iv.pair(t, k),
+        }
+    }
+}
+
+/// The delay and the interval of the history it ends in (None: the root is older than
+/// the stored history).
+pub(super) struct Delay<'a> {
+    pub tau: f64,
+    pub interval: Option<Interval<'a>>,
 }
 
 impl History {
@@ -67,10 +152,12 @@ impl History {
     pub fn steady(h: f64, omega: f64, pre: usize, keep: usize, steps: usize) -> Self {
         let mut hist = History {
             h,
+            inv_h: 1.0 / h,
             base: 0,
             i0: pre,
             nodes: Vec::with_capacity(keep.min(steps + pre + 1)),
             stack: Vec::new(),
+            hint: std::cell::Cell::new(0),
             omega,
             keep,
         };
@@ -176,77 +263,134 @@ impl History {
         }
     }
 
-    /// Interpolated (value, derivative) of channel k at time t (≤ the current point's).
-    pub fn eval(&self, cur: &Point, t: f64, k: usize) -> (f64, f64) {
+    /// [`History::eval`] of two channels at the same time (one search, one basis).
+    pub fn eval_pair(&self, cur: &Point, t: f64, k: [usize; 2]) -> [(f64, f64); 2] {
+        self.locate(cur, t).pair(t, k)
+    }
+
+    /// The interval after the last node, towards the current point (None if the current
+    /// point is at the last node).
+    fn towards_current<'a>(&'a self, cur: &'a Point) -> Option<Interval<'a>> {
         let last = self.last();
         let t_last = self.time(last);
-        if t >= t_last {
-            let span = cur.t - t_last;
-            if span <= 0.0 {
-                let n = self.node(last);
-                return (n[k], n[k + 1]);
-            }
-            return hermite(t_last, span, self.node(last), &cur.v, t, k);
+        let span = cur.t - t_last;
+        (span > 0.0).then(|| Interval::new(t_last, span, 1.0 / span, self.node(last), &cur.v))
+    }
+
+    /// The interval of stored nodes j, j + 1.
+    fn stored(&self, j: usize) -> Interval<'_> {
+        Interval::new(
+            self.time(j),
+            self.h,
+            self.inv_h,
+            self.node(j),
+            self.node(j + 1),
+        )
+    }
+
+    /// The interval of time t: after the last node, towards the current point; else
+    /// between the stored nodes j, j + 1 with t_j ≤ t (the oldest interval before them).
+    fn locate<'a>(&'a self, cur: &'a Point, t: f64) -> Located<'a> {
+        let last = self.last();
+        if t >= self.time(last) {
+            return match self.towards_current(cur) {
+                Some(iv) => Located::Between(iv),
+                None => Located::Node(self.node(last)),
+            };
         }
         // truncation is the floor here: rel ≥ base ≥ 0 where it is used (and `as` avoids
         // a libm call on the baseline x86-64 target)
-        let rel = t / self.h + self.i0 as f64;
+        let rel = t * self.inv_h + self.i0 as f64;
         let j = if rel < self.base as f64 {
             self.base
         } else {
             (rel as usize).min(last - 1)
         };
         if j + 1 > last {
-            let n = self.node(last);
-            return (n[k], n[k + 1]);
+            return Located::Node(self.node(last));
         }
-        hermite(self.time(j), self.h, self.node(j), self.node(j + 1), t, k)
+        Located::Between(self.stored(j))
     }
 
-    /// The time bracket [t_lo, t_hi] of the latest t' with Φ_abs(t') = `target`: after the
-    /// last node if Φ_last ≤ target, else between the latest stack node with Φ ≤ target
-    /// and its successor; None if the target is older than the stored history.
-    fn bracket(&self, cur: &Point, target: f64) -> Option<(f64, f64)> {
+    /// The position in the stack of the first entry with Φ > `target` (the stack is
+    /// increasing in Φ): near the last search's first, else by bisection of the whole.
+    fn stack_position(&self, target: f64) -> usize {
+        let n = self.stack.len();
+        let hint = self.hint.get().min(n);
+        let (lo, hi) = (hint.saturating_sub(4), (hint + 4).min(n));
+        let pos = if (lo == 0 || self.stack[lo - 1].1 <= target)
+            && (hi == n || self.stack[hi].1 > target)
+        {
+            lo + self.stack[lo..hi].partition_point(|&(_, p)| p <= target)
+        } else {
+            self.stack.partition_point(|&(_, p)| p <= target)
+        };
+        self.hint.set(pos);
+        pos
+    }
+
+    /// The interval holding the latest t' with Φ_abs(t') = `target`: after the last node if
+    /// Φ_last ≤ target, else between the latest stack node with Φ ≤ target and its
+    /// successor; Err(()) if the target is older than the stored history, Ok(None) if the
+    /// current point is at the last node (a zero-length interval).
+    fn bracket<'a>(&'a self, cur: &'a Point, target: f64) -> Result<Option<Interval<'a>>, ()> {
         let last = self.last();
         if self.phi_abs(last) <= target {
-            return Some((self.time(last), cur.t));
+            return Ok(self.towards_current(cur));
         }
-        let pos = self.stack.partition_point(|&(_, p)| p <= target);
+        let pos = self.stack_position(target);
         if pos == 0 {
-            return None;
+            return Err(());
         }
-        let j = self.stack[pos - 1].0;
-        Some((self.time(j), self.time(j + 1).min(cur.t)))
+        Ok(Some(self.stored(self.stack[pos - 1].0)))
     }
 
     /// τ with Φ_b(t) − Φ_b(t − τ) = 2π/N (`sector`) at the latest such time, given the
-    /// current point: the root of g(τ) = Ωτ + φ̃(t) − φ̃(t − τ) − 2π/N in the bracket,
-    /// by Newton (g' = Ω + max(φ̃̇(t − τ), 0)) safeguarded by bisection, from `guess`.
-    /// If the root is older than the stored history, the age of the oldest node.
-    pub fn delay(&self, cur: &Point, sector: f64, guess: f64) -> f64 {
+    /// current point: the root of g(τ) = Ωτ + φ̃(t) − φ̃(t − τ) − 2π/N in the interval of
+    /// the history that brackets it, by Newton (g' = Ω + max(φ̃̇(t − τ), 0)) safeguarded by
+    /// bisection, from `guess`; a Newton update below 10⁻⁸ h is taken as converged (the
+    /// next would change τ by its square). If the root is older than the stored history,
+    /// the age of the oldest node (and no interval).
+    pub fn delay<'a>(&'a self, cur: &'a Point, sector: f64, guess: f64) -> Delay<'a> {
         let target = self.omega * cur.t + cur.v[2] - sector;
-        let Some((t_lo, t_hi)) = self.bracket(cur, target) else {
-            return cur.t - self.time(self.base);
+        let iv = match self.bracket(cur, target) {
+            Err(()) => {
+                return Delay {
+                    tau: cur.t - self.time(self.base),
+                    interval: None,
+                }
+            }
+            Ok(None) => {
+                return Delay {
+                    tau: 0.0,
+                    interval: None,
+                }
+            }
+            Ok(Some(iv)) => iv,
         };
         let g = |tau: f64| {
-            let (p, dp) = self.eval(cur, cur.t - tau, 2);
+            let (p, dp) = iv.channel(cur.t - tau, 2);
             (
                 self.omega * tau + cur.v[2] - p - sector,
                 self.omega + dp.max(0.0),
             )
         };
         let slack = 1e-9 * self.h;
-        let (mut lo, mut hi) = (cur.t - t_hi - slack, cur.t - t_lo + slack);
+        let (mut lo, mut hi) = (cur.t - (iv.t0 + iv.h) - slack, cur.t - iv.t0 + slack);
         lo = lo.max(0.0);
         let mut tau = if guess > lo && guess < hi {
             guess
         } else {
             0.5 * (lo + hi)
         };
+        let done = |tau: f64| Delay {
+            tau,
+            interval: Some(iv),
+        };
         for _ in 0..60 {
             let (gv, dg) = g(tau);
             if gv == 0.0 {
-                return tau;
+                return done(tau);
             }
             if gv < 0.0 {
                 lo = tau;
@@ -254,16 +398,19 @@ impl History {
                 hi = tau;
             }
             let newton = if dg > 0.0 { tau - gv / dg } else { f64::NAN };
-            let next = if newton > lo && newton < hi {
-                newton
+            if newton > lo && newton < hi {
+                if (newton - tau).abs() <= 1e-8 * self.h {
+                    return done(newton);
+                }
+                tau = newton;
             } else {
-                0.5 * (lo + hi)
-            };
-            if (next - tau).abs() <= 4.0 * f64::EPSILON * tau.abs().max(self.h) {
-                return next;
+                let next = 0.5 * (lo + hi);
+                if (next - tau).abs() <= 4.0 * f64::EPSILON * tau.abs().max(self.h) {
+                    return done(next);
+                }
+                tau = next;
             }
-            tau = next;
         }
-        tau
+        done(tau)
     }
 }

@@ -54,13 +54,18 @@
 //! # Integrator and its accuracy
 //!
 //! Classical fixed-step RK4, global error O(h⁴) on smooth stretches. The step is
-//! h = min(T_min/40, τ0/10, 1/(4 ν_max)) where T_min = 2π/ω_max and ω_max is the largest of
-//! the retained natural frequencies, of the bit-referred cutting and contact-regularisation
-//! stiffnesses (√(k Σβ_a,i²/M_i)), and ν_max the largest damping rate C_ii/M_ii; the
-//! step is then shortened so that the duration is a whole number of steps. The history is
+//! h = min(T_min/p, 1/ω_stiff, τ0/10, 1/(4 ν_max)) (p = 80 by default) where
+//! T_min = 2π/ω_max, ω_max the largest of the modes' natural frequencies and the
+//! bit-referred cutting stiffnesses (√(k Σβ_a,i²/M_i)), ω_stiff that of the
+//! residual-flexibility coordinates and the contact regularisation (kept stable, not
+//! resolved: `options`), and ν_max the largest damping rate C_ii/M_ii; the step is then
+//! shortened so that the duration is a whole number of steps. The history is
 //! stored at every step (values and derivatives) and interpolated by cubic Hermite
-//! polynomials (O(h⁴)), so delayed values are as accurate as the integration. At switching
-//! instants (contact, stick) the local error drops to O(h) (events are not located).
+//! polynomials (O(h⁴)), so delayed values are as accurate as the integration. A stick or a
+//! slip inside a step is located (Illinois iteration on the switching instant, to 10⁻³ h:
+//! `EVENT_TOLERANCE`) and the step finished from there with the new flag; the
+//! kinks of the contact law (d = 0, d = δ_d) are not located (a low-order local error at
+//! each crossing; `tests/sim_step.rs` measures what it costs the statistics).
 //!
 //! # Loads at the top ([`TopLoads`])
 //!
@@ -140,7 +145,7 @@ pub struct SimOptions {
     pub duration: f64,
     /// The initial kick away from the steady state.
     pub perturbation: Perturbation,
-    /// Steps per shortest period (≥ 8; default 40).
+    /// Steps per shortest resolved period (≥ 8; default 80: `sim::options`).
     pub points_per_period: f64,
     /// An upper bound on the step \[s\] (None: automatic only).
     pub max_step: Option<f64>,
@@ -241,7 +246,7 @@ impl Default for SimOptions {
                 bit_speed: 0.1,
                 bit_axial_velocity: 0.0,
             },
-            points_per_period: 40.0,
+            points_per_period: 80.0,
             max_step: None,
             output_rows: 6000,
             analysis_fraction: 0.5,
@@ -634,8 +639,8 @@ fn segment_length(test: &AttractorTest, structure: &Structure) -> f64 {
     (4.0 * 2.0 * PI / w_min).max(2.0)
 }
 
-/// Step n: t_n = n h → t_{n+1} = (n + 1) h by RK4 with the stick flag held, then the
-/// stick switch at t_{n+1}, the divergence check (a non-finite y, ẏ or τ) and the
+/// Step n: t_n = n h → t_{n+1} = (n + 1) h by RK4 with the stick flag held and a switch
+/// inside the step located ([`Rk4::step_located`]), then the stick switch at t_{n+1}, the divergence check (a non-finite y, ẏ or τ) and the
 /// history node; returns t_{n+1}.
 fn advance(
     rhs: &Rhs,
@@ -646,8 +651,7 @@ fn advance(
     s: &mut State,
 ) -> Result<f64, SimError> {
     let t = n as f64 * h;
-    let speed_prev = rhs.bit_speed(&s.yd);
-    rk.step(rhs, hist, t, h, s);
+    let speed_prev = rk.step_located(rhs, hist, t, h, s);
     let t_new = (n + 1) as f64 * h;
     rk.switch_stick(rhs, hist, t_new, speed_prev, s);
     if !(s.y.iter().chain(&s.yd).all(|v| v.is_finite()) && s.e.tau.is_finite()) {

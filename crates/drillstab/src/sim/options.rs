@@ -2,15 +2,27 @@
 //!
 //! # Step
 //!
-//! h = min(T_min/p, τ0/10, 1/(4 ν_max), h_max) with p = `points_per_period`,
-//! T_min = 2π/ω_max, ω_max the largest of
+//! h = min(T_min/p, 1/ω_stiff, τ0/10, 1/(4 ν_max), h_max) with p = `points_per_period`,
+//! T_min = 2π/ω_max, where ω_max, the fastest motion the step resolves, is the largest of
 //!
-//! * the retained natural frequencies √(K_ii/M_ii),
-//! * the bit-referred cutting plus contact-regularisation stiffness √((k_w + N aσℓ/δ_d) β_aᵀM⁻¹β_a),
+//! * the natural frequencies √(K_ii/M_ii) of the modes,
+//! * the bit-referred cutting stiffness √(k_w β_aᵀM⁻¹β_a),
 //! * the bit-referred cutting torque stiffness √(k_T |dU/dΦ| β_tᵀM⁻¹β_t),
+//!
+//! and ω_stiff, the stiff parts that the step keeps stable (h ω_stiff ≤ 1, well inside RK4's
+//! limit of 2.8) without resolving them, is the largest of
+//!
+//! * the frequencies of the residual-flexibility coordinates (quasi-static carriers of the
+//!   modes left out: only their static flexibility is physical),
+//! * the bit-referred contact-regularisation stiffness √((k_w + N aσℓ/δ_d) β_aᵀM⁻¹β_a),
+//!   which acts only while 0 < d < δ_d (the bit crosses that band in about one step at
+//!   any step; the crossing is an O(h) event like stick),
 //!
 //! and ν_max the largest damping rate, max(|C_ii|/M_ii, |c_μ| β_tᵀM⁻¹β_t). The step is then
 //! shortened so that the duration is a whole number of steps: h = duration/⌈duration/h⌉.
+//! `tests/sim_step.rs` shows the summaries converged at this step: halving it changes the
+//! classes of a map not at all and the statistics of stick-slip and bit bounce by less than
+//! their stated tolerances.
 
 use super::stepper::Rhs;
 use super::{Sample, SimError, SimOptions, MAX_STEPS};
@@ -118,22 +130,30 @@ impl<'a> Valid<'a> {
         })
     }
 
-    /// h = min(T_min/p, τ0/10, 1/(4ν_max), h_max) before the whole-number adjustment
-    /// (module documentation).
+    /// h = min(T_min/p, 1/ω_stiff, τ0/10, 1/(4ν_max), h_max) before the whole-number
+    /// adjustment (module documentation).
     fn auto_step(&self, rhs: &Rhs, steady: &SteadyState) -> f64 {
         let (s, bit) = (rhs.s, rhs.bit);
-        let mut w_max: f64 = 0.0;
-        let mut rate: f64 = 0.0;
+        let (mut w_max, mut w_stiff, mut rate): (f64, f64, f64) = (0.0, 0.0, 0.0);
         for i in 0..s.n_q() {
-            w_max = w_max.max((s.stiffness[i] * rhs.inv_m[i]).sqrt());
+            let w = (s.stiffness[i] * rhs.inv_m[i]).sqrt();
+            if s.is_residual(i) {
+                w_stiff = w_stiff.max(w);
+            } else {
+                w_max = w_max.max(w);
+            }
             rate = rate.max(s.damping[(i, i)].abs() * rhs.inv_m[i]);
         }
         let coeffs = bit.linear_coefficients(rhs.omega, rhs.w_bar);
         let k_contact = bit.wearflat_force() * rhs.blades / rhs.delta_d;
-        w_max = w_max.max(((coeffs.k_w + k_contact) * rhs.ba_mb).sqrt());
+        w_max = w_max.max((coeffs.k_w * rhs.ba_mb).sqrt());
         w_max = w_max.max((coeffs.k_t * steady.feed_per_radian.abs() * rhs.bt_mb).sqrt());
+        w_stiff = w_stiff.max(((coeffs.k_w + k_contact) * rhs.ba_mb).sqrt());
         rate = rate.max(coeffs.c_mu.abs() * rhs.bt_mb);
         let mut h = (2.0 * PI / w_max.max(1e-9)) / self.0.points_per_period;
+        if w_stiff > 0.0 {
+            h = h.min(1.0 / w_stiff);
+        }
         h = h.min(rhs.tau0 / 10.0);
         if rate > 0.0 {
             h = h.min(0.25 / rate);

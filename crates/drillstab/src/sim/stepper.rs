@@ -30,6 +30,8 @@ pub(super) fn dot(a: &[f64], b: &[f64]) -> f64 {
 #[derive(Debug, Clone, Copy)]
 pub(super) struct BitEval {
     pub tau: f64,
+    /// τ̇ = 1 − ρ (0 for a constant delay): predicts τ a little later
+    pub tau_rate: f64,
     pub depth: f64,
     pub sigma: f64,
     pub sigma_dot: f64,
@@ -44,6 +46,7 @@ pub(super) struct BitEval {
 /// The rock surface under the blade: the delay τ and σ̃(t), σ̃̇(t).
 struct Surface {
     tau: f64,
+    tau_rate: f64,
     sigma: f64,
     sigma_dot: f64,
 }
@@ -199,16 +202,20 @@ impl<'a> Rhs<'a> {
     /// constant delay). S̃ is the stored surface with rock memory, ũ without.
     fn surface(&self, hist: &History, cur: &Point, tau_guess: f64) -> Surface {
         let t = cur.t;
-        let tau = if self.variants.state_dependent_delay {
-            hist.delay(cur, self.sector, tau_guess)
-        } else {
-            self.tau0
-        };
         let channel = if self.rock_memory { 4 } else { 0 };
-        let (s_del, s_del_dot) = hist.eval(cur, t - tau, channel);
+        let (tau, interval) = if self.variants.state_dependent_delay {
+            let d = hist.delay(cur, self.sector, tau_guess);
+            (d.tau, d.interval)
+        } else {
+            (self.tau0, None)
+        };
+        // the delayed values from the interval the delay was found in, if any
+        let [(s_del, s_del_dot), (_, pd_del)] = match interval {
+            Some(iv) => iv.pair(t - tau, [channel, 2]),
+            None => hist.eval_pair(cur, t - tau, [channel, 2]),
+        };
         let sigma = s_del - self.v0 * tau;
         let speed = self.omega + cur.v[3];
-        let (_, pd_del) = hist.eval(cur, t - tau, 2);
         let speed_del = self.omega + pd_del;
         let rho = if self.variants.state_dependent_delay {
             if speed_del > 1e-12 {
@@ -222,6 +229,7 @@ impl<'a> Rhs<'a> {
         let sigma_dot = s_del_dot * rho - self.v0 * (1.0 - rho);
         Surface {
             tau,
+            tau_rate: 1.0 - rho,
             sigma,
             sigma_dot,
         }
@@ -276,6 +284,7 @@ impl<'a> Rhs<'a> {
         }
         BitEval {
             tau: sf.tau,
+            tau_rate: sf.tau_rate,
             depth,
             sigma: sf.sigma,
             sigma_dot: sf.sigma_dot,
@@ -290,6 +299,7 @@ impl<'a> Rhs<'a> {
 
 /// The state of the run: y, ẏ, whether the bit is stuck, the last delay (the guess for
 /// the next search) and the bit state at the last node.
+#[derive(Clone)]
 pub(super) struct State {
     pub y: Vec<f64>,
     pub yd: Vec<f64>,
@@ -353,6 +363,13 @@ impl State {
     }
 }
 
+/// Width of the bracket, as a fraction of the step, to which a switching instant is
+/// located ([`Rk4::step_located`]).
+pub(super) const EVENT_TOLERANCE: f64 = 1e-3;
+
+/// Most trial steps of one event location (the Illinois iteration needs a handful).
+const EVENT_ITERATIONS: usize = 40;
+
 /// Classical RK4 on (y, ẏ) with its stage buffers.
 pub(super) struct Rk4 {
     k: [Vec<f64>; 4],
@@ -361,6 +378,9 @@ pub(super) struct Rk4 {
     yds: Vec<f64>,
     /// ÿ of the evaluations outside the stages
     pub acc: Vec<f64>,
+    /// `acc` holds ÿ of the current state (the stick switch's last evaluation at the end
+    /// of the step): the next step's first stage, which would evaluate the same point.
+    acc_current: bool,
 }
 
 impl Rk4 {
@@ -372,42 +392,143 @@ impl Rk4 {
             ys: z(),
             yds: z(),
             acc: z(),
+            acc_current: false,
         }
     }
 
     /// One step t → t + h with the stick flag held over the step:
     /// k_1 = f(t, x), k_2 = f(t + h/2, x + h/2 k_1), k_3 = f(t + h/2, x + h/2 k_2),
     /// k_4 = f(t + h, x + h k_3), x ← x + h/6 (k_1 + 2k_2 + 2k_3 + k_4), for x = (y, ẏ).
-    /// The delay guess of stage 1 is the last τ, of stages 3 and 4 the τ of stage 2;
-    /// s.tau becomes the τ of stage 1.
+    /// The delay guesses follow τ with its rate: stage 1 the last τ, stage 2 τ₁ + τ̇₁h/2,
+    /// stage 3 τ₂, stage 4 τ₂ + τ̇₂h/2; s.tau becomes the τ of stage 4 (the guess at
+    /// t + h). Stage 1 is the stick switch's evaluation of the same
+    /// point at the end of the last step when there was one (its delay s.tau): the node
+    /// pushed since lies at t itself, so the point's delayed values are the same.
     pub fn step(&mut self, rhs: &Rhs, hist: &History, t: f64, h: f64, s: &mut State) {
         let (y, yd) = (&mut s.y, &mut s.yd);
         let [k1, k2, k3, k4] = &mut self.k;
         let [v1, v2, v3] = &mut self.v;
         let (ys, yds) = (&mut self.ys, &mut self.yds);
         let nq = y.len();
-        s.tau = rhs.eval(hist, t, y, yd, s.stuck, s.tau, k1).tau;
+        let (tau1, rate1) = if std::mem::take(&mut self.acc_current) {
+            k1.copy_from_slice(&self.acc);
+            (s.e.tau, s.e.tau_rate)
+        } else {
+            let e = rhs.eval(hist, t, y, yd, s.stuck, s.tau, k1);
+            (e.tau, e.tau_rate)
+        };
         for i in 0..nq {
             ys[i] = y[i] + 0.5 * h * yd[i];
             yds[i] = yd[i] + 0.5 * h * k1[i];
             v1[i] = yds[i];
         }
-        let tau2 = rhs.eval(hist, t + 0.5 * h, ys, yds, s.stuck, s.tau, k2).tau;
+        let guess2 = tau1 + 0.5 * h * rate1;
+        let e2 = rhs.eval(hist, t + 0.5 * h, ys, yds, s.stuck, guess2, k2);
         for i in 0..nq {
             ys[i] = y[i] + 0.5 * h * v1[i];
             yds[i] = yd[i] + 0.5 * h * k2[i];
             v2[i] = yds[i];
         }
-        let _ = rhs.eval(hist, t + 0.5 * h, ys, yds, s.stuck, tau2, k3);
+        let _ = rhs.eval(hist, t + 0.5 * h, ys, yds, s.stuck, e2.tau, k3);
         for i in 0..nq {
             ys[i] = y[i] + h * v2[i];
             yds[i] = yd[i] + h * k3[i];
             v3[i] = yds[i];
         }
-        let _ = rhs.eval(hist, t + h, ys, yds, s.stuck, tau2, k4);
+        let guess4 = e2.tau + 0.5 * h * e2.tau_rate;
+        s.tau = rhs.eval(hist, t + h, ys, yds, s.stuck, guess4, k4).tau;
         for i in 0..nq {
             y[i] += h / 6.0 * (yd[i] + 2.0 * v1[i] + 2.0 * v2[i] + v3[i]);
             yd[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+    }
+
+    /// A step t → t + h with its first switching event located (module documentation of
+    /// [`crate::sim`]): if the bit, sliding at t, has reached or crossed zero speed at t + h,
+    /// or, stuck at t, needs at t + h a torque outside the stick interval, the instant
+    /// t + θh of the event is found by the Illinois (modified regula falsi) iteration on θ,
+    /// each trial a step of θh from t, until the bracket is narrower than
+    /// [`EVENT_TOLERANCE`]; the switch is applied just past the event (the bracket's upper
+    /// end) and the step finished from there with the new stick flag. Returns the bit
+    /// speed at the start of what remains, for the switch at t + h.
+    pub fn step_located(
+        &mut self,
+        rhs: &Rhs,
+        hist: &History,
+        t: f64,
+        h: f64,
+        s: &mut State,
+    ) -> f64 {
+        let start = s.clone();
+        let speed0 = rhs.bit_speed(&s.yd);
+        self.step(rhs, hist, t, h, s);
+        let g_end = self.past_switch(rhs, hist, t + h, s, speed0);
+        let g_start = if start.stuck {
+            (start.e.needed - start.e.hi).max(start.e.lo - start.e.needed)
+        } else {
+            -speed0.abs()
+        };
+        if !(g_end >= 0.0 && g_start < 0.0) {
+            return speed0;
+        }
+        let (mut lo, mut hi) = ((0.0, g_start), (1.0, g_end));
+        let mut at_hi = s.clone();
+        let mut side = 0i8;
+        for _ in 0..EVENT_ITERATIONS {
+            if hi.0 - lo.0 <= EVENT_TOLERANCE {
+                break;
+            }
+            let theta = (lo.0 * hi.1 - hi.0 * lo.1) / (hi.1 - lo.1);
+            if !(theta > lo.0 && theta < hi.0) {
+                break;
+            }
+            let mut trial = start.clone();
+            self.acc_current = false;
+            self.step(rhs, hist, t, theta * h, &mut trial);
+            let g = self.past_switch(rhs, hist, t + theta * h, &trial, speed0);
+            if g >= 0.0 {
+                hi = (theta, g);
+                at_hi = trial;
+                if side == 1 {
+                    lo.1 *= 0.5;
+                }
+                side = 1;
+            } else {
+                lo = (theta, g);
+                if side == -1 {
+                    hi.1 *= 0.5;
+                }
+                side = -1;
+            }
+        }
+        self.acc_current = false;
+        if hi.0 >= 1.0 {
+            return speed0;
+        }
+        *s = at_hi;
+        let t_event = t + hi.0 * h;
+        self.switch_stick(rhs, hist, t_event, speed0, s);
+        let speed = rhs.bit_speed(&s.yd);
+        self.step(rhs, hist, t_event, (1.0 - hi.0) * h, s);
+        speed
+    }
+
+    /// How far the state s at t is past the switch of a step that started sliding at speed
+    /// `speed0` (≥ 0 past: the speed reached or crossed zero, −Φ̇_b sgn(speed0)) or stuck
+    /// (> 0 past: the needed torque outside the stick interval, max(T* − T_hi, T_lo − T*)).
+    fn past_switch(&mut self, rhs: &Rhs, hist: &History, t: f64, s: &State, speed0: f64) -> f64 {
+        if s.stuck {
+            let e = rhs.eval(hist, t, &s.y, &s.yd, true, s.tau, &mut self.acc);
+            self.acc_current = false;
+            let g = (e.needed - e.hi).max(e.lo - e.needed);
+            // a margin of exactly 0 is still inside the interval
+            if g > 0.0 {
+                g
+            } else {
+                g.min(-f64::MIN_POSITIVE)
+            }
+        } else {
+            -rhs.bit_speed(&s.yd) * speed0.signum()
         }
     }
 
@@ -447,9 +568,13 @@ impl Rk4 {
                 s.stuck = true;
                 s.yd = ydp;
                 e = ep;
+            } else {
+                // the projection dropped: `acc` back to the sliding state's
+                e = rhs.eval(hist, t_new, &s.y, &s.yd, s.stuck, e.tau, acc);
             }
         }
         s.tau = e.tau;
         s.e = e;
+        self.acc_current = true;
     }
 }
