@@ -133,9 +133,13 @@ impl Outcome {
         self.attractor == Some(AttractorKind::Steady)
     }
 
-    /// Identified as a recurrent motion away from the steady state.
+    /// Identified as a motion away from the steady state: recurrent, or bounded and
+    /// irregular.
     pub fn other(&self) -> bool {
-        self.attractor == Some(AttractorKind::Recurrent)
+        matches!(
+            self.attractor,
+            Some(AttractorKind::Recurrent | AttractorKind::Irregular)
+        )
     }
 }
 

@@ -1289,9 +1289,11 @@ pub struct RunRecord {
     /// neighbouring point's attractor; in a sweep, of the previous point).
     pub start: crate::nonlinear::StartKind,
     /// What the run ended on: `steady`, `recurrent` (a limit cycle or a bounded recurrent
-    /// motion: consecutive segments alike), `departing` (the deviation grew over three
-    /// segments from a linearly unstable steady state; the run stops there); null: not
-    /// identified within the longest time.
+    /// motion: consecutive segments alike), `irregular` (five segments in a row stick or
+    /// leave the rock without repeating: a chaotic motion, at a point not linearly
+    /// stable; the statistics are over those segments), `departing` (the deviation grew
+    /// over three segments, or to three times the kick, from a linearly unstable steady
+    /// state; the run stops there); null: not identified within the longest time.
     pub end: Option<crate::sim::AttractorKind>,
     /// The motion over the last segment (`steady`, `stick-slip`, `bit-bounce`,
     /// `stick-slip+bit-bounce`, `oscillation`); `steady` whenever `end` is.

@@ -17,9 +17,10 @@
 //!   in a row each decaying by more than ε (s_k < (1 − ε) s_{k−1}); Some(false) — never steady (it is not an attractor); None — s_k < ε_s/10
 //!   and three segments decaying in a row;
 //! * **departing** (only with Some(false) and `stop_departing`): the bit speed range grew
-//!   over three segments in a row, each by more than ε of itself, or the bit stuck or left
-//!   the rock in the segment: the deviation has left the unstable steady state (the run
-//!   stops there; not an attractor);
+//!   over three segments in a row, each by more than ε of itself, or the segment's
+//!   severity exceeds 3 s_0 (three times the kick's), or the bit stuck or left the rock in
+//!   the segment: the deviation has left the unstable steady state (the run stops there;
+//!   not an attractor);
 //! * **recurrent**: the segment repeats the previous one: the same regime, |Δ min Φ̇_b| and
 //!   |Δ max Φ̇_b| ≤ ε (max − min)_k, |Δ stuck fraction| and |Δ off-bottom fraction| ≤ ε,
 //!   |Δ mean ROP| ≤ ε |mean ROP| + ε_s V0 — for a motion that sticks or leaves the rock once
@@ -28,6 +29,12 @@
 //!   for an oscillation without either, twice in a row (three segments alike) and with the
 //!   bit speed range of the three not strictly monotone beyond 1e-3 of itself, so a slowly
 //!   decaying or growing oscillation is not taken for a limit cycle.
+//!
+//! * **irregular** (not with Some(true)): none of the above, and the last five segments
+//!   each stuck or left the rock — a bounded motion that does not repeat (chaotic
+//!   stick-slip or bit bounce). Its summary is taken over those five segments. At a
+//!   linearly stable point such a motion would be the claim of a second attractor, which
+//!   needs a repeat: there the run goes on.
 //!
 //! ε = `tolerance` (default 0.02), ε_s = `steady_tolerance` (default 0.01). Otherwise the run
 //! goes on to its duration, and the attractor is not identified.
@@ -63,6 +70,14 @@ impl Default for AttractorTest {
     }
 }
 
+/// Rough segments in a row (each sticks or leaves the rock, none repeating the last) that
+/// make a bounded irregular motion ([`AttractorKind::Irregular`]).
+pub const IRREGULAR_SEGMENTS: usize = 5;
+
+/// A kick has departed once a segment's bit speed severity exceeds this many times the
+/// kick's own (s_0).
+pub const DEPARTED_GROWTH: f64 = 3.0;
+
 /// What a run identified.
 #[derive(
     Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
@@ -75,8 +90,13 @@ pub enum AttractorKind {
     /// recurrent motion).
     Recurrent,
     /// Not an attractor: the deviation from a linearly unstable steady state grew over
-    /// three segments in a row (the run stops there).
+    /// three segments in a row, or to three times the kick (the run stops there).
     Departing,
+    /// A bounded irregular motion away from a steady state not known to be stable: five
+    /// segments in a row stick or leave the rock without repeating (a chaotic stick-slip
+    /// or bit bounce; its statistics, over those segments, fluctuate from segment to
+    /// segment by far more than the recurrence tolerance).
+    Irregular,
 }
 
 /// The segment test of a run: [`Detector::push`] every step.
@@ -95,6 +115,11 @@ pub(super) struct Detector {
     alike: usize,
     /// the bit speed ranges of the last three segments (oldest first)
     ranges: [f64; 3],
+    /// s_0, the severity at the start
+    initial: f64,
+    /// consecutive rough segments, and the window over them
+    rough: usize,
+    rough_window: Window,
     /// s_{k−1}, how many segments in a row decayed, and by more than ε
     severity: f64,
     decaying: usize,
@@ -118,6 +143,9 @@ impl Detector {
             prev: None,
             alike: 0,
             ranges: [f64::NAN; 3],
+            initial: f64::NAN,
+            rough: 0,
+            rough_window: Window::new(0.0, h),
             severity: f64::NAN,
             decaying: 0,
             decaying_fast: 0,
@@ -130,8 +158,10 @@ impl Detector {
     pub fn push(&mut self, s: &WindowSample) -> Option<AttractorKind> {
         if self.severity.is_nan() {
             self.severity = (s.bit_speed - self.omega).abs() / self.omega;
+            self.initial = self.severity;
         }
         self.window.push(s);
+        self.rough_window.push(s);
         self.taken += 1;
         if self.taken < self.steps {
             return None;
@@ -147,7 +177,23 @@ impl Detector {
             .or_else(|| self.departing(&cur));
         self.prev = Some(cur);
         self.last = Some(cur);
-        found
+        found.or_else(|| self.irregular(&cur, s.time + 0.5 * self.h))
+    }
+
+    /// The irregular test of the module documentation (`next`: the start of the next
+    /// segment); the summary becomes that of the rough segments.
+    fn irregular(&mut self, cur: &Summary, next: f64) -> Option<AttractorKind> {
+        if is_rough(cur.regime) {
+            self.rough += 1;
+        } else {
+            self.rough = 0;
+            self.rough_window = Window::new(next, self.h);
+        }
+        if self.test.linearly_stable == Some(true) || self.rough < IRREGULAR_SEGMENTS {
+            return None;
+        }
+        self.last = Some(self.rough_window.finish(self.v0));
+        Some(AttractorKind::Irregular)
     }
 
     /// The steady test of the module documentation.
@@ -184,8 +230,11 @@ impl Detector {
         let [a, b, c] = self.ranges;
         let eps = self.test.tolerance;
         let grows = b > a * (1.0 + eps) && c > b * (1.0 + eps);
+        let grown = self.initial > 0.0 && c / (2.0 * self.omega) > DEPARTED_GROWTH * self.initial;
         let rough = cur.stuck_fraction > 0.0 || cur.off_bottom_fraction > 0.0;
-        (self.test.linearly_stable == Some(false) && self.test.stop_departing && (grows || rough))
+        (self.test.linearly_stable == Some(false)
+            && self.test.stop_departing
+            && (grows || grown || rough))
             .then_some(AttractorKind::Departing)
     }
 
@@ -193,10 +242,7 @@ impl Detector {
     fn recurrent(&mut self, prev: &Summary, cur: &Summary) -> Option<AttractorKind> {
         let (mut eps, eps_s) = (self.test.tolerance, self.test.steady_tolerance);
         let range = cur.max_bit_speed - cur.min_bit_speed;
-        let rough = matches!(
-            cur.regime,
-            Regime::StickSlip | Regime::BitBounce | Regime::StickSlipAndBitBounce
-        );
+        let rough = is_rough(cur.regime);
         let mut speed_tol = eps * range;
         if rough {
             eps *= 2.5;
@@ -231,6 +277,14 @@ impl Detector {
         let tol = 1e-3 * c;
         (b - a > tol && c - b > tol) || (a - b > tol && b - c > tol)
     }
+}
+
+/// The motion sticks or leaves the rock.
+fn is_rough(regime: Regime) -> bool {
+    matches!(
+        regime,
+        Regime::StickSlip | Regime::BitBounce | Regime::StickSlipAndBitBounce
+    )
 }
 
 #[cfg(test)]
@@ -306,6 +360,59 @@ mod tests {
     #[test]
     fn a_slowly_growing_deviation_is_never_steady() {
         assert_eq!(run(|t| 1e-4 * (0.01 * t).exp(), None), None);
+    }
+
+    #[test]
+    fn a_rough_motion_that_never_repeats_is_irregular_except_at_a_stable_point() {
+        // stick-slip-like (stuck below 0.5) with an amplitude that differs by tens of per
+        // cent from one segment of 4 s to the next
+        let amplitude = |t: f64| {
+            if (t / 4.0) as usize % 2 == 0 {
+                14.0
+            } else {
+                11.0
+            }
+        };
+        let (t, k) = run(amplitude, Some(0.5)).unwrap();
+        assert_eq!(k, AttractorKind::Irregular);
+        // five rough segments: [0, 4) … [16, 20)
+        assert!((t - 20.0).abs() < 0.01, "{t}");
+        let stable = AttractorTest {
+            linearly_stable: Some(true),
+            ..AttractorTest::default()
+        };
+        assert_ne!(
+            run_with(stable, amplitude, Some(0.5)).map(|x| x.1),
+            Some(AttractorKind::Irregular)
+        );
+    }
+
+    #[test]
+    fn a_kick_that_grows_threefold_has_departed() {
+        // Ω + κΩ e^{σt} cos(ωt), κ = 1 %, σ = 0.2/s: s_0 = κ; the first segment [0, 4) ends
+        // at 2.2 κ, the second at 4.9 κ > 3κ, while three growing segments would take three
+        let test = AttractorTest {
+            linearly_stable: Some(false),
+            ..AttractorTest::default()
+        };
+        let (h, omega, v0) = (1e-3, 10.0, 0.01);
+        let mut d = Detector::new(test, 4.0, h, omega, v0);
+        let w = 2.0 * PI / 1.3;
+        let found = (0..200_000).find_map(|i| {
+            let t = i as f64 * h;
+            let s = WindowSample {
+                time: t,
+                bit_speed: omega * (1.0 + 0.01 * (0.2 * t).exp() * (w * t).cos()),
+                bit_axial_velocity: v0,
+                bit_axial_deviation: 0.0,
+                stuck: false,
+                off_bottom: false,
+            };
+            d.push(&s).map(|k| (t, k))
+        });
+        let (t, k) = found.unwrap();
+        assert_eq!(k, AttractorKind::Departing);
+        assert!((t - 8.0).abs() < 0.01, "{t}");
     }
 
     #[test]
