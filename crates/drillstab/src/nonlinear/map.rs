@@ -8,7 +8,7 @@
 
 use super::{linear, run, Class, Linear, NonlinearOptions, Outcome, StartKind};
 use crate::model::DrillingModel;
-use crate::sim::{SimError, Start};
+use crate::sim::{Regime, SimError, Start};
 use rayon::prelude::*;
 
 /// One point of the map.
@@ -62,11 +62,16 @@ pub fn map_speed(
 }
 
 /// The end state of the point's attractor away from steady (the large run's, else the
-/// small run's), if it found one.
+/// small run's), if it found one; else that of its large run if it was still off steady
+/// when it stopped unidentified (a slow cycle near the boundary: following it keeps the
+/// chain of warm starts unbroken, so that one undecided point does not restart every
+/// point below it from a stuck bit).
 fn neighbour_attractor(node: &MapNode) -> Option<std::sync::Arc<crate::sim::EndState>> {
+    let off_steady = |o: &Outcome| o.attractor.is_none() && o.summary.regime != Regime::Steady;
     [&node.large, &node.small]
         .into_iter()
         .find(|o: &&Outcome| o.other())
+        .or_else(|| off_steady(&node.large).then_some(&node.large))
         .map(|o| o.end.clone())
 }
 

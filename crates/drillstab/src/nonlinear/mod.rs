@@ -11,8 +11,9 @@
 //!   default, [`NonlinearOptions::kick`]);
 //! * (b) **a large disturbance**: the end state of the attractor the neighbouring point of
 //!   the same speed at the next higher WOB ended on, if that was not steady (a warm start
-//!   from a neighbour's attractor, [`Start::From`]), else the bit brought to rest and held
-//!   ([`Start::StuckBit`]). The points of a speed are run from the highest WOB down, so a
+//!   from a neighbour's attractor, [`Start::From`]) — or, if its large run was not
+//!   identified, that run's end state when it was still off steady — else the bit brought
+//!   to rest and held ([`Start::StuckBit`]). The points of a speed are run from the highest WOB down, so a
 //!   stick-slip cycle of the unstable region is followed down into the linearly stable one
 //!   for as long as it exists: that is where bistability lives (a subcritical onset).
 //!

@@ -94,13 +94,17 @@ pub fn class_figure(r: &MapResult, units: UnitSystem) -> Figure {
     )
 }
 
-/// The bins of the severity map: (upper bound, label, colour).
-const SEVERITY_BINS: [(f64, &str, (u8, u8, u8)); 5] = [
+/// The bins of the severity map: (upper bound, label, colour). A stick-slip cycle whose
+/// bit just comes to rest (min ≈ 0, max ≈ 2 mean) has a severity of about 1, known to a
+/// few per cent (the stopping tolerance of the runs): one bin around 1 keeps such cycles
+/// together instead of scattering them over two bins by their noise.
+const SEVERITY_BINS: [(f64, &str, (u8, u8, u8)); 6] = [
     (0.05, "(max − min)/(2 mean) < 0.05", (240, 240, 240)),
     (0.5, "0.05–0.5", (253, 204, 138)),
-    (1.0, "0.5–1", (252, 141, 89)),
-    (1.5, "1–1.5", (215, 48, 31)),
-    (f64::INFINITY, "≥ 1.5", (127, 0, 0)),
+    (0.9, "0.5–0.9", (252, 141, 89)),
+    (1.1, "0.9–1.1", (215, 48, 31)),
+    (1.5, "1.1–1.5", (165, 15, 21)),
+    (f64::INFINITY, "≥ 1.5", (90, 0, 0)),
 ];
 
 /// The severity of a run's attractor: 0 when the run was identified as steady (its last
@@ -123,7 +127,7 @@ pub fn severity_figure(r: &MapResult, units: UnitSystem) -> Figure {
         SEVERITY_BINS
             .iter()
             .find(|b| s < b.0)
-            .map_or(SEVERITY_BINS[4].2, |b| b.2)
+            .map_or(SEVERITY_BINS[SEVERITY_BINS.len() - 1].2, |b| b.2)
     };
     map_figure(
         r,
