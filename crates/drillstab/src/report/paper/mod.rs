@@ -87,7 +87,7 @@ impl Default for PaperOptions {
             sim_duration: 60.0,
             units: UnitSystem::Si,
             nonlinear: NonlinearPaperOptions {
-                grid: (7, 6),
+                grid: (16, 12),
                 max_time: 200.0,
                 sweep_steps: 9,
             },
@@ -105,7 +105,7 @@ impl PaperOptions {
             units: UnitSystem::Si,
             nonlinear: NonlinearPaperOptions {
                 grid: (2, 2),
-                max_time: 40.0,
+                max_time: 100.0,
                 sweep_steps: 3,
             },
         }
