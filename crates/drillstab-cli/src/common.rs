@@ -176,25 +176,37 @@ pub fn route_line(model: &drillstab::analysis::DrillingModel) -> String {
     }
 }
 
-/// A range `FROM..TO` of quantities, e.g. `"10 rpm".."300 rpm"`, as (from, to) in SI with
-/// from < to.
+/// An example range of `dim` for messages: "10 rpm..300 rpm" for a speed, "25 kN..300 kN"
+/// for a force.
+pub fn range_example(dim: Dimension) -> &'static str {
+    match dim {
+        Dimension::Force => "25 kN..300 kN",
+        Dimension::AngularVelocity => "10 rpm..300 rpm",
+        _ => "FROM..TO with units",
+    }
+}
+
+/// A range `FROM..TO` of quantities, e.g. `"10 rpm".."300 rpm"` or `"25 kN".."300 kN"`, as
+/// (from, to) in SI with from < to.
 pub fn quantity_range(option: &str, text: &str, dim: Dimension) -> anyhow::Result<(f64, f64)> {
     let (a, b) = drillstab::units::parse_range(text).map_err(|e| {
         input_error(format!(
-            "{option} {text:?}: {e}; write e.g. \"10 rpm..300 rpm\""
+            "{option} {text:?}: {e}; write e.g. \"{}\"",
+            range_example(dim)
         ))
     })?;
     let (lo, hi) = (quantity(option, &a, dim)?, quantity(option, &b, dim)?);
     if lo >= hi {
-        return Err(reversed_range(option, text));
+        return Err(reversed_range(option, text, dim));
     }
     Ok((lo, hi))
 }
 
-/// The one message for a range whose ends are reversed or equal.
-pub fn reversed_range(option: &str, text: &str) -> anyhow::Error {
+/// The one message for a range of `dim` whose ends are reversed or equal.
+pub fn reversed_range(option: &str, text: &str, dim: Dimension) -> anyhow::Error {
     input_error(format!(
-        "{option} {text:?}: the upper end must exceed the lower end (FROM..TO, e.g. \"10 rpm..300 rpm\")"
+        "{option} {text:?}: the upper end must exceed the lower end (FROM..TO, e.g. \"{}\")",
+        range_example(dim)
     ))
 }
 

@@ -131,8 +131,12 @@ fn speeds(values: &[String], points: usize) -> anyhow::Result<Vec<f64>> {
             out.push(parse_speed("--speed", text)?);
             continue;
         }
-        let (a, b) =
-            parse_range(text).map_err(|e| input_error(format!("--speed {text:?}: {e}")))?;
+        let (a, b) = parse_range(text).map_err(|e| {
+            input_error(format!(
+                "--speed {text:?}: {e}; write e.g. \"{}\"",
+                crate::common::range_example(Dimension::AngularVelocity)
+            ))
+        })?;
         let (lo, hi) = (parse_speed("--speed", &a)?, parse_speed("--speed", &b)?);
         if points < 2 {
             return Err(input_error(format!(
@@ -141,7 +145,11 @@ fn speeds(values: &[String], points: usize) -> anyhow::Result<Vec<f64>> {
         }
         crate::common::check_count("--points", points, 2..=crate::common::MAX_SPEEDS)?;
         if hi <= lo {
-            return Err(crate::common::reversed_range("--speed", text));
+            return Err(crate::common::reversed_range(
+                "--speed",
+                text,
+                Dimension::AngularVelocity,
+            ));
         }
         out.extend(drillstab::numerics::linspace(lo, hi, points));
         crate::common::check_count(

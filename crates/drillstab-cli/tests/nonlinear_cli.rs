@@ -290,6 +290,22 @@ fn bad_map_input_is_refused_with_exit_2() {
         refused(&with(&base, extra), needles);
         assert!(!out.exists(), "map {extra:?} was refused but wrote {out:?}");
     }
+    // a bad WOB range is shown a force as the example, never a speed
+    for bad in ["60 kN", "220 kN..60 kN", "60 kN...100 kN", "100 kN..100 kN"] {
+        let err = refused(
+            &with(&base, &["--wob", bad]),
+            &[&format!("--wob {bad:?}"), "e.g. \"25 kN..300 kN\"", "kN"],
+        );
+        assert!(!err.contains("rpm"), "map --wob {bad:?}: {err}");
+    }
+    // and a bad speed range a speed
+    for bad in ["60 rpm", "300 rpm..60 rpm"] {
+        let err = refused(
+            &with(&base, &["--speed", bad]),
+            &[&format!("--speed {bad:?}"), "e.g. \"10 rpm..300 rpm\""],
+        );
+        assert!(!err.contains("kN"), "map --speed {bad:?}: {err}");
+    }
 }
 
 /// Every bad `sweep` option is refused before any work: exit 2, a message naming the flag
@@ -439,6 +455,14 @@ fn bad_sweep_input_is_refused_with_exit_2() {
             !out.exists(),
             "sweep {extra:?} was refused but wrote {out:?}"
         );
+    }
+    // the swept WOB range's example is a force
+    for bad in ["100 kN..60 kN", "60 kN...100 kN"] {
+        let err = refused(
+            &with(&base, &["--speed", "100 rpm", "--wob", bad]),
+            &[&format!("--wob {bad:?}"), "e.g. \"25 kN..300 kN\""],
+        );
+        assert!(!err.contains("rpm"), "sweep --wob {bad:?}: {err}");
     }
 }
 

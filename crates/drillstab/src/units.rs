@@ -165,9 +165,7 @@ pub enum UnitError {
         hint: &'static str,
     },
     /// A range `A..B` that could not be split.
-    #[error(
-        "\"{text}\" is not a range: {reason} (write it as FROM..TO, e.g. \"10 rpm..300 rpm\")"
-    )]
+    #[error("\"{text}\" is not a range: {reason} (write it as FROM..TO)")]
     BadRange {
         /// The text given.
         text: String,
