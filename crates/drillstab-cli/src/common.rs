@@ -325,6 +325,35 @@ pub fn check_count(
         .map_err(|e| input_error(format!("{option} {n}: {e}")))
 }
 
+/// A count given as `text` to `option` (clap takes it as text, with
+/// `allow_hyphen_values`, so that "-1" reaches this message): a whole number in `accepted`
+/// (inclusive), or an input error naming the option, the value as given and the range.
+pub fn parse_count(
+    option: &str,
+    text: &str,
+    accepted: std::ops::RangeInclusive<usize>,
+) -> anyhow::Result<usize> {
+    let t = text.trim();
+    let digits = t.strip_prefix(['-', '+']).unwrap_or(t);
+    let whole = !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit());
+    if !whole {
+        return Err(input_error(format!(
+            "{option} {text:?}: not a whole number; accepted is {} to {}",
+            accepted.start(),
+            accepted.end()
+        )));
+    }
+    match t.parse::<usize>() {
+        Ok(n) if accepted.contains(&n) => Ok(n),
+        // negative, or beyond usize: out of range as well, shown as given
+        _ => Err(input_error(format!(
+            "{option} {t}: accepted is {} to {}",
+            accepted.start(),
+            accepted.end()
+        ))),
+    }
+}
+
 /// A size in bytes for `--max-memory`: "2 GiB", "512 MiB", "1.5 GB", "100000000".
 pub fn parse_bytes(text: &str) -> anyhow::Result<u64> {
     let t = text.trim();

@@ -15,9 +15,9 @@ pub struct Args {
     /// Semi-discretization order: 1 (first), 0 (zeroth, updated) or 0-original.
     #[arg(long, default_value = "1")]
     order: String,
-    /// Steps per (largest) delay; default: automatic (k ≥ 20, h ≤ T_min/20).
-    #[arg(long)]
-    steps: Option<usize>,
+    /// Steps per (largest) delay, 2..=200000; default: automatic (k ≥ 20, h ≤ T_min/20).
+    #[arg(long, allow_hyphen_values = true)]
+    steps: Option<String>,
     /// Remove a multiplier μ = 1 (checked to 1e-8) before judging stability.
     #[arg(long)]
     exclude_trivial: bool,
@@ -51,11 +51,13 @@ fn load(path: &PathBuf) -> anyhow::Result<(LinearDde, Option<String>, bool)> {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let order = parse_order(&args.order)?;
     let (dde, name, case_trivial) = load(&args.case)?;
-    let steps = match args.steps {
-        Some(0) | Some(1) => {
-            return Err(input_error("--steps must be at least 2"));
-        }
-        Some(k) => StepChoice::StepsPerDelay(k),
+    // the map's size is at least k: a k above the size limit is refused here, with the flag
+    let steps = match &args.steps {
+        Some(text) => StepChoice::StepsPerDelay(crate::common::parse_count(
+            "--steps",
+            text,
+            2..=drillstab::dde::sdm::STRUCTURED_LIMIT,
+        )?),
         None => Method::default().steps,
     };
     let method = Method { order, steps };

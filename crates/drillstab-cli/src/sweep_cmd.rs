@@ -23,8 +23,8 @@ pub struct Args {
     #[arg(long)]
     wob: String,
     /// Values of the swept range (2..=200), each run up and down.
-    #[arg(long, default_value_t = 12, allow_hyphen_values = true)]
-    steps: usize,
+    #[arg(long, default_value = "12", allow_hyphen_values = true)]
+    steps: String,
     #[command(flatten)]
     run: RunArgs,
     /// Output directory.
@@ -39,8 +39,8 @@ pub struct Args {
 fn axis(args: &Args, model: &drillstab::DrillingModel) -> anyhow::Result<(SweepAxis, Vec<f64>)> {
     let wearflat = model.bit.wearflat_force();
     let (speed_range, wob_range) = (args.speed.contains(".."), args.wob.contains(".."));
-    crate::common::check_count("--steps", args.steps, 2..=200)?;
-    let steps = |lo: f64, hi: f64| drillstab::numerics::linspace(lo, hi, args.steps);
+    let n = crate::common::parse_count("--steps", &args.steps, 2..=200)?;
+    let steps = |lo: f64, hi: f64| drillstab::numerics::linspace(lo, hi, n);
     let check_wob = |text: &str, w: f64| -> anyhow::Result<()> {
         crate::common::check_wob("--wob", text, w)?;
         if w <= wearflat {

@@ -97,6 +97,21 @@ fn dde_bad_inputs() {
         &["dde", "../../examples/hayes.json", "--order", "2"],
         &["--order", "accepted"],
     );
+    // --steps: every bad count names the flag, the value and the accepted range
+    for (steps, shown) in [
+        ("-1", "--steps -1"),
+        ("0", "--steps 0"),
+        ("1", "--steps 1"),
+        ("200001", "--steps 200001"),
+        ("99999999999999999999999", "--steps 99999999999999999999999"),
+        ("2.5", "--steps \"2.5\": not a whole number"),
+        ("ten", "--steps \"ten\": not a whole number"),
+    ] {
+        assert_input_error(
+            &["dde", "../../examples/hayes.json", "--steps", steps],
+            &[shown, "accepted is 2 to 200000"],
+        );
+    }
 }
 
 #[test]

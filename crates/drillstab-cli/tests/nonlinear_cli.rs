@@ -372,7 +372,84 @@ fn bad_sweep_input_is_refused_with_exit_2() {
                 "--steps",
                 "-1",
             ],
-            &["'-1'", "--steps"],
+            &["--steps -1", "2 to 200"],
+        ),
+        (
+            &[
+                "--speed",
+                "100 rpm",
+                "--wob",
+                "60 kN..100 kN",
+                "--steps",
+                "-5",
+            ],
+            &["--steps -5", "2 to 200"],
+        ),
+        (
+            &[
+                "--speed",
+                "100 rpm",
+                "--wob",
+                "60 kN..100 kN",
+                "--steps",
+                "2.5",
+            ],
+            &["--steps \"2.5\"", "not a whole number", "2 to 200"],
+        ),
+        (
+            &[
+                "--speed",
+                "100 rpm",
+                "--wob",
+                "60 kN..100 kN",
+                "--steps",
+                "abc",
+            ],
+            &["--steps \"abc\"", "not a whole number", "2 to 200"],
+        ),
+        (
+            &[
+                "--speed",
+                "100 rpm",
+                "--wob",
+                "60 kN..100 kN",
+                "--steps",
+                "1e3",
+            ],
+            &["--steps \"1e3\"", "not a whole number", "2 to 200"],
+        ),
+        (
+            &[
+                "--speed",
+                "100 rpm",
+                "--wob",
+                "60 kN..100 kN",
+                "--steps",
+                "",
+            ],
+            &["--steps \"\"", "not a whole number", "2 to 200"],
+        ),
+        (
+            &[
+                "--speed",
+                "100 rpm",
+                "--wob",
+                "60 kN..100 kN",
+                "--steps",
+                "201",
+            ],
+            &["--steps 201", "2 to 200"],
+        ),
+        (
+            &[
+                "--speed",
+                "100 rpm",
+                "--wob",
+                "60 kN..100 kN",
+                "--steps",
+                "99999999999999999999999",
+            ],
+            &["--steps 99999999999999999999999", "2 to 200"],
         ),
         // the WOB: reversed, at or below the wearflat load, above the string weight
         (
