@@ -4,6 +4,7 @@
 use drillstab::analysis::DrillingModel;
 use drillstab::params::Params;
 use drillstab::report::paper::{write_paper, PaperOptions};
+use drillstab::report::units::UnitSystem;
 
 #[test]
 fn report_has_every_section_with_content() {
@@ -57,6 +58,44 @@ fn report_has_every_section_with_content() {
     for f in &summary.files {
         let len = std::fs::metadata(f).unwrap().len();
         assert!(len > 100, "{}: {len} bytes", f.display());
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `--units field`: every sentence of every section (the findings, the intros, the tables)
+/// gives forces in klbf, ROP in ft/h and depths of cut in inches; none says kN, kN·m, m/h or
+/// mm per revolution.
+#[test]
+fn field_report_has_no_si_units_in_its_text() {
+    faer::set_global_parallelism(faer::Par::Seq);
+    let dir = std::env::temp_dir().join(format!("drillstab-paper-field-{}", std::process::id()));
+    let options = PaperOptions {
+        units: UnitSystem::Field,
+        ..PaperOptions::quick()
+    };
+    let summary = write_paper(&Params::truncated(8, 4), &dir, &options, &|_| {}).unwrap();
+    let findings = summary.findings.join("\n");
+    for si in [" kN", "kN·m", " m/h", " mm per"] {
+        assert!(!findings.contains(si), "findings say {si:?}:\n{findings}");
+    }
+    for field in ["klbf", "ft/h", "in per revolution"] {
+        assert!(
+            findings.contains(field),
+            "findings lack {field:?}:\n{findings}"
+        );
+    }
+    // the document's text outside the figures (whose axes have their own test)
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    let mut text = String::new();
+    let mut rest = html.as_str();
+    while let Some(a) = rest.find("<svg") {
+        text.push_str(&rest[..a]);
+        rest = rest[a..].find("</svg>").map_or("", |b| &rest[a + b..]);
+    }
+    text.push_str(rest);
+    for si in [" kN", "kN·m", "[kN", " m/h", " mm per"] {
+        let line = text.lines().find(|l| l.contains(si));
+        assert!(line.is_none(), "the report's text says {si:?}: {line:?}");
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
