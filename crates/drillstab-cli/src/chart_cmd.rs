@@ -30,12 +30,12 @@ pub struct Args {
     /// WOB range, e.g. "1 kN..300 kN" (below the wearflat load the bit does not cut).
     #[arg(long, default_value = "1 kN..300 kN")]
     wob: String,
-    /// Cells per axis of the coarse grid.
-    #[arg(long, default_value_t = 16)]
-    coarse: u32,
-    /// Refinement levels: the boundary is resolved on coarse·2^levels cells per axis.
-    #[arg(long, default_value_t = 4)]
-    levels: u32,
+    /// Cells per axis of the coarse grid (2 to 256).
+    #[arg(long, default_value = "16", allow_hyphen_values = true)]
+    coarse: String,
+    /// Refinement levels (0 to 8): the boundary is resolved on coarse·2^levels cells per axis.
+    #[arg(long, default_value = "4", allow_hyphen_values = true)]
+    levels: String,
     /// Output directory.
     #[arg(long, default_value = "chart")]
     out: PathBuf,
@@ -166,20 +166,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let p = args.params.load()?;
     let speed = quantity_range("--speed", &args.speed, Dimension::AngularVelocity)?;
     let wob = quantity_range("--wob", &args.wob, Dimension::Force)?;
-    if !(2..=256).contains(&args.coarse) || args.levels > 8 {
-        return Err(input_error(format!(
-            "--coarse {} --levels {}: --coarse must be in 2..=256 and --levels in 0..=8",
-            args.coarse, args.levels
-        )));
-    }
+    // both at most 256, so the casts are exact
+    let coarse = crate::common::parse_count("--coarse", &args.coarse, 2..=256)? as u32;
+    let levels = crate::common::parse_count("--levels", &args.levels, 0..=8)? as u32;
     let model = crate::common::build_model(&p)?;
     check_ranges(&args, &model, speed, wob)?;
     let mark = parse_mark(&args, speed, wob)?;
     let spec = ChartSpec {
         speed,
         wob,
-        coarse_cells: args.coarse,
-        levels: args.levels,
+        coarse_cells: coarse,
+        levels,
     };
     let fine = f64::from(spec.finest_cells()) + 1.0;
     drillstab::budget::check(
@@ -187,7 +184,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         || {
             format!(
                 "a chart of up to {fine}x{fine} nodes (--coarse {} --levels {})",
-                args.coarse, args.levels
+                coarse, levels
             )
         },
         || "use fewer --levels or a smaller --coarse".to_string(),
@@ -202,7 +199,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let spec_path = args.out.join("chart_spec.json");
     let spec_json = serde_json::json!({
         "speed_rad_s": [speed.0, speed.1], "wob_N": [wob.0, wob.1],
-        "coarse": args.coarse, "levels": args.levels, "params": p.to_json_value(),
+        "coarse": coarse, "levels": levels, "params": p.to_json_value(),
     });
     let spec_text = serde_json::to_string_pretty(&spec_json)?;
     let key = chart_points::chart_key(&spec_text);

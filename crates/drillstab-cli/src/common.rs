@@ -176,15 +176,7 @@ pub fn route_line(model: &drillstab::analysis::DrillingModel) -> String {
     }
 }
 
-/// An example range of `dim` for messages: "10 rpm..300 rpm" for a speed, "25 kN..300 kN"
-/// for a force.
-pub fn range_example(dim: Dimension) -> &'static str {
-    match dim {
-        Dimension::Force => "25 kN..300 kN",
-        Dimension::AngularVelocity => "10 rpm..300 rpm",
-        _ => "FROM..TO with units",
-    }
-}
+pub use drillstab::units::range_example;
 
 /// A range `FROM..TO` of quantities, e.g. `"10 rpm".."300 rpm"` or `"25 kN".."300 kN"`, as
 /// (from, to) in SI with from < to.

@@ -30,9 +30,9 @@ pub struct WobLimitArgs {
     /// spaced, see --points). Repeat for several.
     #[arg(long, required = true, value_name = "SPEED")]
     speed: Vec<String>,
-    /// Number of speeds in each range given to --speed (>= 2).
-    #[arg(long, default_value_t = 50)]
-    points: usize,
+    /// Number of speeds in each range given to --speed (2 to 2000).
+    #[arg(long, default_value = "50", allow_hyphen_values = true)]
+    points: String,
     /// Largest WOB searched, e.g. "600 kN"; default: the string weight m·g.
     #[arg(long, value_name = "WOB")]
     ceiling: Option<String>,
@@ -82,9 +82,9 @@ pub struct StudyArgs {
     /// Rotary speed range FROM..TO (evenly spaced, see --points).
     #[arg(long, default_value = "10 rpm..300 rpm", value_name = "RANGE")]
     speed: String,
-    /// Number of speeds in the range (>= 2).
-    #[arg(long, default_value_t = 31)]
-    points: usize,
+    /// Number of speeds in the range (2 to 2000).
+    #[arg(long, default_value = "31", allow_hyphen_values = true)]
+    points: String,
     /// Directory for study.csv (summary), wob_limit.csv, wob_limit.json,
     /// wob_limit.png/svg (and convergence.csv with --check-convergence).
     #[arg(long, value_name = "DIR")]
@@ -361,7 +361,9 @@ fn print_threshold_line(c: &Curve) {
 }
 
 pub fn run_wob_limit(args: WobLimitArgs) -> anyhow::Result<()> {
-    let speeds = speeds(&args.speed, args.points)?;
+    let points =
+        crate::common::parse_count("--points", &args.points, 2..=crate::common::MAX_SPEEDS)?;
+    let speeds = speeds(&args.speed, points)?;
     let comparisons = parse_comparisons(&args.compare)?;
     let params = args.params.load()?;
     for (c, text) in comparisons.iter().zip(&args.compare) {
@@ -921,12 +923,8 @@ pub fn run_study(args: StudyArgs) -> anyhow::Result<()> {
         ));
     }
     let (key, values) = parse_vary(&args.vary)?;
-    if args.points < 2 {
-        return Err(input_error(format!(
-            "--points {}: a range needs at least 2 points",
-            args.points
-        )));
-    }
+    let points =
+        crate::common::parse_count("--points", &args.points, 2..=crate::common::MAX_SPEEDS)?;
     let (lo, hi) =
         crate::common::quantity_range("--speed", &args.speed, Dimension::AngularVelocity)?;
     if lo <= 0.0 {
@@ -937,7 +935,6 @@ pub fn run_study(args: StudyArgs) -> anyhow::Result<()> {
     }
     crate::common::check_speed("--speed", &args.speed, lo)?;
     crate::common::check_speed("--speed", &args.speed, hi)?;
-    crate::common::check_count("--points", args.points, 2..=crate::common::MAX_SPEEDS)?;
     let params: Params = args.params.load()?;
     // validate every value before computing anything
     for v in &values {
@@ -954,7 +951,7 @@ pub fn run_study(args: StudyArgs) -> anyhow::Result<()> {
         values,
         speed_from_rad_s: ExactF64(lo),
         speed_to_rad_s: ExactF64(hi),
-        points: args.points,
+        points,
         confirm: !args.no_confirm,
         check_convergence: args.check_convergence,
         units: crate::common::units().as_str().to_string(),

@@ -25,9 +25,9 @@ pub struct Args {
     /// Rotary speed of each ROP-vs-WOB curve (comma-separated).
     #[arg(long, default_value = "60 rpm,120 rpm,180 rpm,240 rpm")]
     speed_levels: String,
-    /// Points per curve.
-    #[arg(long, default_value_t = 61)]
-    points: usize,
+    /// Points per curve (2 to 100000).
+    #[arg(long, default_value = "61", allow_hyphen_values = true)]
+    points: String,
     /// Output directory.
     #[arg(long, default_value = "rop")]
     out: PathBuf,
@@ -45,11 +45,11 @@ fn list(option: &str, text: &str, dim: Dimension) -> anyhow::Result<Vec<f64>> {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let p = args.params.load()?;
     let model = crate::common::build_model(&p)?;
-    crate::common::check_count("--points", args.points, 2..=100_000)?;
+    let points = crate::common::parse_count("--points", &args.points, 2..=100_000)?;
     let (s0, s1) = quantity_range("--speed", &args.speed, Dimension::AngularVelocity)?;
     let (w0, w1) = quantity_range("--wob", &args.wob, Dimension::Force)?;
-    let speeds = drillstab::numerics::linspace(s0, s1, args.points);
-    let wobs = drillstab::numerics::linspace(w0, w1, args.points);
+    let speeds = drillstab::numerics::linspace(s0, s1, points);
+    let wobs = drillstab::numerics::linspace(w0, w1, points);
     let wob_levels = list("--wob-levels", &args.wob_levels, Dimension::Force)?;
     let speed_levels = list(
         "--speed-levels",

@@ -42,11 +42,12 @@ pub struct Args {
     /// Top boundary: hook, constant-velocity or lumped (shorthand for --set model.top=..).
     #[arg(long)]
     top: Option<String>,
-    /// Rows of timeseries.csv (the run is decimated to about this many; 0 = every step).
-    #[arg(long, default_value_t = 6000)]
-    rows: usize,
+    /// Rows of timeseries.csv (the run is decimated to about this many; 0 = every step;
+    /// at most 1e9, and within the memory budget).
+    #[arg(long, default_value = "6000", allow_hyphen_values = true)]
+    rows: String,
     /// Fraction of the run, at its end, summarised in summary.json (0 < f ≤ 1).
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
     window: f64,
     /// Upper bound on the integration step, e.g. "0.5 ms" (default: automatic).
     #[arg(long)]
@@ -118,7 +119,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             bit_axial_velocity: kick_axial,
         },
         max_step,
-        output_rows: args.rows,
+        output_rows: crate::common::parse_count("--rows", &args.rows, 0..=1_000_000_000)?,
         analysis_fraction: args.window,
         ..SimOptions::default()
     };

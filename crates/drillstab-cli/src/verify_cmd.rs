@@ -28,7 +28,7 @@ pub struct Args {
     #[arg(long, default_value = "300 s")]
     max_duration: String,
     /// Relative tolerance on the growth rate.
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
     tolerance: f64,
     #[command(flatten)]
     params: ParamsArg,

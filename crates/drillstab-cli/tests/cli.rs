@@ -114,6 +114,66 @@ fn dde_bad_inputs() {
     }
 }
 
+/// Every count flag takes its value as text, so a negative, fractional or huge count gets
+/// the project's exit-2 message naming the flag, the value and the accepted range (not
+/// clap's "unexpected argument").
+#[test]
+fn bad_counts_name_the_flag_the_value_and_the_range() {
+    let cases: [(&[&str], &str, &str); 9] = [
+        (&["rop", "--points"], "-1", "accepted is 2 to 100000"),
+        (&["rop", "--points"], "2.5", "not a whole number"),
+        (
+            &["wob-limit", "--speed", "10 rpm..300 rpm", "--points"],
+            "-3",
+            "accepted is 2 to 2000",
+        ),
+        (
+            &["wob-limit", "--speed", "10 rpm..300 rpm", "--points"],
+            "2001",
+            "accepted is 2 to 2000",
+        ),
+        (
+            &[
+                "study",
+                "--vary",
+                "rock.intrinsic_specific_energy=40 MPa,60 MPa",
+                "--points",
+            ],
+            "1",
+            "accepted is 2 to 2000",
+        ),
+        (&["chart", "--coarse"], "-3", "accepted is 2 to 256"),
+        (&["chart", "--levels"], "9", "accepted is 0 to 8"),
+        (
+            &[
+                "simulate", "--speed", "100 rpm", "--wob", "100 kN", "--rows",
+            ],
+            "-1",
+            "accepted is 0 to 1000000000",
+        ),
+        (
+            &[
+                "simulate", "--speed", "100 rpm", "--wob", "100 kN", "--rows",
+            ],
+            "1e3",
+            "not a whole number",
+        ),
+    ];
+    for (args, value, accepted) in cases {
+        let flag = args[args.len() - 1];
+        let mut all = args.to_vec();
+        all.extend([value, "--out", "/nonexistent/never-written"]);
+        assert_input_error(&all, &[flag, value, accepted]);
+    }
+    // a negative analysis fraction reaches the library's check instead of clap
+    assert_input_error(
+        &[
+            "simulate", "--speed", "100 rpm", "--wob", "100 kN", "--window", "-0.5",
+        ],
+        &["--window", "-0.5"],
+    );
+}
+
 #[test]
 fn params_prints_a_template_that_parses_back() {
     let (code, out, _) = run(&["params"]);

@@ -98,7 +98,8 @@ pub fn quantity_range(
         let text = s.to_str()?;
         let (a, b) = parse_range(text).map_err(|e| {
             value_error(format!(
-                "{arg} {text:?}: {e}; write e.g. \"10 rpm..300 rpm\""
+                "{arg} {text:?}: {e}; write e.g. \"{}\"",
+                drillstab::units::range_example(dim)
             ))
         })?;
         let one = |t: &str| {
@@ -119,8 +120,9 @@ pub fn quantity_range(
         .filter(|v| v.len() == 2)
         .ok_or_else(|| {
             PyTypeError::new_err(format!(
-                "{arg}: expected a range \"FROM..TO\" (e.g. \"10 rpm..300 rpm\") or a pair \
-                 (from, to) of quantities"
+                "{arg}: expected a range \"FROM..TO\" (e.g. \"{}\") or a pair \
+                 (from, to) of quantities",
+                drillstab::units::range_example(dim)
             ))
         })?;
     let (lo, hi) = (quantity(arg, &pair[0], dim)?, quantity(arg, &pair[1], dim)?);

@@ -13,6 +13,16 @@ use std::fmt;
 
 use thiserror::Error;
 
+/// An example of a range of quantities of dimension `dim`, for messages: a force range for
+/// a force, a speed range in rpm for a speed.
+pub fn range_example(dim: Dimension) -> &'static str {
+    match dim {
+        Dimension::Force => "25 kN..300 kN",
+        Dimension::AngularVelocity => "10 rpm..300 rpm",
+        _ => "FROM..TO with units",
+    }
+}
+
 /// The physical dimension a quantity must have; it selects the accepted units.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Dimension {

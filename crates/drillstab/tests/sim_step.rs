@@ -109,7 +109,8 @@ fn within_tolerance(a: &Summary, fine: &Summary) -> Result<(), String> {
         ),
     ];
     for (name, x, y, tol) in checks {
-        if !(rel(x, y) <= tol) {
+        let r = rel(x, y);
+        if r.is_nan() || r > tol {
             return Err(format!("{name}: {x} vs {y} (tolerance {tol})"));
         }
     }

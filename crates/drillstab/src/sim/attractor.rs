@@ -367,7 +367,7 @@ mod tests {
         // stick-slip-like (stuck below 0.5) with an amplitude that differs by tens of per
         // cent from one segment of 4 s to the next
         let amplitude = |t: f64| {
-            if (t / 4.0) as usize % 2 == 0 {
+            if ((t / 4.0) as usize).is_multiple_of(2) {
                 14.0
             } else {
                 11.0

@@ -828,17 +828,32 @@ fn map_findings(nl: &NonlinearData, u: UnitSystem) -> Vec<String> {
                 .iter()
                 .filter_map(|&k| Some(100.0 * m.points[k].wob_N / nl.limit_of(k)?)),
         );
-        first.push_str(&format!(
-            " The bistable points (linearly stable, the kick decays, the large disturbance ends on another attractor) are at {}: {} and W0 = {}{}.",
-            list.join(", "),
-            speed_range(u, s0, s1),
-            force_range(u, w0, w1),
-            share.map_or(String::new(), |(a, b)| if format!("{a:.0}") == format!("{b:.0}") {
+        let share = share.map_or(String::new(), |(a, b)| {
+            if format!("{a:.0}") == format!("{b:.0}") {
                 format!(", {a:.0} % of W0_max at their speed")
             } else {
                 format!(", {a:.0}–{b:.0} % of W0_max at their speed")
-            })
-        ));
+            }
+        });
+        let (speeds, wobs) = (speed_range(u, s0, s1), force_range(u, w0, w1));
+        if list.len() <= 6 {
+            first.push_str(&format!(
+                " The bistable points (linearly stable, the kick decays, the large disturbance ends on another attractor) are at {}: {speeds} and W0 = {wobs}{share}.",
+                list.join(", ")
+            ));
+        } else {
+            // a long list is summarised: the other attractor's regimes and severity
+            let mut regimes: Vec<String> = rows().map(|r| r.large.regime.to_string()).collect();
+            regimes.sort();
+            regimes.dedup();
+            let severity = extent(rows().filter_map(|r| r.large.stick_slip_severity))
+                .map_or(String::new(), |(a, b)| format!(", severity {a:.2}–{b:.2}"));
+            first.push_str(&format!(
+                " The {} bistable points (linearly stable, the kick decays, the large disturbance ends on another attractor: {}{severity}) lie at {speeds} and W0 = {wobs}{share} (map.csv lists them).",
+                list.len(),
+                regimes.join(" or ")
+            ));
+        }
     }
     let away: Vec<&MapRow> = (0..m.points.len())
         .filter(|&k| nl.away(k))
