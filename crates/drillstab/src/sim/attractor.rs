@@ -161,7 +161,11 @@ impl Detector {
             self.initial = self.severity;
         }
         self.window.push(s);
-        self.rough_window.push(s);
+        // only where an irregular motion can be identified: then the window never holds
+        // more than the five segments that identify it
+        if self.test.linearly_stable != Some(true) {
+            self.rough_window.push(s);
+        }
         self.taken += 1;
         if self.taken < self.steps {
             return None;
