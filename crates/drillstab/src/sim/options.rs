@@ -20,9 +20,10 @@
 //!
 //! and ν_max the largest damping rate, max(|C_ii|/M_ii, |c_μ| β_tᵀM⁻¹β_t). The step is then
 //! shortened so that the duration is a whole number of steps: h = duration/⌈duration/h⌉.
-//! `tests/sim_step.rs` shows the summaries converged at this step: halving it changes the
-//! classes of a map not at all and the statistics of stick-slip and bit bounce by less than
-//! their stated tolerances.
+//! `tests/sim_step.rs` measures what this step costs the statistics against steps two and
+//! ten times finer: a smooth oscillation to 10⁻⁵, a stick-slip cycle's mean ROP and severity
+//! to 1 %, its stuck fraction to 20 % (a grazing minimum makes that one sensitive)
+//! (docs/model.md#the-integrator-and-its-step).
 
 use super::stepper::Rhs;
 use super::{Sample, SimError, SimOptions, MAX_STEPS};
