@@ -15,10 +15,11 @@ use crate::input_error;
 use crate::shard::{Print, Shard, ShardedCommand, Sink};
 use anyhow::Context;
 use drillstab::analysis::wob_limit::{wob_limit_with, WobLimitOptions};
+use drillstab::limits::Limited;
 use drillstab::nonlinear::{map_speed, NonlinearOptions};
 use drillstab::params::Params;
 use drillstab::report::nonlinear_figures::{class_figure, severity_figure};
-use drillstab::report::records::{to_csv, to_json, ClassCounts, MapResult, MapRow, Output};
+use drillstab::report::records::{to_csv, to_json, MapResult, MapRow, Output};
 use drillstab::report::units::UnitSystem;
 use drillstab::units::Dimension;
 use drillstab::DrillingModel;
@@ -48,24 +49,15 @@ impl RunArgs {
     /// The checked options.
     pub fn options(&self) -> anyhow::Result<NonlinearOptions> {
         let max_time = quantity("--max-time", &self.max_time, Dimension::Time)?;
-        if !(max_time > 0.0 && max_time <= 1e4) {
-            return Err(input_error(format!(
-                "--max-time {:?}: must be a time > 0 and at most 10000 s (e.g. \"200 s\")",
-                self.max_time
-            )));
-        }
-        if !(self.kick > 0.0 && self.kick <= 0.5) {
-            return Err(input_error(format!(
-                "--kick {}: must be a fraction of the rotary speed in (0, 0.5] (default 0.01)",
-                self.kick
-            )));
-        }
-        if !(8.0..=200.0).contains(&self.points_per_period) {
-            return Err(input_error(format!(
-                "--points-per-period {}: must be in 8..=200 (default 80)",
-                self.points_per_period
-            )));
-        }
+        drillstab::limits::check_nonlinear_options(max_time, self.kick, self.points_per_period)
+            .map_err(|e| {
+                let (option, shown) = match e.quantity {
+                    Limited::MaxTime => ("--max-time", format!("{:?}", self.max_time)),
+                    Limited::Kick => ("--kick", self.kick.to_string()),
+                    _ => ("--points-per-period", self.points_per_period.to_string()),
+                };
+                input_error(format!("{option} {shown}: {e}"))
+            })?;
         Ok(NonlinearOptions::with(
             max_time,
             self.kick,
@@ -208,21 +200,10 @@ impl ShardedCommand for MapShards {
     }
 }
 
-/// "NxM" → (N, M), each in 1..=256, N·M ≤ 16384.
+/// "NxM" → (N, M), each in 1..=256, N·M ≤ 16384 (`limits::parse_map_grid`).
 fn parse_grid(text: &str) -> anyhow::Result<(usize, usize)> {
-    let bad = || {
-        input_error(format!(
-            "--grid {text:?}: expected SPEEDSxWOBS with each count in 1..=256 and at most 16384 \
-             points, e.g. \"16x12\""
-        ))
-    };
-    let (a, b) = text.split_once(['x', 'X']).ok_or_else(bad)?;
-    let n: usize = a.trim().parse().map_err(|_| bad())?;
-    let m: usize = b.trim().parse().map_err(|_| bad())?;
-    if !(1..=256).contains(&n) || !(1..=256).contains(&m) || n * m > 16384 {
-        return Err(bad());
-    }
-    Ok((n, m))
+    drillstab::limits::parse_map_grid(text)
+        .map_err(|e| input_error(format!("--grid {text:?}: {e}")))
 }
 
 /// The grid's speeds and WOBs, checked against the model's limits and the wearflat load.
@@ -242,15 +223,8 @@ fn grid(args: &Args, model: &DrillingModel) -> anyhow::Result<(Vec<f64>, Vec<f64
     for w in [wob.0, wob.1] {
         crate::common::check_wob("--wob", &args.wob, w)?;
     }
-    let wf = model.bit.wearflat_force();
-    if wob.0 <= wf {
-        return Err(input_error(format!(
-            "--wob {:?}: starts at or below the wearflat load a·σ·ℓ = {:.3} kN, where the bit \
-             does not cut; start the range above it",
-            args.wob,
-            wf / 1e3
-        )));
-    }
+    drillstab::limits::check_map_wob_start(wob.0, model.bit.wearflat_force())
+        .map_err(|e| input_error(format!("--wob {:?}: {e}", args.wob)))?;
     check_weight("--wob", &args.wob, model, wob.1)?;
     use drillstab::numerics::linspace;
     Ok((linspace(speed.0, speed.1, n), linspace(wob.0, wob.1, m)))
@@ -266,16 +240,8 @@ pub fn check_weight(
     wob: f64,
 ) -> anyhow::Result<()> {
     let weight = model.params.string.gravity * model.structure.total_mass;
-    if model.structure.top != drillstab::params::TopBoundary::Lumped && weight > 0.0 && wob > weight
-    {
-        return Err(input_error(format!(
-            "{option} {text:?}: {:.3} kN is above the string weight m·g = {:.3} kN (the hook \
-             load would be negative); stay at or below {:.3} kN",
-            wob / 1e3,
-            weight / 1e3,
-            weight / 1e3
-        )));
-    }
+    drillstab::limits::check_string_weight(wob, model.structure.top, weight)
+        .map_err(|e| input_error(format!("{option} {text:?}: {e}")))?;
     Ok(())
 }
 
@@ -349,17 +315,12 @@ pub fn finish(
     spec: &MapSpec,
     columns: &[Column],
 ) -> anyhow::Result<(String, MapResult)> {
-    let points: Vec<MapRow> = columns.iter().flat_map(|c| c.rows.clone()).collect();
-    let result = MapResult {
-        speeds_rad_s: spec.speeds_rad_s.clone(),
-        wobs_N: spec.wobs_N.clone(),
-        max_time_s: spec.max_time_s,
-        kick_fraction: spec.kick_fraction,
-        points_per_period: spec.points_per_period,
-        classes: ClassCounts::of(&points),
-        wob_max_N: columns.iter().map(|c| c.wob_max_N).collect(),
-        points,
-    };
+    let result = MapResult::new(
+        spec.speeds_rad_s.clone(),
+        spec.wobs_N.clone(),
+        &spec.options(),
+        columns.iter().map(|c| (c.wob_max_N, c.rows.clone())),
+    );
     let json = to_json(&Output::new("map", &spec.inputs, &result))?;
     let Some(dir) = dir else {
         return Ok((json, result));

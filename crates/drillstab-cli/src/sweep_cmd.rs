@@ -39,17 +39,12 @@ pub struct Args {
 fn axis(args: &Args, model: &drillstab::DrillingModel) -> anyhow::Result<(SweepAxis, Vec<f64>)> {
     let wearflat = model.bit.wearflat_force();
     let (speed_range, wob_range) = (args.speed.contains(".."), args.wob.contains(".."));
-    let n = crate::common::parse_count("--steps", &args.steps, 2..=200)?;
+    let n = crate::common::parse_count("--steps", &args.steps, drillstab::limits::SWEEP_STEPS)?;
     let steps = |lo: f64, hi: f64| drillstab::numerics::linspace(lo, hi, n);
     let check_wob = |text: &str, w: f64| -> anyhow::Result<()> {
         crate::common::check_wob("--wob", text, w)?;
-        if w <= wearflat {
-            return Err(input_error(format!(
-                "--wob {text:?}: at or below the wearflat load a·σ·ℓ = {:.3} kN, where the bit \
-                 does not cut; stay above it",
-                wearflat / 1e3
-            )));
-        }
+        drillstab::limits::check_sweep_wob(w, wearflat)
+            .map_err(|e| input_error(format!("--wob {text:?}: {e}")))?;
         crate::map_cmd::check_weight("--wob", text, model, w)
     };
     let check_speed = |text: &str, s: f64| -> anyhow::Result<()> {

@@ -35,6 +35,24 @@ pub const CHART_LEVELS: RangeInclusive<u32> = 0..=8;
 /// Longest simulated time \[s\].
 pub const MAX_DURATION: f64 = 1e6;
 
+/// Speeds, and WOBs, of a nonlinear map's grid (each).
+pub const MAP_GRID_AXIS: RangeInclusive<usize> = 1..=256;
+
+/// Most points of a nonlinear map's grid.
+pub const MAP_GRID_POINTS: usize = 16384;
+
+/// Values of a hysteresis sweep's range.
+pub const SWEEP_STEPS: RangeInclusive<usize> = 2..=200;
+
+/// Longest run of a nonlinear map or sweep \[s\].
+pub const MAX_NONLINEAR_TIME: f64 = 1e4;
+
+/// The small kick of a nonlinear map or sweep, a fraction of the rotary speed: (0, 0.5].
+pub const MAX_KICK: f64 = 0.5;
+
+/// Integration steps per shortest period of a nonlinear map or sweep.
+pub const POINTS_PER_PERIOD: RangeInclusive<f64> = 8.0..=200.0;
+
 /// The quantity a [`LimitError`] is about.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Limited {
@@ -55,6 +73,23 @@ pub enum Limited {
     Window,
     /// The largest integration step of a simulation \[s\]: > 0.
     MaxStep,
+    /// The grid of a nonlinear map (speeds x WOBs): each count in [`MAP_GRID_AXIS`], at
+    /// most [`MAP_GRID_POINTS`] points (the value is NaN).
+    MapGrid,
+    /// The longest run of a nonlinear map or sweep \[s\]: > 0, ≤ [`MAX_NONLINEAR_TIME`].
+    MaxTime,
+    /// The small kick of a nonlinear map or sweep: in (0, [`MAX_KICK`]].
+    Kick,
+    /// Steps per shortest period of a nonlinear map or sweep: in [`POINTS_PER_PERIOD`].
+    PointsPerPeriod,
+    /// The lower end of a map's WOB range \[N\]: above the wearflat load (the accepted
+    /// lower end).
+    MapWobStart,
+    /// A WOB of a sweep \[N\]: above the wearflat load (the accepted lower end).
+    SweepWob,
+    /// A WOB of a map or sweep \[N\]: at most the string weight (the accepted upper end;
+    /// hook or constant-velocity top).
+    StringWeight,
 }
 
 /// A value outside the operating limits: the quantity, the value (SI) and the accepted
@@ -94,6 +129,37 @@ impl LimitError {
             Limited::Duration => "must be a time > 0 and at most 1e6 s (e.g. \"60 s\")".to_string(),
             Limited::Window => "accepted is a fraction in (0, 1], e.g. 0.5".to_string(),
             Limited::MaxStep => "must be a time > 0 (e.g. \"0.5 ms\")".to_string(),
+            Limited::MapGrid => format!(
+                "expected SPEEDSxWOBS with each count in {}..={} and at most {} points, e.g. \
+                 \"16x12\"",
+                MAP_GRID_AXIS.start(),
+                MAP_GRID_AXIS.end(),
+                MAP_GRID_POINTS
+            ),
+            Limited::MaxTime => {
+                "must be a time > 0 and at most 10000 s (e.g. \"200 s\")".to_string()
+            }
+            Limited::Kick => {
+                "must be a fraction of the rotary speed in (0, 0.5] (default 0.01)".to_string()
+            }
+            Limited::PointsPerPeriod => "must be in 8..=200 (default 80)".to_string(),
+            Limited::MapWobStart => format!(
+                "starts at or below the wearflat load a·σ·ℓ = {:.3} kN, where the bit does not \
+                 cut; start the range above it",
+                lo / 1e3
+            ),
+            Limited::SweepWob => format!(
+                "at or below the wearflat load a·σ·ℓ = {:.3} kN, where the bit does not cut; \
+                 stay above it",
+                lo / 1e3
+            ),
+            Limited::StringWeight => format!(
+                "{:.3} kN is above the string weight m·g = {:.3} kN (the hook load would be \
+                 negative); stay at or below {:.3} kN",
+                self.value / 1e3,
+                hi / 1e3,
+                hi / 1e3
+            ),
         }
     }
 }
@@ -190,6 +256,92 @@ pub fn check_max_step(step: f64) -> Result<f64, LimitError> {
         return Ok(step);
     }
     Err(refuse(Limited::MaxStep, step, (0.0, f64::INFINITY)))
+}
+
+/// The grid of a nonlinear map, `speeds` x `wobs` points: each in [`MAP_GRID_AXIS`], at
+/// most [`MAP_GRID_POINTS`] in all.
+pub fn check_map_grid(speeds: usize, wobs: usize) -> Result<(usize, usize), LimitError> {
+    if MAP_GRID_AXIS.contains(&speeds)
+        && MAP_GRID_AXIS.contains(&wobs)
+        && speeds.saturating_mul(wobs) <= MAP_GRID_POINTS
+    {
+        return Ok((speeds, wobs));
+    }
+    Err(refuse(
+        Limited::MapGrid,
+        f64::NAN,
+        (*MAP_GRID_AXIS.start() as f64, MAP_GRID_POINTS as f64),
+    ))
+}
+
+/// A map's grid written "SPEEDSxWOBS" (e.g. "16x12"), checked by [`check_map_grid`].
+pub fn parse_map_grid(text: &str) -> Result<(usize, usize), LimitError> {
+    let parsed = text.split_once(['x', 'X']).and_then(|(a, b)| {
+        Some((
+            a.trim().parse::<usize>().ok()?,
+            b.trim().parse::<usize>().ok()?,
+        ))
+    });
+    match parsed {
+        Some((n, m)) => check_map_grid(n, m),
+        None => check_map_grid(0, 0),
+    }
+}
+
+/// The options of a nonlinear map or sweep: the longest run `max_time` \[s\], the kick
+/// fraction `kick` and `points_per_period`, checked in this order.
+pub fn check_nonlinear_options(
+    max_time: f64,
+    kick: f64,
+    points_per_period: f64,
+) -> Result<(), LimitError> {
+    if !(max_time > 0.0 && max_time <= MAX_NONLINEAR_TIME) {
+        return Err(refuse(
+            Limited::MaxTime,
+            max_time,
+            (0.0, MAX_NONLINEAR_TIME),
+        ));
+    }
+    if !(kick > 0.0 && kick <= MAX_KICK) {
+        return Err(refuse(Limited::Kick, kick, (0.0, MAX_KICK)));
+    }
+    if !POINTS_PER_PERIOD.contains(&points_per_period) {
+        return Err(refuse(
+            Limited::PointsPerPeriod,
+            points_per_period,
+            (*POINTS_PER_PERIOD.start(), *POINTS_PER_PERIOD.end()),
+        ));
+    }
+    Ok(())
+}
+
+/// With a hook or constant-velocity top, a WOB \[N\] of a map or sweep at most the string
+/// weight `string_weight` \[N\] (the hook load would be negative).
+pub fn check_string_weight(
+    wob: f64,
+    top: TopBoundary,
+    string_weight: f64,
+) -> Result<f64, LimitError> {
+    if top != TopBoundary::Lumped && string_weight > 0.0 && wob > string_weight {
+        return Err(refuse(Limited::StringWeight, wob, (0.0, string_weight)));
+    }
+    Ok(wob)
+}
+
+/// The lower end `wob` \[N\] of a map's WOB range: above the wearflat load `wearflat`.
+pub fn check_map_wob_start(wob: f64, wearflat: f64) -> Result<f64, LimitError> {
+    if wob <= wearflat {
+        return Err(refuse(Limited::MapWobStart, wob, (wearflat, f64::INFINITY)));
+    }
+    Ok(wob)
+}
+
+/// A WOB `wob` \[N\] of a sweep: above the wearflat load `wearflat`.
+pub fn check_sweep_wob(wob: f64, wearflat: f64) -> Result<f64, LimitError> {
+    if wob <= wearflat {
+        return Err(refuse(Limited::SweepWob, wob, (wearflat, f64::INFINITY)));
+    }
+    Ok(wob)
 }
 
 impl ModelError {

@@ -1432,6 +1432,32 @@ pub struct MapResult {
     pub points: Vec<MapRow>,
 }
 
+impl MapResult {
+    /// The result of a map over `speeds` x `wobs` \[rad/s\], \[N\] run with `options`,
+    /// from its columns, one per speed in the order of `speeds`: W0_max there \[N\] and
+    /// its points in ascending WOB (the CLI's map.json and Python's `Model.map`).
+    #[allow(non_snake_case)]
+    pub fn new(
+        speeds_rad_s: Vec<f64>,
+        wobs_N: Vec<f64>,
+        options: &crate::nonlinear::NonlinearOptions,
+        columns: impl IntoIterator<Item = (Option<f64>, Vec<MapRow>)>,
+    ) -> Self {
+        let (wob_max_N, rows): (Vec<Option<f64>>, Vec<Vec<MapRow>>) = columns.into_iter().unzip();
+        let points: Vec<MapRow> = rows.into_iter().flatten().collect();
+        MapResult {
+            speeds_rad_s,
+            wobs_N,
+            max_time_s: options.max_time,
+            kick_fraction: options.kick,
+            points_per_period: options.sim.points_per_period,
+            classes: ClassCounts::of(&points),
+            wob_max_N,
+            points,
+        }
+    }
+}
+
 /// One run of a sweep.
 #[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct SweepRow {
