@@ -34,6 +34,8 @@ Motion = Literal["axial", "torsional"]
 Status = Literal["limit", "unstable-at-every-wob", "no-limit-below-ceiling"]
 Method = Literal["characteristic", "sdm-confirmed", "sdm-bisection", "sdm-disagrees"]
 NodeClass = Literal["stable", "unstable-axial", "unstable-torsional", "no-drilling"]
+MapClass = Literal["stable", "bistable", "unstable", "undecided"]
+End = Literal["steady", "recurrent", "irregular", "departing"]
 FloatArray = npt.NDArray[np.float64]
 
 class Params:
@@ -322,6 +324,100 @@ class Chart:
         """The ``"result"`` of ``drillstab chart --json`` (counts and boundaries; the nodes
         are this object's arrays)."""
 
+class Map:
+    """A nonlinear map over a (speed, WOB) grid; per-point arrays are (speeds, WOBs):
+    ``a[i, j]`` is at ``speeds_rad_s[i]``, ``wobs_N[j]``."""
+
+    @property
+    def speeds_rad_s(self) -> FloatArray:
+        """Grid speeds [rad/s], ascending."""
+    @property
+    def wobs_N(self) -> FloatArray:
+        """Grid WOBs [N], ascending."""
+    @property
+    def wob_max_N(self) -> FloatArray:
+        """W0_max at each grid speed [N] (NaN: none below the ceiling)."""
+    @property
+    def max_time_s(self) -> float: ...
+    @property
+    def kick_fraction(self) -> float: ...
+    @property
+    def points_per_period(self) -> float: ...
+    @property
+    def classes(self) -> dict[str, int]:
+        """Points per class: ``stable``, ``bistable``, ``unstable``, ``undecided``."""
+    @property
+    def point_class(self) -> list[list[MapClass]]:
+        """The class of each point, (speeds, WOBs)."""
+    @property
+    def class_code(self) -> npt.NDArray[np.int64]:
+        """(speeds, WOBs): 0 stable, 1 bistable, 2 unstable, 3 undecided."""
+    @property
+    def class_names(self) -> tuple[str, str, str, str]:
+        """The names of the codes: ("stable", "bistable", "unstable", "undecided")."""
+    @property
+    def linear_stable(self) -> npt.NDArray[np.bool_]:
+        """(speeds, WOBs)."""
+    @property
+    def growth_rate_1_s(self) -> FloatArray:
+        """(speeds, WOBs)."""
+    @property
+    def kick_stick_slip_severity(self) -> FloatArray:
+        """Small-kick run, (speeds, WOBs), NaN where null."""
+    @property
+    def large_stick_slip_severity(self) -> FloatArray:
+        """Large-disturbance run, (speeds, WOBs), NaN where null."""
+    def __len__(self) -> int: ...
+    def to_dict(self) -> dict[str, Any]:
+        """The ``"result"`` of ``drillstab map --json`` (map.json)."""
+
+class Sweep:
+    """A hysteresis sweep; per-run arrays: up in ascending value, then down in
+    descending value."""
+
+    @property
+    def swept(self) -> Literal["wob", "speed"]: ...
+    @property
+    def speed_rad_s(self) -> float | None:
+        """The fixed speed of a WOB sweep."""
+    @property
+    def wob_N(self) -> float | None:
+        """The fixed WOB of a speed sweep."""
+    @property
+    def max_time_s(self) -> float: ...
+    @property
+    def wob_max_N(self) -> float | None:
+        """W0_max at the speed of a WOB sweep."""
+    @property
+    def differing(self) -> FloatArray:
+        """(n, 2) speed [rad/s], WOB [N] where up and down differ (hysteresis)."""
+    @property
+    def linear_changes(self) -> FloatArray:
+        """(n, 2) speed [rad/s], WOB [N] where the linear verdict changes."""
+    @property
+    def direction(self) -> list[Literal["up", "down"]]: ...
+    @property
+    def run_speed_rad_s(self) -> FloatArray: ...
+    @property
+    def run_wob_N(self) -> FloatArray: ...
+    @property
+    def linear_stable(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def growth_rate_1_s(self) -> FloatArray: ...
+    @property
+    def end(self) -> list[End | None]:
+        """None: not identified within ``max_time_s``."""
+    @property
+    def regime(self) -> list[str]: ...
+    @property
+    def stick_slip_severity(self) -> FloatArray:
+        """NaN where null."""
+    @property
+    def mean_rop_m_h(self) -> FloatArray: ...
+    def __len__(self) -> int: ...
+    def to_dict(self) -> dict[str, Any]:
+        """The ``"result"`` of ``drillstab sweep --json`` (sweep.json)."""
+
 class Model:
     """The drilling model of a parameter set, ready for any operating point.
     Long computations release the GIL; sweeps run on the library's worker threads."""
@@ -392,3 +488,28 @@ class Model:
         ``bit_angle_deviation_rad``, ``top_torque_N_m``, ``hook_load_N`` (float64),
         ``stuck``, ``off_bottom`` (bool), and ``"summary"`` (the ``"result"`` of
         ``drillstab simulate --json``, as its summary.json: ``regime``, …)."""
+    def map(
+        self,
+        speeds: Range | None = None,
+        wobs: Range | None = None,
+        *,
+        grid: tuple[int, int] | str | None = None,
+        max_time: Quantity | None = None,
+        kick: float = 0.01,
+        points_per_period: float = 80.0,
+    ) -> Map:
+        """The nonlinear map (``drillstab map``); defaults "60 rpm..300 rpm",
+        "25 kN..300 kN", grid (16, 12), max_time "200 s". Ctrl-C stops it between speeds
+        (``KeyboardInterrupt``)."""
+    def sweep(
+        self,
+        speed: Quantity | Range,
+        wob: Quantity | Range,
+        *,
+        steps: int = 12,
+        max_time: Quantity | None = None,
+        kick: float = 0.01,
+        points_per_period: float = 80.0,
+    ) -> Sweep:
+        """A hysteresis sweep (``drillstab sweep``): exactly one of ``speed`` and ``wob`` is
+        a range of ``steps`` values, run up then down."""

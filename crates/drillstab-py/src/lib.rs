@@ -73,5 +73,7 @@ fn drillstab_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<results::PyWobLimits>()?;
     m.add_class::<results::PyThreshold>()?;
     m.add_class::<results::PyChart>()?;
+    m.add_class::<results::PyMap>()?;
+    m.add_class::<results::PySweep>()?;
     Ok(())
 }

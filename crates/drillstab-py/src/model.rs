@@ -9,20 +9,24 @@ use crate::glue::{
     check_speed, check_sweep_speed, check_wob, limit_error, model_error, MAX_SPEEDS,
 };
 use crate::params::PyParams;
-use crate::results::{PyChart, PyPoint, PySteady, PyThreshold, PyWobLimits};
+use crate::results::{PyChart, PyMap, PyPoint, PySteady, PySweep, PyThreshold, PyWobLimits};
 use drillstab::analysis::chart::{trace_chart, ChartSpec};
 use drillstab::analysis::wob_limit::study::{baseline_label, limits_at_same_steady_state};
 use drillstab::analysis::wob_limit::{
-    default_wob_ceiling, exact_boundary, threshold_speed, WobLimitOptions,
+    default_wob_ceiling, exact_boundary, threshold_speed, wob_limit_with, WobLimitOptions,
 };
 use drillstab::analysis::{DrillingModel, ModelError};
 use drillstab::limits;
 use drillstab::params::Route;
-use drillstab::report::records::SimulationRecord;
+use drillstab::nonlinear::{map_speed, sweep, NonlinearOptions, SweepAxis};
+use drillstab::numerics::linspace;
+use drillstab::report::records::{MapResult, MapRow, SimulationRecord, SweepRecord};
 use drillstab::sim::{simulate, Perturbation, SimError, SimOptions};
 use drillstab::units::{parse_range, Dimension};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyString};
+use pyo3::exceptions::PyTypeError;
+use pyo3::types::{PyBool, PyDict, PyString};
+use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::sync::atomic::Ordering;
 
@@ -123,6 +127,65 @@ fn sweep_speeds(obj: &Bound<'_, PyAny>, points: i64) -> PyResult<Vec<f64>> {
     }
     count("speeds (number of)", out.len() as i64, 1..=MAX_SPEEDS)?;
     Ok(out)
+}
+
+/// The grid of `map`: a pair (speeds, WOBs) of counts or a string "16x12", checked as the
+/// CLI's `--grid` (`limits::check_map_grid`).
+fn map_grid(obj: Option<&Bound<'_, PyAny>>) -> PyResult<(usize, usize)> {
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok((16, 12));
+    };
+    if let Ok(s) = obj.cast::<PyString>() {
+        let text = s.to_str()?;
+        return limits::parse_map_grid(text)
+            .map_err(|e| limit_error("grid", &format!("{text:?}"), e));
+    }
+    let shown = obj.repr().map(|r| r.to_string()).unwrap_or_default();
+    let pair: Option<(i64, i64)> = obj
+        .try_iter()
+        .and_then(|it| it.collect::<PyResult<Vec<_>>>())
+        .ok()
+        .filter(|v| v.len() == 2 && !v.iter().any(|x| x.is_instance_of::<PyBool>()))
+        .and_then(|v| Some((v[0].extract().ok()?, v[1].extract().ok()?)));
+    let (n, m) = pair.ok_or_else(|| {
+        PyTypeError::new_err(format!(
+            "grid: expected a pair (speeds, wobs) of counts, e.g. (16, 12), or a string \
+             \"16x12\"; got {shown}"
+        ))
+    })?;
+    let count = |k: i64| usize::try_from(k).unwrap_or(0);
+    limits::check_map_grid(count(n), count(m)).map_err(|e| limit_error("grid", &shown, e))
+}
+
+/// The options of `map` and `sweep`, checked as the CLI's `RunArgs::options`
+/// (`limits::check_nonlinear_options`).
+fn nonlinear_options(
+    py: Python<'_>,
+    max_time: Option<&Bound<'_, PyAny>>,
+    kick: f64,
+    points_per_period: f64,
+) -> PyResult<NonlinearOptions> {
+    let default = PyString::new(py, "200 s").into_any();
+    let t = quantity("max_time", max_time.unwrap_or(&default), Dimension::Time)?;
+    limits::check_nonlinear_options(t.value, kick, points_per_period).map_err(|e| match e
+        .quantity
+    {
+        limits::Limited::MaxTime => limit_error("max_time", &t.shown, e),
+        limits::Limited::Kick => limit_error("kick", &kick.to_string(), e),
+        _ => limit_error("points_per_period", &points_per_period.to_string(), e),
+    })?;
+    Ok(NonlinearOptions::with(t.value, kick, points_per_period))
+}
+
+/// A failed map or sweep run (`context`: what failed), classified as `simulate` does.
+fn sim_error(e: SimError, context: &str) -> PyErr {
+    match e {
+        e @ (SimError::Invalid { .. } | SimError::Unsupported(_) | SimError::OverBudget(_)) => {
+            value_error(e.to_string())
+        }
+        SimError::Model(e) => model_error(e, Some(context)),
+        e => runtime_error(format!("{context}: {e}")),
+    }
 }
 
 impl PyModel {
@@ -480,6 +543,165 @@ impl PyModel {
         let summary = SimulationRecord::of(model, &r, duration, (kick, kick_axial));
         out.set_item("summary", crate::json::to_py(py, &summary)?)?;
         Ok(out)
+    }
+
+    /// The nonlinear map over ``speeds`` × ``wobs`` (``drillstab map``): a grid of
+    /// ``grid`` = (speeds, WOBs) points (or ``"16x12"``), each classed from its linear
+    /// verdict and two simulations (a small ``kick`` of the steady state, a fraction of
+    /// the rotary speed, and a large disturbance), each run for at most ``max_time``
+    /// with ``points_per_period`` steps per shortest period; with W0_max at every grid
+    /// speed. Ranges are ``"FROM..TO"`` strings or (from, to) pairs; the WOB range must
+    /// start above the wearflat load. The speeds run in parallel on the library's
+    /// threads; Ctrl-C stops the map between speeds (``KeyboardInterrupt``).
+    #[pyo3(signature = (
+        speeds = None, wobs = None, *, grid = None, max_time = None, kick = 0.01,
+        points_per_period = 80.0
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn map(
+        &self,
+        py: Python<'_>,
+        speeds: Option<&Bound<'_, PyAny>>,
+        wobs: Option<&Bound<'_, PyAny>>,
+        grid: Option<&Bound<'_, PyAny>>,
+        max_time: Option<&Bound<'_, PyAny>>,
+        kick: f64,
+        points_per_period: f64,
+    ) -> PyResult<PyMap> {
+        // the CLI's order of checks (map_cmd::grid, then RunArgs::options)
+        let (n, m) = map_grid(grid)?;
+        let default_speed = PyString::new(py, "60 rpm..300 rpm").into_any();
+        let default_wob = PyString::new(py, "25 kN..300 kN").into_any();
+        let (s_lo, s_hi, s_shown) = quantity_range(
+            "speeds",
+            speeds.unwrap_or(&default_speed),
+            Dimension::AngularVelocity,
+        )?;
+        let (w_lo, w_hi, w_shown) =
+            quantity_range("wobs", wobs.unwrap_or(&default_wob), Dimension::Force)?;
+        for s in [s_lo.value, s_hi.value] {
+            limits::check_speed(s).map_err(|e| limit_error("speeds", &s_shown, e))?;
+        }
+        for w in [w_lo.value, w_hi.value] {
+            limits::check_wob(w).map_err(|e| limit_error("wobs", &w_shown, e))?;
+        }
+        limits::check_map_wob_start(w_lo.value, self.model.bit.wearflat_force())
+            .map_err(|e| limit_error("wobs", &w_shown, e))?;
+        limits::check_string_weight(w_hi.value, self.model.structure.top, self.string_weight_N())
+            .map_err(|e| limit_error("wobs", &w_shown, e))?;
+        let options = nonlinear_options(py, max_time, kick, points_per_period)?;
+        let speeds = linspace(s_lo.value, s_hi.value, n);
+        let wobs = linspace(w_lo.value, w_hi.value, m);
+        let model = &self.model;
+        let columns = interruptible(py, "map", |stop| {
+            speeds
+                .par_iter()
+                .map(|&w| {
+                    if stop.load(Ordering::Relaxed) {
+                        return Err(runtime_error("map: interrupted"));
+                    }
+                    // the CLI's map_cmd::compute_column
+                    let limit = wob_limit_with(model, w, &WobLimitOptions::default())
+                        .map_err(|e| model_error(e, None))?;
+                    let nodes = map_speed(model, w, &wobs, &options)
+                        .map_err(|e| sim_error(e, &format!("map at {w} rad/s")))?;
+                    Ok((limit.wob(), nodes.iter().map(MapRow::of).collect()))
+                })
+                .collect::<PyResult<Vec<_>>>()
+        })?;
+        Ok(PyMap {
+            record: MapResult::new(speeds, wobs, &options, columns),
+        })
+    }
+
+    /// A hysteresis sweep (``drillstab sweep``): exactly one of ``speed`` and ``wob`` is
+    /// a range (``"FROM..TO"`` or a (from, to) pair) of ``steps`` values, run up and then
+    /// down, each run continued from the end of the previous one; the other is one value.
+    /// ``max_time``, ``kick`` and ``points_per_period`` as in ``map``. A WOB sweep also
+    /// gives W0_max at its speed.
+    #[pyo3(signature = (
+        speed, wob, *, steps = 12, max_time = None, kick = 0.01, points_per_period = 80.0
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn sweep(
+        &self,
+        py: Python<'_>,
+        speed: &Bound<'_, PyAny>,
+        wob: &Bound<'_, PyAny>,
+        steps: i64,
+        max_time: Option<&Bound<'_, PyAny>>,
+        kick: f64,
+        points_per_period: f64,
+    ) -> PyResult<PySweep> {
+        // the CLI's order of checks (sweep_cmd::axis, then RunArgs::options)
+        let is_range = |o: &Bound<'_, PyAny>| match o.cast::<PyString>() {
+            Ok(s) => s.to_str().is_ok_and(|t| t.contains("..")),
+            Err(_) => o.try_iter().is_ok(),
+        };
+        let n = count("steps", steps, limits::SWEEP_STEPS)?;
+        let wearflat = self.model.bit.wearflat_force();
+        let weight = self.string_weight_N();
+        let top = self.model.structure.top;
+        let check_wob = |shown: &str, w: f64| -> PyResult<()> {
+            limits::check_wob(w).map_err(|e| limit_error("wob", shown, e))?;
+            limits::check_sweep_wob(w, wearflat).map_err(|e| limit_error("wob", shown, e))?;
+            limits::check_string_weight(w, top, weight).map_err(|e| limit_error("wob", shown, e))?;
+            Ok(())
+        };
+        let check_speed = |shown: &str, s: f64| -> PyResult<()> {
+            limits::check_speed(s).map_err(|e| limit_error("speed", shown, e))?;
+            Ok(())
+        };
+        let (axis, values) = match (is_range(speed), is_range(wob)) {
+            (false, true) => {
+                let s = quantity("speed", speed, Dimension::AngularVelocity)?;
+                check_speed(&s.shown, s.value)?;
+                let (lo, hi, shown) = quantity_range("wob", wob, Dimension::Force)?;
+                check_wob(&shown, lo.value)?;
+                check_wob(&shown, hi.value)?;
+                (
+                    SweepAxis::Wob {
+                        rotary_speed: s.value,
+                    },
+                    linspace(lo.value, hi.value, n),
+                )
+            }
+            (true, false) => {
+                let w = quantity("wob", wob, Dimension::Force)?;
+                check_wob(&w.shown, w.value)?;
+                let (lo, hi, shown) = quantity_range("speed", speed, Dimension::AngularVelocity)?;
+                check_speed(&shown, lo.value)?;
+                check_speed(&shown, hi.value)?;
+                (SweepAxis::Speed { wob: w.value }, linspace(lo.value, hi.value, n))
+            }
+            _ => {
+                let shown = |o: &Bound<'_, PyAny>| match o.cast::<PyString>() {
+                    Ok(s) => format!("{:?}", s.to_str().unwrap_or_default()),
+                    Err(_) => o.repr().map(|r| r.to_string()).unwrap_or_default(),
+                };
+                return Err(value_error(format!(
+                    "speed {} wob {}: exactly one of them must be a range FROM..TO (the swept \
+                     quantity), the other one value, e.g. speed=\"120 rpm\", wob=\"50 kN..250 kN\"",
+                    shown(speed),
+                    shown(wob)
+                )));
+            }
+        };
+        let options = nonlinear_options(py, max_time, kick, points_per_period)?;
+        let model = &self.model;
+        let record = without_gil(py, "sweep", || {
+            let result = sweep(model, axis, &values, &options, &mut |_| {})
+                .map_err(|e| sim_error(e, "sweep"))?;
+            // the CLI's sweep_cmd::run
+            let wob_max = match axis {
+                SweepAxis::Wob { rotary_speed } => drillstab::wob_limit(model, rotary_speed)
+                    .map_err(|e| model_error(e, None))?
+                    .wob(),
+                SweepAxis::Speed { .. } => None,
+            };
+            Ok(SweepRecord::of(&result, options.max_time, wob_max))
+        })?;
+        Ok(PySweep { record })
     }
 
     /// Pickling (e.g. for multiprocessing): the model is rebuilt from its parameter set.

@@ -3,13 +3,15 @@
 //! `.to_dict()`, the record serialized (`crate::json`), i.e. the `result` of the CLI's
 //! `--json` document.
 
-use crate::convert::{f64_array, i64_array, points_array};
+use crate::convert::{bool_array, f64_array, i64_array, points_array};
 use crate::json::{to_py, word};
 use drillstab::analysis::chart::Chart;
 use drillstab::analysis::wob_limit::{Threshold, WobLimit, WobMax};
 use drillstab::analysis::PointVerdict;
+use drillstab::nonlinear::Class;
 use drillstab::report::records::{
-    ChartResult, LimitStatus, PointRecord, Root, SteadyRecord, ThresholdRecord, WobLimitRecord,
+    ChartResult, LimitStatus, MapResult, MapRow, OperatingPoint, PointRecord, Root,
+    SteadyRecord, SweepRecord, SweepRow, ThresholdRecord, WobLimitRecord,
 };
 use drillstab::steady::SteadyState;
 use pyo3::exceptions::PyIndexError;
@@ -731,6 +733,295 @@ impl PyChart {
             "Chart(<{} nodes, {} boundary polylines>)",
             self.inner.nodes.len(),
             self.inner.boundary.len()
+        )
+    }
+}
+
+/// The classes of a map point, in the order of `Map.class_code`.
+const MAP_CLASSES: [Class; 4] = [
+    Class::Stable,
+    Class::Bistable,
+    Class::Unstable,
+    Class::Undecided,
+];
+
+/// A nonlinear map over a (rotary speed, WOB) grid (``Model.map``, as ``drillstab map``):
+/// per point the linear verdict and two simulations (a small kick of the steady state and
+/// a large disturbance), classed stable, bistable, unstable or undecided. The per-point
+/// arrays are 2-D, (speeds, WOBs): ``a[i, j]`` is at ``speeds_rad_s[i]``, ``wobs_N[j]``.
+#[pyclass(name = "Map", module = "drillstab", frozen)]
+pub struct PyMap {
+    pub record: MapResult,
+}
+
+impl PyMap {
+    fn grid<'py, T>(
+        &self,
+        py: Python<'py>,
+        f: impl Fn(&MapRow) -> T,
+        array: impl Fn(Python<'py>, &[T]) -> PyResult<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let v: Vec<T> = self.record.points.iter().map(f).collect();
+        array(py, &v)?.call_method1(
+            "reshape",
+            (self.record.speeds_rad_s.len(), self.record.wobs_N.len()),
+        )
+    }
+}
+
+#[pymethods]
+impl PyMap {
+    /// Rotary speeds of the grid [rad/s], float64 array (ascending).
+    #[getter]
+    fn speeds_rad_s<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        f64_array(py, &self.record.speeds_rad_s)
+    }
+    /// WOBs of the grid [N], float64 array (ascending).
+    #[getter]
+    #[allow(non_snake_case)]
+    fn wobs_N<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        f64_array(py, &self.record.wobs_N)
+    }
+    /// The linear boundary W0_max at each grid speed [N], float64 array (NaN where none
+    /// is found below the ceiling).
+    #[getter]
+    #[allow(non_snake_case)]
+    fn wob_max_N<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let v: Vec<f64> = self.record.wob_max_N.iter().map(|w| nan_or(*w)).collect();
+        f64_array(py, &v)
+    }
+    /// The longest run [s].
+    #[getter]
+    fn max_time_s(&self) -> f64 {
+        self.record.max_time_s
+    }
+    /// The small kick as a fraction of the rotary speed.
+    #[getter]
+    fn kick_fraction(&self) -> f64 {
+        self.record.kick_fraction
+    }
+    /// Integration steps per shortest period.
+    #[getter]
+    fn points_per_period(&self) -> f64 {
+        self.record.points_per_period
+    }
+    /// Points per class: ``{"stable", "bistable", "unstable", "undecided"}``.
+    #[getter]
+    fn classes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(py, &self.record.classes)
+    }
+    /// The class of each point, a (speeds, WOBs) list of lists of str: "stable",
+    /// "bistable", "unstable" or "undecided".
+    #[getter]
+    fn point_class(&self) -> Vec<Vec<String>> {
+        let m = self.record.wobs_N.len().max(1);
+        self.record
+            .points
+            .chunks(m)
+            .map(|c| c.iter().map(|p| word(&p.class)).collect())
+            .collect()
+    }
+    /// The class of each point as a code, a (speeds, WOBs) int64 array: 0 stable, 1
+    /// bistable, 2 unstable, 3 undecided (the index in ``Map.class_names``).
+    #[getter]
+    fn class_code<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.grid(
+            py,
+            |p| MAP_CLASSES.iter().position(|c| *c == p.class).unwrap_or(3) as i64,
+            i64_array,
+        )
+    }
+    /// The names of the class codes: ("stable", "bistable", "unstable", "undecided").
+    #[getter]
+    fn class_names(&self) -> (&'static str, &'static str, &'static str, &'static str) {
+        ("stable", "bistable", "unstable", "undecided")
+    }
+    /// The linear verdict of each point, a (speeds, WOBs) bool array.
+    #[getter]
+    fn linear_stable<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.grid(py, |p| p.linear_stable, bool_array)
+    }
+    /// Growth rate of the rightmost root at each point [1/s], (speeds, WOBs) float64.
+    #[getter]
+    fn growth_rate_1_s<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.grid(py, |p| p.growth_rate_1_s, f64_array)
+    }
+    /// Stick-slip severity of the small-kick run at each point, (speeds, WOBs) float64
+    /// (NaN where the record has null).
+    #[getter]
+    fn kick_stick_slip_severity<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.grid(py, |p| nan_or(p.kick.stick_slip_severity), f64_array)
+    }
+    /// Stick-slip severity of the large-disturbance run at each point, (speeds, WOBs)
+    /// float64 (NaN where the record has null).
+    #[getter]
+    fn large_stick_slip_severity<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.grid(py, |p| nan_or(p.large.stick_slip_severity), f64_array)
+    }
+    fn __len__(&self) -> usize {
+        self.record.points.len()
+    }
+    /// The result as ``drillstab map --json`` gives it (its ``"result"``, map.json):
+    /// the grid, the options, the class counts, W0_max per speed and every point (its
+    /// linear verdict, class and the two runs ``kick`` and ``large``).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(py, &self.record)
+    }
+    fn __repr__(&self) -> String {
+        let c = &self.record.classes;
+        format!(
+            "Map(<{} speeds x {} WOBs: {} stable, {} bistable, {} unstable, {} undecided>)",
+            self.record.speeds_rad_s.len(),
+            self.record.wobs_N.len(),
+            c.stable,
+            c.bistable,
+            c.unstable,
+            c.undecided
+        )
+    }
+}
+
+/// A hysteresis sweep (``Model.sweep``, as ``drillstab sweep``): the WOB at a fixed speed,
+/// or the speed at a fixed WOB, stepped up and then down, each run continued from the end
+/// of the previous one. The per-run arrays have one entry per run: up in ascending value,
+/// then down in descending value.
+#[pyclass(name = "Sweep", module = "drillstab", frozen)]
+pub struct PySweep {
+    pub record: SweepRecord,
+}
+
+impl PySweep {
+    fn runs<'py>(
+        &self,
+        py: Python<'py>,
+        f: impl Fn(&SweepRow) -> f64,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let v: Vec<f64> = self.record.runs.iter().map(f).collect();
+        f64_array(py, &v)
+    }
+}
+
+fn operating_points<'py>(py: Python<'py>, p: &[OperatingPoint]) -> PyResult<Bound<'py, PyAny>> {
+    let v: Vec<(f64, f64)> = p.iter().map(|p| (p.speed_rad_s, p.wob_N)).collect();
+    points_array(py, &v)
+}
+
+#[pymethods]
+impl PySweep {
+    /// The swept quantity: "wob" (at a fixed speed) or "speed" (at a fixed WOB).
+    #[getter]
+    fn swept(&self) -> &str {
+        &self.record.swept
+    }
+    /// The fixed rotary speed [rad/s] of a WOB sweep, else None.
+    #[getter]
+    fn speed_rad_s(&self) -> Option<f64> {
+        self.record.speed_rad_s
+    }
+    /// The fixed WOB [N] of a speed sweep, else None.
+    #[getter]
+    #[allow(non_snake_case)]
+    fn wob_N(&self) -> Option<f64> {
+        self.record.wob_N
+    }
+    /// The longest run [s].
+    #[getter]
+    fn max_time_s(&self) -> f64 {
+        self.record.max_time_s
+    }
+    /// A WOB sweep: the linear boundary W0_max at its speed [N]; None when none is found,
+    /// and for a speed sweep.
+    #[getter]
+    #[allow(non_snake_case)]
+    fn wob_max_N(&self) -> Option<f64> {
+        self.record.wob_max_N
+    }
+    /// Where up and down end on different attractors (hysteresis): an (n, 2) float64
+    /// array of (speed [rad/s], WOB [N]).
+    #[getter]
+    fn differing<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        operating_points(py, &self.record.differing)
+    }
+    /// Where the linear verdict changes (midpoints of the steps): an (n, 2) float64 array
+    /// of (speed [rad/s], WOB [N]).
+    #[getter]
+    fn linear_changes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        operating_points(py, &self.record.linear_changes)
+    }
+    /// Direction of each run (list of str): "up" or "down".
+    #[getter]
+    fn direction(&self) -> Vec<String> {
+        self.record
+            .runs
+            .iter()
+            .map(|r| word(&r.direction))
+            .collect()
+    }
+    /// Rotary speed of each run [rad/s], float64 array.
+    #[getter]
+    fn run_speed_rad_s<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.runs(py, |r| r.speed_rad_s)
+    }
+    /// WOB of each run [N], float64 array.
+    #[getter]
+    #[allow(non_snake_case)]
+    fn run_wob_N<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.runs(py, |r| r.wob_N)
+    }
+    /// The linear verdict at each run, bool array.
+    #[getter]
+    fn linear_stable<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let v: Vec<bool> = self.record.runs.iter().map(|r| r.linear_stable).collect();
+        bool_array(py, &v)
+    }
+    /// Growth rate of the rightmost root at each run [1/s], float64 array.
+    #[getter]
+    fn growth_rate_1_s<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.runs(py, |r| r.growth_rate_1_s)
+    }
+    /// What each run ended on (list): "steady", "recurrent", "irregular", "departing",
+    /// or None (not identified within ``max_time_s``).
+    #[getter]
+    fn end(&self) -> Vec<Option<String>> {
+        self.record
+            .runs
+            .iter()
+            .map(|r| r.run.end.as_ref().map(word))
+            .collect()
+    }
+    /// The motion of each run over its last segment (list of str): "steady",
+    /// "stick-slip", "bit-bounce", "stick-slip+bit-bounce" or "oscillation".
+    #[getter]
+    fn regime(&self) -> Vec<String> {
+        self.record
+            .runs
+            .iter()
+            .map(|r| r.run.regime.clone())
+            .collect()
+    }
+    /// Stick-slip severity of each run, float64 array (NaN where the record has null).
+    #[getter]
+    fn stick_slip_severity<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.runs(py, |r| nan_or(r.run.stick_slip_severity))
+    }
+    /// Mean rate of penetration of each run over its last segment [m/h], float64 array.
+    #[getter]
+    fn mean_rop_m_h<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.runs(py, |r| r.run.mean_rop_m_h)
+    }
+    fn __len__(&self) -> usize {
+        self.record.runs.len()
+    }
+    /// The result as ``drillstab sweep --json`` gives it (its ``"result"``, sweep.json).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(py, &self.record)
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "Sweep(<{} sweep, {} runs, hysteresis at {} values>)",
+            self.record.swept,
+            self.record.runs.len(),
+            self.record.differing.len()
         )
     }
 }

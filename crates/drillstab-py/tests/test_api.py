@@ -131,6 +131,42 @@ def test_chart_arrays(model):
     assert c.to_dict()["nodes"] == n
 
 
+def test_map_arrays(model):
+    m = model.map(("100 rpm", "140 rpm"), "60 kN..120 kN", grid="2x3", max_time=60.0)
+    assert len(m) == 6 and m.speeds_rad_s.shape == (2,) and m.wobs_N.shape == (3,)
+    assert m.wob_max_N.shape == (2,) and m.wob_max_N.dtype == np.float64
+    for name in ("growth_rate_1_s", "kick_stick_slip_severity", "large_stick_slip_severity"):
+        a = getattr(m, name)
+        assert a.shape == (2, 3) and a.dtype == np.float64, name
+    assert m.class_code.shape == (2, 3) and m.class_code.dtype == np.int64
+    assert m.linear_stable.shape == (2, 3) and m.linear_stable.dtype == np.bool_
+    assert m.class_names == ("stable", "bistable", "unstable", "undecided")
+    assert len(m.point_class) == 2 and all(len(row) == 3 for row in m.point_class)
+    assert sum(m.classes.values()) == 6
+    assert (m.max_time_s, m.kick_fraction, m.points_per_period) == (60.0, 0.01, 80.0)
+    d = m.to_dict()
+    for key in ("max_time_s", "kick_fraction", "points_per_period", "classes"):
+        assert getattr(m, key) == d[key], key
+    for key in ("speeds_rad_s", "wobs_N"):
+        assert tuple(getattr(m, key)) == tuple(d[key]), key
+
+
+def test_sweep_arrays(model):
+    s = model.sweep(("80 rpm", "160 rpm"), 100e3, steps=3, max_time="60 s")
+    assert len(s) == 6 and s.swept == "speed" and s.speed_rad_s is None and s.wob_N == 100e3
+    for name in ("run_speed_rad_s", "run_wob_N", "growth_rate_1_s", "stick_slip_severity",
+                 "mean_rop_m_h"):
+        a = getattr(s, name)
+        assert a.shape == (6,) and a.dtype == np.float64, name
+    assert s.linear_stable.dtype == np.bool_ and s.wob_max_N is None
+    assert s.direction == ["up"] * 3 + ["down"] * 3
+    assert np.all(np.diff(s.run_speed_rad_s[:3]) > 0)
+    assert s.differing.ndim == 2 and s.linear_changes.ndim == 2
+    d = s.to_dict()
+    for key in ("swept", "speed_rad_s", "wob_N", "max_time_s", "wob_max_N"):
+        assert getattr(s, key) == d[key], key
+
+
 def test_simulate_arrays(model):
     r = model.simulate("120 rpm", "80 kN", 2.0, rows=300)
     n = len(r["t_s"])
@@ -195,6 +231,13 @@ def test_attributes_are_the_dict_keys(model):
         lambda m: m.simulate("120 rpm", "80 kN", 1.0, rows=-1),
         lambda m: m.simulate("120 rpm", "80 kN", 1.0, max_step="-1 ms"),
         lambda m: m.simulate("120 rpm", "80 kN", "1e5 s", max_step="1 us"),  # too many steps
+        lambda m: m.map(grid=(300, 2)),
+        lambda m: m.map(grid=(-1, 2)),
+        lambda m: m.map("140 rpm..100 rpm"),
+        lambda m: m.map(kick=float("nan")),
+        lambda m: m.sweep("120 rpm", "60 kN..200 kN", steps=-3),
+        lambda m: m.sweep("120 rpm", ("200 kN", "60 kN")),
+        lambda m: m.sweep("120 rpm", "80 kN"),  # no range
     ],
 )
 def test_bad_input_raises_value_error(model, call):
@@ -209,6 +252,9 @@ def test_bad_input_raises_value_error(model, call):
         lambda m: m.point([1, 2], 80e3),
         lambda m: m.point("120 rpm", None),
         lambda m: m.chart(speed_range=5.0),
+        lambda m: m.map(grid="2x3", max_time=[1]),
+        lambda m: m.map(grid=2),
+        lambda m: m.sweep(None, "60 kN..200 kN"),
     ],
 )
 def test_wrong_type_raises_type_error(model, call):

@@ -211,3 +211,124 @@ def test_parameter_errors_have_the_cli_message(cli, tmp_path):
     with pytest.raises(ValueError) as e:
         drillstab.Params.from_file(bad)
     assert str(e.value) == as_python(theirs)
+
+
+def test_map(cli, model, tmp_path):
+    theirs = cli_json(cli, "map", "--speed", "100 rpm..140 rpm", "--wob", "60 kN..120 kN",
+                      "--grid", "2x3", "--max-time", "60 s", "--out", str(tmp_path))
+    m = model.map("100 rpm..140 rpm", "60 kN..120 kN", grid=(2, 3), max_time="60 s")
+    assert_same(m.to_dict(), theirs)
+    # the arrays are the dict's points, speed by speed in ascending WOB
+    points = theirs["points"]
+    assert m.class_code.shape == (2, 3) and len(m) == len(points) == 6
+    np.testing.assert_allclose(m.speeds_rad_s, theirs["speeds_rad_s"], rtol=REL)
+    np.testing.assert_allclose(m.wobs_N, theirs["wobs_N"], rtol=REL)
+    assert [c for row in m.point_class for c in row] == [p["class"] for p in points]
+    assert [m.class_names[k] for k in m.class_code.ravel()] == [p["class"] for p in points]
+    np.testing.assert_allclose(m.growth_rate_1_s.ravel(), [p["growth_rate_1_s"] for p in points],
+                               rtol=REL)
+    for run in ("kick", "large"):
+        theirs_s = [p[run]["stick_slip_severity"] for p in points]
+        theirs_s = np.array([np.nan if s is None else s for s in theirs_s])
+        np.testing.assert_allclose(getattr(m, f"{run}_stick_slip_severity").ravel(), theirs_s,
+                                   rtol=REL)
+
+
+@pytest.mark.parametrize("swept", ["wob", "speed"])
+def test_sweep(cli, model, tmp_path, swept):
+    speed, wob = ("120 rpm", "60 kN..200 kN") if swept == "wob" else ("80 rpm..160 rpm", "100 kN")
+    theirs = cli_json(cli, "sweep", "--speed", speed, "--wob", wob, "--steps", "3",
+                      "--max-time", "60 s", "--out", str(tmp_path))
+    s = model.sweep(speed, wob, steps=3, max_time="60 s")
+    assert_same(s.to_dict(), theirs)
+    assert s.swept == swept and len(s) == len(theirs["runs"]) == 6
+    assert s.direction == [r["direction"] for r in theirs["runs"]]
+    assert s.regime == [r["run"]["regime"] for r in theirs["runs"]]
+    assert s.end == [r["run"]["end"] for r in theirs["runs"]]
+    np.testing.assert_allclose(s.run_wob_N, [r["wob_N"] for r in theirs["runs"]], rtol=REL)
+    assert s.differing.shape == (len(theirs["differing"]), 2)
+
+
+# (CLI arguments, the Python call): the same input refused with the same message, the
+# option named as the Python argument
+MAP = ["map", "--speed", "100 rpm..140 rpm", "--wob", "60 kN..120 kN", "--grid", "2x3",
+       "--max-time", "60 s"]
+
+
+def with_option(args, option, value):
+    args = list(args)
+    if option in args:
+        args[args.index(option) + 1] = value
+    else:
+        args += [option, value]
+    return args
+
+
+@pytest.mark.parametrize(
+    "option, value, python_arg, kwargs",
+    [
+        ("--grid", "0x3", "grid", {"grid": "0x3"}),
+        ("--grid", "2x3x", "grid", {"grid": "2x3x"}),
+        ("--grid", "200x200", "grid", {"grid": "200x200"}),  # over 16384 points
+        ("--speed", "100 rpm..5000 rpm", "speeds", {"speeds": "100 rpm..5000 rpm"}),
+        ("--wob", "1 kN..120 kN", "wobs", {"wobs": "1 kN..120 kN"}),  # the wearflat load
+        ("--wob", "60 kN..900 kN", "wobs", {"wobs": "60 kN..900 kN"}),  # the string weight
+        ("--max-time", "0 s", "max_time", {"max_time": "0 s"}),
+        ("--max-time", "2e4 s", "max_time", {"max_time": "2e4 s"}),
+        ("--kick", "0.6", "kick", {"kick": 0.6}),
+        ("--kick", "0", "kick", {"kick": 0.0}),
+        ("--points-per-period", "4", "points_per_period", {"points_per_period": 4.0}),
+    ],
+)
+def test_map_errors_have_the_cli_message(cli, model, tmp_path, option, value, python_arg, kwargs):
+    theirs = cli_error(cli, *with_option(MAP, option, value), "--out", str(tmp_path))
+    args = {"speeds": "100 rpm..140 rpm", "wobs": "60 kN..120 kN", "grid": (2, 3),
+            "max_time": "60 s", **kwargs}
+    with pytest.raises(ValueError) as e:
+        model.map(**args)
+    # "--speed X: ..." -> "speeds X: ..."
+    assert theirs.startswith(option + " ")
+    assert str(e.value) == python_arg + theirs[len(option):]
+
+
+def test_map_grid_as_a_pair(model):
+    with pytest.raises(ValueError) as e:
+        model.map(grid=(0, 3))
+    assert str(e.value) == ('grid (0, 3): expected SPEEDSxWOBS with each count in 1..=256 and '
+                            'at most 16384 points, e.g. "16x12"')
+    with pytest.raises(TypeError):
+        model.map(grid=(2, 3, 4))
+
+
+SWEEP = ["sweep", "--speed", "120 rpm", "--wob", "60 kN..200 kN", "--steps", "3",
+         "--max-time", "60 s"]
+
+
+@pytest.mark.parametrize(
+    "option, value, python_arg, kwargs",
+    [
+        ("--steps", "1", "steps", {"steps": 1}),
+        ("--steps", "201", "steps", {"steps": 201}),
+        ("--wob", "1 kN..200 kN", "wob", {"wob": "1 kN..200 kN"}),  # the wearflat load
+        ("--wob", "60 kN..900 kN", "wob", {"wob": "60 kN..900 kN"}),  # the string weight
+        ("--speed", "2000 rpm", "speed", {"speed": "2000 rpm"}),
+        ("--kick", "0.7", "kick", {"kick": 0.7}),
+        ("--max-time", "-1 s", "max_time", {"max_time": "-1 s"}),
+        ("--points-per-period", "300", "points_per_period", {"points_per_period": 300.0}),
+    ],
+)
+def test_sweep_errors_have_the_cli_message(cli, model, tmp_path, option, value, python_arg,
+                                           kwargs):
+    theirs = cli_error(cli, *with_option(SWEEP, option, value), "--out", str(tmp_path))
+    args = {"speed": "120 rpm", "wob": "60 kN..200 kN", "steps": 3, "max_time": "60 s",
+            **kwargs}
+    with pytest.raises(ValueError) as e:
+        model.sweep(**args)
+    assert theirs.startswith(option + " ")
+    assert str(e.value) == python_arg + theirs[len(option):]
+
+
+def test_sweep_needs_exactly_one_range(model):
+    for speed, wob in [("120 rpm", "80 kN"), ("60 rpm..120 rpm", "50 kN..100 kN")]:
+        with pytest.raises(ValueError, match="exactly one of them must be a range"):
+            model.sweep(speed, wob)
