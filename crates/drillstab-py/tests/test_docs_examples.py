@@ -32,3 +32,9 @@ def test_readme_example():
 def test_docs_python_example():
     (code,) = python_blocks(REPO / "docs" / "python.md", "## Example")[:1]
     assert run(code)
+
+
+def test_docs_python_map_example():
+    (code,) = python_blocks(REPO / "docs" / "python.md", "## Nonlinear maps and sweeps")[:1]
+    lines = run(code)
+    assert lines[1].startswith("(2, 3)")
