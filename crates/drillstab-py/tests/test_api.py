@@ -359,6 +359,34 @@ def test_ctrl_c_stops_a_chart():
     assert waited < 10, waited
 
 
+def test_ctrl_c_stops_a_map():
+    """SIGINT during a long map raises KeyboardInterrupt once the speeds in flight end."""
+    import signal
+    import subprocess
+    import sys
+
+    script = (
+        "import drillstab, time\n"
+        "m = drillstab.Model()\n"
+        "print('ready', flush=True)\n"
+        "try:\n"
+        "    m.map(grid=(200, 2), max_time='60 s')\n"
+        "    print('finished')\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted', flush=True)\n"
+    )
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "ready"
+    time.sleep(1.0)
+    sent = time.perf_counter()
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=120)
+    waited = time.perf_counter() - sent
+    assert out.strip() == "interrupted"
+    print(f"\nmap stopped {waited:.2f} s after SIGINT")
+    assert waited < 20, waited
+
+
 def test_memory_budget(model):
     assert drillstab.max_memory() == 2 << 30
     with pytest.raises(ValueError, match="needs about"):
