@@ -419,4 +419,42 @@ mod tests {
         assert!(e.to_string().contains("m·g = 500.000 kN"));
         assert!(check_chart_ranges((1.0, 20.0), (1e3, 9e5), TopBoundary::Lumped, 5e5).is_ok());
     }
+
+    #[test]
+    fn map_and_sweep_limits() {
+        assert_eq!(parse_map_grid("16x12"), Ok((16, 12)));
+        assert_eq!(parse_map_grid(" 2 X 3 "), Ok((2, 3)));
+        assert_eq!(check_map_grid(256, 64), Ok((256, 64)));
+        for bad in ["0x3", "257x1", "200x200", "2x", "x", "-1x2", "16"] {
+            let e = parse_map_grid(bad).unwrap_err();
+            assert_eq!(e.quantity, Limited::MapGrid, "{bad}");
+        }
+        assert_eq!(
+            check_map_grid(0, 1).unwrap_err().to_string(),
+            "expected SPEEDSxWOBS with each count in 1..=256 and at most 16384 points, e.g. \
+             \"16x12\""
+        );
+        assert!(check_nonlinear_options(200.0, 0.01, 80.0).is_ok());
+        assert!(check_nonlinear_options(1e4, 0.5, 200.0).is_ok());
+        let refused = |t, k, p| check_nonlinear_options(t, k, p).unwrap_err().quantity;
+        assert_eq!(refused(0.0, 0.01, 80.0), Limited::MaxTime);
+        assert_eq!(refused(f64::NAN, 0.01, 80.0), Limited::MaxTime);
+        assert_eq!(refused(200.0, 0.6, 80.0), Limited::Kick);
+        assert_eq!(refused(200.0, f64::NAN, 80.0), Limited::Kick);
+        assert_eq!(refused(200.0, 0.01, 7.0), Limited::PointsPerPeriod);
+        assert_eq!(
+            check_map_wob_start(1e3, 2e3).unwrap_err().to_string(),
+            "starts at or below the wearflat load a·σ·ℓ = 2.000 kN, where the bit does not \
+             cut; start the range above it"
+        );
+        assert!(check_sweep_wob(3e3, 2e3).is_ok() && check_sweep_wob(2e3, 2e3).is_err());
+        assert_eq!(
+            check_string_weight(9e5, TopBoundary::Hook, 5e5)
+                .unwrap_err()
+                .to_string(),
+            "900.000 kN is above the string weight m·g = 500.000 kN (the hook load would be \
+             negative); stay at or below 500.000 kN"
+        );
+        assert!(check_string_weight(9e5, TopBoundary::Lumped, 5e5).is_ok());
+    }
 }
