@@ -14,13 +14,13 @@ use crate::common::{quantity, quantity_range, write_atomic, write_staged, OutLoc
 use crate::input_error;
 use crate::shard::{Print, Shard, ShardedCommand, Sink};
 use anyhow::Context;
-use drillstab::analysis::wob_limit::{wob_limit_with, WobLimitOptions};
 use drillstab::limits::Limited;
-use drillstab::nonlinear::{map_speed, NonlinearOptions};
+use drillstab::nonlinear::NonlinearOptions;
 use drillstab::params::Params;
 use drillstab::report::nonlinear_figures::{class_figure, severity_figure};
 use drillstab::report::records::{to_csv, to_json, MapResult, MapRow, Output};
 use drillstab::report::units::UnitSystem;
+use drillstab::sim::SimError;
 use drillstab::units::Dimension;
 use drillstab::DrillingModel;
 use rayon::prelude::*;
@@ -298,13 +298,14 @@ pub fn compute_column(
     options: &NonlinearOptions,
 ) -> anyhow::Result<Column> {
     let w = spec.speeds_rad_s[index];
-    let limit = wob_limit_with(model, w, &WobLimitOptions::default())
-        .map_err(crate::common::model_error)?;
-    let nodes =
-        map_speed(model, w, &spec.wobs_N, options).with_context(|| format!("map at {w} rad/s"))?;
+    let (wob_max, rows) =
+        MapResult::column(model, w, &spec.wobs_N, options).map_err(|e| match e {
+            SimError::Model(e) => crate::common::model_error(e),
+            e => anyhow::Error::new(e).context(format!("map at {w} rad/s")),
+        })?;
     Ok(Column {
-        wob_max_N: limit.wob(),
-        rows: nodes.iter().map(MapRow::of).collect(),
+        wob_max_N: wob_max,
+        rows,
     })
 }
 

@@ -13,14 +13,14 @@ use crate::results::{PyChart, PyMap, PyPoint, PySteady, PySweep, PyThreshold, Py
 use drillstab::analysis::chart::{trace_chart, ChartSpec};
 use drillstab::analysis::wob_limit::study::{baseline_label, limits_at_same_steady_state};
 use drillstab::analysis::wob_limit::{
-    default_wob_ceiling, exact_boundary, threshold_speed, wob_limit_with, WobLimitOptions,
+    default_wob_ceiling, exact_boundary, threshold_speed, WobLimitOptions,
 };
 use drillstab::analysis::{DrillingModel, ModelError};
 use drillstab::limits;
 use drillstab::params::Route;
-use drillstab::nonlinear::{map_speed, sweep, NonlinearOptions, SweepAxis};
+use drillstab::nonlinear::{sweep, NonlinearOptions, SweepAxis};
 use drillstab::numerics::linspace;
-use drillstab::report::records::{MapResult, MapRow, SimulationRecord, SweepRecord};
+use drillstab::report::records::{MapResult, SimulationRecord, SweepRecord};
 use drillstab::sim::{simulate, Perturbation, SimError, SimOptions};
 use drillstab::units::{parse_range, Dimension};
 use pyo3::prelude::*;
@@ -600,12 +600,10 @@ impl PyModel {
                     if stop.load(Ordering::Relaxed) {
                         return Err(runtime_error("map: interrupted"));
                     }
-                    // the CLI's map_cmd::compute_column
-                    let limit = wob_limit_with(model, w, &WobLimitOptions::default())
-                        .map_err(|e| model_error(e, None))?;
-                    let nodes = map_speed(model, w, &wobs, &options)
-                        .map_err(|e| sim_error(e, &format!("map at {w} rad/s")))?;
-                    Ok((limit.wob(), nodes.iter().map(MapRow::of).collect()))
+                    MapResult::column(model, w, &wobs, &options).map_err(|e| match e {
+                        SimError::Model(e) => model_error(e, None),
+                        e => sim_error(e, &format!("map at {w} rad/s")),
+                    })
                 })
                 .collect::<PyResult<Vec<_>>>()
         })?;

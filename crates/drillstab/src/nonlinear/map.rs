@@ -3,13 +3,14 @@
 //!
 //! A speed is one unit of work: its points are run in descending WOB, each large
 //! disturbance warm-started from the previous point's attractor, so the points of one
-//! speed depend on each other and the speeds do not — they run in parallel, and the map
-//! is the same whatever the thread count or the order in which the speeds are computed.
+//! speed depend on each other and the speeds do not — the callers run them in parallel
+//! ([`crate::report::records::MapResult::column`] per speed: the CLI's `map`, its shards,
+//! Python and the paper), and the map is the same whatever the thread count or the order
+//! in which the speeds are computed.
 
 use super::{linear, run, Class, Linear, NonlinearOptions, Outcome, StartKind};
 use crate::model::DrillingModel;
 use crate::sim::{Regime, SimError, Start};
-use rayon::prelude::*;
 
 /// One point of the map.
 #[derive(Debug, Clone)]
@@ -73,24 +74,4 @@ fn neighbour_attractor(node: &MapNode) -> Option<std::sync::Arc<crate::sim::EndS
         .find(|o: &&Outcome| o.other())
         .or_else(|| off_steady(&node.large).then_some(&node.large))
         .map(|o| o.end.clone())
-}
-
-/// The whole map: [`map_speed`] for every speed, in parallel; `done` is told each speed
-/// finished (from the worker threads).
-pub fn map(
-    model: &DrillingModel,
-    speeds: &[f64],
-    wobs: &[f64],
-    options: &NonlinearOptions,
-    done: &(dyn Fn(usize) + Sync),
-) -> Result<Vec<Vec<MapNode>>, SimError> {
-    speeds
-        .par_iter()
-        .enumerate()
-        .map(|(i, &w)| {
-            let column = map_speed(model, w, wobs, options);
-            done(i);
-            column
-        })
-        .collect()
 }

@@ -1,5 +1,5 @@
 //! Beyond the linear chart: which attractors the nonlinear model ends on
-//! (docs/model.md#nonlinear-maps). A [`map`] of operating points and hysteresis
+//! (docs/model.md#nonlinear-maps). A map of operating points ([`map_speed`] per speed) and hysteresis
 //! [`sweep`]s, each point simulated ([`crate::sim`]) until its attractor is identified
 //! ([`AttractorTest`]) and set beside its linear verdict ([`DrillingModel::point`]).
 //!
@@ -41,7 +41,7 @@
 mod map;
 mod sweep;
 
-pub use map::{map, map_speed, MapNode};
+pub use map::{map_speed, MapNode};
 pub use sweep::{sweep, Direction, SweepAxis, SweepPoint, SweepResult};
 
 use crate::model::{DrillingModel, Mechanism};

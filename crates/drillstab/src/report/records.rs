@@ -1433,6 +1433,24 @@ pub struct MapResult {
 }
 
 impl MapResult {
+    /// One speed Ω [rad/s] of a map over `wobs` \[N\], the unit of its work: W0_max there
+    /// (None: not found below the ceiling) and the points of [`crate::nonlinear::map_speed`]
+    /// as rows in ascending WOB (a W0_max search fails as [`SimError::Model`]).
+    ///
+    /// [`SimError::Model`]: crate::sim::SimError::Model
+    pub fn column(
+        model: &DrillingModel,
+        rotary_speed: f64,
+        wobs: &[f64],
+        options: &crate::nonlinear::NonlinearOptions,
+    ) -> Result<(Option<f64>, Vec<MapRow>), crate::sim::SimError> {
+        let options_limit = crate::analysis::wob_limit::WobLimitOptions::default();
+        let limit =
+            crate::analysis::wob_limit::wob_limit_with(model, rotary_speed, &options_limit)?;
+        let nodes = crate::nonlinear::map_speed(model, rotary_speed, wobs, options)?;
+        Ok((limit.wob(), nodes.iter().map(MapRow::of).collect()))
+    }
+
     /// The result of a map over `speeds` x `wobs` \[rad/s\], \[N\] run with `options`,
     /// from its columns, one per speed in the order of `speeds`: W0_max there \[N\] and
     /// its points in ascending WOB (the CLI's map.json and Python's `Model.map`).

@@ -1,7 +1,7 @@
 //! The report's data: every number the paper shows, computed through the library calls the
 //! CLI uses ([`threshold_speed`], [`trace_chart`] with [`DrillingModel::chart_node`],
 //! [`exact_boundary`], [`compare`], [`study`], [`rop_curves`], [`convergence_table`],
-//! [`DrillingModel::point`], [`simulate`], and the nonlinear [`map`] and [`sweep`] with the
+//! [`DrillingModel::point`], [`simulate`], and the nonlinear map ([`MapResult::column`]) and [`sweep`] with the
 //! records the CLI writes of them). Nothing here formats text; the rendering is in
 //! [`super::render`].
 //!
@@ -16,15 +16,16 @@ use crate::analysis::wob_limit::study::{compare, study, Comparison, Curve};
 use crate::analysis::wob_limit::wob_limit_with;
 use crate::analysis::wob_limit::{exact_boundary, threshold_speed, Threshold, WobLimitOptions};
 use crate::analysis::{DrillingModel, ModelError, PointVerdict};
-use crate::nonlinear::{map, sweep, NonlinearOptions, SweepAxis};
+use crate::nonlinear::{sweep, NonlinearOptions, SweepAxis};
 use crate::numerics::linspace;
 use crate::params::{Params, Route, TopBoundary};
 use crate::report::records::{
-    ClassCounts, MapResult, MapRow, OperatingPoint, PaperNonlinearRecord, PaperSweepRecord,
-    SweepRecord, SweepRow,
+    MapResult, MapRow, OperatingPoint, PaperNonlinearRecord, PaperSweepRecord, SweepRecord,
+    SweepRow,
 };
 use crate::sim::{simulate, SimOptions, SimResult};
 use crate::steady::SteadyState;
+use rayon::prelude::*;
 use std::collections::BTreeMap;
 
 /// Everything the report shows, section by section.
@@ -616,8 +617,13 @@ fn nonlinear(
     let speeds = linspace(w, 3.0 * w, m.grid.0);
     let wobs = linspace((0.2 * top).max(1.5 * wearflat), top, m.grid.1);
     let sweep_speed = 2.0 * w;
-    let (nodes, swept) = rayon::join(
-        || map(model, &speeds, &wobs, &run, &|_| {}),
+    let (columns, swept) = rayon::join(
+        || {
+            speeds
+                .par_iter()
+                .map(|&s| MapResult::column(model, s, &wobs, &run))
+                .collect::<Result<Vec<_>, _>>()
+        },
         || -> Result<Option<SweepData>, PaperError> {
             let Some(wob_max) = limit(sweep_speed)? else {
                 return Ok(None);
@@ -639,21 +645,7 @@ fn nonlinear(
             }))
         },
     );
-    let points: Vec<MapRow> = nodes?.iter().flatten().map(MapRow::of).collect();
-    let wob_max = speeds
-        .iter()
-        .map(|&s| limit(s))
-        .collect::<Result<Vec<_>, _>>()?;
-    let map = MapResult {
-        speeds_rad_s: speeds,
-        wobs_N: wobs,
-        max_time_s: run.max_time,
-        kick_fraction: run.kick,
-        points_per_period: run.sim.points_per_period,
-        classes: ClassCounts::of(&points),
-        wob_max_N: wob_max,
-        points,
-    };
+    let map = MapResult::new(speeds, wobs, &run, columns?);
     Ok(NonlinearData {
         map,
         sweep: swept?,
