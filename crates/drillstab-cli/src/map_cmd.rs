@@ -41,7 +41,7 @@ pub struct RunArgs {
     pub kick: f64,
     /// Integration steps per shortest resolved period of the model: the highest mode or the
     /// cutting stiffness at the bit (8..=200; docs/model.md#the-integrator-and-its-step).
-    #[arg(long, default_value_t = 80.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = drillstab::nonlinear::POINTS_PER_PERIOD, allow_hyphen_values = true)]
     pub points_per_period: f64,
 }
 

@@ -35,7 +35,14 @@ fn simulate_writes_timeseries_and_summary() {
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap())
             .unwrap();
-    assert_eq!(s["result"]["regime"], "stick-slip+bit-bounce", "{s}");
+    // a chaotic bit bounce (off bottom most of the time) whose slowest moments graze zero
+    // speed: whether one of them counts as a stick turns on round-off, the bounce does not
+    let regime = s["result"]["regime"].as_str().unwrap();
+    assert!(regime.ends_with("bit-bounce"), "{s}");
+    assert!(
+        s["result"]["off_bottom_fraction"].as_f64().unwrap() > 0.3,
+        "{s}"
+    );
     assert!(s["result"]["mean_rop_m_h"].as_f64().unwrap() > 0.0);
     assert_eq!(s["inputs"]["top"], "lumped");
 }

@@ -555,7 +555,7 @@ impl PyModel {
     /// threads; Ctrl-C stops the map between speeds (``KeyboardInterrupt``).
     #[pyo3(signature = (
         speeds = None, wobs = None, *, grid = None, max_time = None, kick = 0.01,
-        points_per_period = 80.0
+        points_per_period = 40.0
     ))]
     #[allow(clippy::too_many_arguments)]
     fn map(
@@ -618,7 +618,7 @@ impl PyModel {
     /// ``max_time``, ``kick`` and ``points_per_period`` as in ``map``. A WOB sweep also
     /// gives W0_max at its speed.
     #[pyo3(signature = (
-        speed, wob, *, steps = 12, max_time = None, kick = 0.01, points_per_period = 80.0
+        speed, wob, *, steps = 12, max_time = None, kick = 0.01, points_per_period = 40.0
     ))]
     #[allow(clippy::too_many_arguments)]
     fn sweep(

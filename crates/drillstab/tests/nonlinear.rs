@@ -156,3 +156,47 @@ fn a_bistable_point_has_two_runs_on_two_attractors() {
     .unwrap();
     assert!(on.summary.stick_slip_severity > 0.8, "{:?}", on.summary);
 }
+
+/// The map is converged in the step at its default of 40 points per period: around W0_max
+/// at 140 and 220 rpm (stable, bistable and unstable points, 90–200 kN), the classes at 40,
+/// 80 and 160 points per period are the same, and where the large run ends on a cycle at
+/// both its severity is within 2 % and its mean ROP within 0.5 % of the run at 160
+/// (measured: at most 0.9 % and 0.3 %).
+#[test]
+fn the_map_is_converged_in_the_step() {
+    let m = model();
+    let wobs: Vec<f64> = (0..10).map(|i| 90e3 + 12.2e3 * i as f64).collect();
+    for rpm in [140.0, 220.0] {
+        let w = rpm / drillstab::report::units::RPM_PER_RAD_S;
+        let at = |p: f64| {
+            let mut o = NonlinearOptions::default();
+            o.sim.points_per_period = p;
+            map_speed(&m, w, &wobs, &o).unwrap()
+        };
+        assert_eq!(
+            NonlinearOptions::default().sim.points_per_period,
+            drillstab::nonlinear::POINTS_PER_PERIOD
+        );
+        let fine = at(160.0);
+        let classes: Vec<Class> = fine.iter().map(|n| n.class).collect();
+        assert!(classes.contains(&Class::Unstable), "{classes:?}");
+        assert!(classes.iter().any(|c| *c != Class::Unstable), "{classes:?}");
+        for p in [drillstab::nonlinear::POINTS_PER_PERIOD, 80.0] {
+            for (a, b) in at(p).iter().zip(&fine) {
+                let what = format!("{rpm} rpm, {:.1} kN, p = {p}", a.wob / 1e3);
+                assert_eq!(a.class, b.class, "{what}");
+                let cycle = |o: &drillstab::nonlinear::Outcome| {
+                    o.attractor == Some(AttractorKind::Recurrent)
+                };
+                if cycle(&a.large) && cycle(&b.large) {
+                    let (x, y) = (&a.large.summary, &b.large.summary);
+                    let rel = |u: f64, v: f64| ((u - v) / v).abs();
+                    let sev = rel(x.stick_slip_severity, y.stick_slip_severity);
+                    let rop = rel(x.mean_rop, y.mean_rop);
+                    assert!(sev < 0.02, "{what}: severity {x:?} vs {y:?}");
+                    assert!(rop < 0.005, "{what}: ROP {x:?} vs {y:?}");
+                }
+            }
+        }
+    }
+}

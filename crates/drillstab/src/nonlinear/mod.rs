@@ -84,11 +84,18 @@ impl NonlinearOptions {
     }
 }
 
+/// The steps per shortest period of the maps' and sweeps' runs (half the simulation's
+/// default): their classes are the same as at 80 and 160 on a 4×64 map of the default set,
+/// and their statistics agree with 160's to about 1 % (`tests/nonlinear.rs`,
+/// docs/model.md#the-integrator-and-its-step).
+pub const POINTS_PER_PERIOD: f64 = 40.0;
+
 impl Default for NonlinearOptions {
     fn default() -> Self {
         Self {
             sim: SimOptions {
                 output_rows: 1,
+                points_per_period: POINTS_PER_PERIOD,
                 ..SimOptions::default()
             },
             test: AttractorTest::default(),

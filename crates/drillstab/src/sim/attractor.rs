@@ -2,9 +2,16 @@
 //!
 //! # Test
 //!
-//! The run is cut into segments of length L (default: four periods of the lowest natural
-//! frequency of the structure, 2π/ω_min, at least 2 s) and each segment is summarised as
-//! the analysis window is ([`Summary`]). After segment k (k ≥ 2) the run stops if
+//! The run is cut into segments and each segment is summarised as the analysis window is
+//! ([`Summary`]). A segment lasts at least L (default: two periods of the lowest natural
+//! frequency of the structure, 2π/ω_min, at least 2 s) and ends at the next upward
+//! crossing of the section Φ̇_b = Ω (the bit speed rises through Ω, having been below
+//! Ω − δ since the last crossing, δ = 5 % of its range since then), or at 3L without one.
+//! Any bounded motion of the bit has mean speed Ω, so it crosses the section once per
+//! cycle (more often with a ripple that δ does not filter): a segment of a limit cycle
+//! holds a whole number of cycles, the same number every time, and its statistics (stuck
+//! fraction, mean ROP) do not depend on where it started. After segment k (k ≥ 2) the run
+//! stops if
 //!
 //! * **steady**: the bit speed severity s_k = (max − min)/(2 Ω) < ε_s, the axial severity
 //!   < 10 ε_s, no step stuck or off bottom, and the deviation still decays: s_k < s_{k−1}
@@ -14,13 +21,14 @@
 //!   (`linearly_stable`): Some(true) — a small decaying deviation of a locally stable
 //!   steady state decays to it: s_k < ε_s and one decaying segment, or s_k < 5ε_s and two
 //!   in a row, or — a larger smooth motion (no step stuck or off bottom) — three segments
-//!   in a row each decaying by more than ε (s_k < (1 − ε) s_{k−1}); Some(false) — never steady (it is not an attractor); None — s_k < ε_s/10
-//!   and three segments decaying in a row;
+//!   in a row each decaying by more than ε/2 (s_k < (1 − ε/2) s_{k−1}); Some(false) —
+//!   never steady (it is not an attractor); None — s_k < ε_s/10 and three segments
+//!   decaying in a row;
 //! * **departing** (only with Some(false) and `stop_departing`): the bit speed range grew
-//!   over three segments in a row, each by more than ε of itself, or the segment's
-//!   severity exceeds 3 s_0 (three times the kick's), or the bit stuck or left the rock in
-//!   the segment: the deviation has left the unstable steady state (the run stops there;
-//!   not an attractor);
+//!   over three segments in a row, each by more than ε/2 of itself; or — tested at every
+//!   step, so the run stops at the step it happens — the segment's severity so far exceeds
+//!   3 s_0 (three times the kick's), or the bit sticks or leaves the rock: the deviation
+//!   has left the unstable steady state (the run stops there; not an attractor);
 //! * **recurrent**: the segment repeats the previous one: the same regime, |Δ min Φ̇_b| and
 //!   |Δ max Φ̇_b| ≤ ε (max − min)_k, |Δ stuck fraction| and |Δ off-bottom fraction| ≤ ε,
 //!   |Δ mean ROP| ≤ ε |mean ROP| + ε_s V0 — for a motion that sticks or leaves the rock once
@@ -45,7 +53,8 @@ use super::{Regime, Summary};
 /// When a run may stop before its duration (module documentation).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AttractorTest {
-    /// Segment length L \[s\] (0: four periods of the lowest natural frequency, ≥ 2 s).
+    /// The shortest segment L \[s\] (0: two periods of the lowest natural frequency, ≥ 2 s;
+    /// module documentation).
     pub segment: f64,
     /// ε: relative agreement of two segments (default 0.02).
     pub tolerance: f64,
@@ -73,6 +82,13 @@ impl Default for AttractorTest {
 /// Rough segments in a row (each sticks or leaves the rock, none repeating the last) that
 /// make a bounded irregular motion ([`AttractorKind::Irregular`]).
 pub const IRREGULAR_SEGMENTS: usize = 5;
+
+/// A segment that has not met the section by this many nominal lengths ends anyway (a
+/// motion that does not oscillate about Ω, or a cycle longer than that).
+pub const SEGMENT_CAP: usize = 3;
+
+/// δ of the section crossing, as a fraction of the segment's bit speed range so far.
+pub const SECTION_HYSTERESIS: f64 = 0.05;
 
 /// A kick has departed once a segment's bit speed severity exceeds this many times the
 /// kick's own (s_0).
@@ -106,9 +122,17 @@ pub(super) struct Detector {
     omega: f64,
     v0: f64,
     h: f64,
-    /// steps per segment
+    /// nominal steps per segment
     steps: usize,
     taken: usize,
+    /// the section crossing of the segment: armed once the bit speed is below Ω − δ
+    armed: bool,
+    /// the bit speed range of the segment so far
+    seg_min: f64,
+    seg_max: f64,
+    /// the bit speed range since the last section crossing (for δ)
+    cycle_min: f64,
+    cycle_max: f64,
     window: Window,
     prev: Option<Summary>,
     /// consecutive segments alike
@@ -139,6 +163,11 @@ impl Detector {
             h,
             steps,
             taken: 0,
+            armed: false,
+            seg_min: f64::INFINITY,
+            seg_max: f64::NEG_INFINITY,
+            cycle_min: f64::INFINITY,
+            cycle_max: f64::NEG_INFINITY,
             window: Window::new(0.0, h),
             prev: None,
             alike: 0,
@@ -167,9 +196,15 @@ impl Detector {
             self.rough_window.push(s);
         }
         self.taken += 1;
-        if self.taken < self.steps {
+        let crossed = self.section(s.bit_speed);
+        if let Some(kind) = self.departed_at(s) {
+            self.last = Some(self.window.finish(self.v0));
+            return Some(kind);
+        }
+        if self.taken < self.steps || !(crossed || self.taken >= SEGMENT_CAP * self.steps) {
             return None;
         }
+        (self.seg_min, self.seg_max) = (f64::INFINITY, f64::NEG_INFINITY);
         let next = Window::new(s.time + 0.5 * self.h, self.h);
         let cur = std::mem::replace(&mut self.window, next).finish(self.v0);
         self.taken = 0;
@@ -178,10 +213,30 @@ impl Detector {
         let found = self
             .steady(&cur)
             .or_else(|| self.prev.and_then(|prev| self.recurrent(&prev, &cur)))
-            .or_else(|| self.departing(&cur));
+            .or_else(|| self.departing());
         self.prev = Some(cur);
         self.last = Some(cur);
         found.or_else(|| self.irregular(&cur, s.time + 0.5 * self.h))
+    }
+
+    /// The bit speed crossed the section Φ̇_b = Ω upwards at this step, after having been
+    /// below Ω − δ, δ = [`SECTION_HYSTERESIS`] times the bit speed range since the last
+    /// crossing (so that a ripple on the way up does not count twice, and a decaying
+    /// oscillation still crosses).
+    fn section(&mut self, speed: f64) -> bool {
+        self.cycle_min = self.cycle_min.min(speed);
+        self.cycle_max = self.cycle_max.max(speed);
+        let delta = SECTION_HYSTERESIS * (self.cycle_max - self.cycle_min);
+        if speed < self.omega - delta {
+            self.armed = true;
+            false
+        } else if self.armed && speed >= self.omega {
+            self.armed = false;
+            (self.cycle_min, self.cycle_max) = (speed, speed);
+            true
+        } else {
+            false
+        }
     }
 
     /// The irregular test of the module documentation (`next`: the start of the next
@@ -209,7 +264,7 @@ impl Detector {
         } else {
             0
         };
-        self.decaying_fast = if s < (1.0 - self.test.tolerance) * self.severity {
+        self.decaying_fast = if s < (1.0 - 0.5 * self.test.tolerance) * self.severity {
             self.decaying_fast + 1
         } else {
             0
@@ -229,17 +284,31 @@ impl Detector {
         steady.then_some(AttractorKind::Steady)
     }
 
-    /// The departure test of the module documentation.
-    fn departing(&self, cur: &Summary) -> Option<AttractorKind> {
-        let [a, b, c] = self.ranges;
-        let eps = self.test.tolerance;
-        let grows = b > a * (1.0 + eps) && c > b * (1.0 + eps);
-        let grown = self.initial > 0.0 && c / (2.0 * self.omega) > DEPARTED_GROWTH * self.initial;
-        let rough = cur.stuck_fraction > 0.0 || cur.off_bottom_fraction > 0.0;
-        (self.test.linearly_stable == Some(false)
-            && self.test.stop_departing
-            && (grows || grown || rough))
+    /// Whether a departing run is stopped (module documentation).
+    fn stops_departing(&self) -> bool {
+        self.test.linearly_stable == Some(false) && self.test.stop_departing
+    }
+
+    /// The departure test of the module documentation at a step: the bit sticks or leaves
+    /// the rock, or the segment's bit speed range so far exceeds [`DEPARTED_GROWTH`] times
+    /// the kick's (so the run stops at the step the deviation has left, not at the end of
+    /// its segment).
+    fn departed_at(&mut self, s: &WindowSample) -> Option<AttractorKind> {
+        self.seg_min = self.seg_min.min(s.bit_speed);
+        self.seg_max = self.seg_max.max(s.bit_speed);
+        let severity = (self.seg_max - self.seg_min) / (2.0 * self.omega);
+        let grown = self.initial > 0.0 && severity > DEPARTED_GROWTH * self.initial;
+        (self.stops_departing() && (s.stuck || s.off_bottom || grown))
             .then_some(AttractorKind::Departing)
+    }
+
+    /// The departure test of the module documentation at the end of a segment: the bit
+    /// speed range grew over three segments in a row.
+    fn departing(&self) -> Option<AttractorKind> {
+        let [a, b, c] = self.ranges;
+        let eps = 0.5 * self.test.tolerance;
+        let grows = b > a * (1.0 + eps) && c > b * (1.0 + eps);
+        (self.stops_departing() && grows).then_some(AttractorKind::Departing)
     }
 
     /// The recurrence test of the module documentation.
@@ -332,12 +401,13 @@ mod tests {
 
     #[test]
     fn a_decaying_deviation_is_steady_once_small() {
-        // 0.5 e^{−0.5 t} without a linear verdict: s < ε_s/10 = 1e-3 from the segment
-        // [8, 12) on, and three decaying segments in a row from the start at Ω (s_0 = 0):
-        // [4, 8), [8, 12), [12, 16)
+        // 0.5 e^{−0.5 t} of period 1.3 s without a linear verdict: segments of a nominal
+        // 4 s end at the next upward crossing of Ω, every 5.2 s (four periods); s < ε_s/10 =
+        // 1e-3 from the segment [10.4, 15.6) on, and three decaying segments in a row from
+        // the start at Ω (s_0 = 0): [5.2, 10.4), [10.4, 15.6), [15.6, 20.8)
         let (t, k) = run(|t| 0.5 * (-0.5 * t).exp(), None).unwrap();
         assert_eq!(k, AttractorKind::Steady);
-        assert!((t - 16.0).abs() < 0.01, "{t}");
+        assert!((t - 20.8).abs() < 0.01, "{t}");
     }
 
     #[test]
@@ -345,14 +415,14 @@ mod tests {
         let decay = |t: f64| 0.05 * (-0.1 * t).exp();
         // locally stable: one decaying segment below ε_s (s = 0.005 e^{−0.1 t}) suffices;
         // the first segment does not decay from the start (the synthetic speed starts at
-        // Ω), so the second is the first that counts
+        // Ω), so the second, [5.2, 10.4), is the first that counts
         let test = AttractorTest {
             linearly_stable: Some(true),
             ..AttractorTest::default()
         };
         let (t, k) = run_with(test, decay, None).unwrap();
         assert_eq!(k, AttractorKind::Steady);
-        assert!((t - 8.0).abs() < 0.01, "{t}");
+        assert!((t - 10.4).abs() < 0.01, "{t}");
         // locally unstable: never steady
         let test = AttractorTest {
             linearly_stable: Some(false),
@@ -369,9 +439,9 @@ mod tests {
     #[test]
     fn a_rough_motion_that_never_repeats_is_irregular_except_at_a_stable_point() {
         // stick-slip-like (stuck below 0.5) with an amplitude that differs by tens of per
-        // cent from one segment of 4 s to the next
+        // cent from one segment (four periods of 1.3 s) to the next
         let amplitude = |t: f64| {
-            if ((t / 4.0) as usize).is_multiple_of(2) {
+            if ((t / 5.2) as usize).is_multiple_of(2) {
                 14.0
             } else {
                 11.0
@@ -379,8 +449,8 @@ mod tests {
         };
         let (t, k) = run(amplitude, Some(0.5)).unwrap();
         assert_eq!(k, AttractorKind::Irregular);
-        // five rough segments: [0, 4) … [16, 20)
-        assert!((t - 20.0).abs() < 0.01, "{t}");
+        // five rough segments: [0, 5.2) … [20.8, 26)
+        assert!((t - 26.0).abs() < 0.01, "{t}");
         let stable = AttractorTest {
             linearly_stable: Some(true),
             ..AttractorTest::default()
@@ -393,8 +463,10 @@ mod tests {
 
     #[test]
     fn a_kick_that_grows_threefold_has_departed() {
-        // Ω + κΩ e^{σt} cos(ωt), κ = 1 %, σ = 0.2/s: s_0 = κ; the first segment [0, 4) ends
-        // at 2.2 κ, the second at 4.9 κ > 3κ, while three growing segments would take three
+        // Ω + κΩ e^{σt} cos(ωt), κ = 1 %, σ = 0.2/s, crossing Ω upwards at 0.975 + 1.3 k s:
+        // s_0 = κ; the first segment [0, 4.875) ends with a severity of 2.3 κ, and in the
+        // second the range so far exceeds 3κ at 5.82 s, where the run stops (three growing
+        // segments would take three, to 15.3 s)
         let test = AttractorTest {
             linearly_stable: Some(false),
             ..AttractorTest::default()
@@ -416,21 +488,60 @@ mod tests {
         });
         let (t, k) = found.unwrap();
         assert_eq!(k, AttractorKind::Departing);
-        assert!((t - 8.0).abs() < 0.01, "{t}");
+        assert!((t - 5.82).abs() < 0.01, "{t}");
     }
 
     #[test]
     fn a_limit_cycle_is_recurrent_and_a_slow_decay_is_not() {
-        // stick-slip-like: once alike suffices (segments 2 and 3)
+        // stick-slip-like: once alike suffices (segments 1 and 2, each four periods)
         let (t, k) = run(|_| 10.0, Some(0.5)).unwrap();
         assert_eq!(k, AttractorKind::Recurrent);
-        assert!((t - 8.0).abs() < 0.01, "{t}");
+        assert!((t - 10.4).abs() < 0.01, "{t}");
         // a small oscillation of constant amplitude: three segments alike
         let (t, k) = run(|_| 1.0, None).unwrap();
         assert_eq!(k, AttractorKind::Recurrent);
-        assert!((t - 12.0).abs() < 0.01, "{t}");
-        // decaying by 3 % per segment: neither steady (too large within 200 s) nor
+        assert!((t - 15.6).abs() < 0.01, "{t}");
+        // decaying by 4 % per segment: neither steady (too large within 200 s) nor
         // recurrent, although two segments agree within ε
         assert_eq!(run(|t| (-0.0076 * t).exp(), None), None);
+    }
+    #[test]
+    fn segments_hold_whole_cycles() {
+        // a stick-slip-like cycle of period 1.7 s (stuck below 0.5) and a nominal segment
+        // of 4 s: every segment runs on to the next upward crossing of Ω, so each holds
+        // three whole cycles (5.1 s) and the stuck fractions of the segments are equal
+        // (a fixed 4 s window would hold 2.35 cycles and a stuck fraction that depends on
+        // where the window starts)
+        let (h, omega, v0) = (1e-3, 10.0, 0.01);
+        let mut d = Detector::new(AttractorTest::default(), 4.0, h, omega, v0);
+        let w = 2.0 * PI / 1.7;
+        let mut segments: Vec<Summary> = Vec::new();
+        for i in 0..20_000 {
+            let t = i as f64 * h;
+            let speed = omega + 10.0 * (w * t).sin();
+            let _ = d.push(&WindowSample {
+                time: t,
+                bit_speed: speed,
+                bit_axial_velocity: v0,
+                bit_axial_deviation: 0.0,
+                stuck: speed < 0.5,
+                off_bottom: false,
+            });
+            if let Some(last) = d.last {
+                if segments.last().map(|s| s.window_start) != Some(last.window_start) {
+                    segments.push(last);
+                }
+            }
+        }
+        assert!(segments.len() >= 3, "{}", segments.len());
+        let starts: Vec<f64> = segments.iter().map(|s| s.window_start).collect();
+        for pair in starts.windows(2) {
+            assert!((pair[1] - pair[0] - 5.1).abs() < 2.0 * h, "{starts:?}");
+        }
+        let stuck = segments[1].stuck_fraction;
+        assert!(stuck > 0.1, "{stuck}");
+        for s in &segments[1..] {
+            assert!((s.stuck_fraction - stuck).abs() < 2e-3, "{segments:?}");
+        }
     }
 }

@@ -347,7 +347,7 @@ impl History {
 
     /// τ with Φ_b(t) − Φ_b(t − τ) = 2π/N (`sector`) at the latest such time, given the
     /// current point: the root of g(τ) = Ωτ + φ̃(t) − φ̃(t − τ) − 2π/N in the interval of
-    /// the history that brackets it, by Newton (g' = Ω + max(φ̃̇(t − τ), 0)) safeguarded by
+    /// the history that brackets it, by Newton (g' = Ω + φ̃̇(t − τ) = Φ̇_b(t − τ) of the interpolant) safeguarded by
     /// bisection, from `guess`; a Newton update below 10⁻⁸ h is taken as converged (the
     /// next would change τ by its square). If the root is older than the stored history,
     /// the age of the oldest node (and no interval).
@@ -370,10 +370,7 @@ impl History {
         };
         let g = |tau: f64| {
             let (p, dp) = iv.channel(cur.t - tau, 2);
-            (
-                self.omega * tau + cur.v[2] - p - sector,
-                self.omega + dp.max(0.0),
-            )
+            (self.omega * tau + cur.v[2] - p - sector, self.omega + dp)
         };
         let slack = 1e-9 * self.h;
         let (mut lo, mut hi) = (cur.t - (iv.t0 + iv.h) - slack, cur.t - iv.t0 + slack);

@@ -97,6 +97,10 @@ use crate::structure::{section_props, Structure};
 use history::History;
 use options::Valid;
 use std::f64::consts::PI;
+
+/// Periods of the lowest natural frequency in the shortest segment of the attractor test
+/// ([`AttractorTest`]; a segment runs on from there to the next section crossing).
+pub const SEGMENT_PERIODS: f64 = 2.0;
 use stepper::{dot, Rhs, Rk4, State};
 use summary::{Window, WindowSample};
 
@@ -623,7 +627,7 @@ fn start(
     })
 }
 
-/// L of the attractor test: as given, or 4 · 2π/ω_min (ω_min the lowest natural
+/// L of the attractor test: as given, or [`SEGMENT_PERIODS`] · 2π/ω_min (ω_min the lowest natural
 /// frequency √(K_ii/M_ii) > 0 of the coordinates), at least 2 s.
 fn segment_length(test: &AttractorTest, structure: &Structure) -> f64 {
     if test.segment > 0.0 {
@@ -636,7 +640,7 @@ fn segment_length(test: &AttractorTest, structure: &Structure) -> f64 {
         .map(|(k, m)| (k / m).sqrt())
         .filter(|w| *w > 0.0)
         .fold(f64::INFINITY, f64::min);
-    (4.0 * 2.0 * PI / w_min).max(2.0)
+    (SEGMENT_PERIODS * 2.0 * PI / w_min).max(2.0)
 }
 
 /// Step n: t_n = n h → t_{n+1} = (n + 1) h by RK4 with the stick flag held and a switch
