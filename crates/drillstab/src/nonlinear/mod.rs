@@ -215,8 +215,16 @@ fn run(
     sim.perturbation.bit_speed = options.kick * rotary_speed;
     sim.perturbation.bit_axial_velocity = 0.0;
     sim.start = start.1;
+    // a smooth cycle of a stable point is told from a slow decay after one e-folding
+    // time; if that is beyond the longest run, the point will be undecided either way
+    let decay_time = 1.0 / linear.growth_rate.abs();
     sim.stop = Some(AttractorTest {
         linearly_stable: Some(linear.stable),
+        decay_time: if linear.stable && decay_time <= options.max_time {
+            decay_time
+        } else {
+            0.0
+        },
         ..options.test
     });
     let r = simulate(model, rotary_speed, wob, &sim)?;

@@ -3,8 +3,8 @@
 //! # Test
 //!
 //! The run is cut into segments and each segment is summarised as the analysis window is
-//! ([`Summary`]). A segment lasts at least L (default: two periods of the lowest natural
-//! frequency of the structure, 2π/ω_min, at least 2 s) and ends at the next upward
+//! ([`Summary`]). A segment lasts at least L (default: P = 1.5 periods of the lowest
+//! natural frequency of the structure, 2π/ω_min, at least 2 s) and ends at the next upward
 //! crossing of the section Φ̇_b = Ω (the bit speed rises through Ω, having been below
 //! Ω − δ since the last crossing, δ = 5 % of its range since then), or at 3L without one.
 //! Any bounded motion of the bit has mean speed Ω, so it crosses the section once per
@@ -21,11 +21,12 @@
 //!   (`linearly_stable`): Some(true) — a small decaying deviation of a locally stable
 //!   steady state decays to it: s_k < ε_s and one decaying segment, or s_k < 5ε_s and two
 //!   in a row, or — a larger smooth motion (no step stuck or off bottom) — three segments
-//!   in a row each decaying by more than ε/2 (s_k < (1 − ε/2) s_{k−1}); Some(false) —
+//!   in a row each decaying by more than ε_t = εP/4 (s_k < (1 − ε_t) s_{k−1}: ε per four
+//!   periods of the lowest frequency); Some(false) —
 //!   never steady (it is not an attractor); None — s_k < ε_s/10 and three segments
 //!   decaying in a row;
 //! * **departing** (only with Some(false) and `stop_departing`): the bit speed range grew
-//!   over three segments in a row, each by more than ε/2 of itself; or — tested at every
+//!   over three segments in a row, each by more than ε_t of itself; or — tested at every
 //!   step, so the run stops at the step it happens — the segment's severity so far exceeds
 //!   3 s_0 (three times the kick's), or the bit sticks or leaves the rock: the deviation
 //!   has left the unstable steady state (the run stops there; not an attractor);
@@ -36,7 +37,9 @@
 //!   2.5ε (such motions are often irregular) and ε_s Ω added to the speed tolerance;
 //!   for an oscillation without either, twice in a row (three segments alike) and with the
 //!   bit speed range of the three not strictly monotone beyond 1e-3 of itself, so a slowly
-//!   decaying or growing oscillation is not taken for a limit cycle.
+//!   decaying or growing oscillation is not taken for a limit cycle — and, at a linearly
+//!   stable point, not before its linear e-folding time `decay_time`, before which a small
+//!   cycle and a slow decay look alike.
 //!
 //! * **irregular** (not with Some(true)): none of the above, and the last five segments
 //!   each stuck or left the rock — a bounded motion that does not repeat (chaotic
@@ -53,7 +56,7 @@ use super::{Regime, Summary};
 /// When a run may stop before its duration (module documentation).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AttractorTest {
-    /// The shortest segment L \[s\] (0: two periods of the lowest natural frequency, ≥ 2 s;
+    /// The shortest segment L \[s\] (0: 1.5 periods of the lowest natural frequency, ≥ 2 s;
     /// module documentation).
     pub segment: f64,
     /// ε: relative agreement of two segments (default 0.02).
@@ -65,6 +68,10 @@ pub struct AttractorTest {
     /// Stop a run that departs from a linearly unstable steady state (default true; a
     /// sweep, which follows the motion to its attractor, sets false).
     pub stop_departing: bool,
+    /// The linear e-folding time 1/|σ| \[s\] of a linearly stable point (0: none): before
+    /// it a smooth oscillation that repeats cannot be told from a slow decay, so it is not
+    /// taken for a cycle and the run goes on (default 0).
+    pub decay_time: f64,
 }
 
 impl Default for AttractorTest {
@@ -75,6 +82,7 @@ impl Default for AttractorTest {
             steady_tolerance: 0.01,
             linearly_stable: None,
             stop_departing: true,
+            decay_time: 0.0,
         }
     }
 }
@@ -89,6 +97,11 @@ pub const SEGMENT_CAP: usize = 3;
 
 /// δ of the section crossing, as a fraction of the segment's bit speed range so far.
 pub const SECTION_HYSTERESIS: f64 = 0.05;
+
+/// The fraction of ε by which a segment must shrink or grow to count in the steady and
+/// departure trends: segments of L = [`crate::sim::SEGMENT_PERIODS`] lowest-mode periods
+/// each changing by ε·L/4 is a change of ε per four periods, whatever L.
+const TREND_FRACTION: f64 = crate::sim::SEGMENT_PERIODS / 4.0;
 
 /// A kick has departed once a segment's bit speed severity exceeds this many times the
 /// kick's own (s_0).
@@ -212,7 +225,10 @@ impl Detector {
         self.ranges = [self.ranges[1], self.ranges[2], range];
         let found = self
             .steady(&cur)
-            .or_else(|| self.prev.and_then(|prev| self.recurrent(&prev, &cur)))
+            .or_else(|| {
+                let now = s.time;
+                self.prev.and_then(|prev| self.recurrent(&prev, &cur, now))
+            })
             .or_else(|| self.departing());
         self.prev = Some(cur);
         self.last = Some(cur);
@@ -264,7 +280,7 @@ impl Detector {
         } else {
             0
         };
-        self.decaying_fast = if s < (1.0 - 0.5 * self.test.tolerance) * self.severity {
+        self.decaying_fast = if s < (1.0 - TREND_FRACTION * self.test.tolerance) * self.severity {
             self.decaying_fast + 1
         } else {
             0
@@ -306,13 +322,13 @@ impl Detector {
     /// speed range grew over three segments in a row.
     fn departing(&self) -> Option<AttractorKind> {
         let [a, b, c] = self.ranges;
-        let eps = 0.5 * self.test.tolerance;
+        let eps = TREND_FRACTION * self.test.tolerance;
         let grows = b > a * (1.0 + eps) && c > b * (1.0 + eps);
         (self.stops_departing() && grows).then_some(AttractorKind::Departing)
     }
 
     /// The recurrence test of the module documentation.
-    fn recurrent(&mut self, prev: &Summary, cur: &Summary) -> Option<AttractorKind> {
+    fn recurrent(&mut self, prev: &Summary, cur: &Summary, now: f64) -> Option<AttractorKind> {
         let (mut eps, eps_s) = (self.test.tolerance, self.test.steady_tolerance);
         let range = cur.max_bit_speed - cur.min_bit_speed;
         let rough = is_rough(cur.regime);
@@ -338,7 +354,7 @@ impl Detector {
             };
             self.alike >= repeats
         } else {
-            self.alike >= 2 && !self.trending()
+            self.alike >= 2 && !self.trending() && now >= self.test.decay_time
         };
         found.then_some(AttractorKind::Recurrent)
     }
@@ -543,5 +559,21 @@ mod tests {
         for s in &segments[1..] {
             assert!((s.stuck_fraction - stuck).abs() < 2e-3, "{segments:?}");
         }
+    }
+
+    #[test]
+    fn a_small_cycle_of_a_stable_point_waits_for_its_decay_time() {
+        // a smooth oscillation of constant amplitude at a linearly stable point whose
+        // e-folding time is 30 s: three segments alike by 15.6 s, but a slow decay would
+        // look the same until 30 s, so the cycle is taken at the first segment end after
+        // that (31.2 s)
+        let test = AttractorTest {
+            linearly_stable: Some(true),
+            decay_time: 30.0,
+            ..AttractorTest::default()
+        };
+        let (t, k) = run_with(test, |_| 1.0, None).unwrap();
+        assert_eq!(k, AttractorKind::Recurrent);
+        assert!((t - 31.2).abs() < 0.01, "{t}");
     }
 }

@@ -100,7 +100,7 @@ use std::f64::consts::PI;
 
 /// Periods of the lowest natural frequency in the shortest segment of the attractor test
 /// ([`AttractorTest`]; a segment runs on from there to the next section crossing).
-pub const SEGMENT_PERIODS: f64 = 2.0;
+pub const SEGMENT_PERIODS: f64 = 1.5;
 use stepper::{dot, Rhs, Rk4, State};
 use summary::{Window, WindowSample};
 
