@@ -1,8 +1,9 @@
 //! The cost of a map point (crate::nonlinear): one speed of the default set (200 rpm) with
 //! three WOBs — a stable point (60 kN), one just below W0_max (135 kN; its large
 //! disturbance follows the stick-slip cycle of the point above) and an unstable one (220 kN) — each
-//! with its two runs until their attractors are identified; with the default step (80
-//! points per period) and with 40. The per-point cost is the median over 3.
+//! with its two runs until their attractors are identified; with the maps' default step
+//! (40 points per period) and with 80 (the default of `simulate`). The per-point cost is
+//! the median over 3.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use drillstab::nonlinear::{map_speed, NonlinearOptions};
@@ -16,7 +17,7 @@ fn bench(c: &mut Criterion) {
     let wobs = [60e3, 135e3, 220e3];
     let mut g = c.benchmark_group("map");
     g.sample_size(10);
-    for ppp in [80.0, 40.0] {
+    for ppp in [drillstab::nonlinear::POINTS_PER_PERIOD, 80.0] {
         let mut o = NonlinearOptions::default();
         o.sim.points_per_period = ppp;
         g.bench_function(format!("map_speed_3_points_ppp{ppp}"), |b| {
