@@ -299,13 +299,33 @@ impl<'a> Rhs<'a> {
 
 /// The state of the run: y, ẏ, whether the bit is stuck, the last delay (the guess for
 /// the next search) and the bit state at the last node.
-#[derive(Clone)]
 pub(super) struct State {
     pub y: Vec<f64>,
     pub yd: Vec<f64>,
     pub stuck: bool,
     pub tau: f64,
     pub e: BitEval,
+}
+
+impl Clone for State {
+    fn clone(&self) -> Self {
+        Self {
+            y: self.y.clone(),
+            yd: self.yd.clone(),
+            stuck: self.stuck,
+            tau: self.tau,
+            e: self.e,
+        }
+    }
+
+    /// In place, without allocating (a step keeps its start this way).
+    fn clone_from(&mut self, source: &Self) {
+        self.y.clone_from(&source.y);
+        self.yd.clone_from(&source.yd);
+        self.stuck = source.stuck;
+        self.tau = source.tau;
+        self.e = source.e;
+    }
 }
 
 impl State {
@@ -372,6 +392,9 @@ const EVENT_ITERATIONS: usize = 40;
 
 /// Classical RK4 on (y, ẏ) with its stage buffers.
 pub(super) struct Rk4 {
+    /// the state at the start of a located step, and a trial from it
+    start: Option<State>,
+    trial: Option<State>,
     k: [Vec<f64>; 4],
     v: [Vec<f64>; 3],
     ys: Vec<f64>,
@@ -387,6 +410,8 @@ impl Rk4 {
     pub fn new(nq: usize) -> Self {
         let z = || vec![0.0; nq];
         Self {
+            start: None,
+            trial: None,
             k: [z(), z(), z(), z()],
             v: [z(), z(), z()],
             ys: z(),
@@ -459,9 +484,26 @@ impl Rk4 {
         h: f64,
         s: &mut State,
     ) -> f64 {
-        let start = s.clone();
+        let mut start = self.start.take().unwrap_or_else(|| s.clone());
+        start.clone_from(s);
         let speed0 = rhs.bit_speed(&s.yd);
         self.step(rhs, hist, t, h, s);
+        let speed = self.locate(rhs, hist, (t, h), s, &start, speed0);
+        self.start = Some(start);
+        speed
+    }
+
+    /// The rest of [`Rk4::step_located`] once the step from `start` has been taken into
+    /// `s`: the event, if the step crossed one, and the step finished from it.
+    fn locate(
+        &mut self,
+        rhs: &Rhs,
+        hist: &History,
+        (t, h): (f64, f64),
+        s: &mut State,
+        start: &State,
+        speed0: f64,
+    ) -> f64 {
         let g_end = self.past_switch(rhs, hist, t + h, s, speed0);
         let g_start = if start.stuck {
             (start.e.needed - start.e.hi).max(start.e.lo - start.e.needed)
@@ -482,19 +524,21 @@ impl Rk4 {
             if !(theta > lo.0 && theta < hi.0) {
                 break;
             }
-            let mut trial = start.clone();
+            let mut trial = self.trial.take().unwrap_or_else(|| start.clone());
+            trial.clone_from(start);
             self.acc_current = false;
             self.step(rhs, hist, t, theta * h, &mut trial);
             let g = self.past_switch(rhs, hist, t + theta * h, &trial, speed0);
             if g >= 0.0 {
                 hi = (theta, g);
-                at_hi = trial;
+                self.trial = Some(std::mem::replace(&mut at_hi, trial));
                 if side == 1 {
                     lo.1 *= 0.5;
                 }
                 side = 1;
             } else {
                 lo = (theta, g);
+                self.trial = Some(trial);
                 if side == -1 {
                     hi.1 *= 0.5;
                 }
