@@ -496,7 +496,7 @@ class Model:
         grid: tuple[int, int] | str | None = None,
         max_time: Quantity | None = None,
         kick: float = 0.01,
-        points_per_period: float = 80.0,
+        points_per_period: float = 40.0,
     ) -> Map:
         """The nonlinear map (``drillstab map``); defaults "60 rpm..300 rpm",
         "25 kN..300 kN", grid (16, 12), max_time "200 s". Ctrl-C stops it between speeds
@@ -509,7 +509,7 @@ class Model:
         steps: int = 12,
         max_time: Quantity | None = None,
         kick: float = 0.01,
-        points_per_period: float = 80.0,
+        points_per_period: float = 40.0,
     ) -> Sweep:
         """A hysteresis sweep (``drillstab sweep``): exactly one of ``speed`` and ``wob`` is
         a range of ``steps`` values, run up then down."""

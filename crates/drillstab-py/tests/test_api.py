@@ -143,7 +143,7 @@ def test_map_arrays(model):
     assert m.class_names == ("stable", "bistable", "unstable", "undecided")
     assert len(m.point_class) == 2 and all(len(row) == 3 for row in m.point_class)
     assert sum(m.classes.values()) == 6
-    assert (m.max_time_s, m.kick_fraction, m.points_per_period) == (60.0, 0.01, 80.0)
+    assert (m.max_time_s, m.kick_fraction, m.points_per_period) == (60.0, 0.01, 40.0)
     d = m.to_dict()
     for key in ("max_time_s", "kick_fraction", "points_per_period", "classes"):
         assert getattr(m, key) == d[key], key
