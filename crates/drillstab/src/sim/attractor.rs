@@ -95,12 +95,12 @@ pub const IRREGULAR_SEGMENTS: usize = 5;
 /// motion that does not oscillate about Ω, or a cycle longer than that).
 pub const SEGMENT_CAP: usize = 3;
 
-/// δ of the section crossing, as a fraction of the segment's bit speed range so far.
+/// δ of the section crossing, as a fraction of the bit speed range since the last crossing.
 pub const SECTION_HYSTERESIS: f64 = 0.05;
 
 /// The fraction of ε by which a segment must shrink or grow to count in the steady and
-/// departure trends: segments of L = [`crate::sim::SEGMENT_PERIODS`] lowest-mode periods
-/// each changing by ε·L/4 is a change of ε per four periods, whatever L.
+/// departure trends, ε_t = εP/4 with P = [`crate::sim::SEGMENT_PERIODS`]: segments of P
+/// lowest-mode periods each changing by ε_t change by about ε over four periods, whatever P.
 const TREND_FRACTION: f64 = crate::sim::SEGMENT_PERIODS / 4.0;
 
 /// A kick has departed once a segment's bit speed severity exceeds this many times the

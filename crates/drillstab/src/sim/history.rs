@@ -347,8 +347,8 @@ impl History {
 
     /// τ with Φ_b(t) − Φ_b(t − τ) = 2π/N (`sector`) at the latest such time, given the
     /// current point: the root of g(τ) = Ωτ + φ̃(t) − φ̃(t − τ) − 2π/N in the interval of
-    /// the history that brackets it, by Newton (g' = Ω + φ̃̇(t − τ) = Φ̇_b(t − τ) of the interpolant) safeguarded by
-    /// bisection, from `guess`; a Newton update below 10⁻⁸ h is taken as converged (the
+    /// the history that brackets it, by Newton (g' = Ω + φ̃̇(t − τ) = Φ̇_b(t − τ), the
+    /// interpolant's own derivative) safeguarded by bisection, from `guess`; a Newton update below 10⁻⁸ h is taken as converged (the
     /// next would change τ by its square). If the root is older than the stored history,
     /// the age of the oldest node (and no interval).
     pub fn delay<'a>(&'a self, cur: &'a Point, sector: f64, guess: f64) -> Delay<'a> {

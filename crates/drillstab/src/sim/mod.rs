@@ -97,15 +97,15 @@ use crate::structure::{section_props, Structure};
 use history::History;
 use options::Valid;
 use std::f64::consts::PI;
-
-/// Periods of the lowest natural frequency in the shortest segment of the attractor test
-/// ([`AttractorTest`]; a segment runs on from there to the next section crossing).
-pub const SEGMENT_PERIODS: f64 = 1.5;
 use stepper::{dot, Rhs, Rk4, State};
 use summary::{Window, WindowSample};
 
 use attractor::Detector;
 pub use attractor::{AttractorKind, AttractorTest};
+
+/// Periods of the lowest natural frequency in the shortest segment of the attractor test
+/// ([`AttractorTest`]; a segment runs on from there to the next section crossing).
+pub const SEGMENT_PERIODS: f64 = 1.5;
 
 /// Errors of the simulation.
 // the variants and their fields are described by their #[error] messages
