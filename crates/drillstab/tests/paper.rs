@@ -55,6 +55,22 @@ fn report_has_every_section_with_content() {
     assert_eq!(params.matches("<svg").count(), 7);
     assert!(summary.findings.len() >= 9, "{:?}", summary.findings);
     assert!(summary.findings[0].contains("threshold speed"));
+    // a comparison never reads "x instead of x": equal values are said to be the same
+    for f in &summary.findings {
+        let words: Vec<&str> = f.split(' ').collect();
+        for (i, w) in words.iter().enumerate().filter(|(_, w)| **w == "instead") {
+            let before = words[..i]
+                .iter()
+                .rev()
+                .take(2)
+                .rev()
+                .copied()
+                .collect::<Vec<_>>();
+            let after = words[i + 2..].iter().take(2).copied().collect::<Vec<_>>();
+            let trim = |v: Vec<&str>| v.join(" ").trim_end_matches(['.', ';', ',']).to_string();
+            assert_ne!(trim(before), trim(after), "{f} (word {w} at {i})");
+        }
+    }
     for f in &summary.files {
         let len = std::fs::metadata(f).unwrap().len();
         assert!(len > 100, "{}: {len} bytes", f.display());

@@ -318,6 +318,16 @@ fn variants(d: &PaperData, w: &mut Writer) -> Result<Rendered, PaperError> {
     })
 }
 
+/// "is B instead of A" followed by `detail`, or "is the same, A" when the two read the same
+/// to the digits printed (A the baseline's value as printed, B the variant's).
+fn compared(baseline: &str, variant: &str, detail: &str) -> String {
+    if baseline == variant {
+        format!("is the same, {baseline}")
+    } else {
+        format!("is {variant} instead of {baseline}{detail}")
+    }
+}
+
 fn variant_findings(d: &PaperData, u: UnitSystem) -> Vec<String> {
     let (baseline, v) = (&d.variants[0], &d.variants);
     let wearflat = d.model.bit.wearflat_force();
@@ -337,12 +347,11 @@ fn variant_findings(d: &PaperData, u: UnitSystem) -> Vec<String> {
     let mut findings = Vec::new();
     if let Some(k) = baseline.limits.iter().position(|l| l.wob().is_some()) {
         if let (Some(a), Some(b)) = (baseline.limits[k].wob(), v[1].limits[k].wob()) {
+            let ratio = format!(" (× {:.2})", (b - wearflat) / (a - wearflat));
+            let change = compared(&force(u, a), &force(u, b), &ratio);
             findings.push(format!(
-                "Without velocity weakening W0_max just above the threshold ({:.1} rad/s) is {} instead of {} (× {:.2}); the baseline curve {} while this one {}.",
+                "Without velocity weakening W0_max just above the threshold ({:.1} rad/s) {change}; the baseline curve {} while this one {}.",
                 baseline.limits[k].rotary_speed,
-                force(u, b),
-                force(u, a),
-                (b - wearflat) / (a - wearflat),
                 shape(baseline, u),
                 shape(&v[1], u)
             ));
@@ -350,9 +359,9 @@ fn variant_findings(d: &PaperData, u: UnitSystem) -> Vec<String> {
     }
     let first = |c: &Curve| stable_somewhere(c).first().copied();
     if let (Some(a), Some(b)) = (first(baseline), first(&v[2])) {
+        let change = compared(&format!("{a:.1} rad/s"), &format!("{b:.1} rad/s"), "");
         findings.push(format!(
-            "Without regeneration the first stable speed of the grid is {:.1} rad/s instead of {:.1} rad/s.",
-            b, a
+            "Without regeneration the first stable speed of the grid {change}."
         ));
     }
     findings.push(format!(
@@ -1219,3 +1228,20 @@ const ASSUMPTIONS: &[&str] = &[
     "Mechanism (bit bounce or stick-slip): the loop of the bit that the critical root comes from, followed to a vanishing depth of cut (docs/model.md#mechanism); the energy split of the mode is its motion.",
     "The constant-top-velocity model is compared at the same steady state (same Ω, V0, d0 and bit WOB) (docs/model.md#top-boundary-conditions).",
 ];
+
+#[cfg(test)]
+mod compared_tests {
+    use super::compared;
+
+    #[test]
+    fn equal_values_are_the_same_and_different_ones_compared() {
+        assert_eq!(
+            compared("30.5 kN", "30.5 kN", " (× 1.00)"),
+            "is the same, 30.5 kN"
+        );
+        assert_eq!(
+            compared("30.5 kN", "41.2 kN", " (× 1.35)"),
+            "is 41.2 kN instead of 30.5 kN (× 1.35)"
+        );
+    }
+}
