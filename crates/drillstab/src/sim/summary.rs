@@ -10,8 +10,10 @@
 //!   if the window has one step);
 //! * stuck and off-bottom fractions: counted steps over all steps of the window;
 //! * dominant frequency ω = 2π (n − 1)/(h (c_n − c_1)) from the n ≥ 2 upward crossings of
-//!   the mean speed c_i (in steps, linearly interpolated); 0 with fewer crossings or a
-//!   flat speed (max − min ≤ 1e-9 max(|mean|, 1));
+//!   the mean speed c_i (in steps, linearly interpolated), each counted only after the speed
+//!   has been below the mean by 10 % of the range since the last (a higher mode's ripple
+//!   about the mean is not a cycle); 0 with fewer crossings or a flat speed (max − min ≤
+//!   1e-9 max(|mean|, 1));
 //! * regime: sticks if any step is stuck or min speed ≤ 1e-3|mean|; bounces if any step is
 //!   off bottom; else steady if severity < 0.02 and axial severity < 0.1, else oscillation.
 
@@ -117,6 +119,10 @@ impl Window {
     }
 }
 
+/// δ of the dominant frequency's mean crossings, as a fraction of the window's bit speed
+/// range.
+const CROSSING_HYSTERESIS: f64 = 0.1;
+
 /// (min, max, mean) of x (mean over max(len, 1); ±∞ bounds when empty).
 fn min_max_mean(x: &[f64]) -> (f64, f64, f64) {
     let (mut lo, mut hi, mut sum) = (f64::INFINITY, f64::NEG_INFINITY, 0.0);
@@ -138,13 +144,19 @@ fn severity(lo: f64, hi: f64, mean: f64) -> f64 {
 }
 
 /// ω = 2π(n − 1)/(h(c_n − c_1)) from the upward crossings c_i of the mean (module
-/// documentation), 0 with fewer than two or a flat signal.
+/// documentation), 0 with fewer than two or a flat signal. A crossing counts only once the
+/// speed has been below mean − δ since the last one, δ = [`CROSSING_HYSTERESIS`] (max −
+/// min), so that a ripple of a higher mode about the mean is not counted as cycles.
 fn dominant_frequency(speed: &[f64], lo: f64, hi: f64, mean: f64, h: f64) -> f64 {
+    let delta = CROSSING_HYSTERESIS * (hi - lo);
     let mut crossings = Vec::new();
+    let mut armed = false;
     for i in 1..speed.len() {
         let (a, b) = (speed[i - 1] - mean, speed[i] - mean);
-        if a < 0.0 && b >= 0.0 {
+        armed |= a < -delta;
+        if armed && a < 0.0 && b >= 0.0 {
             crossings.push((i - 1) as f64 + a / (a - b));
+            armed = false;
         }
     }
     if crossings.len() >= 2 && hi - lo > 1e-9 * mean.abs().max(1.0) {
@@ -244,5 +256,27 @@ mod tests {
         assert_eq!((s.min_bit_speed, s.max_bit_speed), (10.0, 10.0));
         assert_eq!(s.mean_rop, 0.005);
         assert_eq!((s.stuck_fraction, s.off_bottom_fraction), (0.0, 0.0));
+    }
+
+    #[test]
+    fn a_ripple_about_the_mean_is_not_counted_as_cycles() {
+        // a 1 Hz cycle of ±10 rad/s with a 20 Hz ripple of ±1 rad/s: without the
+        // hysteresis the ripple crosses the mean several times per cycle
+        let h = 1e-3;
+        let mut acc = Window::new(0.0, h);
+        for i in 0..10_000 {
+            let t = i as f64 * h;
+            let speed = 20.0 + 10.0 * (2.0 * PI * t).sin() + (2.0 * PI * 20.0 * t).sin();
+            acc.push(&WindowSample {
+                time: t,
+                bit_speed: speed,
+                bit_axial_velocity: 0.005,
+                bit_axial_deviation: 0.005 * t,
+                stuck: false,
+                off_bottom: false,
+            });
+        }
+        let f = acc.finish(0.005).dominant_frequency;
+        assert!((f - 2.0 * PI).abs() < 0.02 * 2.0 * PI, "{f}");
     }
 }
