@@ -86,6 +86,20 @@ pub fn optional_quantity(
     }
 }
 
+/// [`quantity_range`] of `obj`, or of the text `default` when the argument was not given.
+pub fn quantity_range_or(
+    py: Python<'_>,
+    arg: &str,
+    obj: Option<&Bound<'_, PyAny>>,
+    default: &str,
+    dim: Dimension,
+) -> PyResult<(Quantity, Quantity, String)> {
+    match obj {
+        Some(o) => quantity_range(arg, o, dim),
+        None => quantity_range(arg, PyString::new(py, default).as_any(), dim),
+    }
+}
+
 /// A range of quantities: a string `"FROM..TO"` (as the CLI's `--speed "10 rpm..300 rpm"`)
 /// or a pair `(from, to)` of quantities; returned as (from, to) in SI with from < to,
 /// and the text shown in messages.

@@ -3,7 +3,7 @@
 
 use crate::convert::{
     bool_array, f64_array, interruptible, optional_quantity, quantity, quantity_range,
-    runtime_error, value_error, without_gil, Quantity,
+    quantity_range_or, runtime_error, value_error, without_gil, Quantity,
 };
 use crate::glue::{
     check_speed, check_sweep_speed, check_wob, limit_error, model_error, MAX_SPEEDS,
@@ -368,18 +368,15 @@ impl PyModel {
         coarse: i64,
         levels: i64,
     ) -> PyResult<PyChart> {
-        let default_speed = PyString::new(py, "10 rpm..300 rpm").into_any();
-        let default_wob = PyString::new(py, "1 kN..300 kN").into_any();
-        let (s_lo, s_hi, s_shown) = quantity_range(
+        let (s_lo, s_hi, s_shown) = quantity_range_or(
+            py,
             "speed_range",
-            speed_range.unwrap_or(&default_speed),
+            speed_range,
+            "10 rpm..300 rpm",
             Dimension::AngularVelocity,
         )?;
-        let (w_lo, w_hi, w_shown) = quantity_range(
-            "wob_range",
-            wob_range.unwrap_or(&default_wob),
-            Dimension::Force,
-        )?;
+        let (w_lo, w_hi, w_shown) =
+            quantity_range_or(py, "wob_range", wob_range, "1 kN..300 kN", Dimension::Force)?;
         let cells = |n: i64, accepted: &std::ops::RangeInclusive<u32>| {
             u32::try_from(n).is_ok_and(|n| accepted.contains(&n))
         };
@@ -570,15 +567,15 @@ impl PyModel {
     ) -> PyResult<PyMap> {
         // the CLI's order of checks (map_cmd::grid, then RunArgs::options)
         let (n, m) = map_grid(grid)?;
-        let default_speed = PyString::new(py, "60 rpm..300 rpm").into_any();
-        let default_wob = PyString::new(py, "25 kN..300 kN").into_any();
-        let (s_lo, s_hi, s_shown) = quantity_range(
+        let (s_lo, s_hi, s_shown) = quantity_range_or(
+            py,
             "speeds",
-            speeds.unwrap_or(&default_speed),
+            speeds,
+            "60 rpm..300 rpm",
             Dimension::AngularVelocity,
         )?;
         let (w_lo, w_hi, w_shown) =
-            quantity_range("wobs", wobs.unwrap_or(&default_wob), Dimension::Force)?;
+            quantity_range_or(py, "wobs", wobs, "25 kN..300 kN", Dimension::Force)?;
         for s in [s_lo.value, s_hi.value] {
             limits::check_speed(s).map_err(|e| limit_error("speeds", &s_shown, e))?;
         }

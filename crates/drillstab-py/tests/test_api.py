@@ -330,8 +330,9 @@ def test_pickle_round_trip(model):
     assert drillstab.Params.__hash__ is None  # mutable: not hashable
 
 
-def test_ctrl_c_stops_a_chart():
-    """SIGINT during a long chart raises KeyboardInterrupt within a second or so."""
+def _seconds_to_stop(call, timeout):
+    """Runs ``m.<call>`` on the default model in a child interpreter, sends SIGINT a second
+    after it starts and returns how long the child took to report KeyboardInterrupt."""
     import signal
     import subprocess
     import sys
@@ -341,7 +342,7 @@ def test_ctrl_c_stops_a_chart():
         "m = drillstab.Model()\n"
         "print('ready', flush=True)\n"
         "try:\n"
-        "    m.chart(coarse=32, levels=4)\n"
+        f"    m.{call}\n"
         "    print('finished')\n"
         "except KeyboardInterrupt:\n"
         "    print('interrupted', flush=True)\n"
@@ -351,9 +352,15 @@ def test_ctrl_c_stops_a_chart():
     time.sleep(1.0)
     sent = time.perf_counter()
     p.send_signal(signal.SIGINT)
-    out, _ = p.communicate(timeout=60)
+    out, _ = p.communicate(timeout=timeout)
     waited = time.perf_counter() - sent
     assert out.strip() == "interrupted"
+    return waited
+
+
+def test_ctrl_c_stops_a_chart():
+    """SIGINT during a long chart raises KeyboardInterrupt within a second or so."""
+    waited = _seconds_to_stop("chart(coarse=32, levels=4)", timeout=60)
     # a node takes milliseconds; the batch in flight is finished first
     print(f"\nchart stopped {waited:.2f} s after SIGINT")
     assert waited < 10, waited
@@ -361,28 +368,7 @@ def test_ctrl_c_stops_a_chart():
 
 def test_ctrl_c_stops_a_map():
     """SIGINT during a long map raises KeyboardInterrupt once the speeds in flight end."""
-    import signal
-    import subprocess
-    import sys
-
-    script = (
-        "import drillstab, time\n"
-        "m = drillstab.Model()\n"
-        "print('ready', flush=True)\n"
-        "try:\n"
-        "    m.map(grid=(200, 2), max_time='60 s')\n"
-        "    print('finished')\n"
-        "except KeyboardInterrupt:\n"
-        "    print('interrupted', flush=True)\n"
-    )
-    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
-    assert p.stdout.readline().strip() == "ready"
-    time.sleep(1.0)
-    sent = time.perf_counter()
-    p.send_signal(signal.SIGINT)
-    out, _ = p.communicate(timeout=120)
-    waited = time.perf_counter() - sent
-    assert out.strip() == "interrupted"
+    waited = _seconds_to_stop("map(grid=(200, 2), max_time='60 s')", timeout=120)
     print(f"\nmap stopped {waited:.2f} s after SIGINT")
     assert waited < 20, waited
 
