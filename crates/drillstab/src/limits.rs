@@ -142,7 +142,10 @@ impl LimitError {
             Limited::Kick => {
                 "must be a fraction of the rotary speed in (0, 0.5] (default 0.01)".to_string()
             }
-            Limited::PointsPerPeriod => "must be in 8..=200 (default 80)".to_string(),
+            Limited::PointsPerPeriod => format!(
+                "must be in 8..=200 (default {})",
+                crate::nonlinear::POINTS_PER_PERIOD
+            ),
             Limited::MapWobStart => format!(
                 "starts at or below the wearflat load a·σ·ℓ = {:.3} kN, where the bit does not \
                  cut; start the range above it",

@@ -72,7 +72,7 @@ impl<'a> Valid<'a> {
             return Err(invalid(
                 "points per period",
                 o.points_per_period,
-                "must be at least 8 (default 40)",
+                "must be at least 8 (default 80)",
             ));
         }
         if let Some(h) = o.max_step {
