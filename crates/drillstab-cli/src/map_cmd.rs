@@ -36,7 +36,8 @@ pub struct RunArgs {
     /// attractor is identified).
     #[arg(long, default_value = "200 s", allow_hyphen_values = true)]
     pub max_time: String,
-    /// The small kick of the bit speed, as a fraction of the rotary speed (0 < k ≤ 0.5).
+    /// The small kick, as a fraction of the rotary speed: the bit speed kicked by k·Ω (at a
+    /// linearly unstable point, its growing mode started at that size; 0 < k ≤ 0.5).
     #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
     pub kick: f64,
     /// Integration steps per shortest resolved period of the model: the highest mode or the

@@ -8,7 +8,10 @@
 //! At every operating point (Ω, W0) of a map two runs start from
 //!
 //! * (a) **a small kick**: the steady state with the bit speed kicked by κΩ (κ = 1 % by
-//!   default, [`NonlinearOptions::kick`]);
+//!   default, [`NonlinearOptions::kick`]) — or, at a linearly unstable point whose growth a
+//!   segment can see, the steady state displaced along its growing mode by that relative
+//!   size ([`kick`]), so that the departure test does not wait for the other modes'
+//!   transient;
 //! * (b) **a large disturbance**: the end state of the attractor the neighbouring point of
 //!   the same speed at the next higher WOB ended on, if that was not steady (a warm start
 //!   from a neighbour's attractor, [`Start::From`]) — or, if its large run was not
@@ -38,6 +41,7 @@
 //!   slow growth or decay near the boundary), or a simulation that contradicts the linear
 //!   verdict (a small kick of a stable point that does not decay: the kick left the basin).
 
+pub mod kick;
 mod map;
 mod sweep;
 
@@ -111,7 +115,8 @@ impl Default for NonlinearOptions {
 )]
 #[serde(rename_all = "kebab-case")]
 pub enum StartKind {
-    /// The steady state with a small kick of the bit speed.
+    /// The steady state with a small kick of the bit speed (at a linearly unstable point,
+    /// displaced along its growing mode).
     Kick,
     /// The bit brought to rest and held.
     StuckBit,
@@ -200,6 +205,8 @@ pub struct Linear {
     pub growth_rate: f64,
     /// The loop the rightmost root comes from (unstable points).
     pub mechanism: Option<Mechanism>,
+    /// λ, the rightmost root of the modal model (the simulated one) \[1/s\].
+    pub root: faer::c64,
 }
 
 /// One run at (Ω, W0) from `start`, stopped by the test with the linear verdict.
@@ -214,7 +221,13 @@ fn run(
     sim.duration = options.max_time;
     sim.perturbation.bit_speed = options.kick * rotary_speed;
     sim.perturbation.bit_axial_velocity = 0.0;
-    sim.start = start.1;
+    sim.start = match start {
+        (StartKind::Kick, _) if mode_kick(model, linear, &options.test) => {
+            kick::along_mode(model, (rotary_speed, wob), linear.root, options.kick)
+                .map_or(Start::Kick, |end| Start::From(Arc::new(end)))
+        }
+        (_, start) => start,
+    };
     // a smooth cycle of a stable point is told from a slow decay after one e-folding
     // time; if that is beyond the longest run, the point will be undecided either way
     let decay_time = 1.0 / linear.growth_rate.abs();
@@ -237,6 +250,13 @@ fn run(
     })
 }
 
+/// The small kick of a linearly unstable point is along its growing mode where the mode
+/// grows visibly over a shortest segment L: e^{σL} − 1 ≥ 2ε_t ([`kick`]).
+fn mode_kick(model: &DrillingModel, linear: &Linear, test: &AttractorTest) -> bool {
+    let growth = (linear.growth_rate * test.segment_length(&model.structure)).exp_m1();
+    !linear.stable && growth >= 2.0 * test.trend_threshold()
+}
+
 /// The linear verdict at (Ω, W0).
 fn linear(model: &DrillingModel, rotary_speed: f64, wob: f64) -> Result<Linear, SimError> {
     let v = model.point(rotary_speed, wob)?;
@@ -244,5 +264,6 @@ fn linear(model: &DrillingModel, rotary_speed: f64, wob: f64) -> Result<Linear, 
         stable: v.stable,
         growth_rate: v.growth_rate,
         mechanism: v.mechanism,
+        root: v.rightmost_root,
     })
 }

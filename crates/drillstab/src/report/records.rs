@@ -1284,7 +1284,8 @@ pub fn json_schema(command: &str) -> Option<serde_json::Value> {
 /// The end of one run of a map or a sweep.
 #[derive(Debug, Clone, Serialize, serde::Deserialize, JsonSchema)]
 pub struct RunRecord {
-    /// How the run started: `kick` (the steady state with a small kick of the bit speed),
+    /// How the run started: `kick` (the steady state with a small kick of the bit speed, or
+    /// at a linearly unstable point started on its growing mode),
     /// `stuck-bit` (the bit brought to rest and held), `neighbour` (the end state of the
     /// neighbouring point's attractor; in a sweep, of the previous point).
     pub start: crate::nonlinear::StartKind,
@@ -1419,7 +1420,8 @@ pub struct MapResult {
     pub wobs_N: Vec<f64>,
     /// The longest run \[s\].
     pub max_time_s: f64,
-    /// The small kick as a fraction of the rotary speed.
+    /// κ, the small kick as a fraction of the rotary speed (the bit speed kicked by κΩ, or
+    /// a linearly unstable point's growing mode started at that relative size).
     pub kick_fraction: f64,
     /// Steps per shortest period of the integration.
     pub points_per_period: f64,

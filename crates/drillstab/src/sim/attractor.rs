@@ -52,6 +52,8 @@
 
 use super::summary::{Window, WindowSample};
 use super::{Regime, Summary};
+use crate::structure::Structure;
+use std::f64::consts::PI;
 
 /// When a run may stop before its duration (module documentation).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -72,6 +74,30 @@ pub struct AttractorTest {
     /// it a smooth oscillation that repeats cannot be told from a slow decay, so it is not
     /// taken for a cycle and the run goes on (default 0).
     pub decay_time: f64,
+}
+
+impl AttractorTest {
+    /// L: as given, or [`crate::sim::SEGMENT_PERIODS`] · 2π/ω_min (ω_min the lowest natural
+    /// frequency √(K_ii/M_ii) > 0 of the coordinates), at least 2 s.
+    pub fn segment_length(&self, structure: &Structure) -> f64 {
+        if self.segment > 0.0 {
+            return self.segment;
+        }
+        let w_min = structure
+            .stiffness
+            .iter()
+            .zip(&structure.mass)
+            .map(|(k, m)| (k / m).sqrt())
+            .filter(|w| *w > 0.0)
+            .fold(f64::INFINITY, f64::min);
+        (crate::sim::SEGMENT_PERIODS * 2.0 * PI / w_min).max(2.0)
+    }
+
+    /// ε_t = εP/4: the relative change of a segment's bit speed range that counts in the
+    /// steady and departure trends (module documentation).
+    pub fn trend_threshold(&self) -> f64 {
+        TREND_FRACTION * self.tolerance
+    }
 }
 
 impl Default for AttractorTest {
@@ -280,7 +306,7 @@ impl Detector {
         } else {
             0
         };
-        self.decaying_fast = if s < (1.0 - TREND_FRACTION * self.test.tolerance) * self.severity {
+        self.decaying_fast = if s < (1.0 - self.test.trend_threshold()) * self.severity {
             self.decaying_fast + 1
         } else {
             0
@@ -322,7 +348,7 @@ impl Detector {
     /// speed range grew over three segments in a row.
     fn departing(&self) -> Option<AttractorKind> {
         let [a, b, c] = self.ranges;
-        let eps = TREND_FRACTION * self.test.tolerance;
+        let eps = self.test.trend_threshold();
         let grows = b > a * (1.0 + eps) && c > b * (1.0 + eps);
         (self.stops_departing() && grows).then_some(AttractorKind::Departing)
     }

@@ -526,7 +526,7 @@ pub fn simulate_with_top(
     let mut samples = Vec::with_capacity(plan.steps / plan.stride + 2);
     let mut window = Window::new(plan.window_start, plan.h);
     let mut detector = options.stop.map(|test| {
-        let segment = segment_length(&test, structure);
+        let segment = test.segment_length(structure);
         Detector::new(test, segment, plan.h, rhs.omega, rhs.v0)
     });
     let (mut max_dev, mut max_vel): (f64, f64) = (0.0, 0.0);
@@ -625,22 +625,6 @@ fn start(
             (hist, s)
         }
     })
-}
-
-/// L of the attractor test: as given, or [`SEGMENT_PERIODS`] · 2π/ω_min (ω_min the lowest natural
-/// frequency √(K_ii/M_ii) > 0 of the coordinates), at least 2 s.
-fn segment_length(test: &AttractorTest, structure: &Structure) -> f64 {
-    if test.segment > 0.0 {
-        return test.segment;
-    }
-    let w_min = structure
-        .stiffness
-        .iter()
-        .zip(&structure.mass)
-        .map(|(k, m)| (k / m).sqrt())
-        .filter(|w| *w > 0.0)
-        .fold(f64::INFINITY, f64::min);
-    (SEGMENT_PERIODS * 2.0 * PI / w_min).max(2.0)
 }
 
 /// Step n: t_n = n h → t_{n+1} = (n + 1) h by RK4 with the stick flag held and a switch
