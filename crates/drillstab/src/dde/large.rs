@@ -45,6 +45,8 @@ struct Characteristic {
     lambda: Vec<c64>,
     /// γ_{iℓ} per lag: (ℓ, γ_{·ℓ})
     gamma: Vec<(usize, Vec<c64>)>,
+    /// 1/(μ − λ_i) of the last [`Characteristic::eval`] (a buffer)
+    resolvent: std::cell::RefCell<Vec<c64>>,
 }
 
 impl Characteristic {
@@ -78,25 +80,36 @@ impl Characteristic {
         if cond_guard.is_nan() || cond_guard >= 1e-8 {
             return None;
         }
-        Some(Self { lambda, gamma })
+        Some(Self {
+            resolvent: std::cell::RefCell::new(Vec::with_capacity(lambda.len())),
+            lambda,
+            gamma,
+        })
     }
 
-    /// (q(μ), q'(μ)).
+    /// (q(μ), q'(μ)): with r_i = 1/(μ − λ_i), S_ℓ = Σ_i γ_{iℓ} r_i and T_ℓ = Σ_i γ_{iℓ} r_i²,
+    /// q = 1 − Σ_ℓ μ^{−ℓ} S_ℓ and q' = Σ_ℓ μ^{−ℓ} (ℓ S_ℓ/μ + T_ℓ), since
+    /// d/dμ [μ^{−ℓ}/(μ − λ)] = −μ^{−ℓ}[ℓ/μ + 1/(μ − λ)]/(μ − λ) (one division per λ_i).
     fn eval(&self, mu: c64) -> (c64, c64) {
         let (ln_r, th) = (mu.norm().ln(), mu.im.atan2(mu.re));
+        let zero = c64::new(0.0, 0.0);
         let mut q = c64::new(1.0, 0.0);
-        let mut dq = c64::new(0.0, 0.0);
+        let mut dq = zero;
+        let mut r = self.resolvent.borrow_mut();
+        r.clear();
+        r.extend(self.lambda.iter().map(|li| c64::new(1.0, 0.0) / (mu - li)));
         for (lag, g) in &self.gamma {
             let l = *lag as f64;
             // μ^{−ℓ} without repeated multiplication
             let pw = c64::from_polar((-l * ln_r).exp(), -l * th);
-            for (gi, li) in g.iter().zip(&self.lambda) {
-                let inv = c64::new(1.0, 0.0) / (mu - li);
-                let t = gi * pw * inv;
-                q -= t;
-                // d/dμ [μ^{−ℓ}/(μ − λ)] = −μ^{−ℓ}[ℓ/μ + 1/(μ − λ)]/(μ − λ)
-                dq += t * (c64::new(l, 0.0) / mu + inv);
+            let (mut s1, mut s2) = (zero, zero);
+            for (gi, ri) in g.iter().zip(r.iter()) {
+                let t = gi * ri;
+                s1 += t;
+                s2 += t * ri;
             }
+            q -= pw * s1;
+            dq += pw * (s1 * (l / mu) + s2);
         }
         (q, dq)
     }
