@@ -8,7 +8,7 @@ pub mod rop;
 pub mod wob_limit;
 
 pub use crate::model::{DrillingModel, Mechanism, ModelError, Motion, PointVerdict, Receptances};
-pub use point::{axial_energy_share, mode_shape};
+pub use point::{axial_energy_share, mode_shape, Stability};
 
 use crate::steady::OperatingPointError;
 

@@ -5,7 +5,7 @@
 use super::wob_limit;
 use crate::dde::{self, TRIVIAL_TOLERANCE};
 use crate::linear::Linearization;
-use crate::model::{DrillingModel, ModelError, Motion, PointVerdict};
+use crate::model::{DrillingModel, Mechanism, ModelError, Motion, PointVerdict};
 use crate::structure::Structure;
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
@@ -27,12 +27,23 @@ impl DrillingModel {
         Ok(crate::dde::Mapping::new(&lin.dde, &self.method())?.spectrum(trivial)?)
     }
 
-    /// The verdict of the linear model: the SDM (with Newton on the DDE), or, for the
-    /// delay-free quasi-static model (no regeneration), the eigenvalues of its state matrix.
-    fn verdict(&self, lin: &Linearization) -> Result<dde::Verdict, ModelError> {
+    /// The spectrum of the linear model and the SDM's steps per delay: the SDM, or, for
+    /// the delay-free quasi-static model (no regeneration), the eigenvalues of its state
+    /// matrix (k = 0).
+    fn spectrum_of(&self, lin: &Linearization) -> Result<(dde::Spectrum, usize), ModelError> {
         let trivial = lin.has_trivial_root.then_some(TRIVIAL_TOLERANCE);
         if !self.variants.regenerative {
-            let spectrum = crate::dde::ode::ode_spectrum(lin.dde.a(), trivial)?;
+            return Ok((crate::dde::ode::ode_spectrum(lin.dde.a(), trivial)?, 0));
+        }
+        let map = crate::dde::Mapping::new(&lin.dde, &self.method())?;
+        Ok((map.spectrum(trivial)?, map.steps_per_delay()))
+    }
+
+    /// The verdict of the linear model: its spectrum, with Newton on the DDE for the
+    /// SDM (the quasi-static model's eigenvalues are exact).
+    fn verdict(&self, lin: &Linearization) -> Result<dde::Verdict, ModelError> {
+        let (spectrum, steps) = self.spectrum_of(lin)?;
+        if !self.variants.regenerative {
             return Ok(dde::Verdict {
                 stable: spectrum.stable(),
                 rightmost_root: spectrum.root_estimate(),
@@ -42,7 +53,38 @@ impl DrillingModel {
                 newton_agrees: true,
             });
         }
-        Ok(dde::analyse(&lin.dde, &self.method(), trivial)?)
+        Ok(dde::refine(&lin.dde, spectrum, steps))
+    }
+
+    /// What the nonlinear maps need of the verdict at (Ω, W0), at the cost of the SDM
+    /// spectrum alone where the point is stable: there the rightmost root is the SDM
+    /// estimate and there is no mechanism; where it is unstable, the root and mechanism
+    /// are those of [`DrillingModel::point`].
+    pub fn stability(&self, rotary_speed: f64, wob: f64) -> Result<Stability, ModelError> {
+        let lin = self.linearize(rotary_speed, wob)?;
+        let (spectrum, steps) = self.spectrum_of(&lin)?;
+        if spectrum.stable() {
+            return Ok(Stability {
+                stable: true,
+                growth_rate: spectrum.growth_rate,
+                rightmost_root: spectrum.root_estimate(),
+                mechanism: None,
+            });
+        }
+        let root = if self.variants.regenerative {
+            dde::refine(&lin.dde, spectrum, steps).rightmost_root
+        } else {
+            spectrum.root_estimate()
+        };
+        let depth = self.steady(rotary_speed, wob)?.depth_of_cut;
+        let ch = wob_limit::DepthOfCutCharacteristic::new(self, rotary_speed)?;
+        let characteristic_root = ch.root_near(root, depth).unwrap_or(root);
+        Ok(Stability {
+            stable: false,
+            growth_rate: spectrum.growth_rate,
+            rightmost_root: root,
+            mechanism: ch.mechanism_of_root(characteristic_root, depth),
+        })
     }
 
     /// Stability at (Ω, W0): SDM multiplier with the trivial μ = 1 removed for the hook
@@ -79,6 +121,20 @@ impl DrillingModel {
             step: v.spectrum.step,
         })
     }
+}
+
+/// The linear verdict of [`DrillingModel::stability`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stability {
+    /// Locally stable (the SDM's dominant multiplier inside the unit circle).
+    pub stable: bool,
+    /// Growth rate of the rightmost root (from the SDM multiplier) \[1/s\].
+    pub growth_rate: f64,
+    /// The rightmost root of the modal model: Newton-refined where unstable, the SDM
+    /// estimate where stable \[1/s\].
+    pub rightmost_root: c64,
+    /// The loop the rightmost root comes from (unstable points).
+    pub mechanism: Option<Mechanism>,
 }
 
 /// The mode at root λ: the null vector of Δ(λ) by three steps of inverse iteration,

@@ -333,6 +333,13 @@ pub fn analyse(
 ) -> Result<Verdict, DdeError> {
     let map = Mapping::new(dde, method)?;
     let spectrum = map.spectrum(trivial)?;
+    Ok(refine(dde, spectrum, map.steps_per_delay()))
+}
+
+/// The verdict of an SDM `spectrum` of `dde` (k = `steps_per_delay`): Newton on the
+/// characteristic equation from the SDM estimate of the rightmost root, kept when it
+/// converges within 2 % (plus 1e-6) of the estimate.
+pub fn refine(dde: &LinearDde, spectrum: Spectrum, steps_per_delay: usize) -> Verdict {
     let estimate = spectrum.root_estimate();
     let newton = refine_root(dde, estimate, 1e-12, 60);
     let agrees =
@@ -342,14 +349,14 @@ pub fn analyse(
     } else {
         estimate
     };
-    Ok(Verdict {
+    Verdict {
         stable: spectrum.stable(),
         spectrum,
-        steps_per_delay: map.steps_per_delay(),
+        steps_per_delay,
         rightmost_root: root,
         newton_converged: newton.converged,
         newton_agrees: agrees,
-    })
+    }
 }
 
 #[cfg(test)]

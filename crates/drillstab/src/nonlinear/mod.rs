@@ -259,7 +259,7 @@ fn mode_kick(model: &DrillingModel, linear: &Linear, test: &AttractorTest) -> bo
 
 /// The linear verdict at (Ω, W0).
 fn linear(model: &DrillingModel, rotary_speed: f64, wob: f64) -> Result<Linear, SimError> {
-    let v = model.point(rotary_speed, wob)?;
+    let v = model.stability(rotary_speed, wob)?;
     Ok(Linear {
         stable: v.stable,
         growth_rate: v.growth_rate,
