@@ -81,6 +81,24 @@ pub(super) struct Rhs<'a> {
     /// the non-zero entries of C, row by row: (j, C_ij) (C is diagonal or block
     /// diagonal; skipping its zeros leaves every sum bit-identical)
     damping_rows: Vec<Vec<(usize, f64)>>,
+    /// the diagonal of C, when C is diagonal and β_a, β_t reach disjoint spans of the
+    /// coordinates (a modal structure): the fast path of [`Rhs::other_forces`]
+    damping_diagonal: Option<Vec<f64>>,
+    /// the coordinates β_a and β_t reach (outside, their entries are exact zeros, so
+    /// sums over these spans are bit-identical to sums over all coordinates)
+    axial: std::ops::Range<usize>,
+    torsional: std::ops::Range<usize>,
+}
+
+/// The span first..=last of the non-zero entries of `b` (empty if none).
+fn span(b: &[f64]) -> std::ops::Range<usize> {
+    match (
+        b.iter().position(|x| *x != 0.0),
+        b.iter().rposition(|x| *x != 0.0),
+    ) {
+        (Some(first), Some(last)) => first..last + 1,
+        _ => 0..0,
+    }
 }
 
 impl<'a> Rhs<'a> {
@@ -134,7 +152,15 @@ impl<'a> Rhs<'a> {
                         .collect()
                 })
                 .collect(),
+            damping_diagonal: None,
+            axial: span(&structure.bit_axial),
+            torsional: span(&structure.bit_torsional),
         };
+        let diagonal = (0..nq).all(|i| (0..nq).all(|j| i == j || structure.damping[(i, j)] == 0.0));
+        let (a, r) = (&rhs.axial, &rhs.torsional);
+        let disjoint = a.end <= r.start || r.end <= a.start;
+        rhs.damping_diagonal =
+            (diagonal && disjoint).then(|| (0..nq).map(|i| structure.damping[(i, i)]).collect());
         let c = bit.contact_loads(d0, rhs.delta_d);
         rhs.w_bar = c.wob;
         rhs.t_bar = c.cutting_torque + bit.friction_arm() * rhs.mu(omega) * c.friction_normal;
@@ -183,13 +209,23 @@ impl<'a> Rhs<'a> {
 
     /// The current point (t; ũ = β_aᵀy, ũ̇, φ̃ = β_tᵀy, φ̃̇; S̃ unknown yet).
     fn point(&self, t: f64, y: &[f64], yd: &[f64]) -> Point {
-        let (ba, bt) = (&self.s.bit_axial, &self.s.bit_torsional);
+        let (a, r) = (self.axial.clone(), self.torsional.clone());
         let (mut u, mut ud, mut p, mut pd) = (0.0, 0.0, 0.0, 0.0);
-        for i in 0..y.len() {
-            u += ba[i] * y[i];
-            ud += ba[i] * yd[i];
-            p += bt[i] * y[i];
-            pd += bt[i] * yd[i];
+        for ((b, x), v) in self.s.bit_axial[a.clone()]
+            .iter()
+            .zip(&y[a.clone()])
+            .zip(&yd[a])
+        {
+            u += b * x;
+            ud += b * v;
+        }
+        for ((b, x), v) in self.s.bit_torsional[r.clone()]
+            .iter()
+            .zip(&y[r.clone()])
+            .zip(&yd[r])
+        {
+            p += b * x;
+            pd += b * v;
         }
         Point {
             t,
@@ -241,12 +277,36 @@ impl<'a> Rhs<'a> {
         let (ba, bt) = (&self.s.bit_axial, &self.s.bit_torsional);
         let nq = y.len();
         let mut num = 0.0;
+        let dw = -(wob - self.w_bar);
+        if let Some(c) = &self.damping_diagonal {
+            // the same sums as below: a zero C_ii is skipped, as in the row lists, and
+            // dW β_a,i + T̄ β_t,i is the one non-zero term (or 0) where the spans are apart
+            let (k, c, yd) = (&self.s.stiffness[..nq], &c[..nq], &yd[..nq]);
+            let acc = &mut acc[..nq];
+            for i in 0..nq {
+                let mut f = -k[i] * y[i];
+                if c[i] != 0.0 {
+                    f -= c[i] * yd[i];
+                }
+                acc[i] = f;
+            }
+            let (a, r) = (self.axial.clone(), self.torsional.clone());
+            for (f, b) in acc[a.clone()].iter_mut().zip(&ba[a]) {
+                *f += dw * b;
+            }
+            let inv_m = &self.inv_m[r.clone()];
+            for ((f, b), m) in acc[r.clone()].iter_mut().zip(&bt[r]).zip(inv_m) {
+                *f += self.t_bar * b;
+                num += b * m * *f;
+            }
+            return num / self.bt_mb;
+        }
         for i in 0..nq {
             let mut f = -self.s.stiffness[i] * y[i];
             for &(j, c) in &self.damping_rows[i] {
                 f -= c * yd[j];
             }
-            f += -(wob - self.w_bar) * ba[i] + self.t_bar * bt[i];
+            f += dw * ba[i] + self.t_bar * bt[i];
             acc[i] = f;
             num += bt[i] * self.inv_m[i] * f;
         }
@@ -278,9 +338,14 @@ impl<'a> Rhs<'a> {
         } else {
             self.bit.sliding_torque(&loads, self.mu(speed), speed)
         };
-        let bt = &self.s.bit_torsional;
-        for i in 0..y.len() {
-            acc[i] = (acc[i] - torque * bt[i]) * self.inv_m[i];
+        // (a − T·0) m⁻¹ = a m⁻¹ exactly outside the torsional span
+        let n = y.len();
+        let r = self.torsional.clone();
+        for (a, b) in acc[r.clone()].iter_mut().zip(&self.s.bit_torsional[r]) {
+            *a -= torque * b;
+        }
+        for (a, m) in acc[..n].iter_mut().zip(&self.inv_m[..n]) {
+            *a *= m;
         }
         BitEval {
             tau: sf.tau,
@@ -383,6 +448,24 @@ impl State {
     }
 }
 
+/// The state of an RK4 stage: y_s = y + c v, ẏ_s = ẏ + c k (v, k the velocity and the
+/// acceleration of the stage before), and v_s = ẏ_s kept for the update.
+fn stage(
+    c: f64,
+    (y, yd): (&[f64], &[f64]),
+    (v, k): (&[f64], &[f64]),
+    (ys, yds, vs): (&mut [f64], &mut [f64], &mut [f64]),
+) {
+    let n = y.len();
+    let (yd, v, k) = (&yd[..n], &v[..n], &k[..n]);
+    let (ys, yds, vs) = (&mut ys[..n], &mut yds[..n], &mut vs[..n]);
+    for i in 0..n {
+        ys[i] = y[i] + c * v[i];
+        yds[i] = yd[i] + c * k[i];
+        vs[i] = yds[i];
+    }
+}
+
 /// Width of the bracket, as a fraction of the step, to which a switching instant is
 /// located ([`Rk4::step_located`]).
 pub(super) const EVENT_TOLERANCE: f64 = 1e-3;
@@ -442,26 +525,17 @@ impl Rk4 {
             let e = rhs.eval(hist, t, y, yd, s.stuck, s.tau, k1);
             (e.tau, e.tau_rate)
         };
-        for i in 0..nq {
-            ys[i] = y[i] + 0.5 * h * yd[i];
-            yds[i] = yd[i] + 0.5 * h * k1[i];
-            v1[i] = yds[i];
-        }
+        stage(0.5 * h, (y, yd), (yd, k1), (ys, yds, v1));
         let guess2 = tau1 + 0.5 * h * rate1;
         let e2 = rhs.eval(hist, t + 0.5 * h, ys, yds, s.stuck, guess2, k2);
-        for i in 0..nq {
-            ys[i] = y[i] + 0.5 * h * v1[i];
-            yds[i] = yd[i] + 0.5 * h * k2[i];
-            v2[i] = yds[i];
-        }
+        stage(0.5 * h, (y, yd), (v1, k2), (ys, yds, v2));
         let _ = rhs.eval(hist, t + 0.5 * h, ys, yds, s.stuck, e2.tau, k3);
-        for i in 0..nq {
-            ys[i] = y[i] + h * v2[i];
-            yds[i] = yd[i] + h * k3[i];
-            v3[i] = yds[i];
-        }
+        stage(h, (y, yd), (v2, k3), (ys, yds, v3));
         let guess4 = e2.tau + 0.5 * h * e2.tau_rate;
         s.tau = rhs.eval(hist, t + h, ys, yds, s.stuck, guess4, k4).tau;
+        let (y, yd) = (&mut y[..nq], &mut yd[..nq]);
+        let (v1, v2, v3) = (&v1[..nq], &v2[..nq], &v3[..nq]);
+        let (k1, k2, k3, k4) = (&k1[..nq], &k2[..nq], &k3[..nq], &k4[..nq]);
         for i in 0..nq {
             y[i] += h / 6.0 * (yd[i] + 2.0 * v1[i] + 2.0 * v2[i] + v3[i]);
             yd[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
