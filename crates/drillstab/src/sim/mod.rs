@@ -540,9 +540,14 @@ pub fn simulate_with_top(
             options.progress.report(n as f64 / plan.steps as f64);
         }
         let t_new = advance(&rhs, &mut hist, &mut rk, n, plan.h, &mut s)?;
+        // (a NaN stops the run in `advance`, so the comparisons see none)
         for (y, yd) in s.y.iter().zip(&s.yd) {
-            max_dev = max_dev.max(y.abs());
-            max_vel = max_vel.max(yd.abs());
+            if y.abs() > max_dev {
+                max_dev = y.abs();
+            }
+            if yd.abs() > max_vel {
+                max_vel = yd.abs();
+            }
         }
         let sample = window_sample(&rhs, t_new, &s);
         window.push(&sample);
@@ -652,11 +657,12 @@ fn advance(
 /// What the summary window takes of the state at t: Φ̇_b = Ω + β_tᵀẏ, U̇_b = V0 + β_aᵀẏ,
 /// ũ = β_aᵀy, stuck, off bottom (d ≤ 0).
 fn window_sample(rhs: &Rhs, t: f64, s: &State) -> WindowSample {
+    let [u, ud, _, pd] = rhs.bit_state(&s.y, &s.yd);
     WindowSample {
         time: t,
-        bit_speed: rhs.bit_speed(&s.yd),
-        bit_axial_velocity: rhs.v0 + dot(&rhs.s.bit_axial, &s.yd),
-        bit_axial_deviation: dot(&rhs.s.bit_axial, &s.y),
+        bit_speed: rhs.omega + pd,
+        bit_axial_velocity: rhs.v0 + ud,
+        bit_axial_deviation: u,
         stuck: s.stuck,
         off_bottom: s.e.depth <= 0.0,
     }

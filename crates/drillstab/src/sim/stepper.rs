@@ -90,6 +90,19 @@ pub(super) struct Rhs<'a> {
     torsional: std::ops::Range<usize>,
 }
 
+/// (bᵀx, bᵀv) over the coordinates `span`.
+#[inline]
+fn dot2(b: &[f64], (x, v): (&[f64], &[f64]), span: std::ops::Range<usize>) -> (f64, f64) {
+    let b = &b[span.clone()];
+    let (x, v) = (&x[span.clone()][..b.len()], &v[span][..b.len()]);
+    let (mut bx, mut bv) = (0.0, 0.0);
+    for i in 0..b.len() {
+        bx += b[i] * x[i];
+        bv += b[i] * v[i];
+    }
+    (bx, bv)
+}
+
 /// The span first..=last of the non-zero entries of `b` (empty if none).
 fn span(b: &[f64]) -> std::ops::Range<usize> {
     match (
@@ -196,37 +209,26 @@ impl<'a> Rhs<'a> {
     /// The history node of a state: (ũ, ũ̇, φ̃, φ̃̇, S̃, S̃̇) with the rock surface
     /// S̃ = max(ũ, σ̃) (its derivative from the same branch).
     pub fn node(&self, y: &[f64], yd: &[f64], e: &BitEval) -> [f64; 6] {
-        let (ba, bt) = (&self.s.bit_axial, &self.s.bit_torsional);
-        let u = dot(ba, y);
-        let ud = dot(ba, yd);
+        let [u, ud, p, pd] = self.bit_state(y, yd);
         let (s, sd) = if u >= e.sigma {
             (u, ud)
         } else {
             (e.sigma, e.sigma_dot)
         };
-        [u, ud, dot(bt, y), dot(bt, yd), s, sd]
+        [u, ud, p, pd, s, sd]
+    }
+
+    /// (ũ, ũ̇, φ̃, φ̃̇) = (β_aᵀy, β_aᵀẏ, β_tᵀy, β_tᵀẏ), summed over the coordinates β_a and
+    /// β_t reach.
+    pub fn bit_state(&self, y: &[f64], yd: &[f64]) -> [f64; 4] {
+        let (u, ud) = dot2(&self.s.bit_axial, (y, yd), self.axial.clone());
+        let (p, pd) = dot2(&self.s.bit_torsional, (y, yd), self.torsional.clone());
+        [u, ud, p, pd]
     }
 
     /// The current point (t; ũ = β_aᵀy, ũ̇, φ̃ = β_tᵀy, φ̃̇; S̃ unknown yet).
     fn point(&self, t: f64, y: &[f64], yd: &[f64]) -> Point {
-        let (a, r) = (self.axial.clone(), self.torsional.clone());
-        let (mut u, mut ud, mut p, mut pd) = (0.0, 0.0, 0.0, 0.0);
-        for ((b, x), v) in self.s.bit_axial[a.clone()]
-            .iter()
-            .zip(&y[a.clone()])
-            .zip(&yd[a])
-        {
-            u += b * x;
-            ud += b * v;
-        }
-        for ((b, x), v) in self.s.bit_torsional[r.clone()]
-            .iter()
-            .zip(&y[r.clone()])
-            .zip(&yd[r])
-        {
-            p += b * x;
-            pd += b * v;
-        }
+        let [u, ud, p, pd] = self.bit_state(y, yd);
         Point {
             t,
             v: [u, ud, p, pd, 0.0, 0.0],
