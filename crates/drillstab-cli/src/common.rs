@@ -22,12 +22,25 @@ pub struct ParamsArg {
     /// of the parameter set). Same as --set analysis.route=...
     #[arg(long, value_name = "exact|modal")]
     pub route: Option<String>,
+    /// Top boundary of the string: "hook" (constant hook load, the default),
+    /// "constant-velocity" (the top moves at the steady rate of penetration) or "lumped"
+    /// (the two-degree-of-freedom lumped limit; docs/model.md#top-boundary-conditions).
+    /// Same as --set model.top=...
+    #[arg(long, value_name = "hook|constant-velocity|lumped")]
+    pub top: Option<String>,
 }
 
 impl ParamsArg {
     /// Loads and validates the set; warnings go to stderr.
     pub fn load(&self) -> anyhow::Result<Params> {
-        let p = self.load_sets()?;
+        let mut p = self.load_sets()?;
+        if let Some(t) = &self.top {
+            p = p.with_override("model.top", t).map_err(|_| {
+                input_error(format!(
+                    "--top {t:?}: accepted: hook, constant-velocity, lumped"
+                ))
+            })?;
+        }
         match &self.route {
             None => Ok(p),
             Some(r) => p
@@ -87,6 +100,9 @@ impl ParamsArg {
             .as_ref()
             .map_or_else(|| "default".to_string(), |p| p.display().to_string());
         let mut overrides = self.set.clone();
+        if let Some(t) = &self.top {
+            overrides.push(format!("model.top={t}"));
+        }
         if let Some(r) = &self.route {
             overrides.push(format!("analysis.route={r}"));
         }

@@ -7,7 +7,6 @@ use crate::common::{
 };
 use crate::input_error;
 use anyhow::Context;
-use drillstab::params::Params;
 use drillstab::report::sim_figures;
 use drillstab::sim::{simulate, Perturbation, SimError, SimOptions};
 use drillstab::units::Dimension;
@@ -39,9 +38,6 @@ pub struct Args {
     perturb_axial: String,
     #[command(flatten)]
     params: ParamsArg,
-    /// Top boundary: hook, constant-velocity or lumped (shorthand for --set model.top=..).
-    #[arg(long)]
-    top: Option<String>,
     /// Rows of timeseries.csv (the run is decimated to about this many; 0 = every step;
     /// at most 1e9, and within the memory budget).
     #[arg(long, default_value = "6000", allow_hyphen_values = true)]
@@ -55,14 +51,6 @@ pub struct Args {
     /// Do not write the figures (sim_*.png, sim_*.svg).
     #[arg(long)]
     no_plots: bool,
-}
-
-fn load_params(args: &Args) -> anyhow::Result<Params> {
-    let mut params = args.params.clone();
-    if let Some(top) = &args.top {
-        params.set.insert(0, format!("model.top={top}"));
-    }
-    params.load()
 }
 
 /// The library's option check ([`SimError::Invalid`]) as the user wrote it: the flag and
@@ -110,7 +98,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .as_ref()
         .map(|t| quantity("--max-step", t, Dimension::Time))
         .transpose()?;
-    let params = load_params(&args)?;
+    let params = args.params.load()?;
     let model = crate::common::build_model(&params)?;
     let options = SimOptions {
         duration,

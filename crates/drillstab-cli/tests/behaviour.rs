@@ -105,3 +105,20 @@ fn route_is_a_shorthand_for_the_analysis_key() {
         "{err}"
     );
 }
+
+#[test]
+fn top_is_a_shorthand_for_the_model_key_on_every_drilling_command() {
+    let point = ["point", "--speed", "20 rad/s", "--wob", "100 kN", "--json"];
+    let (code, by_flag, err) = run(&[&point[..], &["--top", "lumped"]].concat());
+    assert_eq!(code, 0, "{err}");
+    let (_, by_key, _) = run(&[&point[..], &["--set", "model.top=lumped"]].concat());
+    assert_eq!(by_flag, by_key);
+    let (_, hook, _) = run(&point);
+    assert_ne!(by_flag, hook);
+    let (code, _, err) = run(&[&point[..], &["--top", "rigid"]].concat());
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("--top \"rigid\": accepted: hook, constant-velocity, lumped"),
+        "{err}"
+    );
+}

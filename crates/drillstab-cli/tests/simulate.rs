@@ -59,7 +59,7 @@ fn simulate_bad_input_names_the_option() {
         ),
         (
             vec!["--speed", "8 rad/s", "--wob", "60 kN", "--top", "x"],
-            "model.top",
+            "--top \"x\": accepted: hook, constant-velocity, lumped",
         ),
         (
             vec!["--speed", "8 rad/s", "--wob", "60 kN", "--window", "2"],
