@@ -512,4 +512,5 @@ class Model:
         points_per_period: float = 40.0,
     ) -> Sweep:
         """A hysteresis sweep (``drillstab sweep``): exactly one of ``speed`` and ``wob`` is
-        a range of ``steps`` values, run up then down."""
+        a range of ``steps`` values, run up then down. Ctrl-C stops it between runs
+        (``KeyboardInterrupt``)."""

@@ -88,8 +88,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let options = args.run.options()?;
     let _lock = OutLock::acquire("--out", &args.out, "sweep")?;
     let pb = crate::common::bar("sweep (runs up and down)", 2 * values.len() as u64);
-    let result = sweep(&model, axis, &values, &options, &mut |_| pb.inc(1))
-        .map_err(|e| anyhow::Error::from(e).context("sweep"))?;
+    let result = sweep(&model, axis, &values, &options, &mut |_| {
+        pb.inc(1);
+        true
+    })
+    .map_err(|e| anyhow::Error::from(e).context("sweep"))?;
     pb.finish_and_clear();
     let wob_max = match axis {
         SweepAxis::Wob { rotary_speed } => drillstab::wob_limit(&model, rotary_speed)

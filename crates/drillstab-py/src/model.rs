@@ -613,7 +613,7 @@ impl PyModel {
     /// a range (``"FROM..TO"`` or a (from, to) pair) of ``steps`` values, run up and then
     /// down, each run continued from the end of the previous one; the other is one value.
     /// ``max_time``, ``kick`` and ``points_per_period`` as in ``map``. A WOB sweep also
-    /// gives W0_max at its speed.
+    /// gives W0_max at its speed. Ctrl-C stops it between runs (``KeyboardInterrupt``).
     #[pyo3(signature = (
         speed, wob, *, steps = 12, max_time = None, kick = 0.01, points_per_period = 40.0
     ))]
@@ -684,9 +684,11 @@ impl PyModel {
         };
         let options = nonlinear_options(py, max_time, kick, points_per_period)?;
         let model = &self.model;
-        let record = without_gil(py, "sweep", || {
-            let result = sweep(model, axis, &values, &options, &mut |_| {})
-                .map_err(|e| sim_error(e, "sweep"))?;
+        let record = interruptible(py, "sweep", |stop| {
+            let result = sweep(model, axis, &values, &options, &mut |_| {
+                !stop.load(Ordering::Relaxed)
+            })
+            .map_err(|e| sim_error(e, "sweep"))?;
             // the CLI's sweep_cmd::run
             let wob_max = match axis {
                 SweepAxis::Wob { rotary_speed } => drillstab::wob_limit(model, rotary_speed)

@@ -373,6 +373,13 @@ def test_ctrl_c_stops_a_map():
     assert waited < 20, waited
 
 
+def test_ctrl_c_stops_a_sweep():
+    """SIGINT during a long sweep raises KeyboardInterrupt once the run in flight ends."""
+    waited = _seconds_to_stop("sweep('200 rpm', '25 kN..300 kN', steps=200)", timeout=120)
+    print(f"\nsweep stopped {waited:.2f} s after SIGINT")
+    assert waited < 20, waited
+
+
 def test_memory_budget(model):
     assert drillstab.max_memory() == 2 << 30
     with pytest.raises(ValueError, match="needs about"):

@@ -91,14 +91,15 @@ impl SweepResult {
 }
 
 /// The sweep over `values` (ascending): up from the steady state with the small kick at
-/// the first value, then down from the end of the last run up; `done` is told each run
-/// finished.
+/// the first value, then down from the end of the last run up; `done` is told the number
+/// of runs finished after each, and returns whether to go on (false: the sweep stops
+/// there with [`SimError::Stopped`]).
 pub fn sweep(
     model: &DrillingModel,
     axis: SweepAxis,
     values: &[f64],
     options: &NonlinearOptions,
-    done: &mut dyn FnMut(usize),
+    done: &mut dyn FnMut(usize) -> bool,
 ) -> Result<SweepResult, SimError> {
     let options = &options.following();
     let mut runs = 0;
@@ -125,7 +126,9 @@ pub fn sweep(
                 outcome,
             });
             runs += 1;
-            done(runs);
+            if !done(runs) {
+                return Err(SimError::Stopped { runs });
+            }
         }
         Ok(points)
     };

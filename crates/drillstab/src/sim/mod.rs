@@ -127,6 +127,9 @@ pub enum SimError {
     /// Refused before any work: the run does not fit the memory budget.
     #[error("{0}")]
     OverBudget(#[from] crate::budget::OverBudget),
+    /// A sweep stopped by its caller ([`crate::nonlinear::sweep`]'s `done`).
+    #[error("stopped by the caller after {runs} runs")]
+    Stopped { runs: usize },
 }
 
 /// Most steps of one run (about ten minutes of work).

@@ -637,7 +637,7 @@ fn nonlinear(
             let axis = SweepAxis::Wob {
                 rotary_speed: sweep_speed,
             };
-            let r = sweep(model, axis, &values, &run, &mut |_| {})?;
+            let r = sweep(model, axis, &values, &run, &mut |_| true)?;
             Ok(Some(SweepData {
                 record: SweepRecord::of(&r, run.max_time, Some(wob_max)),
                 speed: sweep_speed,
