@@ -17,14 +17,14 @@ use drillstab::analysis::wob_limit::{
 };
 use drillstab::analysis::{DrillingModel, ModelError};
 use drillstab::limits;
-use drillstab::params::Route;
 use drillstab::nonlinear::{sweep, NonlinearOptions, SweepAxis};
 use drillstab::numerics::linspace;
+use drillstab::params::Route;
 use drillstab::report::records::{MapResult, SimulationRecord, SweepRecord};
 use drillstab::sim::{simulate, Perturbation, SimError, SimOptions};
 use drillstab::units::{parse_range, Dimension};
-use pyo3::prelude::*;
 use pyo3::exceptions::PyTypeError;
+use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyString};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
@@ -167,12 +167,12 @@ fn nonlinear_options(
 ) -> PyResult<NonlinearOptions> {
     let default = PyString::new(py, "200 s").into_any();
     let t = quantity("max_time", max_time.unwrap_or(&default), Dimension::Time)?;
-    limits::check_nonlinear_options(t.value, kick, points_per_period).map_err(|e| match e
-        .quantity
-    {
-        limits::Limited::MaxTime => limit_error("max_time", &t.shown, e),
-        limits::Limited::Kick => limit_error("kick", &kick.to_string(), e),
-        _ => limit_error("points_per_period", &points_per_period.to_string(), e),
+    limits::check_nonlinear_options(t.value, kick, points_per_period).map_err(|e| {
+        match e.quantity {
+            limits::Limited::MaxTime => limit_error("max_time", &t.shown, e),
+            limits::Limited::Kick => limit_error("kick", &kick.to_string(), e),
+            _ => limit_error("points_per_period", &points_per_period.to_string(), e),
+        }
     })?;
     Ok(NonlinearOptions::with(t.value, kick, points_per_period))
 }
@@ -640,7 +640,8 @@ impl PyModel {
         let check_wob = |shown: &str, w: f64| -> PyResult<()> {
             limits::check_wob(w).map_err(|e| limit_error("wob", shown, e))?;
             limits::check_sweep_wob(w, wearflat).map_err(|e| limit_error("wob", shown, e))?;
-            limits::check_string_weight(w, top, weight).map_err(|e| limit_error("wob", shown, e))?;
+            limits::check_string_weight(w, top, weight)
+                .map_err(|e| limit_error("wob", shown, e))?;
             Ok(())
         };
         let check_speed = |shown: &str, s: f64| -> PyResult<()> {
@@ -667,7 +668,10 @@ impl PyModel {
                 let (lo, hi, shown) = quantity_range("speed", speed, Dimension::AngularVelocity)?;
                 check_speed(&shown, lo.value)?;
                 check_speed(&shown, hi.value)?;
-                (SweepAxis::Speed { wob: w.value }, linspace(lo.value, hi.value, n))
+                (
+                    SweepAxis::Speed { wob: w.value },
+                    linspace(lo.value, hi.value, n),
+                )
             }
             _ => {
                 let shown = |o: &Bound<'_, PyAny>| match o.cast::<PyString>() {

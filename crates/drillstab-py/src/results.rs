@@ -10,8 +10,8 @@ use drillstab::analysis::wob_limit::{Threshold, WobLimit, WobMax};
 use drillstab::analysis::PointVerdict;
 use drillstab::nonlinear::Class;
 use drillstab::report::records::{
-    ChartResult, LimitStatus, MapResult, MapRow, OperatingPoint, PointRecord, Root,
-    SteadyRecord, SweepRecord, SweepRow, ThresholdRecord, WobLimitRecord,
+    ChartResult, LimitStatus, MapResult, MapRow, OperatingPoint, PointRecord, Root, SteadyRecord,
+    SweepRecord, SweepRow, ThresholdRecord, WobLimitRecord,
 };
 use drillstab::steady::SteadyState;
 use pyo3::exceptions::PyIndexError;
