@@ -107,15 +107,10 @@ const SEVERITY_BINS: [(f64, &str, (u8, u8, u8)); 6] = [
     (f64::INFINITY, "≥ 1.5", (90, 0, 0)),
 ];
 
-/// The severity of a run's attractor: 0 when the run was identified as steady (its last
-/// segment is then a decaying transient, not the attractor), else that of its last segment;
+/// The severity of a run's attractor (0 for a steady end, [`super::records::RunRecord::of`]);
 /// `missing` when the mean bit speed is zero.
 fn attractor_severity(r: &super::records::RunRecord, missing: f64) -> f64 {
-    if r.end == Some(crate::sim::AttractorKind::Steady) {
-        0.0
-    } else {
-        r.stick_slip_severity.unwrap_or(missing)
-    }
+    r.stick_slip_severity.unwrap_or(missing)
 }
 
 /// The severity map: the larger stick-slip severity (max − min)/(2 mean) of the bit speed

@@ -1302,7 +1302,8 @@ pub struct RunRecord {
     /// Simulated time \[s\] until the attractor was identified (or the longest time).
     pub time_s: f64,
     /// (max − min)/(2 mean) of the bit speed over the last segment (null when the mean is
-    /// zero).
+    /// zero). This and the fields below are the steady state's own values when `end` is
+    /// `steady`: 0, Ω, Ω, 0, 0 and the steady rate of penetration.
     pub stick_slip_severity: Option<f64>,
     /// Smallest bit speed over the last segment [rad/s].
     pub bit_speed_min_rad_s: f64,
@@ -1317,18 +1318,31 @@ pub struct RunRecord {
 }
 
 impl RunRecord {
-    /// The record of a run.
+    /// The record of a run: the statistics of its last segment, or, when it ended steady,
+    /// those of the steady state it ended on (severity 0, bit speed Ω, neither stuck nor
+    /// off bottom, mean ROP V0) — not of the last segment of the decay, which the test may
+    /// take while it is still large (three segments each decaying by more than ε_t).
     pub fn of(o: &crate::nonlinear::Outcome) -> Self {
+        if o.steady() {
+            let (omega, v0) = (o.end.rotary_speed, o.end.v0);
+            return RunRecord {
+                start: o.start,
+                end: o.attractor,
+                regime: "steady".to_string(),
+                time_s: o.time,
+                stick_slip_severity: Some(0.0),
+                bit_speed_min_rad_s: omega,
+                bit_speed_max_rad_s: omega,
+                stuck_fraction: 0.0,
+                off_bottom_fraction: 0.0,
+                mean_rop_m_h: v0 * 3600.0,
+            };
+        }
         let s = &o.summary;
-        let regime = if o.steady() {
-            "steady"
-        } else {
-            s.regime.as_str()
-        };
         RunRecord {
             start: o.start,
             end: o.attractor,
-            regime: regime.to_string(),
+            regime: s.regime.as_str().to_string(),
             time_s: o.time,
             stick_slip_severity: Some(s.stick_slip_severity).filter(|v| v.is_finite()),
             bit_speed_min_rad_s: s.min_bit_speed,
