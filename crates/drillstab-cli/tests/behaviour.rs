@@ -92,33 +92,36 @@ fn dde_names_the_discretization_in_words() {
 }
 
 #[test]
-fn route_is_a_shorthand_for_the_analysis_key() {
+fn route_and_top_are_shorthands_for_their_keys_on_every_drilling_command() {
     let point = ["point", "--speed", "20 rad/s", "--wob", "100 kN", "--json"];
-    let (code, by_flag, err) = run(&[&point[..], &["--route", "modal"]].concat());
-    assert_eq!(code, 0, "{err}");
-    let (_, by_key, _) = run(&[&point[..], &["--set", "analysis.route=modal"]].concat());
-    assert_eq!(by_flag, by_key);
-    let (code, _, err) = run(&[&point[..], &["--route", "galerkin"]].concat());
-    assert_eq!(code, 2);
-    assert!(
-        err.contains("--route \"galerkin\"") && err.contains("exact"),
-        "{err}"
-    );
-}
-
-#[test]
-fn top_is_a_shorthand_for_the_model_key_on_every_drilling_command() {
-    let point = ["point", "--speed", "20 rad/s", "--wob", "100 kN", "--json"];
-    let (code, by_flag, err) = run(&[&point[..], &["--top", "lumped"]].concat());
-    assert_eq!(code, 0, "{err}");
-    let (_, by_key, _) = run(&[&point[..], &["--set", "model.top=lumped"]].concat());
-    assert_eq!(by_flag, by_key);
-    let (_, hook, _) = run(&point);
-    assert_ne!(by_flag, hook);
-    let (code, _, err) = run(&[&point[..], &["--top", "rigid"]].concat());
-    assert_eq!(code, 2);
-    assert!(
-        err.contains("--top \"rigid\": accepted: hook, constant-velocity, lumped"),
-        "{err}"
-    );
+    let (_, default, _) = run(&point);
+    for (flag, value, key, bad, message) in [
+        (
+            "--route",
+            "modal",
+            "analysis.route",
+            "galerkin",
+            "accepted: exact, modal",
+        ),
+        (
+            "--top",
+            "lumped",
+            "model.top",
+            "rigid",
+            "accepted: hook, constant-velocity, lumped",
+        ),
+    ] {
+        let (code, by_flag, err) = run(&[&point[..], &[flag, value]].concat());
+        assert_eq!(code, 0, "{flag}: {err}");
+        let set = format!("{key}={value}");
+        let (_, by_key, _) = run(&[&point[..], &["--set", &set]].concat());
+        assert_eq!(by_flag, by_key, "{flag}");
+        assert_ne!(by_flag, default, "{flag}");
+        let (code, _, err) = run(&[&point[..], &[flag, bad]].concat());
+        assert_eq!(code, 2, "{flag} {bad}");
+        assert!(
+            err.contains(&format!("{flag} \"{bad}\": {message}")),
+            "{err}"
+        );
+    }
 }

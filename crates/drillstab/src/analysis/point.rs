@@ -19,12 +19,7 @@ impl DrillingModel {
         rotary_speed: f64,
         wob: f64,
     ) -> Result<crate::dde::Spectrum, ModelError> {
-        let lin = self.linearize(rotary_speed, wob)?;
-        let trivial = lin.has_trivial_root.then_some(TRIVIAL_TOLERANCE);
-        if !self.variants.regenerative {
-            return Ok(crate::dde::ode::ode_spectrum(lin.dde.a(), trivial)?);
-        }
-        Ok(crate::dde::Mapping::new(&lin.dde, &self.method())?.spectrum(trivial)?)
+        Ok(self.spectrum_of(&self.linearize(rotary_speed, wob)?)?.0)
     }
 
     /// The spectrum of the linear model and the SDM's steps per delay: the SDM, or, for
@@ -39,21 +34,43 @@ impl DrillingModel {
         Ok((map.spectrum(trivial)?, map.steps_per_delay()))
     }
 
-    /// The verdict of the linear model: its spectrum, with Newton on the DDE for the
-    /// SDM (the quasi-static model's eigenvalues are exact).
-    fn verdict(&self, lin: &Linearization) -> Result<dde::Verdict, ModelError> {
-        let (spectrum, steps) = self.spectrum_of(lin)?;
+    /// The verdict of a spectrum of the linear model: with Newton on the DDE for the SDM
+    /// (the quasi-static model's eigenvalues are exact).
+    fn verdict(
+        &self,
+        lin: &Linearization,
+        (spectrum, steps): (dde::Spectrum, usize),
+    ) -> dde::Verdict {
         if !self.variants.regenerative {
-            return Ok(dde::Verdict {
+            return dde::Verdict {
                 stable: spectrum.stable(),
                 rightmost_root: spectrum.root_estimate(),
                 spectrum,
                 steps_per_delay: 0,
                 newton_converged: true,
                 newton_agrees: true,
-            });
+            };
         }
-        Ok(dde::refine(&lin.dde, spectrum, steps))
+        dde::refine(&lin.dde, spectrum, steps)
+    }
+
+    /// The root of the route's characteristic function near the modal root `root` (None if
+    /// not found) and, for an unstable point, the loop that root comes from.
+    fn mechanism_at(
+        &self,
+        rotary_speed: f64,
+        root: c64,
+        depth_of_cut: f64,
+        stable: bool,
+    ) -> Result<(Option<c64>, Option<Mechanism>), ModelError> {
+        let ch = wob_limit::DepthOfCutCharacteristic::new(self, rotary_speed)?;
+        let characteristic_root = ch.root_near(root, depth_of_cut);
+        let mechanism = if stable {
+            None
+        } else {
+            ch.mechanism_of_root(characteristic_root.unwrap_or(root), depth_of_cut)
+        };
+        Ok((characteristic_root, mechanism))
     }
 
     /// What the nonlinear maps need of the verdict at (Ω, W0), at the cost of the SDM
@@ -62,28 +79,23 @@ impl DrillingModel {
     /// are those of [`DrillingModel::point`].
     pub fn stability(&self, rotary_speed: f64, wob: f64) -> Result<Stability, ModelError> {
         let lin = self.linearize(rotary_speed, wob)?;
-        let (spectrum, steps) = self.spectrum_of(&lin)?;
-        if spectrum.stable() {
+        let spectrum = self.spectrum_of(&lin)?;
+        if spectrum.0.stable() {
             return Ok(Stability {
                 stable: true,
-                growth_rate: spectrum.growth_rate,
-                rightmost_root: spectrum.root_estimate(),
+                growth_rate: spectrum.0.growth_rate,
+                rightmost_root: spectrum.0.root_estimate(),
                 mechanism: None,
             });
         }
-        let root = if self.variants.regenerative {
-            dde::refine(&lin.dde, spectrum, steps).rightmost_root
-        } else {
-            spectrum.root_estimate()
-        };
+        let v = self.verdict(&lin, spectrum);
         let depth = self.steady(rotary_speed, wob)?.depth_of_cut;
-        let ch = wob_limit::DepthOfCutCharacteristic::new(self, rotary_speed)?;
-        let characteristic_root = ch.root_near(root, depth).unwrap_or(root);
+        let (_, mechanism) = self.mechanism_at(rotary_speed, v.rightmost_root, depth, false)?;
         Ok(Stability {
             stable: false,
-            growth_rate: spectrum.growth_rate,
-            rightmost_root: root,
-            mechanism: ch.mechanism_of_root(characteristic_root, depth),
+            growth_rate: v.spectrum.growth_rate,
+            rightmost_root: v.rightmost_root,
+            mechanism,
         })
     }
 
@@ -92,16 +104,14 @@ impl DrillingModel {
     pub fn point(&self, rotary_speed: f64, wob: f64) -> Result<PointVerdict, ModelError> {
         let lin = self.linearize(rotary_speed, wob)?;
         let steady = self.steady(rotary_speed, wob)?;
-        let v = self.verdict(&lin)?;
+        let v = self.verdict(&lin, self.spectrum_of(&lin)?);
         let share = axial_energy_share(&self.structure, &lin, v.rightmost_root);
-        let ch = wob_limit::DepthOfCutCharacteristic::new(self, rotary_speed)?;
-        let characteristic_root = ch.root_near(v.rightmost_root, steady.depth_of_cut);
-        let root = characteristic_root.unwrap_or(v.rightmost_root);
-        let mechanism = if v.stable {
-            None
-        } else {
-            ch.mechanism_of_root(root, steady.depth_of_cut)
-        };
+        let (characteristic_root, mechanism) = self.mechanism_at(
+            rotary_speed,
+            v.rightmost_root,
+            steady.depth_of_cut,
+            v.stable,
+        )?;
         Ok(PointVerdict {
             steady,
             stable: v.stable,

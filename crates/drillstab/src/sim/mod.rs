@@ -678,6 +678,7 @@ fn window_sample(rhs: &Rhs, t: f64, s: &State) -> WindowSample {
 /// defined.
 fn record(rhs: &Rhs, top: Option<&TopLoads>, t: f64, s: &State) -> Sample {
     let (st, y, yd, e) = (rhs.s, &s.y, &s.yd, &s.e);
+    let [u, ud, p, pd] = rhs.bit_state(y, yd);
     let lumped = st.top == TopBoundary::Lumped;
     let top_torque = if lumped {
         let j = st.n_axial;
@@ -699,14 +700,14 @@ fn record(rhs: &Rhs, top: Option<&TopLoads>, t: f64, s: &State) -> Sample {
     };
     Sample {
         time: t,
-        bit_speed: rhs.omega + dot(&st.bit_torsional, yd),
-        bit_axial_velocity: rhs.v0 + dot(&st.bit_axial, yd),
+        bit_speed: rhs.omega + pd,
+        bit_axial_velocity: rhs.v0 + ud,
         depth_of_cut: e.depth,
         wob_bit: e.wob,
         torque_on_bit: e.torque,
         delay: e.tau,
-        bit_axial_deviation: dot(&st.bit_axial, y),
-        bit_angle_deviation: dot(&st.bit_torsional, y),
+        bit_axial_deviation: u,
+        bit_angle_deviation: p,
         top_torque,
         hook_load,
         stuck: s.stuck,

@@ -203,7 +203,9 @@ impl<'a> Rhs<'a> {
 
     /// Φ̇_b = Ω + β_tᵀẏ.
     pub fn bit_speed(&self, yd: &[f64]) -> f64 {
-        self.omega + dot(&self.s.bit_torsional, yd)
+        let r = self.torsional.clone();
+        let bt = &self.s.bit_torsional[r.clone()];
+        self.omega + bt.iter().zip(&yd[r]).fold(0.0, |sum, (b, v)| sum + b * v)
     }
 
     /// The history node of a state: (ũ, ũ̇, φ̃, φ̃̇, S̃, S̃̇) with the rock surface
