@@ -203,7 +203,13 @@ fn a_second_writer_is_refused_naming_the_holder_and_sigint_stops_resumably() {
         err.contains("another drillstab is writing there") && err.contains("pid"),
         "{err}"
     );
-    // SIGINT: exit 130 with a resumable points.csv
+    // SIGINT once the first rows are on disk (a loaded machine may not have written any
+    // yet when the second writer is refused): exit 130 with them kept, resumable
+    let points = out.join("points.csv");
+    let t0 = Instant::now();
+    while read_or_empty(&points).lines().count() < 2 && t0.elapsed() < Duration::from_secs(30) {
+        std::thread::sleep(Duration::from_millis(5));
+    }
     let sent = send_signal(first.id(), 2);
     assert!(sent, "SIGINT sent");
     let status = first.wait().unwrap();
@@ -211,7 +217,7 @@ fn a_second_writer_is_refused_naming_the_holder_and_sigint_stops_resumably() {
         status.code() == Some(130) || status.success(),
         "first run ended with {status}"
     );
-    let rows = read(&out.join("points.csv")).lines().count();
+    let rows = read(&points).lines().count();
     assert!(rows > 1, "no rows kept after SIGINT");
 }
 
