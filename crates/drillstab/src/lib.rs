@@ -60,6 +60,7 @@ pub mod analysis;
 pub mod bit;
 pub mod budget;
 pub mod dde;
+pub mod finite_mode;
 pub mod limits;
 pub mod linear;
 pub mod model;

@@ -195,6 +195,9 @@ pub struct DrillingModel {
     pub variants: Variants,
     /// The bit receptances of the route of `params.analysis.route`.
     pub receptances: Arc<Receptances>,
+    /// How well the finite-mode model matches the continuous string
+    /// ([`crate::finite_mode`]).
+    pub fit: crate::finite_mode::FiniteModeFit,
 }
 
 impl DrillingModel {
@@ -203,13 +206,26 @@ impl DrillingModel {
         let bit = BitRock::from_params(params);
         let weight = params.string.total_mass() * params.string.gravity;
         let gains = bit.loop_gains(weight.max(2.0 * bit.wearflat_force() + 1e5));
-        let structure = Structure::from_params(params, &gains)?;
-        let receptances = match params.analysis.route {
-            Route::Modal => Receptances::of_structure(&structure, Route::Modal),
-            Route::Exact if !params.model.regenerative => {
-                return Err(ReceptanceError::QuasiStatic.into())
+        if params.analysis.route == Route::Exact && !params.model.regenerative {
+            return Err(ReceptanceError::QuasiStatic.into());
+        }
+        // the exact receptances: the route's boundary, and what the finite-mode model is
+        // held against (a set the exact route refuses is an error only on that route)
+        let exact = if params.model.regenerative {
+            let lumped = Structure::from_params(params, &gains)?;
+            match Receptances::exact(params, &lumped, &gains) {
+                Ok(r) => Some(r),
+                Err(e) if params.analysis.route == Route::Exact => return Err(e.into()),
+                Err(_) => None,
             }
-            Route::Exact => Receptances::exact(params, &structure, &gains)?,
+        } else {
+            None
+        };
+        let (structure, fit) =
+            crate::finite_mode::converged_structure(params, &gains, exact.as_ref())?;
+        let receptances = match (params.analysis.route, exact) {
+            (Route::Exact, Some(r)) => r,
+            _ => Receptances::of_structure(&structure, Route::Modal),
         };
         Ok(Self {
             params: params.clone(),
@@ -221,6 +237,7 @@ impl DrillingModel {
                 regenerative: params.model.regenerative,
             },
             receptances: Arc::new(receptances),
+            fit,
         })
     }
 

@@ -200,8 +200,280 @@ pub fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
         .collect()
 }
 
+/// A closed rectangle [re.0, re.1] × [im.0, im.1] of the complex plane.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rect {
+    /// Real extent (lo, hi).
+    pub re: (f64, f64),
+    /// Imaginary extent (lo, hi).
+    pub im: (f64, f64),
+}
+
+impl Rect {
+    fn width(&self) -> f64 {
+        self.re.1 - self.re.0
+    }
+
+    fn height(&self) -> f64 {
+        self.im.1 - self.im.0
+    }
+
+    fn centre(&self) -> c64 {
+        c64::new(0.5 * (self.re.0 + self.re.1), 0.5 * (self.im.0 + self.im.1))
+    }
+
+    /// Whether z lies in the rectangle grown by `slack` of its size on every side.
+    fn holds(&self, z: c64, slack: f64) -> bool {
+        let (dw, dh) = (slack * self.width(), slack * self.height());
+        z.re >= self.re.0 - dw
+            && z.re <= self.re.1 + dw
+            && z.im >= self.im.0 - dh
+            && z.im <= self.im.1 + dh
+    }
+
+    /// The two halves across the longer side, cut at `at` (a fraction near ½).
+    fn split(&self, at: f64) -> [Rect; 2] {
+        if self.width() >= self.height() {
+            let x = self.re.0 + at * self.width();
+            [
+                Rect {
+                    re: (self.re.0, x),
+                    ..*self
+                },
+                Rect {
+                    re: (x, self.re.1),
+                    ..*self
+                },
+            ]
+        } else {
+            let y = self.im.0 + at * self.height();
+            [
+                Rect {
+                    im: (self.im.0, y),
+                    ..*self
+                },
+                Rect {
+                    im: (y, self.im.1),
+                    ..*self
+                },
+            ]
+        }
+    }
+
+    /// The point at perimeter parameter t ∈ [0, 4] (one unit per edge, counterclockwise
+    /// from the lower left corner).
+    fn at(&self, t: f64) -> c64 {
+        let (k, s) = (
+            (t.floor() as i64).clamp(0, 3),
+            t - t.floor().clamp(0.0, 3.0),
+        );
+        match k {
+            0 => c64::new(self.re.0 + s * self.width(), self.im.0),
+            1 => c64::new(self.re.1, self.im.0 + s * self.height()),
+            2 => c64::new(self.re.1 - s * self.width(), self.im.1),
+            _ => c64::new(self.re.0, self.im.1 - s * self.height()),
+        }
+    }
+}
+
+/// How [`zeros_in_rect`] resolves its contours and when it stops subdividing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RootSearch {
+    /// Largest spacing of the contour nodes (before the adaptive halving of
+    /// [`arg_change`]); the function must not turn by 2π − δ between two nodes.
+    pub max_step: f64,
+    /// A rectangle whose longer side is below this and still holds several zeros is
+    /// reported as one cluster.
+    pub min_size: f64,
+    /// Most rectangles counted, in all.
+    pub max_rects: usize,
+}
+
+/// A zero found by [`zeros_in_rect`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FoundZero {
+    /// Its location (Newton's root, or a cluster's centre).
+    pub root: c64,
+    /// The zeros the count attributes to it (1 unless a cluster).
+    pub multiplicity: usize,
+    /// Newton converged inside its rectangle.
+    pub refined: bool,
+}
+
+/// N − P of f inside `rect` by the argument principle along its edge; nodes at most
+/// `max_step` apart and, near a pole p of `poles`, at most a quarter of the distance to it.
+fn winding_in(f: &dyn Fn(c64) -> c64, rect: &Rect, poles: &[c64], max_step: f64) -> Option<i64> {
+    let mut nodes = vec![0.0];
+    for edge in 0..4 {
+        let len = if edge % 2 == 0 {
+            rect.width()
+        } else {
+            rect.height()
+        };
+        let mut s = 0.0;
+        while s < len {
+            let z = rect.at(edge as f64 + s / len);
+            let near = poles
+                .iter()
+                .map(|p| (*p - z).norm())
+                .fold(f64::INFINITY, f64::min);
+            let step = max_step.min(0.25 * near).max(1e-9 * len).min(len / 8.0);
+            s += step;
+            nodes.push(edge as f64 + (s / len).min(1.0));
+        }
+    }
+    let g = |t: f64| f(rect.at(t));
+    let rule = ArgStep {
+        max_turn: 0.4,
+        max_halvings: 30,
+        min_modulus: 0.0,
+    };
+    winding_number(&g, nodes, &rule, 0.05)
+}
+
+/// Newton's method on f from z0 (central-difference derivative), at most 50 steps.
+fn newton_in(f: &dyn Fn(c64) -> c64, z0: c64, scale: f64) -> Option<c64> {
+    let mut z = z0;
+    for _ in 0..50 {
+        let h = 1e-7 * z.norm().max(scale);
+        let df = (f(z + h) - f(z - h)) / (2.0 * h);
+        let step = f(z) / df;
+        if !(step.re.is_finite() && step.im.is_finite()) {
+            return None;
+        }
+        z -= step;
+        if step.norm() <= 1e-12 * z.norm().max(scale) {
+            return Some(z);
+        }
+    }
+    None
+}
+
+/// Every zero of f inside `rect`, each certified by a count: the argument principle gives
+/// the number N = W + P of zeros in a rectangle (W the winding number of f along its edge,
+/// P the number of the known `poles` of f inside it); a rectangle with N = 0 is dropped,
+/// one with N = 1 is searched by Newton from its centre (kept when Newton converges inside
+/// it), and the others are halved across their longer side, until a rectangle is smaller
+/// than `opts.min_size` (a cluster). A cut that passes through a zero or a pole (no clean
+/// count) is moved. None when the outer count is not clean or the rectangles run out.
+///
+/// f must be meromorphic on a neighbourhood of `rect` with no poles other than `poles`
+/// (with multiplicity) inside it.
+pub fn zeros_in_rect(
+    f: &dyn Fn(c64) -> c64,
+    rect: Rect,
+    poles: &[c64],
+    opts: &RootSearch,
+) -> Option<Vec<FoundZero>> {
+    let inside = |r: &Rect| poles.iter().filter(|p| r.holds(**p, 0.0)).count() as i64;
+    let count = |r: &Rect| -> Option<usize> {
+        let n = winding_in(f, r, poles, opts.max_step)? + inside(r);
+        usize::try_from(n).ok()
+    };
+    let mut found = Vec::new();
+    let mut stack = vec![(rect, count(&rect)?)];
+    let mut counted = 1;
+    let scale = rect.width().max(rect.height());
+    while let Some((r, n)) = stack.pop() {
+        if n == 0 {
+            continue;
+        }
+        if n == 1 {
+            if let Some(z) = newton_in(f, r.centre(), 1e-6 * scale) {
+                if r.holds(z, 1e-9) {
+                    found.push(FoundZero {
+                        root: z,
+                        multiplicity: 1,
+                        refined: true,
+                    });
+                    continue;
+                }
+            }
+        }
+        if r.width().max(r.height()) < opts.min_size {
+            found.push(FoundZero {
+                root: r.centre(),
+                multiplicity: n,
+                refined: false,
+            });
+            continue;
+        }
+        let mut split = None;
+        for at in [0.5, 0.4637, 0.5391, 0.4113] {
+            counted += 2;
+            if counted > opts.max_rects {
+                return None;
+            }
+            let [a, b] = r.split(at);
+            if let (Some(na), Some(nb)) = (count(&a), count(&b)) {
+                if na + nb == n {
+                    split = Some([(a, na), (b, nb)]);
+                    break;
+                }
+            }
+        }
+        stack.extend(split?);
+    }
+    found.sort_by(|a, b| b.root.re.total_cmp(&a.root.re));
+    Some(found)
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn zeros_in_rect_finds_every_zero_of_a_polynomial_over_poles() {
+        use super::{zeros_in_rect, Rect, RootSearch};
+        use faer::c64;
+        // (z − 1)(z − 0.5 − 3i)(z − 0.5 + 3i)(z + 2 − i) / ((z + 1)(z − 2i)): four zeros,
+        // two poles inside [−3, 3] × [−4, 4]
+        let zeros = [
+            c64::new(1.0, 0.0),
+            c64::new(0.5, 3.0),
+            c64::new(0.5, -3.0),
+            c64::new(-2.0, 1.0),
+        ];
+        let poles = [c64::new(-1.0, 0.0), c64::new(0.0, 2.0)];
+        let f = |z: c64| {
+            let num = zeros.iter().fold(c64::new(1.0, 0.0), |a, r| a * (z - *r));
+            let den = poles.iter().fold(c64::new(1.0, 0.0), |a, p| a * (z - *p));
+            num / den
+        };
+        let opts = RootSearch {
+            max_step: 0.1,
+            min_size: 1e-6,
+            max_rects: 400,
+        };
+        let rect = Rect {
+            re: (-3.0, 3.0),
+            im: (-4.0, 4.0),
+        };
+        let found = zeros_in_rect(&f, rect, &poles, &opts).unwrap();
+        assert_eq!(found.len(), 4);
+        for r in zeros {
+            assert!(
+                found
+                    .iter()
+                    .any(|z| (z.root - r).norm() < 1e-10 && z.refined),
+                "{r} not found"
+            );
+        }
+        // the rightmost first
+        assert!((found[0].root - zeros[0]).norm() < 1e-10);
+        // a double zero is one cluster of multiplicity 2
+        let g = |z: c64| (z - c64::new(0.3, 0.2)) * (z - c64::new(0.3, 0.2)) * (z + 2.0);
+        let found = zeros_in_rect(
+            &g,
+            Rect {
+                re: (-1.0, 1.0),
+                im: (-1.0, 1.0),
+            },
+            &[],
+            &opts,
+        )
+        .unwrap();
+        assert_eq!(found.iter().map(|z| z.multiplicity).sum::<usize>(), 2);
+    }
+
     use super::*;
 
     /// Both ends exactly, the spacing, and the degenerate counts.

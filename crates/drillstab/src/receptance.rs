@@ -349,6 +349,46 @@ impl BitReceptance {
         }
     }
 
+    /// The poles of R(λ) (with multiplicity): for coordinates and modal sums every term's;
+    /// for transfer matrices those of the band's resonances, λ² + bλ + ω_k² = 0 with b the
+    /// bandwidth (exact for mass- and stiffness-proportional damping), and the rigid-body
+    /// poles of a free top.
+    pub fn poles(&self) -> Vec<c64> {
+        let mut out = Vec::new();
+        let mut quadratic = |m: f64, c: f64, k: f64| {
+            let disc = c64::new(c * c - 4.0 * m * k, 0.0).sqrt();
+            out.push((c64::new(-c, 0.0) + disc) / (2.0 * m));
+            out.push((c64::new(-c, 0.0) - disc) / (2.0 * m));
+        };
+        match &self.receptance {
+            Receptance::Coordinates(co) => {
+                for i in 0..co.mass.len() {
+                    if co.beta[i] != 0.0 && co.mass[i] > 0.0 {
+                        let c = co.damping_diag.as_ref().map_or(0.0, |d| d[i]);
+                        quadratic(co.mass[i], c, co.stiffness[i]);
+                    }
+                }
+            }
+            Receptance::ModalSum(ms) => {
+                if let Some((m, c)) = ms.rigid {
+                    quadratic(m, c, 0.0);
+                }
+                for t in &ms.terms {
+                    quadratic(1.0, t.rate, t.omega * t.omega);
+                }
+            }
+            Receptance::TransferMatrix(tm) => {
+                if !tm.top_fixed {
+                    quadratic(1.0, tm.damping.mass_rate, 0.0);
+                }
+                for r in &self.resonances {
+                    quadratic(1.0, r.bandwidth, r.frequency * r.frequency);
+                }
+            }
+        }
+        out
+    }
+
     /// Number of modes a modal sum keeps (None for the other kinds).
     pub fn modal_sum_modes(&self) -> Option<usize> {
         match &self.receptance {

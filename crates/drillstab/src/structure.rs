@@ -168,6 +168,19 @@ struct ResidualCoordinate {
     mass: f64,
     stiffness: f64,
     omega: f64,
+    /// The smallest damping ratio that keeps its resonance out of the bit loop (see
+    /// [`residual_damping_ratio`]).
+    min_ratio: f64,
+}
+
+/// The damping ratio a residual coordinate needs so that it cannot resonate into the bit
+/// loop: its peak |H_r| ≈ G_res/(2ζ_r) times the loop gain g(ω_r) at most ½, so
+/// ζ_r ≥ g(ω_r) G_res, capped at 1 (critical damping: no peak at all, |H_r| ≤ G_res). The
+/// modes it stands for each have their own small peak; one lump of their summed compliance
+/// at the family's damping ratio would have a peak that the continuous string does not have
+/// (docs/model.md#the-finite-mode-model-converged).
+fn residual_damping_ratio(loop_gain: f64, g_res: f64) -> f64 {
+    (loop_gain * g_res).min(1.0)
 }
 
 /// The axial family of a (continuous) top: free–free under a hook load, fixed–free with a
@@ -190,6 +203,7 @@ impl FamilyBlock {
         count: ModeCount,
         damping: StringDamping,
         gain: &dyn Fn(f64) -> f64,
+        fit_gain: &dyn Fn(f64) -> f64,
         min: usize,
     ) -> Result<Self, ReceptanceError> {
         let n = match count {
@@ -229,6 +243,7 @@ impl FamilyBlock {
                 mass: 1.0 / (g_res * omega * omega),
                 stiffness: 1.0 / g_res,
                 omega,
+                min_ratio: residual_damping_ratio(fit_gain(omega), g_res),
             }
         });
         more.modes.truncate(n);
@@ -260,7 +275,8 @@ impl FamilyBlock {
             let c = match damping {
                 StringDamping::ModalRatio { ratio, .. } => 2.0 * ratio * r.omega * r.mass,
                 StringDamping::Field(f) => f.mass_rate * r.mass + f.stiffness_rate * r.stiffness,
-            };
+            }
+            .max(2.0 * r.min_ratio * r.omega * r.mass);
             out.push([r.mass, r.stiffness, c, 1.0, 0.0, r.omega]);
         }
         out
@@ -271,6 +287,16 @@ impl Structure {
     /// Builds the reduced model of docs/model.md#reduced-equations-of-motion (hook), docs/model.md#top-boundary-conditions (constant velocity, lumped).
     /// `gains` (the bit's [`LoopGains`]) choose the `"auto"` mode counts.
     pub fn from_params(p: &Params, gains: &LoopGains) -> Result<Self, ReceptanceError> {
+        Self::from_params_with_min(p, gains, [1, 1])
+    }
+
+    /// [`Structure::from_params`] with at least `min` = [axial, torsional] elastic modes
+    /// where the counts are `"auto"` (the convergence of `crate::finite_mode`).
+    pub fn from_params_with_min(
+        p: &Params,
+        gains: &LoopGains,
+        min: [usize; 2],
+    ) -> Result<Self, ReceptanceError> {
         let sections = section_props(p);
         let total_mass: f64 = sections.iter().map(|s| s.density * s.area * s.length).sum();
         if p.model.top == TopBoundary::Lumped {
@@ -288,7 +314,8 @@ impl Structure {
             p.model.axial_modes,
             da,
             &|_| gains.axial,
-            1,
+            &|_| 0.0,
+            min[0],
         )?;
         let torsion = FamilyBlock::new(
             &sections,
@@ -296,7 +323,8 @@ impl Structure {
             p.model.torsional_modes,
             dt,
             &|w| gains.torsional_band_gain(w),
-            1,
+            &|w| crate::finite_mode::torsional_fit_gain(gains, w),
+            min[1],
         )?;
         let rigid_drag = match (hook, da) {
             (false, _) => 0.0,

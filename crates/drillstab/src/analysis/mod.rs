@@ -3,11 +3,13 @@
 //! speed, comparisons and studies ([`wob_limit`]), steady ROP with its stability ([`rop`]).
 
 pub mod chart;
+pub mod exact_point;
 pub mod point;
 pub mod rop;
 pub mod wob_limit;
 
 pub use crate::model::{DrillingModel, Mechanism, ModelError, Motion, PointVerdict, Receptances};
+pub use exact_point::ExactVerdict;
 pub use point::{axial_energy_share, mode_shape, Stability};
 
 use crate::steady::OperatingPointError;

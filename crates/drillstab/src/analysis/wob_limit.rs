@@ -204,6 +204,16 @@ impl DepthOfCutCharacteristic {
     /// damping couples axial and torsional coordinates (the factorization needs
     /// C = blkdiag(C_a, C_t)).
     pub fn new(model: &DrillingModel, rotary_speed: f64) -> Result<Self, ModelError> {
+        Self::with_receptances(model, rotary_speed, model.receptances.clone())
+    }
+
+    /// [`DepthOfCutCharacteristic::new`] with other receptances of the same string (the
+    /// finite-mode model's, for the check of `crate::analysis::exact_point`).
+    pub fn with_receptances(
+        model: &DrillingModel,
+        rotary_speed: f64,
+        receptances: Arc<Receptances>,
+    ) -> Result<Self, ModelError> {
         if !(rotary_speed.is_finite() && rotary_speed > 0.0) {
             return Err(OperatingPointError::Invalid {
                 name: "rotary speed",
@@ -236,15 +246,34 @@ impl DepthOfCutCharacteristic {
             regenerative: model.variants.regenerative,
             state_dependent_delay: model.variants.state_dependent_delay,
             blades: bit.blades as f64,
-            receptances: model.receptances.clone(),
+            receptances,
         })
     }
 
+    /// The poles of F(·; d0) (with multiplicity): those of R_a but one at λ = 0, which
+    /// E(0) = 0 cancels, and those of R_t where the torsional terms are present (c_μ ≠ 0 or
+    /// d0 > 0).
+    pub fn poles(&self, depth_of_cut: f64) -> Vec<c64> {
+        let mut poles = self.receptances.axial.poles();
+        if let Some(i) = poles.iter().position(|p| p.norm() == 0.0) {
+            poles.swap_remove(i);
+        }
+        if self.c_mu0 != 0.0 || depth_of_cut > 0.0 {
+            poles.extend(self.receptances.torsional.poles());
+        }
+        poles
+    }
+
     /// Whether C couples axial and torsional coordinates (then the factorization fails).
-    fn coupled_damping(model: &DrillingModel) -> bool {
+    pub(crate) fn coupled_damping(model: &DrillingModel) -> bool {
         let s = &model.structure;
         let na = s.n_axial;
         (0..s.n_q()).any(|i| (0..s.n_q()).any(|j| (i < na) != (j < na) && s.damping[(i, j)] != 0.0))
+    }
+
+    /// NΩ [rad/s]: the period of E(iω) in ω.
+    pub fn blades_times_speed(&self) -> f64 {
+        self.blades * self.rotary_speed
     }
 
     /// W0 = W_f + (aζε + C00Ω/2π) d0.
