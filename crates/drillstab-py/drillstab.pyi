@@ -121,6 +121,9 @@ class PointVerdict:
     def stable(self) -> bool:
         """True when steady drilling is stable."""
     @property
+    def exact(self) -> dict[str, Any] | None:
+        """The exact route's certified verdict: unstable_roots, rightmost_roots, finite_mode_agrees, ..."""
+    @property
     def growth_rate_1_s(self) -> float:
         """Growth rate of the critical mode [1/s] (> 0: unstable)."""
     @property

@@ -146,47 +146,71 @@ pub fn point(args: PointCmd) -> anyhow::Result<()> {
     let (speed, wob) = args.point.parse()?;
     let model = crate::common::build_model(&p)?;
     let v = model.point(speed, wob).map_err(model_error)?;
+    let exact = model.exact_point(speed, wob).map_err(model_error)?;
+    let record = drillstab::report::records::PointRecord::new(&v, exact.as_ref());
     if args.json {
-        let record = drillstab::report::records::PointRecord::from(&v);
         return crate::common::print_json("point", args.params.inputs(&model), record);
     }
     let f = crate::common::units().force();
     println!(
-        "operating point   {:.4} rad/s ({:.2} rpm), W0 = {:.3} {}, {} top",
-        speed,
+        "operating point   {:.2} rpm ({:.4} rad/s), W0 = {:.3} {}, {} top",
         speed * RPM_PER_RAD_S,
+        speed,
         f.of(wob),
         f.symbol,
         p.model.top.as_str()
     );
     println!("model             {}", crate::common::route_line(&model));
-    println!(
-        "verdict           {}",
-        if v.stable {
+    let word = |stable: bool| {
+        if stable {
             "STABLE (steady drilling)"
         } else {
             "UNSTABLE"
         }
-    );
-    println!("growth rate       {:+.6e} 1/s", v.growth_rate);
-    println!(
-        "frequency         {:.4} rad/s ({:.4} Hz)",
-        v.frequency,
-        v.frequency / (2.0 * std::f64::consts::PI)
-    );
-    if let Some(m) = v.mechanism {
+    };
+    println!("verdict           {}", word(record.stable));
+    if let Some(e) = &exact {
+        print_exact(e);
+    }
+    if let Some(m) = record.mechanism {
         println!(
             "mechanism         {} (the loop the critical root comes from)",
             m.label()
         );
     }
+    let fm = if exact.is_some() {
+        "finite-mode model (SDM; the simulation's model)"
+    } else {
+        "SDM"
+    };
+    println!("{fm}:");
+    println!("  verdict         {}", word(v.stable));
+    if let Some(e) = &exact {
+        match e.finite_mode_unstable_roots {
+            Some(n) if n == e.unstable_roots => {
+                println!("  check           agrees: {n} unstable roots, as the exact route")
+            }
+            Some(n) => println!(
+                "  check           DISAGREES: {n} unstable roots against the exact route's {}; its \
+                 SDM verdict and simulations are not those of the continuous string here",
+                e.unstable_roots
+            ),
+            None => println!("  check           its root count is not clean (a root on the axis)"),
+        }
+    }
+    println!("  growth rate     {:+.6e} 1/s", v.growth_rate);
     println!(
-        "critical motion   {} ({:.0} % of the mode's energy axial)",
+        "  frequency       {:.4} rad/s ({:.4} Hz)",
+        v.frequency,
+        v.frequency / (2.0 * std::f64::consts::PI)
+    );
+    println!(
+        "  critical motion {} ({:.0} % of the mode's energy axial)",
         v.dominant.as_str(),
         100.0 * v.axial_energy_share,
     );
     println!(
-        "rightmost root    {:+.6} {:+.6}i 1/s (SDM model, {})",
+        "  rightmost root  {:+.6} {:+.6}i 1/s ({})",
         v.rightmost_root.re,
         v.rightmost_root.im,
         if v.newton_converged {
@@ -195,19 +219,42 @@ pub fn point(args: PointCmd) -> anyhow::Result<()> {
             "SDM estimate"
         }
     );
-    if let Some(r) = v.characteristic_root {
-        println!(
-            "                  {:+.6} {:+.6}i 1/s (Newton on the characteristic function, route {})",
-            r.re,
-            r.im,
-            model.route().as_str()
-        );
+    if exact.is_none() {
+        if let Some(r) = v.characteristic_root {
+            println!(
+                "                  {:+.6} {:+.6}i 1/s (Newton on the characteristic function, route {})",
+                r.re,
+                r.im,
+                model.route().as_str()
+            );
+        }
     }
     println!(
-        "SDM               k = {} steps per delay, h = {:.4e} s",
+        "  SDM             k = {} steps per delay, h = {:.4e} s",
         v.steps_per_delay, v.step
     );
     Ok(())
+}
+
+/// The exact route's certified verdict: counts and rightmost roots.
+fn print_exact(e: &drillstab::analysis::ExactVerdict) {
+    println!(
+        "exact route       {} unstable root{} (argument principle on the continuous string)",
+        e.unstable_roots,
+        if e.unstable_roots == 1 { "" } else { "s" }
+    );
+    println!(
+        "rightmost roots   each alone in a counted rectangle; complete for Re > {:.3} 1/s, Im < {:.0} rad/s",
+        e.search.re.0, e.search.im.1
+    );
+    for z in e.roots.iter().take(4) {
+        println!(
+            "                  {:+.6} {:+.4}i 1/s ({:.3} Hz)",
+            z.re,
+            z.im,
+            z.im / (2.0 * std::f64::consts::PI)
+        );
+    }
 }
 
 pub fn linearize(args: PointCmd) -> anyhow::Result<()> {

@@ -60,6 +60,8 @@ fn committed_schemas_are_current() {
 /// Keys of numbers without a unit suffix: dimensionless quantities and counts.
 const DIMENSIONLESS: &[&str] = &[
     "axial_energy_share",
+    "unstable_roots",
+    "finite_mode_unstable_roots",
     "spectral_radius",
     "stick_slip_severity",
     "axial_severity",

@@ -289,10 +289,12 @@ impl PyModel {
         wob: &Bound<'_, PyAny>,
     ) -> PyResult<PyPoint> {
         let (s, w) = self.speed_wob(speed, wob)?;
-        let inner = without_gil(py, "point", || {
-            self.model.point(s, w).map_err(|e| model_error(e, None))
+        let (inner, exact) = without_gil(py, "point", || {
+            let v = self.model.point(s, w).map_err(|e| model_error(e, None))?;
+            let e = self.model.exact_point(s, w).map_err(|e| model_error(e, None))?;
+            Ok((v, e))
         })?;
-        Ok(PyPoint::new(inner, self.model.route().as_str()))
+        Ok(PyPoint::new(inner, exact.as_ref(), self.model.route().as_str()))
     }
 
     /// W0_max, the largest stable WOB, at each rotary speed (``drillstab wob-limit``).

@@ -124,9 +124,13 @@ pub struct PyPoint {
 }
 
 impl PyPoint {
-    pub fn new(inner: PointVerdict, route: &str) -> Self {
+    pub fn new(
+        inner: PointVerdict,
+        exact: Option<&drillstab::analysis::ExactVerdict>,
+        route: &str,
+    ) -> Self {
         Self {
-            record: PointRecord::from(&inner),
+            record: PointRecord::new(&inner, exact),
             inner,
             route: route.to_string(),
         }
@@ -155,6 +159,12 @@ impl PyPoint {
     #[getter]
     fn stable(&self) -> bool {
         self.record.stable
+    }
+    /// The exact route's certified verdict as a dict (``unstable_roots``,
+    /// ``rightmost_roots``, ``finite_mode_agrees``, …), None on the modal route.
+    #[getter]
+    fn exact<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(py, &self.record.exact)
     }
     /// Growth rate σ* = ln|μ*|/h of the critical mode [1/s] (> 0: unstable).
     #[getter]

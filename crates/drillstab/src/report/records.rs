@@ -21,7 +21,7 @@
 use super::units::{clean, RPM_PER_RAD_S};
 use crate::analysis::wob_limit::study::Curve;
 use crate::analysis::wob_limit::{LimitMethod, Threshold, WobLimit, WobMax};
-use crate::analysis::{DrillingModel, Mechanism, Motion, PointVerdict};
+use crate::analysis::{DrillingModel, ExactVerdict, Mechanism, Motion, PointVerdict};
 use crate::steady::SteadyState;
 use schemars::JsonSchema;
 use serde::Serialize;
@@ -268,7 +268,7 @@ impl From<&SteadyState> for SteadyRecord {
 }
 
 /// The linear verdict at one operating point (`drillstab point`).
-#[derive(Debug, Clone, Copy, Serialize, JsonSchema)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PointRecord {
     /// Rotary speed Ω [rad/s].
@@ -277,8 +277,12 @@ pub struct PointRecord {
     pub speed_rpm: f64,
     /// Nominal weight on bit W0 \[N\].
     pub wob_N: f64,
-    /// Steady drilling is linearly stable at this point.
+    /// Steady drilling is linearly stable at this point: the exact route's certified
+    /// verdict (`exact`) when there is one, else the SDM's.
     pub stable: bool,
+    /// The exact route's certified verdict: root counts and the rightmost roots of the
+    /// continuous string (null on the modal route, or where a count is not clean).
+    pub exact: Option<ExactPointRecord>,
     /// Growth rate of the critical mode σ* = ln|μ*|/h [1/s] (SDM; Newton-refined when it
     /// converges, then to about 1e-10).
     pub growth_rate_1_s: f64,
@@ -304,6 +308,58 @@ pub struct PointRecord {
     pub step_s: f64,
 }
 
+/// The exact route's certified verdict at a point (docs/model.md#certified-roots).
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ExactPointRecord {
+    /// No characteristic root of the continuous string in the closed right half-plane.
+    pub stable: bool,
+    /// Characteristic roots in the right half-plane (argument principle; conjugates counted).
+    pub unstable_roots: usize,
+    /// The rightmost roots (Im ≥ 0, rightmost first, at most 8), each alone in a counted
+    /// rectangle and Newton-refined there.
+    pub rightmost_roots: Vec<Root>,
+    /// The roots are complete to the right of this real part [1/s].
+    pub complete_right_of_1_s: f64,
+    /// ... and below this imaginary part [rad/s].
+    pub complete_below_rad_s: f64,
+    /// The loop the rightmost root comes from when unstable (`bit-bounce`, `stick-slip`).
+    pub mechanism: Option<Mechanism>,
+    /// The same right-half-plane count on the finite-mode (SDM, simulation) model.
+    pub finite_mode_unstable_roots: Option<usize>,
+    /// The finite-mode model has as many unstable roots as the continuous string.
+    pub finite_mode_agrees: Option<bool>,
+}
+
+impl From<&ExactVerdict> for ExactPointRecord {
+    fn from(e: &ExactVerdict) -> Self {
+        Self {
+            stable: e.stable,
+            unstable_roots: e.unstable_roots,
+            rightmost_roots: e.roots.iter().map(|&z| Root::from(z)).collect(),
+            complete_right_of_1_s: e.search.re.0,
+            complete_below_rad_s: e.search.im.1,
+            mechanism: e.mechanism,
+            finite_mode_unstable_roots: e.finite_mode_unstable_roots,
+            finite_mode_agrees: e.finite_mode_agrees(),
+        }
+    }
+}
+
+impl PointRecord {
+    /// The record of a point: the SDM verdict `v` and, on the exact route, its certified
+    /// verdict `exact`, which then decides `stable` and `mechanism`.
+    pub fn new(v: &PointVerdict, exact: Option<&ExactVerdict>) -> Self {
+        let mut r = Self::from(v);
+        if let Some(e) = exact {
+            r.stable = e.stable;
+            r.mechanism = e.mechanism;
+            r.exact = Some(e.into());
+        }
+        r
+    }
+}
+
 impl From<&PointVerdict> for PointRecord {
     fn from(v: &PointVerdict) -> Self {
         PointRecord {
@@ -311,6 +367,7 @@ impl From<&PointVerdict> for PointRecord {
             speed_rpm: v.steady.rotary_speed * RPM_PER_RAD_S,
             wob_N: v.steady.wob,
             stable: v.stable,
+            exact: None,
             growth_rate_1_s: v.growth_rate,
             frequency_rad_s: v.frequency,
             mechanism: v.mechanism,
