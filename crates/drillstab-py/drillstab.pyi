@@ -246,7 +246,7 @@ class WobLimits:
         "limits": [...]}``, keys of the ``drillstab wob-limit --json`` result and its curve."""
 
 class Threshold:
-    """The threshold speed below which drilling is unstable at every WOB."""
+    """The threshold speed (the highest unstable at small WOB) and the windows below it."""
 
     @property
     def speed_rad_s(self) -> float:
@@ -269,6 +269,9 @@ class Threshold:
         """The SDM's own threshold [rad/s]."""
     @property
     def sdm_confirmed(self) -> bool: ...
+    @property
+    def stable_windows_rad_s(self) -> list[tuple[float, float]] | None:
+        """Intervals of rotary speed [rad/s] stable at small WOB, ascending."""
     @property
     def route(self) -> Literal["exact", "modal"]: ...
     def to_dict(self) -> dict[str, Any]:

@@ -169,6 +169,33 @@ pub fn build_model(p: &Params) -> anyhow::Result<drillstab::analysis::DrillingMo
     drillstab::analysis::DrillingModel::new(p).map_err(model_error)
 }
 
+/// The model for a command that needs no stability boundary (`modes`, `steady`,
+/// `linearize`): where the exact route refuses the set (a band without limit, an undamped
+/// string), the finite-mode model of the modal route, with a note on stderr saying so.
+pub fn build_model_without_boundary(
+    p: &Params,
+    command: &str,
+) -> anyhow::Result<drillstab::analysis::DrillingModel> {
+    use drillstab::analysis::{DrillingModel, ModelError};
+    use drillstab::receptance::ReceptanceError;
+    match DrillingModel::new(p) {
+        Err(
+            e @ ModelError::Receptance(
+                ReceptanceError::BandTooWide { .. } | ReceptanceError::Undamped { .. },
+            ),
+        ) if p.analysis.route == drillstab::params::Route::Exact => {
+            eprintln!(
+                "note: the exact route refuses this set ({e}); `{command}` needs no stability \
+                 boundary and runs on the finite-mode model of the modal route"
+            );
+            let mut modal = p.clone();
+            modal.analysis.route = drillstab::params::Route::Modal;
+            build_model(&modal)
+        }
+        other => other.map_err(model_error),
+    }
+}
+
 /// One line saying how the boundary is computed and which mode counts the SDM checks use.
 pub fn route_line(model: &drillstab::analysis::DrillingModel) -> String {
     let s = &model.structure;

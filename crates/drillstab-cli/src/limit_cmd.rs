@@ -713,6 +713,7 @@ impl ThresholdRow {
             bit_bounce: self.bit_bounce_rad_s.map(|x| x.0),
             stick_slip: self.stick_slip_rad_s.map(|x| x.0),
             sdm_confirmed: self.sdm_confirmed,
+            windows: None, // a study's curves carry none (`wob_limit::study::curve`)
         })
     }
 }
@@ -977,6 +978,46 @@ pub fn run_study(args: StudyArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The stability windows of a threshold: the speeds stable at small WOB, and what the
+/// threshold does and does not say below it.
+fn print_windows(t: &drillstab::Threshold) {
+    let Some(w) = &t.windows else {
+        println!(
+            "below the threshold unstable as W0 -> W_f+ (the windows were not found; \
+             wob-limit and chart give W0_max per speed)"
+        );
+        return;
+    };
+    let span =
+        |&(a, b): &(f64, f64)| format!("{:.1}–{:.1} rpm ({a:.3}–{b:.3} rad/s)", a * RPM, b * RPM);
+    println!("stable at small WOB (W0 -> W_f+) over {}:", span(&w.range));
+    for i in &w.stable {
+        println!("                   {}", span(i));
+    }
+    for (name, l) in [("bit bounce", &w.bit_bounce), ("stick-slip", &w.stick_slip)] {
+        let n = l.unstable.len();
+        match l.onset {
+            Some(c) => println!(
+                "{name:<10} onset  {:.2} rpm at {:.4} rad/s; unstable on {n} interval{}",
+                c.speed * RPM,
+                c.frequency,
+                if n == 1 { "" } else { "s" }
+            ),
+            None => println!("{name:<10} onset  none in the range"),
+        }
+    }
+    let below = w.stable.iter().filter(|i| i.1 < t.rotary_speed).count();
+    if below == 0 {
+        println!("below the threshold unstable as W0 -> W_f+ at every speed of the range");
+    } else {
+        println!(
+            "below the threshold {below} stability window{} at small WOB (wob-limit gives \
+             W0_max there)",
+            if below == 1 { "" } else { "s" }
+        );
+    }
+}
+
 pub fn run_threshold(args: ThresholdArgs) -> anyhow::Result<()> {
     let params = args.params.load()?;
     let model = crate::common::build_model(&params)?;
@@ -1033,7 +1074,7 @@ pub fn run_threshold(args: ThresholdArgs) -> anyhow::Result<()> {
             };
             println!("bit bounce  Ω_a    {}", show(t.bit_bounce));
             println!("stick-slip  Ω_f    {}", show(t.stick_slip));
-            println!("unstable at every WOB below the threshold (docs/model.md#w0_max-and-the-threshold-speed)");
+            print_windows(&t);
         }
     }
     Ok(())

@@ -32,7 +32,7 @@ pub struct ModesCmd {
 pub fn modes(args: ModesCmd) -> anyhow::Result<()> {
     let p = args.params.load()?;
     let sections = section_props(&p);
-    let model = crate::common::build_model(&p)?;
+    let model = crate::common::build_model_without_boundary(&p, "modes")?;
     let (na, nt) = (model.structure.axial_modes, model.structure.torsional_modes);
     let axial = ModeSet::compute(&sections, Family::AxialFreeFree, na)?;
     let fixed = ModeSet::compute(&sections, Family::AxialFixedFree, na)?;
@@ -101,7 +101,7 @@ pub struct PointCmd {
 pub fn steady(args: PointCmd) -> anyhow::Result<()> {
     let p = args.params.load()?;
     let (speed, wob) = args.point.parse()?;
-    let model = crate::common::build_model(&p)?;
+    let model = crate::common::build_model_without_boundary(&p, "steady")?;
     let s = model.steady(speed, wob).map_err(model_error)?;
     if args.json {
         let record = drillstab::report::records::SteadyRecord::from(&s);
@@ -144,7 +144,9 @@ pub fn steady(args: PointCmd) -> anyhow::Result<()> {
 pub fn point(args: PointCmd) -> anyhow::Result<()> {
     let p = args.params.load()?;
     let (speed, wob) = args.point.parse()?;
-    let model = crate::common::build_model(&p)?;
+    let base = crate::common::build_model(&p)?;
+    // the finite-mode model checked at this point (more modes where the counts disagree)
+    let model = base.for_point(speed, wob).map_err(model_error)?;
     let v = model.point(speed, wob).map_err(model_error)?;
     let exact = model.exact_point(speed, wob).map_err(model_error)?;
     let record = drillstab::report::records::PointRecord::new(&v, exact.as_ref());
@@ -188,7 +190,16 @@ pub fn point(args: PointCmd) -> anyhow::Result<()> {
     if let Some(e) = &exact {
         match e.finite_mode_unstable_roots {
             Some(n) if n == e.unstable_roots => {
-                println!("  check           agrees: {n} unstable roots, as the exact route")
+                println!("  check           agrees: {n} unstable roots, as the exact route");
+                let grown = [model.structure.axial_modes, model.structure.torsional_modes]
+                    != [base.structure.axial_modes, base.structure.torsional_modes];
+                if grown {
+                    println!(
+                        "                  (modes grown from {} + {} for this point: the torsional \
+                         fit at its WOB, the root count)",
+                        base.structure.axial_modes, base.structure.torsional_modes
+                    );
+                }
             }
             Some(n) => println!(
                 "  check           DISAGREES: {n} unstable roots against the exact route's {}; its \
@@ -260,7 +271,7 @@ fn print_exact(e: &drillstab::analysis::ExactVerdict) {
 pub fn linearize(args: PointCmd) -> anyhow::Result<()> {
     let p = args.params.load()?;
     let (speed, wob) = args.point.parse()?;
-    let model = crate::common::build_model(&p)?;
+    let model = crate::common::build_model_without_boundary(&p, "linearize")?;
     let lin = model.linearize(speed, wob).map_err(model_error)?;
     let name = format!(
         "drillstab linearization at {speed} rad/s, W0 = {wob} N; state x = [q; dq/dt], n_q = {}, q = axial coordinates then torsional (SI)",

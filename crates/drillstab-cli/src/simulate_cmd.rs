@@ -99,7 +99,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .map(|t| quantity("--max-step", t, Dimension::Time))
         .transpose()?;
     let params = args.params.load()?;
-    let model = crate::common::build_model(&params)?;
+    let base = crate::common::build_model(&params)?;
+    // the finite-mode model checked at the point (a bad point is the simulation's error)
+    let model = base
+        .for_point(speed, wob)
+        .unwrap_or(drillstab::analysis::ModelAt::Same(&base));
     let options = SimOptions {
         duration,
         perturbation: Perturbation {

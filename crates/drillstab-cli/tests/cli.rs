@@ -509,3 +509,50 @@ fn field_units_in_tables_si_in_json() {
     assert_eq!(code, 2);
     assert!(err.contains("--units") && err.contains("imperial") && err.contains("si, field"));
 }
+
+/// Mass-proportional damping (the earlier reference set D0, 0.5 1/s) has no band limit on the
+/// exact route, which refuses to decide stability on it; `modes`, `steady` and `linearize`
+/// need no stability boundary and run on the finite-mode model, saying so, while `point`
+/// still refuses with a message naming the damping model.
+#[test]
+fn commands_without_a_boundary_run_on_mass_proportional_damping() {
+    let text = drillstab::params::DEFAULT_TOML;
+    let start = text.find("[damping]").unwrap();
+    let end = start + text[start + 1..].find("\n[").unwrap() + 1;
+    let set = format!(
+        "{}[damping]\nmodel = \"mass-proportional\"\naxial_rate = \"0.5 1/s\"\ntorsional_rate = \"0.5 1/s\"\n{}",
+        &text[..start],
+        &text[end..]
+    );
+    let f = file(".toml", &set);
+    let path = f.path().to_str().unwrap();
+    for args in [
+        vec!["modes", "--params", path],
+        vec![
+            "steady", "--params", path, "--speed", "100 rpm", "--wob", "100 kN",
+        ],
+        vec![
+            "linearize",
+            "--params",
+            path,
+            "--speed",
+            "100 rpm",
+            "--wob",
+            "100 kN",
+        ],
+    ] {
+        let (code, out, err) = run(&args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        assert!(
+            err.contains("needs no stability boundary"),
+            "{args:?}: {err}"
+        );
+        assert!(!out.is_empty());
+    }
+    assert_input_error(
+        &[
+            "point", "--params", path, "--speed", "100 rpm", "--wob", "100 kN",
+        ],
+        &["mass-proportional"],
+    );
+}

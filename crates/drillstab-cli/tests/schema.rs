@@ -62,6 +62,8 @@ const DIMENSIONLESS: &[&str] = &[
     "axial_energy_share",
     "unstable_roots",
     "finite_mode_unstable_roots",
+    "finite_mode_axial_modes",
+    "finite_mode_torsional_modes",
     "spectral_radius",
     "stick_slip_severity",
     "axial_severity",

@@ -345,9 +345,9 @@ impl PyModel {
         })
     }
 
-    /// The threshold speed below which drilling is unstable at every WOB
-    /// (``drillstab threshold``); None when drilling is stable as W0 → W_f⁺ at every
-    /// speed searched.
+    /// The threshold speed, the highest at which drilling is unstable as W0 → W_f⁺, with
+    /// the stability windows below it (``drillstab threshold``); None when drilling is
+    /// stable as W0 → W_f⁺ at every speed searched.
     fn threshold(&self, py: Python<'_>) -> PyResult<Option<PyThreshold>> {
         let t = without_gil(py, "threshold", || {
             threshold_speed(&self.model)

@@ -507,8 +507,9 @@ impl PyWobLimits {
     }
 }
 
-/// The threshold speed Ω_th: below it drilling is unstable at every WOB
-/// (docs/model.md#w0_max-and-the-threshold-speed).
+/// The threshold speed Ω_th: the highest speed unstable at small WOB, and the stability
+/// windows below it (docs/model.md#w0_max-and-the-threshold-speed,
+/// docs/model.md#stability-windows).
 #[pyclass(name = "Threshold", module = "drillstab", frozen)]
 pub struct PyThreshold {
     pub inner: Threshold,
@@ -573,6 +574,12 @@ impl PyThreshold {
     #[getter]
     fn sdm_confirmed(&self) -> bool {
         self.record.sdm_confirmed
+    }
+    /// The intervals (from, to) of rotary speed [rad/s] stable at small WOB, ascending; None
+    /// when the windows were not found (``to_dict()["windows"]`` has them per loop).
+    #[getter]
+    fn stable_windows_rad_s(&self) -> Option<Vec<(f64, f64)>> {
+        self.inner.windows.as_ref().map(|w| w.stable.clone())
     }
     /// The result as ``drillstab threshold --json`` gives it (its ``"result"``; ``found``
     /// is always true here: ``Model.threshold()`` returns None when there is none).

@@ -109,9 +109,13 @@ def test_threshold_result(model):
     assert isinstance(t, drillstab.Threshold)
     assert t.mechanism in ("bit-bounce", "stick-slip")
     assert t.speed_rad_s == max(x for x in (t.bit_bounce_speed_rad_s, t.stick_slip_speed_rad_s) if x)
-    # below the threshold drilling is unstable at every WOB, above it there is a limit
+    # just below the threshold drilling is unstable at every WOB, above it there is a limit
     curve = model.wob_limit([0.9 * t.speed_rad_s, 1.1 * t.speed_rad_s], confirm=False)
     assert curve.status == ["unstable-at-every-wob", "limit"]
+    # the default set has no stability window below its threshold
+    windows = t.stable_windows_rad_s
+    assert windows and abs(windows[0][0] - t.speed_rad_s) < 1e-6 * t.speed_rad_s
+    assert t.to_dict()["windows"]["stable"][0]["from_rad_s"] == windows[0][0]
 
 
 def test_chart_arrays(model):

@@ -11,8 +11,8 @@
 //! |A|     ≥ 1 − g_a |R_a|,
 //! ```
 //!
-//! and likewise in torsion with g_t(ω) = 2 r_max k_T + ω max|c_μ| (the cutting term at the
-//! WOB ceiling and the friction term). By Rouché's theorem on the right half-plane, Â and A
+//! and likewise in torsion with g_t(ω) = 2 r k_T + ω max|c_μ| (the cutting term at the WOB
+//! the model is converged to, and the friction term: [`torsional_fit_gain`]). By Rouché's theorem on the right half-plane, Â and A
 //! have the same number of unstable zeros for **every** delay τ0 wherever the receptance
 //! error stays below the exact loop's distance from its critical point. Where the exact loop
 //! gain reaches 1 (inside the band, where boundaries are) no bound can hold for every τ0; there
@@ -30,8 +30,11 @@
 //! lump carrying the compliance the real string spreads over many modes has a peak
 //! G_res/(2ζ) that the continuous string does not have.
 //!
-//! The fit is a property of the parameter set; the count of unstable roots at one operating
-//! point is checked separately ([`crate::analysis`], `point`).
+//! The axial fit is a property of the parameter set; the torsional one also of the WOB, through
+//! the cutting term: [`crate::model::DrillingModel::for_wob`] holds the model to the WOB of
+//! an operating point (in steps of 1/[`FIT_WOB_STEPS`] of the string's weight above the
+//! wearflat load, so that the points of one sweep share a few models). The count of unstable
+//! roots at one operating point is checked as well ([`crate::analysis::exact_point`], `point`).
 
 use crate::params::{ModeCount, Params};
 use crate::receptance::{BitReceptance, LoopGains};
@@ -40,6 +43,10 @@ use faer::c64;
 
 /// Absolute loop error δ allowed where the exact loop gain is not small.
 pub const FIT_TOLERANCE: f64 = 0.05;
+
+/// The WOBs a finite-mode model is converged to: W_f + b (W_s − W_f)/FIT_WOB_STEPS, b = 0…,
+/// with W_f the wearflat load and W_s the string's weight.
+pub const FIT_WOB_STEPS: u32 = 20;
 
 /// Largest number of modes of one family that `"auto"` counts reach while converging.
 pub const MAX_AUTO_MODES: usize = 512;
@@ -73,12 +80,16 @@ impl FiniteModeFit {
 }
 
 /// The torsional loop gain per unit receptance at ω that the fit holds the torsional
-/// receptance to: the friction term ω max|c_μ|, which does not depend on the WOB. The
-/// cutting term r E k_T R_t grows with the WOB (to 2 r_max k_T at the ceiling, the string
-/// weight, far above most operating points); it is checked where it acts, at the operating
-/// point, by the root counts of `point`.
-pub fn torsional_fit_gain(gains: &LoopGains, omega: f64) -> f64 {
-    omega * gains.friction
+/// receptance to, with `fit` the loop gains at the WOB W_fit the model is converged to
+/// ([`crate::bit::BitRock::loop_gains`]): the cutting term 2 r(W_fit) k_T plus the friction
+/// term ω max|c_μ|. The cutting term grows with the WOB; the finite-mode model of
+/// [`crate::model::DrillingModel::new`] is converged at W_fit = the wearflat load (friction
+/// alone), and [`crate::model::DrillingModel::for_wob`] converges it again for the WOB of
+/// an operating point. Where the bit-bounce roots lie inside the torsional band (a long
+/// string, hard rock) the torsional modes near them change the coupled roots; a residual
+/// coordinate standing in for them would move those roots across the axis.
+pub fn torsional_fit_gain(fit: &LoopGains, omega: f64) -> f64 {
+    fit.torsional + omega * fit.friction
 }
 
 /// Frequencies where two receptances are compared: every resonance of either and ±½ its
@@ -116,13 +127,12 @@ pub fn misfit(fm: &BitReceptance, exact: &BitReceptance, gain: &dyn Fn(f64) -> f
         .map(|w| {
             let l = c64::new(0.0, w);
             let g = gain(w);
-            let m = if w <= 2.0 * exact.band_top {
+            if w <= 2.0 * exact.band_top {
                 let r = exact.at(l);
                 g * (fm.at(l) - r).norm() / FIT_TOLERANCE.max(1.0 - g * r.norm())
             } else {
                 g * fm.at(l).norm()
-            };
-            m
+            }
         })
         .fold(0.0, f64::max)
 }
@@ -131,30 +141,32 @@ pub fn misfit(fm: &BitReceptance, exact: &BitReceptance, gain: &dyn Fn(f64) -> f
 pub fn fit_of(
     structure: &Structure,
     exact: &crate::model::Receptances,
-    gains: &LoopGains,
+    fit: &LoopGains,
 ) -> FiniteModeFit {
     let fm = crate::model::Receptances::of_structure(structure, crate::params::Route::Modal);
     FiniteModeFit {
-        axial: Some(misfit(&fm.axial, &exact.axial, &|_| gains.axial)),
+        axial: Some(misfit(&fm.axial, &exact.axial, &|_| fit.axial)),
         torsional: Some(misfit(&fm.torsional, &exact.torsional, &|w| {
-            torsional_fit_gain(gains, w)
+            torsional_fit_gain(fit, w)
         })),
         unchecked: None,
     }
 }
 
-/// The finite-mode model of a parameter set: with `"auto"` counts, the mode counts doubled
-/// per family until the fit converges against `exact` (module documentation); fixed counts
-/// are taken as given and only measured. Without exact receptances (a set the exact route
-/// refuses) the fit is not checked.
+/// The finite-mode model of a parameter set: with `"auto"` counts, the mode counts grown by
+/// half per family, from at least `min`, until the fit against `exact` with the loop gains
+/// `fit` converges (module documentation); fixed counts are taken as given and only
+/// measured. `gains` are the band's ([`Structure::from_params`]). Without exact receptances
+/// (a set the exact route refuses) the fit is not checked.
 pub fn converged_structure(
     p: &Params,
     gains: &LoopGains,
+    fit: &LoopGains,
     exact: Option<&crate::model::Receptances>,
+    mut min: [usize; 2],
 ) -> Result<(Structure, FiniteModeFit), crate::receptance::ReceptanceError> {
-    let mut min = [1usize, 1usize];
     loop {
-        let s = Structure::from_params_with_min(p, gains, min)?;
+        let s = Structure::from_params_with_min(p, gains, fit, min)?;
         let Some(exact) = exact else {
             return Ok((
                 s,
@@ -171,18 +183,18 @@ pub fn converged_structure(
                 },
             ));
         }
-        let fit = fit_of(&s, exact, gains);
+        let measured = fit_of(&s, exact, fit);
         let auto = [
             p.model.axial_modes == ModeCount::Auto,
             p.model.torsional_modes == ModeCount::Auto,
         ];
         let counts = [s.axial_modes, s.torsional_modes];
         let bad = [
-            auto[0] && fit.axial.is_some_and(|m| m > 1.0) && counts[0] < MAX_AUTO_MODES,
-            false,
+            auto[0] && measured.axial.is_some_and(|m| m > 1.0) && counts[0] < MAX_AUTO_MODES,
+            auto[1] && measured.torsional.is_some_and(|m| m > 1.0) && counts[1] < MAX_AUTO_MODES,
         ];
         if !(bad[0] || bad[1]) {
-            return Ok((s, fit));
+            return Ok((s, measured));
         }
         for i in 0..2 {
             if bad[i] {

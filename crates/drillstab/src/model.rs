@@ -15,7 +15,8 @@ use crate::receptance::{self, BitReceptance, Coordinates, ReceptanceError};
 use crate::steady::{steady_state, OperatingPointError, SteadyState};
 use crate::structure::{section_props, Structure};
 use faer::{c64, Mat};
-use std::sync::Arc;
+use std::collections::BTreeMap;
+use std::sync::{Arc, Mutex};
 
 /// The string seen from the bit on one route: the axial receptance R_a(λ) [m/N] and the
 /// torsional R_t(λ) [rad/(N·m)] (`receptance`).
@@ -195,17 +196,65 @@ pub struct DrillingModel {
     pub variants: Variants,
     /// The bit receptances of the route of `params.analysis.route`.
     pub receptances: Arc<Receptances>,
-    /// How well the finite-mode model matches the continuous string
+    /// How well the finite-mode model matches the continuous string at `fit_wob`
     /// ([`crate::finite_mode`]).
     pub fit: crate::finite_mode::FiniteModeFit,
+    /// The WOB \[N\] whose cutting term the torsional fit holds (the wearflat load for
+    /// [`DrillingModel::new`]; see [`DrillingModel::for_wob`]).
+    pub fit_wob: f64,
+    /// The exact receptances the finite-mode model is held against (None: the exact route
+    /// refuses the set, or the model is quasi-static).
+    exact: Option<Arc<Receptances>>,
+    /// The step b of `fit_wob` ([`crate::finite_mode::FIT_WOB_STEPS`]).
+    fit_step: u32,
+    /// The models converged at higher WOB steps, built on first use (None: this one fits).
+    refined: Arc<Mutex<BTreeMap<u32, Option<Arc<DrillingModel>>>>>,
+    /// The models of [`DrillingModel::with_key`], built on first use.
+    by_key: Arc<Mutex<BTreeMap<ModelKey, Arc<DrillingModel>>>>,
+}
+
+/// The loop gains that decide the band of the exact route and of the finite-mode model: the
+/// cutting term at the WOB ceiling max(W_s, 2 W_f + 100 kN) (the string's weight W_s).
+pub fn band_gains(p: &Params, bit: &BitRock) -> receptance::LoopGains {
+    let weight = p.string.total_mass() * p.string.gravity;
+    bit.loop_gains(weight.max(2.0 * bit.wearflat_force() + 1e5))
+}
+
+/// Which finite-mode model of a parameter set a model is: its WOB step and elastic mode
+/// counts [axial, torsional] (what a state of a simulation belongs to).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct ModelKey {
+    /// The step b of the WOB its torsional fit holds ([`crate::finite_mode::FIT_WOB_STEPS`]).
+    pub fit_step: u32,
+    /// Elastic modes [axial, torsional].
+    pub modes: [usize; 2],
+}
+
+/// A drilling model for one WOB: the model itself or one converged at a higher WOB
+/// ([`DrillingModel::for_wob`]).
+#[derive(Debug, Clone)]
+pub enum ModelAt<'a> {
+    /// The model asked: its finite-mode model holds at the WOB.
+    Same(&'a DrillingModel),
+    /// A model with more torsional modes.
+    Refined(Arc<DrillingModel>),
+}
+
+impl std::ops::Deref for ModelAt<'_> {
+    type Target = DrillingModel;
+    fn deref(&self) -> &DrillingModel {
+        match self {
+            ModelAt::Same(m) => m,
+            ModelAt::Refined(m) => m,
+        }
+    }
 }
 
 impl DrillingModel {
     /// Builds the model of a parameter set: modes, bit law and receptances.
     pub fn new(params: &Params) -> Result<Self, ModelError> {
         let bit = BitRock::from_params(params);
-        let weight = params.string.total_mass() * params.string.gravity;
-        let gains = bit.loop_gains(weight.max(2.0 * bit.wearflat_force() + 1e5));
+        let gains = band_gains(params, &bit);
         if params.analysis.route == Route::Exact && !params.model.regenerative {
             return Err(ReceptanceError::QuasiStatic.into());
         }
@@ -221,24 +270,199 @@ impl DrillingModel {
         } else {
             None
         };
-        let (structure, fit) =
-            crate::finite_mode::converged_structure(params, &gains, exact.as_ref())?;
-        let receptances = match (params.analysis.route, exact) {
-            (Route::Exact, Some(r)) => r,
-            _ => Receptances::of_structure(&structure, Route::Modal),
+        let fit_gains = receptance::LoopGains {
+            torsional: 0.0,
+            ..gains
+        };
+        let exact = exact.map(Arc::new);
+        let (structure, fit) = crate::finite_mode::converged_structure(
+            params,
+            &gains,
+            &fit_gains,
+            exact.as_deref(),
+            [1, 1],
+        )?;
+        let receptances = match (params.analysis.route, &exact) {
+            (Route::Exact, Some(r)) => r.clone(),
+            _ => Arc::new(Receptances::of_structure(&structure, Route::Modal)),
         };
         Ok(Self {
             params: params.clone(),
             structure,
-            bit,
             variants: Variants {
                 state_dependent_delay: params.model.state_dependent_delay,
                 velocity_weakening: params.model.velocity_weakening,
                 regenerative: params.model.regenerative,
             },
-            receptances: Arc::new(receptances),
+            receptances,
             fit,
+            fit_wob: bit.wearflat_force(),
+            bit,
+            exact,
+            fit_step: 0,
+            refined: Arc::default(),
+            by_key: Arc::default(),
         })
+    }
+
+    /// Which finite-mode model this is ([`ModelKey`]).
+    pub fn key(&self) -> ModelKey {
+        ModelKey {
+            fit_step: self.fit_step,
+            modes: [self.structure.axial_modes, self.structure.torsional_modes],
+        }
+    }
+
+    /// The model of the same parameter set with key `key`: this one, or the finite-mode model
+    /// with those mode counts and that WOB step (a pure function of the key, so that a run
+    /// continued from a state runs on the model the state was made on).
+    pub fn with_key(&self, key: ModelKey) -> Result<ModelAt<'_>, ModelError> {
+        if key == self.key() {
+            return Ok(ModelAt::Same(self));
+        }
+        let mut cache = self.by_key.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(m) = cache.get(&key) {
+            return Ok(ModelAt::Refined(m.clone()));
+        }
+        let steps = f64::from(crate::finite_mode::FIT_WOB_STEPS);
+        let weight = self.params.string.gravity * self.structure.total_mass;
+        let wf = self.bit.wearflat_force();
+        let fit_wob = wf + f64::from(key.fit_step) / steps * (weight - wf).max(0.0);
+        let mut m = self.with_structure(key.modes, &self.fit_gains(fit_wob))?;
+        m.fit_wob = fit_wob;
+        m.fit_step = key.fit_step;
+        let m = Arc::new(m);
+        cache.insert(key, m.clone());
+        Ok(ModelAt::Refined(m))
+    }
+
+    /// The step b of the WOB W0 ([`crate::finite_mode::FIT_WOB_STEPS`]): the smallest with
+    /// W_f + b (W_s − W_f)/steps ≥ W0. None where the fit does not depend on the WOB (no exact
+    /// receptances, a lumped or weightless string, fixed torsional counts).
+    fn fit_step_of(&self, wob: f64) -> Option<(u32, f64)> {
+        use crate::finite_mode::FIT_WOB_STEPS;
+        let weight = self.params.string.gravity * self.structure.total_mass;
+        let wf = self.bit.wearflat_force();
+        let fixed = self.params.model.torsional_modes != crate::params::ModeCount::Auto;
+        if self.exact.is_none() || self.structure.top == TopBoundary::Lumped || fixed {
+            return None;
+        }
+        if !(weight > wf && wob.is_finite()) {
+            return None;
+        }
+        let steps = f64::from(FIT_WOB_STEPS);
+        let b = (steps * (wob - wf) / (weight - wf))
+            .ceil()
+            .clamp(0.0, steps);
+        Some((b as u32, wf + b / steps * (weight - wf)))
+    }
+
+    /// The loop gains the fit is held to at WOB W: the band's, with the cutting term of W in
+    /// torsion (0 at the wearflat load: [`crate::finite_mode::torsional_fit_gain`]).
+    fn fit_gains(&self, wob: f64) -> receptance::LoopGains {
+        let torsional = if wob > self.bit.wearflat_force() {
+            self.bit.loop_gains(wob).torsional
+        } else {
+            0.0
+        };
+        receptance::LoopGains {
+            torsional,
+            ..band_gains(&self.params, &self.bit)
+        }
+    }
+
+    /// The model to answer at nominal WOB W0 \[N\]: this one where its torsional fit holds at
+    /// the cutting term of W0 (module `finite_mode`), else one whose torsional family is
+    /// converged at the next WOB step above W0 (built once per step and kept). Every
+    /// verdict of the finite-mode model ([`DrillingModel::point`], `stability`,
+    /// `sdm_spectrum`, `exact_point`'s check, the simulation) goes through it.
+    pub fn for_wob(&self, wob: f64) -> Result<ModelAt<'_>, ModelError> {
+        let Some((step, fit_wob)) = self.fit_step_of(wob) else {
+            return Ok(ModelAt::Same(self));
+        };
+        if step <= self.fit_step {
+            return Ok(ModelAt::Same(self));
+        }
+        let mut cache = self.refined.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(entry) = cache.get(&step) {
+            return Ok(entry.clone().map_or(ModelAt::Same(self), ModelAt::Refined));
+        }
+        let entry = self.refined_at(step, fit_wob)?.map(Arc::new);
+        cache.insert(step, entry.clone());
+        Ok(entry.map_or(ModelAt::Same(self), ModelAt::Refined))
+    }
+
+    /// The model converged at WOB step `step` (None: this one already fits there).
+    fn refined_at(&self, step: u32, fit_wob: f64) -> Result<Option<Self>, ModelError> {
+        let Some(exact) = self.exact.as_deref() else {
+            return Ok(None);
+        };
+        let fit_gains = self.fit_gains(fit_wob);
+        let here = crate::finite_mode::fit_of(&self.structure, exact, &fit_gains);
+        if here.torsional.is_some_and(|m| m <= 1.0) {
+            return Ok(None);
+        }
+        let counts = [self.structure.axial_modes, self.structure.torsional_modes];
+        let mut m = self.with_structure(counts, &fit_gains)?;
+        m.fit_wob = fit_wob;
+        m.fit_step = step;
+        Ok(Some(m))
+    }
+
+    /// This model with its `"auto"` mode counts at least `min` = [axial, torsional], the
+    /// fit converged against the loop gains `fit_gains` (None: no exact receptances).
+    fn with_structure(
+        &self,
+        min: [usize; 2],
+        fit_gains: &receptance::LoopGains,
+    ) -> Result<Self, ModelError> {
+        let (structure, fit) = crate::finite_mode::converged_structure(
+            &self.params,
+            &band_gains(&self.params, &self.bit),
+            fit_gains,
+            self.exact.as_deref(),
+            min,
+        )?;
+        let receptances = match self.route() {
+            Route::Exact => self.receptances.clone(),
+            Route::Modal => Arc::new(Receptances::of_structure(&structure, Route::Modal)),
+        };
+        Ok(Self {
+            params: self.params.clone(),
+            structure,
+            bit: self.bit.clone(),
+            variants: self.variants,
+            receptances,
+            fit,
+            fit_wob: self.fit_wob,
+            exact: self.exact.clone(),
+            fit_step: self.fit_step,
+            refined: Arc::default(),
+            by_key: Arc::default(),
+        })
+    }
+
+    /// This model with more coordinates: each `"auto"` family grown by half (at most
+    /// [`crate::finite_mode::MAX_AUTO_MODES`]), the fit held at `fit_wob`. None when no
+    /// family can grow.
+    pub fn with_more_modes(&self) -> Result<Option<Self>, ModelError> {
+        use crate::finite_mode::MAX_AUTO_MODES;
+        use crate::params::ModeCount;
+        let grow = |n: usize, count: ModeCount| match count {
+            ModeCount::Auto => (n + n.div_ceil(2)).min(MAX_AUTO_MODES),
+            _ => n,
+        };
+        let s = &self.structure;
+        let min = [
+            grow(s.axial_modes, self.params.model.axial_modes),
+            grow(s.torsional_modes, self.params.model.torsional_modes),
+        ];
+        if self.exact.is_none() || min == [s.axial_modes, s.torsional_modes] {
+            return Ok(None);
+        }
+        Ok(Some(
+            self.with_structure(min, &self.fit_gains(self.fit_wob))?,
+        ))
     }
 
     /// The route of the stability boundary.

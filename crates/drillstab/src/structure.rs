@@ -287,14 +287,21 @@ impl Structure {
     /// Builds the reduced model of docs/model.md#reduced-equations-of-motion (hook), docs/model.md#top-boundary-conditions (constant velocity, lumped).
     /// `gains` (the bit's [`LoopGains`]) choose the `"auto"` mode counts.
     pub fn from_params(p: &Params, gains: &LoopGains) -> Result<Self, ReceptanceError> {
-        Self::from_params_with_min(p, gains, [1, 1])
+        let friction_only = LoopGains {
+            torsional: 0.0,
+            ..*gains
+        };
+        Self::from_params_with_min(p, gains, &friction_only, [1, 1])
     }
 
     /// [`Structure::from_params`] with at least `min` = [axial, torsional] elastic modes
-    /// where the counts are `"auto"` (the convergence of `crate::finite_mode`).
+    /// where the counts are `"auto"`, the torsional residual coordinate damped against the
+    /// loop gains `fit` of [`crate::finite_mode::torsional_fit_gain`] (the convergence of
+    /// `crate::finite_mode`).
     pub fn from_params_with_min(
         p: &Params,
         gains: &LoopGains,
+        fit: &LoopGains,
         min: [usize; 2],
     ) -> Result<Self, ReceptanceError> {
         let sections = section_props(p);
@@ -323,7 +330,7 @@ impl Structure {
             p.model.torsional_modes,
             dt,
             &|w| gains.torsional_band_gain(w),
-            &|w| crate::finite_mode::torsional_fit_gain(gains, w),
+            &|w| crate::finite_mode::torsional_fit_gain(fit, w),
             min[1],
         )?;
         let rigid_drag = match (hook, da) {

@@ -40,7 +40,7 @@ fn wobs(c: &Curve) -> Vec<f64> {
 }
 
 fn threshold(c: &Curve) -> f64 {
-    c.threshold.unwrap().rotary_speed
+    c.threshold.as_ref().unwrap().rotary_speed
 }
 
 /// docs/validation.md#the-papers-claims-c1-to-c6: the constant-top-velocity model, compared at the same steady state,

@@ -19,7 +19,7 @@
 //! check of the SDM model at the point: the two counts must agree.
 
 use super::wob_limit::{rhp_zeros, DepthOfCutCharacteristic};
-use crate::model::{DrillingModel, Mechanism, ModelError, Receptances};
+use crate::model::{DrillingModel, Mechanism, ModelAt, ModelError, Receptances};
 use crate::numerics::{zeros_in_rect, Rect, RootSearch};
 use crate::params::Route;
 use faer::c64;
@@ -41,6 +41,9 @@ pub struct ExactVerdict {
     /// The same count on the finite-mode model (None: not clean, or no finite-mode model
     /// beside the exact route).
     pub finite_mode_unstable_roots: Option<usize>,
+    /// The elastic mode counts [axial, torsional] of the finite-mode model checked
+    /// ([`DrillingModel::for_point`]).
+    pub finite_mode_modes: [usize; 2],
 }
 
 impl ExactVerdict {
@@ -59,47 +62,135 @@ impl ExactVerdict {
 /// Most roots reported (the rightmost ones).
 pub const MAX_REPORTED_ROOTS: usize = 8;
 
+/// Most times [`DrillingModel::for_point`] grows the finite-mode model at one point.
+pub const MAX_REFINEMENTS: usize = 6;
+
 impl DrillingModel {
     /// The exact route's certified verdict at (Ω, W0) (module documentation); None on the
     /// modal route, with damping that couples axial and torsional coordinates, or where a
-    /// count is not clean (a root on the imaginary axis).
+    /// count is not clean (a root on the imaginary axis). The check counts the roots of the
+    /// finite-mode model of [`DrillingModel::for_point`].
     pub fn exact_point(
         &self,
         rotary_speed: f64,
         wob: f64,
     ) -> Result<Option<ExactVerdict>, ModelError> {
+        let Some(at) = self.exact_count(rotary_speed, wob)? else {
+            return Ok(None);
+        };
+        let (fm_model, fm_count) = self.refine_at(rotary_speed, &at)?;
+        let Some((roots, search)) = certified_roots(&at.ch, at.d0, &at.grid, at.unstable) else {
+            return Ok(None);
+        };
+        let mechanism = match roots.first() {
+            Some(&r) if at.unstable > 0 => at.ch.mechanism_of_root(r, at.d0),
+            _ => None,
+        };
+        Ok(Some(ExactVerdict {
+            stable: at.unstable == 0,
+            unstable_roots: at.unstable,
+            roots,
+            search,
+            mechanism,
+            finite_mode_unstable_roots: fm_count,
+            finite_mode_modes: [
+                fm_model.structure.axial_modes,
+                fm_model.structure.torsional_modes,
+            ],
+        }))
+    }
+
+    /// The finite-mode model to answer at (Ω, W0): the one of [`DrillingModel::for_wob`]
+    /// where its count of unstable roots is the exact route's, else that model with its
+    /// `"auto"` families grown by half until the counts agree (at most
+    /// [`MAX_REFINEMENTS`] times; then the last, whose disagreement `exact_point` reports).
+    /// The model itself off the exact route or where the exact count is not clean.
+    pub fn for_point(&self, rotary_speed: f64, wob: f64) -> Result<ModelAt<'_>, ModelError> {
+        match self.exact_count(rotary_speed, wob)? {
+            Some(at) => Ok(self.refine_at(rotary_speed, &at)?.0),
+            None => self.for_wob(wob),
+        }
+    }
+
+    /// The right-half-plane root count at (Ω, W0) of this model's finite-mode model as it is
+    /// (no refinement; None: not clean), by the count of the exact route with its receptances.
+    pub fn finite_mode_count(
+        &self,
+        rotary_speed: f64,
+        wob: f64,
+    ) -> Result<Option<usize>, ModelError> {
+        let d0 = self.steady(rotary_speed, wob)?.depth_of_cut;
+        finite_mode_count(self, rotary_speed, d0)
+    }
+
+    /// The exact count at (Ω, W0) (None: off the exact route, coupled damping, or not clean).
+    fn exact_count(&self, rotary_speed: f64, wob: f64) -> Result<Option<ExactCount>, ModelError> {
         if self.route() != Route::Exact || DepthOfCutCharacteristic::coupled_damping(self) {
             return Ok(None);
         }
         let d0 = self.steady(rotary_speed, wob)?.depth_of_cut;
         let ch = DepthOfCutCharacteristic::new(self, rotary_speed)?;
         let grid = ch.frequency_grid();
-        let f = |l: c64| ch.characteristic(l, d0);
-        let Some(unstable) = rhp_zeros(f, &grid) else {
+        let Some(unstable) = rhp_zeros(|l| ch.characteristic(l, d0), &grid) else {
             return Ok(None);
         };
-        let fm = DepthOfCutCharacteristic::with_receptances(
-            self,
-            rotary_speed,
-            Arc::new(Receptances::of_structure(&self.structure, Route::Modal)),
-        )?;
-        let fm_count = rhp_zeros(|l| fm.characteristic(l, d0), &fm.frequency_grid());
-        let Some((roots, search)) = certified_roots(&ch, d0, &grid, unstable) else {
-            return Ok(None);
-        };
-        let mechanism = match roots.first() {
-            Some(&r) if unstable > 0 => ch.mechanism_of_root(r, d0),
-            _ => None,
-        };
-        Ok(Some(ExactVerdict {
-            stable: unstable == 0,
-            unstable_roots: unstable,
-            roots,
-            search,
-            mechanism,
-            finite_mode_unstable_roots: fm_count,
+        Ok(Some(ExactCount {
+            wob,
+            d0,
+            ch,
+            grid,
+            unstable,
         }))
     }
+
+    /// The refinement of [`DrillingModel::for_point`] against an exact count, and the
+    /// finite-mode count of the model it ends with (None: not clean).
+    fn refine_at(
+        &self,
+        rotary_speed: f64,
+        at: &ExactCount,
+    ) -> Result<(ModelAt<'_>, Option<usize>), ModelError> {
+        let mut m = self.for_wob(at.wob)?;
+        for _ in 0..MAX_REFINEMENTS {
+            let count = finite_mode_count(&m, rotary_speed, at.d0)?;
+            if count.is_none_or(|n| n == at.unstable) {
+                return Ok((m, count));
+            }
+            match m.with_more_modes()? {
+                Some(more) => m = ModelAt::Refined(Arc::new(more)),
+                None => return Ok((m, count)),
+            }
+        }
+        let count = finite_mode_count(&m, rotary_speed, at.d0)?;
+        Ok((m, count))
+    }
+}
+
+/// The exact route's count at one operating point, with what the root search needs.
+struct ExactCount {
+    wob: f64,
+    d0: f64,
+    ch: DepthOfCutCharacteristic,
+    grid: Vec<f64>,
+    unstable: usize,
+}
+
+/// Unstable roots of the finite-mode model of `m` at (Ω, d0) by the same count (its
+/// receptances in F).
+fn finite_mode_count(
+    m: &DrillingModel,
+    rotary_speed: f64,
+    d0: f64,
+) -> Result<Option<usize>, ModelError> {
+    let fm = DepthOfCutCharacteristic::with_receptances(
+        m,
+        rotary_speed,
+        Arc::new(Receptances::of_structure(&m.structure, Route::Modal)),
+    )?;
+    Ok(rhp_zeros(
+        |l| fm.characteristic(l, d0),
+        &fm.frequency_grid(),
+    ))
 }
 
 /// The rightmost roots of F(·; d0) by the counted search of the module documentation.

@@ -6,9 +6,12 @@ pub mod chart;
 pub mod exact_point;
 pub mod point;
 pub mod rop;
+pub mod windows;
 pub mod wob_limit;
 
-pub use crate::model::{DrillingModel, Mechanism, ModelError, Motion, PointVerdict, Receptances};
+pub use crate::model::{
+    DrillingModel, Mechanism, ModelAt, ModelError, Motion, PointVerdict, Receptances,
+};
 pub use exact_point::ExactVerdict;
 pub use point::{axial_energy_share, mode_shape, Stability};
 

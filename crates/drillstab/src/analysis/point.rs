@@ -13,13 +13,14 @@ use faer::{c64, Mat};
 impl DrillingModel {
     /// The SDM spectrum alone at (Ω, W0) — stability, growth rate and frequency without
     /// the Newton refinement and the mode shape of [`DrillingModel::point`] (for bisections
-    /// and confirmations).
+    /// and confirmations), on the finite-mode model converged at the WOB.
     pub fn sdm_spectrum(
         &self,
         rotary_speed: f64,
         wob: f64,
     ) -> Result<crate::dde::Spectrum, ModelError> {
-        Ok(self.spectrum_of(&self.linearize(rotary_speed, wob)?)?.0)
+        let m = self.for_wob(wob)?;
+        Ok(m.spectrum_of(&m.linearize(rotary_speed, wob)?)?.0)
     }
 
     /// The spectrum of the linear model and the SDM's steps per delay: the SDM, or, for
@@ -78,6 +79,12 @@ impl DrillingModel {
     /// estimate and there is no mechanism; where it is unstable, the root and mechanism
     /// are those of [`DrillingModel::point`].
     pub fn stability(&self, rotary_speed: f64, wob: f64) -> Result<Stability, ModelError> {
+        self.for_point(rotary_speed, wob)?
+            .stability_here(rotary_speed, wob)
+    }
+
+    /// [`DrillingModel::stability`] on this model's finite-mode model as it is.
+    fn stability_here(&self, rotary_speed: f64, wob: f64) -> Result<Stability, ModelError> {
         let lin = self.linearize(rotary_speed, wob)?;
         let spectrum = self.spectrum_of(&lin)?;
         if spectrum.0.stable() {
@@ -100,8 +107,15 @@ impl DrillingModel {
     }
 
     /// Stability at (Ω, W0): SDM multiplier with the trivial μ = 1 removed for the hook
-    /// model, Newton-refined rightmost root, and the dominant motion of that root's mode.
+    /// model, Newton-refined rightmost root, and the dominant motion of that root's mode; on
+    /// the finite-mode model checked at the point ([`DrillingModel::for_point`]).
     pub fn point(&self, rotary_speed: f64, wob: f64) -> Result<PointVerdict, ModelError> {
+        self.for_point(rotary_speed, wob)?
+            .point_here(rotary_speed, wob)
+    }
+
+    /// [`DrillingModel::point`] on this model's finite-mode model as it is.
+    fn point_here(&self, rotary_speed: f64, wob: f64) -> Result<PointVerdict, ModelError> {
         let lin = self.linearize(rotary_speed, wob)?;
         let steady = self.steady(rotary_speed, wob)?;
         let v = self.verdict(&lin, self.spectrum_of(&lin)?);

@@ -154,7 +154,7 @@ impl Default for WobLimitOptions {
 }
 
 /// The threshold speed: the largest Ω at which the system is unstable as W0 → W_f⁺.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Threshold {
     /// Ω_th [rad/s] (SDM bisection when `sdm_confirmed`, else the characteristic value)
     pub rotary_speed: f64,
@@ -163,7 +163,8 @@ pub struct Threshold {
     /// The SDM's threshold (bisection of its growth rate at W0 → W_f⁺), the independent
     /// check of the exact route; None when the SDM does not change sign near Ω_th.
     pub sdm_rotary_speed: Option<f64>,
-    /// Frequency of the critical root at the threshold [rad/s] (SDM, just below Ω_th).
+    /// Frequency of the critical root at the threshold [rad/s]: on the exact route the
+    /// frequency of the loop's crossing (`windows`), else the SDM's just below Ω_th.
     pub frequency: f64,
     /// Ω_a, the bit-bounce threshold from the axial factor A [rad/s] (None: none found).
     pub bit_bounce: Option<f64>,
@@ -171,6 +172,9 @@ pub struct Threshold {
     pub stick_slip: Option<f64>,
     /// The SDM growth rate changes sign at the characteristic threshold (and was bisected).
     pub sdm_confirmed: bool,
+    /// The speeds stable at small WOB, per loop and together, over the search range (None:
+    /// coupled damping, or the walk was not confirmed: [`crate::analysis::windows`]).
+    pub windows: Option<crate::analysis::windows::SpeedWindows>,
 }
 
 /// The characteristic functions A, B, N of the module documentation at one rotary speed.
@@ -841,6 +845,28 @@ pub fn loop_crossing_speeds(
     lo: f64,
     hi: f64,
 ) -> Result<Vec<f64>, ModelError> {
+    Ok(loop_crossings(model, axial, lo, hi)?
+        .into_iter()
+        .map(|c| c.speed)
+        .collect())
+}
+
+/// A pair of roots of one loop on the imaginary axis at ±i`frequency` when Ω = `speed`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoopCrossing {
+    /// Ω [rad/s]
+    pub speed: f64,
+    /// ω [rad/s]
+    pub frequency: f64,
+}
+
+/// [`loop_crossing_speeds`] with the frequency of each crossing, by decreasing speed.
+pub fn loop_crossings(
+    model: &DrillingModel,
+    axial: bool,
+    lo: f64,
+    hi: f64,
+) -> Result<Vec<LoopCrossing>, ModelError> {
     let ch = DepthOfCutCharacteristic::new(model, hi)?;
     let rec = if axial {
         &model.receptances.axial
@@ -883,7 +909,10 @@ pub fn loop_crossing_speeds(
                     break;
                 }
                 if speed <= hi {
-                    speeds.push(speed);
+                    speeds.push(LoopCrossing {
+                        speed,
+                        frequency: w,
+                    });
                 }
             }
         } else if axial {
@@ -891,18 +920,31 @@ pub fn loop_crossing_speeds(
             if tau0.im.abs() <= 1e-6 * tau0.norm() && tau0.re > 0.0 {
                 let speed = 2.0 * PI / (n * tau0.re);
                 if (lo..=hi).contains(&speed) {
-                    speeds.push(speed);
+                    speeds.push(LoopCrossing {
+                        speed,
+                        frequency: w,
+                    });
                 }
             }
         } else {
             let c = -c64::new(1.0, 0.0) / (iw * r);
             if c.im.abs() <= 1e-6 * c.norm() && c.re < 0.0 {
-                speeds.extend(friction_speeds(model, c.re, lo, hi)?);
+                speeds.extend(
+                    friction_speeds(model, c.re, lo, hi)?
+                        .into_iter()
+                        .map(|speed| LoopCrossing {
+                            speed,
+                            frequency: w,
+                        }),
+                );
             }
         }
     }
-    speeds.sort_by(|a, b| b.total_cmp(a));
-    speeds.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * b.abs());
+    speeds.sort_by(|a, b| b.speed.total_cmp(&a.speed));
+    speeds.dedup_by(|a, b| {
+        (a.speed - b.speed).abs() <= 1e-12 * b.speed.abs()
+            && (a.frequency - b.frequency).abs() <= 1e-9 * b.frequency.abs()
+    });
     Ok(speeds)
 }
 
@@ -1098,14 +1140,26 @@ pub fn threshold_speed_in(
     };
     let below = w * (1.0 - 1e-4);
     let v = model.point(below, wob_just_above_wearflat(model, below))?;
+    let windows = crate::analysis::windows::speed_windows(model, lo, hi)?;
+    let mechanism = mechanism_of(w);
+    // the crossing's own frequency where the walk found this onset (the SDM's otherwise)
+    let onset = windows.as_ref().and_then(|win| match mechanism {
+        Mechanism::BitBounce => win.bit_bounce.onset,
+        Mechanism::StickSlip => win.stick_slip.onset,
+    });
+    let frequency = match onset {
+        Some(c) if model.route() == Route::Exact && (c.speed - w).abs() <= 1e-6 * w => c.frequency,
+        _ => v.frequency,
+    };
     Ok(Some(Threshold {
         rotary_speed: w,
         sdm_rotary_speed,
-        mechanism: mechanism_of(w),
-        frequency: v.frequency,
+        mechanism,
+        frequency,
         bit_bounce,
         stick_slip,
         sdm_confirmed: confirmed,
+        windows,
     }))
 }
 

@@ -43,6 +43,8 @@ pub fn along_mode(
     root: c64,
     kick: f64,
 ) -> Option<EndState> {
+    // the model of the point's verdict (the root is one of its roots)
+    let model = &*model.for_point(rotary_speed, wob).ok()?;
     let lin = model.linearize(rotary_speed, wob).ok()?;
     let steady = model.steady(rotary_speed, wob).ok()?;
     let v = mode_shape(&lin, root)?;
@@ -87,6 +89,7 @@ pub fn along_mode(
         stuck: false,
         delay: lin.tau0,
         history,
+        model: Some(model.key()),
     })
 }
 
@@ -145,8 +148,9 @@ mod tests {
         assert!(!v.stable && v.growth_rate > 0.05, "{}", v.growth_rate);
         let end = along_mode(&model, at, v.rightmost_root, 1e-4).unwrap();
         // the bit speed deviation starts at its peak, κΩ
+        let of_state = model.with_key(end.model.unwrap()).unwrap();
         let pd: f64 = (0..end.yd.len())
-            .map(|i| model.structure.bit_torsional[i] * end.yd[i])
+            .map(|i| of_state.structure.bit_torsional[i] * end.yd[i])
             .sum();
         assert!((pd - 1e-4 * at.0).abs() < 1e-12 * at.0, "{pd}");
         let along = peaks(&model, at, Start::From(Arc::new(end)));

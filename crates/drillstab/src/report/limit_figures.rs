@@ -184,16 +184,19 @@ pub fn summary_text(curves: &[Curve], units: super::units::UnitSystem) -> String
         "curve", "threshold [rad/s (rpm)]", "mechanism", "peak W0_max", "at [rad/s (rpm)]"
     );
     for c in curves {
-        let th = c.threshold.map_or(("none found".to_string(), "-"), |t| {
-            (
-                format!(
-                    "{:.3} ({:.1})",
-                    t.rotary_speed,
-                    t.rotary_speed * RPM_PER_RAD_S
-                ),
-                t.mechanism.as_str(),
-            )
-        });
+        let th = c
+            .threshold
+            .as_ref()
+            .map_or(("none found".to_string(), "-"), |t| {
+                (
+                    format!(
+                        "{:.3} ({:.1})",
+                        t.rotary_speed,
+                        t.rotary_speed * RPM_PER_RAD_S
+                    ),
+                    t.mechanism.as_str(),
+                )
+            });
         let (pw, ps) = c
             .peak()
             .map_or(("none".to_string(), "-".to_string()), |(w, f)| {
@@ -323,6 +326,7 @@ mod tests {
                 bit_bounce: Some(threshold),
                 stick_slip: None,
                 sdm_confirmed: false,
+                windows: None,
             }),
             wearflat_force: wearflat,
             same_steady_state_drag: None,

@@ -329,6 +329,11 @@ pub struct ExactPointRecord {
     pub finite_mode_unstable_roots: Option<usize>,
     /// The finite-mode model has as many unstable roots as the continuous string.
     pub finite_mode_agrees: Option<bool>,
+    /// Axial elastic modes of the finite-mode model checked (grown at the point until its
+    /// count agrees, docs/model.md#the-finite-mode-model-converged).
+    pub finite_mode_axial_modes: usize,
+    /// Torsional elastic modes of the finite-mode model checked.
+    pub finite_mode_torsional_modes: usize,
 }
 
 impl From<&ExactVerdict> for ExactPointRecord {
@@ -342,6 +347,8 @@ impl From<&ExactVerdict> for ExactPointRecord {
             mechanism: e.mechanism,
             finite_mode_unstable_roots: e.finite_mode_unstable_roots,
             finite_mode_agrees: e.finite_mode_agrees(),
+            finite_mode_axial_modes: e.finite_mode_modes[0],
+            finite_mode_torsional_modes: e.finite_mode_modes[1],
         }
     }
 }
@@ -475,7 +482,7 @@ impl WobLimitRecord {
 }
 
 /// The threshold speed Ω_th: below it drilling is unstable at every WOB.
-#[derive(Debug, Clone, Copy, Serialize, JsonSchema)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ThresholdRecord {
     /// A threshold was found in the search range.
@@ -497,6 +504,66 @@ pub struct ThresholdRecord {
     pub sdm_speed_rad_s: Option<f64>,
     /// The SDM growth rate changes sign at the threshold.
     pub sdm_confirmed: bool,
+    /// The speeds stable at small WOB, as intervals (docs/model.md#stability-windows); null
+    /// where they were not found.
+    pub windows: Option<WindowsRecord>,
+}
+
+/// An interval of rotary speeds.
+#[derive(Debug, Clone, Copy, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SpeedInterval {
+    /// Lower end [rad/s].
+    pub from_rad_s: f64,
+    /// Upper end [rad/s].
+    pub to_rad_s: f64,
+    /// Lower end \[rpm\].
+    pub from_rpm: f64,
+    /// Upper end \[rpm\].
+    pub to_rpm: f64,
+}
+
+impl From<&(f64, f64)> for SpeedInterval {
+    fn from(&(a, b): &(f64, f64)) -> Self {
+        Self {
+            from_rad_s: a,
+            to_rad_s: b,
+            from_rpm: a * RPM_PER_RAD_S,
+            to_rpm: b * RPM_PER_RAD_S,
+        }
+    }
+}
+
+/// Stability at small WOB (W0 → W_f⁺) over a range of speeds.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct WindowsRecord {
+    /// The speeds covered.
+    pub range: SpeedInterval,
+    /// Where both loops are stable: steady drilling at small WOB (ascending).
+    pub stable: Vec<SpeedInterval>,
+    /// Where the axial loop is unstable (bit bounce).
+    pub bit_bounce_unstable: Vec<SpeedInterval>,
+    /// Where the friction loop is unstable (stick-slip).
+    pub stick_slip_unstable: Vec<SpeedInterval>,
+    /// The frequency of the axial loop's highest onset [rad/s].
+    pub bit_bounce_onset_frequency_rad_s: Option<f64>,
+    /// The frequency of the friction loop's highest onset [rad/s].
+    pub stick_slip_onset_frequency_rad_s: Option<f64>,
+}
+
+impl From<&crate::analysis::windows::SpeedWindows> for WindowsRecord {
+    fn from(w: &crate::analysis::windows::SpeedWindows) -> Self {
+        let all = |v: &[(f64, f64)]| v.iter().map(SpeedInterval::from).collect();
+        Self {
+            range: SpeedInterval::from(&w.range),
+            stable: all(&w.stable),
+            bit_bounce_unstable: all(&w.bit_bounce.unstable),
+            stick_slip_unstable: all(&w.stick_slip.unstable),
+            bit_bounce_onset_frequency_rad_s: w.bit_bounce.onset.map(|c| c.frequency),
+            stick_slip_onset_frequency_rad_s: w.stick_slip.onset.map(|c| c.frequency),
+        }
+    }
 }
 
 impl From<Option<&Threshold>> for ThresholdRecord {
@@ -512,6 +579,7 @@ impl From<Option<&Threshold>> for ThresholdRecord {
                 stick_slip_speed_rad_s: t.stick_slip,
                 sdm_speed_rad_s: t.sdm_rotary_speed,
                 sdm_confirmed: t.sdm_confirmed,
+                windows: t.windows.as_ref().map(WindowsRecord::from),
             },
             None => ThresholdRecord {
                 found: false,
@@ -523,6 +591,7 @@ impl From<Option<&Threshold>> for ThresholdRecord {
                 stick_slip_speed_rad_s: None,
                 sdm_speed_rad_s: None,
                 sdm_confirmed: false,
+                windows: None,
             },
         }
     }

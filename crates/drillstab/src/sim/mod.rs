@@ -213,6 +213,8 @@ pub struct EndState {
     /// The bit history (ũ, ũ̇, φ̃, φ̃̇, S̃, S̃̇) at the last nodes, oldest first; the last at
     /// the end time.
     pub history: Vec<[f64; 6]>,
+    /// The finite-mode model the state belongs to (None: a hand-built structure).
+    pub model: Option<crate::model::ModelKey>,
 }
 
 /// A callback told the fraction of a run done, in [0, 1] (none by default). It takes no
@@ -384,23 +386,37 @@ pub struct SimResult {
 }
 
 /// Simulates the drilling model at rotary speed Ω [rad/s] and nominal WOB W0 \[N\], with the
-/// top torque and hook load of [`TopLoads::from_model`].
+/// top torque and hook load of [`TopLoads::from_model`], on the finite-mode model checked at
+/// the point ([`DrillingModel::for_point`]); a run continued from the end of another
+/// ([`Start::From`]) runs on the model of that run ([`EndState::model`]).
 pub fn simulate(
     model: &DrillingModel,
     rotary_speed: f64,
     wob: f64,
     options: &SimOptions,
 ) -> Result<SimResult, SimError> {
+    // a run continued from an earlier one runs on the model of its state
+    let model = match &options.start {
+        Start::From(e) => match e.model {
+            Some(key) => model.with_key(key)?,
+            None => crate::model::ModelAt::Same(model),
+        },
+        _ => model.for_point(rotary_speed, wob)?,
+    };
+    let key = model.key();
+    let model = &*model;
     let steady = model.steady(rotary_speed, wob)?;
     let top = TopLoads::from_model(model, &steady).map_err(ModelError::from)?;
-    simulate_with_top(
+    let mut run = simulate_with_top(
         &model.structure,
         &model.bit,
         model.variants,
         &steady,
         options,
         Some(&top),
-    )
+    )?;
+    run.end.model = Some(key);
+    Ok(run)
 }
 
 /// The hook load of a run (see the module documentation).
@@ -589,6 +605,7 @@ pub fn simulate_with_top(
             history: hist.nodes()[keep..].to_vec(),
             y: s.y,
             yd: s.yd,
+            model: None,
         },
     })
 }

@@ -232,7 +232,9 @@ pub fn limit_curve(
 ) -> Result<Curve, ModelError> {
     let model = DrillingModel::new(params)?;
     let (limits, same_steady_state_drag) = limits_at_same_steady_state(&model, speeds, options)?;
-    let threshold = threshold_speed(&model)?;
+    // a study compares thresholds; the windows are the `threshold` command's (and a study's
+    // shard rows carry the threshold alone, so that merged shards are the unsharded bytes)
+    let threshold = threshold_speed(&model)?.map(|t| Threshold { windows: None, ..t });
     Ok(Curve {
         label: label.into(),
         params: params.clone(),

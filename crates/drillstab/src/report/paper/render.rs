@@ -120,8 +120,24 @@ fn speed_text(w: f64) -> String {
 
 fn threshold_finding(d: &PaperData) -> String {
     let th = &d.threshold;
+    let below: Vec<String> = th
+        .windows
+        .iter()
+        .flat_map(|w| &w.stable)
+        .filter(|i| i.1 < th.rotary_speed)
+        .map(|i| format!("{}–{}", speed_text(i.0), speed_text(i.1)))
+        .collect();
+    let windows = if below.is_empty() {
+        "for every WOB".to_string()
+    } else {
+        format!(
+            "at small WOB except in the stability window{} {}",
+            if below.len() == 1 { "" } else { "s" },
+            below.join(", ")
+        )
+    };
     format!(
-        "Steady drilling is unstable for every WOB below the threshold speed {}; the instability there is {} (critical frequency {:.2} rad/s = {:.2}·Ω).",
+        "Steady drilling is unstable {windows} below the threshold speed {}; the instability there is {} (critical frequency {:.2} rad/s = {:.2}·Ω).",
         speed_text(th.rotary_speed),
         th.mechanism.label(),
         th.frequency,
@@ -426,6 +442,7 @@ fn study_rows(studies: &[StudyData], u: UnitSystem) -> Vec<Vec<String>> {
                 s.name.clone(),
                 value.clone(),
                 c.threshold
+                    .as_ref()
                     .map_or("—".into(), |t| format!("{:.2}", t.rotary_speed)),
                 peak.map_or("—".into(), |p| format!("{:.1}", f.of(p.1))),
                 peak.map_or("—".into(), |p| format!("{:.1}", p.0)),

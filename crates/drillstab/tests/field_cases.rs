@@ -1,0 +1,249 @@
+//! The field cases of examples/field/ (docs/validation.md#field-cases): on strings unlike the
+//! default set, the finite-mode model behind the SDM, the simulation and the maps must have
+//! as many unstable roots as the continuous string, and its verdict must be the exact route's.
+
+use drillstab::finite_mode::{fit_of, MAX_AUTO_MODES};
+use drillstab::receptance::LoopGains;
+use drillstab::structure::Structure;
+use drillstab::{DrillingModel, Params};
+use faer::c64;
+use std::path::PathBuf;
+
+fn case(name: &str) -> Params {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples/field")
+        .join(format!("{name}.toml"));
+    Params::from_path(&path).unwrap().0
+}
+
+fn model(p: &Params) -> DrillingModel {
+    faer::set_global_parallelism(faer::Par::Seq);
+    DrillingModel::new(p).unwrap()
+}
+
+const CASES: &[&str] = &[
+    "hard_rock_pdc",
+    "soft_formation",
+    "deep_slim_hole",
+    "lightly_damped",
+    "long_bha",
+];
+
+fn gains(m: &DrillingModel) -> LoopGains {
+    let weight = m.params.string.total_mass() * m.params.string.gravity;
+    m.bit
+        .loop_gains(weight.max(2.0 * m.bit.wearflat_force() + 1e5))
+}
+
+/// How far (in Re λ, 1/s) a root of the finite-mode model may lie from the continuous
+/// string's: its receptances match to the loop error δ = 0.01 of `finite_mode`, which leaves
+/// the bit-bounce roots of the hard-rock case up to 0.085 1/s off (+0.183 against +0.268 at
+/// 120 rpm / 80 kN). Root counts may differ only by roots closer to the axis than this.
+const ROOT_TOLERANCE: f64 = 0.1;
+
+/// On every case (and the default set) the "auto" finite-mode model is converged against the
+/// exact receptances (axial misfit ≤ 1) and at points across the (speed, WOB) plane the
+/// finite-mode model checked there (`for_point`) has the exact route's right-half-plane root
+/// count, and its SDM verdict is the exact route's wherever the exact rightmost root is
+/// farther from the axis than [`ROOT_TOLERANCE`].
+#[test]
+fn the_finite_mode_model_has_the_exact_routes_unstable_roots() {
+    for name in CASES.iter().copied().chain(["default"]) {
+        let p = if name == "default" {
+            Params::default()
+        } else {
+            case(name)
+        };
+        let m = model(&p);
+        let fit = m.fit.axial.unwrap();
+        assert!(fit <= 1.0, "{name}: axial misfit {fit}");
+        assert!(m.structure.axial_modes < MAX_AUTO_MODES, "{name}");
+        let w_f = m.bit.wearflat_force();
+        let weight = m.structure.total_mass * p.string.gravity;
+        for rpm in [60.0, 150.0, 240.0] {
+            let speed: f64 = rpm * std::f64::consts::PI / 30.0;
+            for share in [0.03, 0.15, 0.4] {
+                let wob = w_f + share * (weight - w_f);
+                let e = m.exact_point(speed, wob).unwrap().expect("a clean count");
+                // roots to the right of σ, conjugates counted
+                let right_of = |sigma: f64| -> usize {
+                    e.roots
+                        .iter()
+                        .filter(|z| z.re > sigma)
+                        .map(|z| if z.im > 1e-6 { 2 } else { 1 })
+                        .sum()
+                };
+                let fm = e.finite_mode_unstable_roots.unwrap();
+                assert_eq!(fm, e.unstable_roots, "{name} at {rpm} rpm, {wob} N: {e:?}");
+                // every unstable root listed, unless the list is full
+                let full = e.roots.len() == drillstab::analysis::exact_point::MAX_REPORTED_ROOTS;
+                assert!(right_of(0.0) == e.unstable_roots || full, "{name}: {e:?}");
+                let sdm = m.stability(speed, wob).unwrap();
+                let margin = e.rightmost().map_or(1.0, |r| r.re.abs());
+                if margin > ROOT_TOLERANCE {
+                    assert_eq!(sdm.stable, e.stable, "{name} at {rpm} rpm, {wob} N: {e:?}");
+                }
+                if !e.stable {
+                    // the SDM's rightmost root is the finite-mode model's, near the exact one
+                    let r = e.rightmost().unwrap();
+                    let near = e
+                        .roots
+                        .iter()
+                        .any(|z| (z - sdm.rightmost_root).norm() < 1.0);
+                    assert!(
+                        (sdm.rightmost_root.re - r.re).abs() < ROOT_TOLERANCE && near,
+                        "{name} at {rpm} rpm, {wob} N: SDM {} against {e:?}",
+                        sdm.rightmost_root
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// The hard-rock case of the issue, checked against an independent implementation (2000 and
+/// 4000 exact modes, argument-principle counts on boxes): stable at 180 rpm / 300 kN, and at
+/// 120 rpm / 80 kN four unstable roots, a bit-bounce pair near 92.4 rad/s and a stick-slip
+/// pair near 1.24 rad/s.
+#[test]
+fn hard_rock_points_are_those_of_the_continuous_string() {
+    let m = model(&case("hard_rock_pdc"));
+    let rpm = std::f64::consts::PI / 30.0;
+    let e = m.exact_point(180.0 * rpm, 300e3).unwrap().unwrap();
+    assert!(e.stable && e.finite_mode_agrees() == Some(true), "{e:?}");
+    let r = e.rightmost().unwrap();
+    assert!((r - c64::new(-0.008433, 1.349865)).norm() < 1e-5, "{r}");
+    assert!(m.stability(180.0 * rpm, 300e3).unwrap().stable);
+
+    let e = m.exact_point(120.0 * rpm, 80e3).unwrap().unwrap();
+    assert_eq!(e.unstable_roots, 4, "{e:?}");
+    assert!(
+        (e.roots[0] - c64::new(0.268087, 92.40076)).norm() < 1e-4,
+        "{e:?}"
+    );
+    let slip = e
+        .roots
+        .iter()
+        .find(|z| (z.im - 1.235).abs() < 0.01)
+        .unwrap();
+    assert!(slip.re > 0.0, "{e:?}");
+    assert_eq!(e.mechanism, Some(drillstab::Mechanism::BitBounce));
+    // the certified roots are roots: |F| small against its size around them
+    assert_eq!(e.finite_mode_agrees(), Some(true));
+}
+
+/// The detection can fail: the band rule alone (every mode whose peak loop gain reaches 0.5,
+/// plus one residual coordinate at the family's damping) gives a residual coordinate whose
+/// resonance closes the axial loop on the hard-rock string, and the fit says so.
+#[test]
+fn the_band_rules_residual_coordinate_fails_the_fit_on_hard_rock() {
+    let p = case("hard_rock_pdc");
+    let m = model(&p);
+    let band_rule = Structure::from_params(&p, &gains(&m)).unwrap();
+    let exact = drillstab::analysis::Receptances::exact(&p, &band_rule, &gains(&m)).unwrap();
+    let fit = fit_of(&band_rule, &exact, &gains(&m));
+    assert!(fit.axial.unwrap() > 2.0, "{fit:?}");
+    assert!(band_rule.axial_modes < m.structure.axial_modes);
+    // and the converged one passes
+    let fit = fit_of(&m.structure, &exact, &gains(&m));
+    assert!(fit.axial.unwrap() <= 1.0, "{fit:?}");
+}
+
+/// Where the band rule's torsional family is too short, the model is grown at the point: on
+/// the hard-rock string at 240 rpm / 179 kN the bit-bounce pair near 88 rad/s lies inside the
+/// torsional band, and with 26 + 1 torsional coordinates (the model of the parameter set) the
+/// finite-mode model has no unstable root where the continuous string has two (measured:
+/// −0.0138 against +0.1184 1/s). The model of the point has more modes, the same count and the
+/// root within 0.02 1/s.
+#[test]
+fn the_model_is_grown_where_the_counts_disagree() {
+    let m = model(&case("hard_rock_pdc"));
+    let rpm = std::f64::consts::PI / 30.0;
+    let (speed, wob) = (240.0 * rpm, 179e3);
+    let e = m.exact_point(speed, wob).unwrap().unwrap();
+    assert_eq!(e.unstable_roots, 2, "{e:?}");
+    assert_eq!(e.finite_mode_agrees(), Some(true), "{e:?}");
+    let base = [m.structure.axial_modes, m.structure.torsional_modes];
+    assert!(
+        e.finite_mode_modes[1] > base[1],
+        "{:?} against {base:?}",
+        e.finite_mode_modes
+    );
+    let v = m.point(speed, wob).unwrap();
+    assert!(!v.stable);
+    assert!(
+        (v.rightmost_root - e.roots[0]).norm() < 0.02,
+        "{} against {e:?}",
+        v.rightmost_root
+    );
+    // the model of the parameter set alone disagrees: the check can fail
+    assert_eq!(m.finite_mode_count(speed, wob).unwrap(), Some(0));
+}
+
+/// The stability windows at small WOB are those of every other command: on every case, at
+/// the middle of each stable window and of each unstable interval (up to 400 rpm), W0_max
+/// exists exactly in the windows (`wob_limit`), and the exact route's verdict just above the
+/// wearflat load is the window's (`point`). The hard-rock string has a window below its
+/// threshold (measured: 126.4–244.7 rpm, threshold 278.4 rpm; the independent check of the
+/// issue found "roughly 135–225 rpm" and "about 300 rpm"); the default set has none.
+#[test]
+fn windows_are_the_same_on_every_command() {
+    use drillstab::analysis::windows::speed_windows;
+    use drillstab::analysis::wob_limit::{
+        threshold_search_range, wob_just_above_wearflat, wob_limit_with, WobLimitOptions, WobMax,
+    };
+    let rpm = std::f64::consts::PI / 30.0;
+    for name in CASES.iter().copied().chain(["default"]) {
+        let p = if name == "default" {
+            Params::default()
+        } else {
+            case(name)
+        };
+        let m = model(&p);
+        let (lo, hi) = threshold_search_range(&m);
+        let w = speed_windows(&m, lo, hi).unwrap().expect("windows");
+        let th = drillstab::threshold_speed(&m).unwrap().unwrap();
+        // the threshold is the top of the highest unstable interval
+        let top = w.stable.last().unwrap();
+        assert!(
+            (top.0 - th.rotary_speed).abs() < 1e-6 * th.rotary_speed,
+            "{name}: {w:?}"
+        );
+        // the middle of every interval between consecutive window edges
+        let mut bounds = vec![w.range.0];
+        for i in &w.stable {
+            bounds.extend([i.0, i.1]);
+        }
+        bounds.sort_by(f64::total_cmp);
+        bounds.dedup();
+        let middles = bounds.windows(2).map(|pair| (pair[0] * pair[1]).sqrt());
+        for speed in middles.filter(|&s| s < 400.0 * rpm) {
+            let stable = w.stable.iter().any(|i| i.0 < speed && speed < i.1);
+            let opts = WobLimitOptions {
+                confirm: false,
+                wob_ceiling: None,
+            };
+            let limit = wob_limit_with(&m, speed, &opts).unwrap();
+            let unstable_at_every_wob = matches!(limit.wob_max, WobMax::UnstableAtEveryWob);
+            assert_eq!(
+                !unstable_at_every_wob, stable,
+                "{name} at {speed} rad/s: {limit:?}"
+            );
+            let e = m
+                .exact_point(speed, wob_just_above_wearflat(&m, speed))
+                .unwrap()
+                .unwrap();
+            assert_eq!(e.stable, stable, "{name} at {speed} rad/s: {e:?}");
+        }
+        let below: Vec<_> = w.stable.iter().filter(|i| i.1 < th.rotary_speed).collect();
+        match name {
+            "hard_rock_pdc" => {
+                assert_eq!(below.len(), 1, "{w:?}");
+                assert!((below[0].0 / rpm - 126.4).abs() < 0.1, "{below:?}");
+                assert!((below[0].1 / rpm - 244.7).abs() < 0.1, "{below:?}");
+            }
+            "default" => assert!(below.is_empty(), "{w:?}"),
+            _ => {}
+        }
+    }
+}
