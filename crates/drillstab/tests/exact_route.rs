@@ -225,3 +225,24 @@ fn undamped_modes_refused_on_the_exact_route() {
         "{e}"
     );
 }
+
+/// The lumped limit (two degrees of freedom): the regenerative axial loop of a mass on its
+/// spring reaches the axis well above the mass's resonance (near √(2k_w/m)), outside the
+/// resonance band, and the crossing scan extends its grid until the loop gain is small. The
+/// exact route's bit-bounce threshold then agrees with the SDM's own bisection (measured:
+/// 14.0265 against 14.0231 rad/s, onset at 28.60 rad/s; before, the scan stopped at twice the
+/// resonance and reported 1.07 rad/s).
+#[test]
+fn lumped_limit_threshold_agrees_with_the_sdm() {
+    faer::set_global_parallelism(faer::Par::Seq);
+    let mut p = Params::default();
+    p.model.top = drillstab::params::TopBoundary::Lumped;
+    let m = DrillingModel::new(&p).unwrap();
+    let t = threshold_speed(&m).unwrap().unwrap();
+    assert_eq!(t.mechanism, Mechanism::BitBounce, "{t:?}");
+    let sdm = t.sdm_rotary_speed.unwrap();
+    assert!(rel(t.rotary_speed, sdm) < 1e-3, "{t:?}");
+    assert!(t.rotary_speed > 13.0 && t.rotary_speed < 15.0, "{t:?}");
+    // the onset frequency is the crossing's, twice the speed (N = 4 blades: NΩ/2)
+    assert!(rel(t.frequency, 2.0 * t.rotary_speed) < 0.05, "{t:?}");
+}

@@ -873,7 +873,10 @@ pub fn loop_crossings(
     } else {
         &model.receptances.torsional
     };
-    let grid = resonance_grid(rec);
+    let mut grid = resonance_grid(rec);
+    if axial && ch.regenerative {
+        extend_to_small_gain(&mut grid, &|w| ch.k_w * rec.at(c64::new(0.0, w)).norm());
+    }
     let n = model.bit.blades as f64;
     let mut speeds = Vec::new();
     let indicator: Box<dyn Fn(f64) -> f64> = if axial && ch.regenerative {
@@ -970,6 +973,28 @@ fn friction_speeds(
         }
     }
     Ok(out)
+}
+
+/// Extends a frequency grid geometrically (steps of 1/64) until the loop gain `gain(ω)` is
+/// below ¼ at twice the last point: the regenerative axial loop can only reach the axis where
+/// k_w|R_a| ≥ ½ (|1 − z| = 1 needs |z| ≤ 2), which for a lumped mass lies above its
+/// resonance band (a crossing near √(2k_w/m), at most 2²⁰ times the band).
+fn extend_to_small_gain(grid: &mut Vec<f64>, gain: &dyn Fn(f64) -> f64) {
+    let Some(&start) = grid.last() else {
+        return;
+    };
+    if gain(2.0 * start) < 0.25 {
+        return;
+    }
+    let mut top = start;
+    while gain(2.0 * top) >= 0.25 && top < start * 1048576.0 {
+        top *= 2.0;
+    }
+    let mut w = start;
+    while w < 2.0 * top {
+        w *= 1.0 + 1.0 / 64.0;
+        grid.push(w);
+    }
 }
 
 /// A grid of (0, band top] that resolves every resonance of the receptance: steps
