@@ -273,6 +273,9 @@ class Threshold:
     def stable_windows_rad_s(self) -> list[tuple[float, float]] | None:
         """Intervals of rotary speed [rad/s] stable at small WOB, ascending."""
     @property
+    def windows(self) -> dict[str, Any] | None:
+        """The windows per loop, as in ``to_dict()["windows"]``."""
+    @property
     def route(self) -> Literal["exact", "modal"]: ...
     def to_dict(self) -> dict[str, Any]:
         """The ``"result"`` of ``drillstab threshold --json``."""

@@ -576,10 +576,17 @@ impl PyThreshold {
         self.record.sdm_confirmed
     }
     /// The intervals (from, to) of rotary speed [rad/s] stable at small WOB, ascending; None
-    /// when the windows were not found (``to_dict()["windows"]`` has them per loop).
+    /// when the windows were not found (``windows`` has them per loop).
     #[getter]
     fn stable_windows_rad_s(&self) -> Option<Vec<(f64, f64)>> {
         self.inner.windows.as_ref().map(|w| w.stable.clone())
+    }
+    /// The stability windows as ``drillstab threshold --json`` gives them (a dict: ``range``,
+    /// ``stable``, ``bit_bounce_unstable``, ``stick_slip_unstable`` as lists of intervals,
+    /// the onset frequencies); None when they were not found.
+    #[getter]
+    fn windows<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(py, &self.record.windows)
     }
     /// The result as ``drillstab threshold --json`` gives it (its ``"result"``; ``found``
     /// is always true here: ``Model.threshold()`` returns None when there is none).

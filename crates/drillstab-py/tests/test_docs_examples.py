@@ -24,9 +24,9 @@ def run(code):
 def test_readme_example():
     (code,) = python_blocks(REPO / "README.md", "## Python")[:1]
     lines = run(code)
-    # the comments of the README: `# True` after the point, `# stick-slip` last
+    # the comments of the README: `# True` after the point, `# stick-slip+bit-bounce` last
     assert lines[0] == "True"
-    assert lines[-1] == "stick-slip"
+    assert lines[-1] == "stick-slip+bit-bounce"
 
 
 def test_docs_python_example():
