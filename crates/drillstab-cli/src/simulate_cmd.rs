@@ -8,7 +8,7 @@ use crate::common::{
 use crate::input_error;
 use anyhow::Context;
 use drillstab::report::sim_figures;
-use drillstab::sim::{simulate, Perturbation, SimError, SimOptions};
+use drillstab::sim::{simulate, Perturbation, SimError, SimOptions, Start};
 use drillstab::units::Dimension;
 use std::io::Write;
 use std::path::PathBuf;
@@ -51,6 +51,43 @@ pub struct Args {
     /// Do not write the figures (sim_*.png, sim_*.svg).
     #[arg(long)]
     no_plots: bool,
+    /// How the run starts: "kick" (the steady state with the --perturb kicks) or "stuck-bit"
+    /// (the bit brought to rest, the large disturbance of `map`).
+    #[arg(long, default_value = "kick", value_parser = ["kick", "stuck-bit"], conflicts_with = "from")]
+    start: String,
+    /// Continue from the end of an earlier run: its end_state.json (written by every
+    /// `simulate --out`), perhaps at another --speed/--wob; the run uses that run's
+    /// finite-mode model and ignores --perturb.
+    #[arg(long)]
+    from: Option<PathBuf>,
+}
+
+/// The end state of an earlier run (`--from FILE`): at most the memory budget in size,
+/// JSON of [`drillstab::sim::EndState`], every number usable (else exit 2 naming the file).
+fn load_end_state(path: &std::path::Path) -> anyhow::Result<drillstab::sim::EndState> {
+    let shown = path.display();
+    let size = std::fs::metadata(path)
+        .map_err(|e| input_error(format!("--from {shown}: cannot read it ({e})")))?
+        .len();
+    let budget = drillstab::budget::max_memory();
+    if size > budget {
+        return Err(input_error(format!(
+            "--from {shown}: {size} bytes, more than the memory budget of {budget} bytes \
+             (--max-memory); accepted: the end_state.json of a `simulate --out` run"
+        )));
+    }
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| input_error(format!("--from {shown}: cannot read it ({e})")))?;
+    let state: drillstab::sim::EndState = serde_json::from_str(&text).map_err(|e| {
+        input_error(format!(
+            "--from {shown}: not an end state ({e}); accepted: the end_state.json of a \
+             `simulate --out` run"
+        ))
+    })?;
+    state
+        .check()
+        .map_err(|why| input_error(format!("--from {shown}: {why}")))?;
+    Ok(state)
 }
 
 /// The library's option check ([`SimError::Invalid`]) as the user wrote it: the flag and
@@ -100,10 +137,20 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .transpose()?;
     let params = args.params.load()?;
     let base = crate::common::build_model(&params)?;
-    // the finite-mode model checked at the point (a bad point is the simulation's error)
-    let model = base
-        .for_point(speed, wob)
-        .unwrap_or(drillstab::analysis::ModelAt::Same(&base));
+    let from = args.from.as_deref().map(load_end_state).transpose()?;
+    // the finite-mode model checked at the point (a bad point is the simulation's error), or
+    // that of the state continued from
+    let model = match from.as_ref().and_then(|s| s.model) {
+        Some(key) => base.with_key(key).map_err(crate::common::model_error)?,
+        None => base
+            .for_point(speed, wob)
+            .unwrap_or(drillstab::analysis::ModelAt::Same(&base)),
+    };
+    let start = match (from, args.start.as_str()) {
+        (Some(state), _) => Start::From(std::sync::Arc::new(state)),
+        (None, "stuck-bit") => Start::StuckBit,
+        (None, _) => Start::Kick,
+    };
     let options = SimOptions {
         duration,
         perturbation: Perturbation {
@@ -113,6 +160,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         max_step,
         output_rows: crate::common::parse_count("--rows", &args.rows, 0..=1_000_000_000)?,
         analysis_fraction: args.window,
+        start,
         ..SimOptions::default()
     };
     let pb = crate::common::bar("simulate (% of the run)", 100);
@@ -192,8 +240,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 
     // summary.json: the same document as --json
     let sm = &r.summary;
-    let record =
-        drillstab::report::records::SimulationRecord::of(&model, &r, duration, (kick, kick_axial));
+    let record = drillstab::report::records::SimulationRecord::of(
+        &model,
+        &r,
+        duration,
+        (&options.start, (kick, kick_axial)),
+    );
     let json = drillstab::report::records::to_json(&drillstab::report::records::Output::new(
         "simulate",
         args.params.inputs(&model),
@@ -201,6 +253,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     ))?;
     let spath = args.out.join("summary.json");
     write_atomic(&spath, json.as_bytes())?;
+    // end_state.json: where the run ended, to continue from (--from)
+    let end = serde_json::to_string(&r.end)?;
+    write_atomic(&args.out.join("end_state.json"), end.as_bytes())?;
     if args.json {
         print!("{json}");
     } else {
@@ -217,7 +272,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         );
     }
     crate::common::wrote(format!(
-        "{} ({} rows) and {}",
+        "{} ({} rows), {} and end_state.json",
         path.display(),
         r.samples.len(),
         spath.display()

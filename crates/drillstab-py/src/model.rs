@@ -539,7 +539,12 @@ impl PyModel {
         let off: Vec<bool> = r.samples.iter().map(|s| s.off_bottom).collect();
         out.set_item("stuck", bool_array(py, &stuck)?)?;
         out.set_item("off_bottom", bool_array(py, &off)?)?;
-        let summary = SimulationRecord::of(model, &r, duration, (kick, kick_axial));
+        let summary = SimulationRecord::of(
+            model,
+            &r,
+            duration,
+            (&drillstab::sim::Start::Kick, (kick, kick_axial)),
+        );
         out.set_item("summary", crate::json::to_py(py, &summary)?)?;
         Ok(out)
     }

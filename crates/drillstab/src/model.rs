@@ -222,7 +222,10 @@ pub fn band_gains(p: &Params, bit: &BitRock) -> receptance::LoopGains {
 
 /// Which finite-mode model of a parameter set a model is: its WOB step and elastic mode
 /// counts [axial, torsional] (what a state of a simulation belongs to).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
+)]
+#[serde(deny_unknown_fields)]
 pub struct ModelKey {
     /// The step b of the WOB its torsional fit holds ([`crate::finite_mode::FIT_WOB_STEPS`]).
     pub fit_step: u32,
@@ -318,6 +321,12 @@ impl DrillingModel {
     /// continued from a state runs on the model the state was made on).
     pub fn with_key(&self, key: ModelKey) -> Result<ModelAt<'_>, ModelError> {
         if key == self.key() {
+            return Ok(ModelAt::Same(self));
+        }
+        // a key read from a file: within what `for_point` can build (else this model, whose
+        // other coordinates the simulation then refuses)
+        let max = crate::finite_mode::MAX_AUTO_MODES;
+        if key.fit_step > crate::finite_mode::FIT_WOB_STEPS || key.modes.iter().any(|&n| n > max) {
             return Ok(ModelAt::Same(self));
         }
         let mut cache = self.by_key.lock().unwrap_or_else(|e| e.into_inner());

@@ -247,3 +247,112 @@ fn windows_are_the_same_on_every_command() {
         }
     }
 }
+
+/// A field-plausible parameter set drawn from `seed`: 500–5000 m of pipe (2⅞–5½ in), 50–500 m
+/// of collars (4¾–9½ in), a 6–12¼ in bit with 3–7 blades, ε 30–250 MPa, σ/ε 0.5–1.2, wearflat
+/// 0.5–4 mm, ζ_a 0.03–0.15, ζ_t 0.01–0.05; and one operating point, 40–250 rpm and 2–40 % of the
+/// way from the wearflat load to the string's weight.
+fn random_case(seed: u64) -> (Params, f64, f64) {
+    let mut state = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    let mut next = move |lo: f64, hi: f64| -> f64 {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        lo + (hi - lo) * ((state >> 11) as f64 / (1u64 << 53) as f64)
+    };
+    let pipe_od = next(2.875, 5.5);
+    let bha_od = next(4.75, 9.5);
+    let bit_diameter = next(6.0, 12.25).max(bha_od + 1.0);
+    let energy = next(30.0, 250.0);
+    let set = [
+        (
+            "string.section.pipe.length",
+            format!("{} m", next(500.0, 5000.0)),
+        ),
+        (
+            "string.section.pipe.outer_diameter",
+            format!("{pipe_od} in"),
+        ),
+        (
+            "string.section.pipe.inner_diameter",
+            format!("{} in", pipe_od * next(0.78, 0.88)),
+        ),
+        (
+            "string.section.BHA.length",
+            format!("{} m", next(50.0, 500.0)),
+        ),
+        ("string.section.BHA.outer_diameter", format!("{bha_od} in")),
+        (
+            "string.section.BHA.inner_diameter",
+            format!("{} in", next(1.5, 3.0).min(0.5 * bha_od)),
+        ),
+        ("bit.radius", format!("{} in", 0.5 * bit_diameter)),
+        ("bit.blades", format!("{}", next(3.0, 7.99).floor())),
+        ("rock.intrinsic_specific_energy", format!("{energy} MPa")),
+        (
+            "rock.contact_strength",
+            format!("{} MPa", energy * next(0.5, 1.2)),
+        ),
+        ("rock.wearflat_length", format!("{} mm", next(0.5, 4.0))),
+        ("damping.axial_ratio", format!("{}", next(0.03, 0.15))),
+        ("damping.torsional_ratio", format!("{}", next(0.01, 0.05))),
+    ];
+    let p = case("hard_rock_pdc").with_overrides(&set).unwrap().0;
+    let speed = next(40.0, 250.0) * std::f64::consts::PI / 30.0;
+    let share = next(0.02, 0.4);
+    let bit = drillstab::bit::BitRock::from_params(&p);
+    let weight = p.string.total_mass() * p.string.gravity;
+    let wf = bit.wearflat_force();
+    (p, speed, wf + share * (weight - wf))
+}
+
+/// Random field-plausible sets (`random_case`): at one point each, the finite-mode model
+/// checked at the point has the exact route's count of unstable roots, and its SDM verdict is
+/// the exact one wherever the exact rightmost root is more than [`ROOT_TOLERANCE`] from the
+/// axis. 12 sets here; `cargo test --release -p drillstab --test field_cases -- --ignored`
+/// runs 1000 (docs/validation.md#field-cases).
+#[test]
+fn random_field_plausible_sets_agree() {
+    random_sets(0..12);
+}
+
+/// [`random_field_plausible_sets_agree`] on 1000 sets (long: minutes).
+#[test]
+#[ignore]
+fn a_thousand_random_field_plausible_sets_agree() {
+    random_sets(0..1000);
+}
+
+fn random_sets(seeds: std::ops::Range<u64>) {
+    let mut checked = 0;
+    for seed in seeds {
+        let (p, speed, wob) = random_case(seed);
+        let m = match DrillingModel::new(&p) {
+            Ok(m) => m,
+            // a set the exact route refuses (a band without limit) is refused clearly
+            Err(drillstab::ModelError::Receptance(e)) => {
+                eprintln!("seed {seed}: refused: {e}");
+                continue;
+            }
+            Err(e) => panic!("seed {seed}: {e}"),
+        };
+        let Some(e) = m.exact_point(speed, wob).unwrap() else {
+            continue; // a root on the axis: no clean count
+        };
+        checked += 1;
+        assert_eq!(
+            e.finite_mode_agrees(),
+            Some(true),
+            "seed {seed} at {speed} rad/s, {wob} N: {e:?}"
+        );
+        let margin = e.rightmost().map_or(1.0, |r| r.re.abs());
+        if margin > ROOT_TOLERANCE {
+            let sdm = m.stability(speed, wob).unwrap();
+            assert_eq!(sdm.stable, e.stable, "seed {seed}: {e:?}");
+        }
+    }
+    eprintln!("{checked} sets checked");
+    assert!(checked > 0);
+}

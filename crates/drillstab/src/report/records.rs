@@ -851,6 +851,9 @@ pub struct IntegrationRecord {
     pub steps: usize,
     /// Simulated time \[s\].
     pub duration_s: f64,
+    /// How the run started: `kick` (the steady state kicked), `stuck-bit` (the bit
+    /// brought to rest) or `from-state` (the end of an earlier run, `simulate --from`).
+    pub start: String,
     /// Initial kick of the bit speed [rad/s].
     pub perturbation_bit_speed_rad_s: f64,
     /// Initial kick of the axial bit velocity [m/s].
@@ -870,12 +873,12 @@ pub struct TopLoadsNote {
 }
 
 impl SimulationRecord {
-    /// The record of a run `r` at (Ω, W0) on `model` from the given kicks.
+    /// The record of a run `r` at (Ω, W0) on `model` from `start` with the given kicks.
     pub fn of(
         model: &DrillingModel,
         r: &crate::sim::SimResult,
         duration: f64,
-        kicks: (f64, f64),
+        (start, kicks): (&crate::sim::Start, (f64, f64)),
     ) -> Self {
         let sm = &r.summary;
         let finite = |x: f64| x.is_finite().then_some(x);
@@ -892,6 +895,7 @@ impl SimulationRecord {
                 step_s: r.step,
                 steps: r.steps,
                 duration_s: duration,
+                start: start.as_str().into(),
                 perturbation_bit_speed_rad_s: kicks.0,
                 perturbation_axial_velocity_m_s: kicks.1,
             },

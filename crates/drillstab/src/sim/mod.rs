@@ -193,8 +193,21 @@ pub enum Start {
     From(std::sync::Arc<EndState>),
 }
 
-/// The state at the end of a run, to continue from ([`Start::From`]).
-#[derive(Debug, Clone, PartialEq)]
+impl Start {
+    /// `kick`, `stuck-bit` or `from-state` (the JSON value of the run's `start`).
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Start::Kick => "kick",
+            Start::StuckBit => "stuck-bit",
+            Start::From(_) => "from-state",
+        }
+    }
+}
+
+/// The state at the end of a run, to continue from ([`Start::From`]); `simulate --out`
+/// writes it as `end_state.json` and `simulate --from` reads it back.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct EndState {
     /// Ω [rad/s] and V0 [m/s] of the run.
     pub rotary_speed: f64,
@@ -215,6 +228,27 @@ pub struct EndState {
     pub history: Vec<[f64; 6]>,
     /// The finite-mode model the state belongs to (None: a hand-built structure).
     pub model: Option<crate::model::ModelKey>,
+}
+
+impl EndState {
+    /// Why the state cannot start a run, if it cannot: every number finite, the speed, step
+    /// and delay positive, y and ẏ of one length, a history of at least one node.
+    pub fn check(&self) -> Result<(), &'static str> {
+        let finite = self.y.iter().chain(&self.yd).all(|v| v.is_finite())
+            && self.history.iter().flatten().all(|v| v.is_finite())
+            && self.v0.is_finite();
+        if !finite {
+            return Err("the state to continue from has a number that is not finite");
+        }
+        let positive = [self.rotary_speed, self.step, self.delay];
+        if !positive.iter().all(|v| v.is_finite() && *v > 0.0) {
+            return Err("the state to continue from needs a rotary speed, step and delay > 0");
+        }
+        if self.y.len() != self.yd.len() || self.history.is_empty() {
+            return Err("the state to continue from needs y and yd of one length and a history");
+        }
+        Ok(())
+    }
 }
 
 /// A callback told the fraction of a run done, in [0, 1] (none by default). It takes no
@@ -632,6 +666,7 @@ fn start(
             (hist, s)
         }
         Start::From(end) => {
+            end.check().map_err(SimError::Unsupported)?;
             if end.y.len() != rhs.s.n_q() || end.yd.len() != rhs.s.n_q() {
                 return Err(SimError::Unsupported(
                     "the end state to continue from is of another structure (another mode count)",
