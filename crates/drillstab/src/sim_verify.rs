@@ -15,7 +15,7 @@
 
 use crate::analysis::wob_limit::{wob_limit, WobMax};
 use crate::analysis::{DrillingModel, ModelError, Motion, PointVerdict};
-use crate::sim::{envelope_growth, simulate, Perturbation, SimError, SimOptions};
+use crate::sim::{envelope_growth, simulate, Perturbation, SimError, SimOptions, Start};
 
 /// Options of a verification run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -126,10 +126,24 @@ pub fn verify_point(
             bit_axial_velocity: o.relative_kick * st.v0,
         },
     };
+    // started along the critical mode where it is found (every other mode at rest, so the
+    // envelope grows at σ from the first cycle even when several roots are unstable), else
+    // from the kick
+    let along = crate::nonlinear::kick::along_mode(
+        model,
+        (rotary_speed, wob),
+        linear.rightmost_root,
+        o.relative_kick,
+    );
     let opts = SimOptions {
         duration,
-        perturbation,
+        perturbation: if along.is_some() {
+            Perturbation::default()
+        } else {
+            perturbation
+        },
         output_rows: 0,
+        start: along.map_or(Start::Kick, |e| Start::From(std::sync::Arc::new(e))),
         ..SimOptions::default()
     };
     let r = simulate(model, rotary_speed, wob, &opts)?;

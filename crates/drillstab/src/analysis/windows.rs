@@ -21,7 +21,9 @@
 //! not reported (None).
 //!
 //! The walk covers [Ω_floor, hi] with Ω_floor = max(lo, hi/200): below, the crossings
-//! of high modes crowd together (their number grows like 1/Ω).
+//! of high modes crowd together (their number grows like 1/Ω). The threshold
+//! ([`crate::analysis::wob_limit::threshold_speed`]) walks [Ω_th/20, 2 Ω_th]: above Ω_th every
+//! speed is stable at small WOB by the threshold's definition.
 
 use super::wob_limit::{loop_crossings, rhp_zeros, DepthOfCutCharacteristic, LoopCrossing};
 use super::{DrillingModel, Mechanism, ModelError};

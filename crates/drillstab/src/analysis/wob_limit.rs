@@ -1165,7 +1165,10 @@ pub fn threshold_speed_in(
     };
     let below = w * (1.0 - 1e-4);
     let v = model.point(below, wob_just_above_wearflat(model, below))?;
-    let windows = crate::analysis::windows::speed_windows(model, lo, hi)?;
+    // the windows below the threshold (and the stable speeds just above it): the walk over
+    // [Ω_th/20, 2 Ω_th] within the search range
+    let windows =
+        crate::analysis::windows::speed_windows(model, lo.max(w / 20.0), hi.min(2.0 * w))?;
     let mechanism = mechanism_of(w);
     // the crossing's own frequency where the walk found this onset (the SDM's otherwise)
     let onset = windows.as_ref().and_then(|win| match mechanism {
