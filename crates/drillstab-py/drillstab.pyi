@@ -489,14 +489,17 @@ class Model:
         rows: int = 6000,
         window: float = 0.5,
         max_step: Quantity | None = None,
+        start: Literal["kick", "stuck-bit"] = "kick",
+        from_state: str | None = None,
     ) -> dict[str, Any]:
         """Nonlinear simulation (``drillstab simulate``; duration default 60 s, perturb
         0.1 rad/s): a dict of NumPy arrays ``t_s``, ``bit_speed_rad_s``,
         ``bit_axial_velocity_m_s``, ``depth_of_cut_m``, ``wob_bit_N``,
         ``torque_on_bit_N_m``, ``delay_s``, ``bit_axial_deviation_m``,
         ``bit_angle_deviation_rad``, ``top_torque_N_m``, ``hook_load_N`` (float64),
-        ``stuck``, ``off_bottom`` (bool), and ``"summary"`` (the ``"result"`` of
-        ``drillstab simulate --json``, as its summary.json: ``regime``, …)."""
+        ``stuck``, ``off_bottom`` (bool), ``"summary"`` (the ``"result"`` of
+        ``drillstab simulate --json``, as its summary.json: ``regime``, …) and
+        ``"end_state"`` (JSON text, as end_state.json: pass it as ``from_state`` to continue)."""
     def map(
         self,
         speeds: Range | None = None,

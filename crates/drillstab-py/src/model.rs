@@ -291,10 +291,17 @@ impl PyModel {
         let (s, w) = self.speed_wob(speed, wob)?;
         let (inner, exact) = without_gil(py, "point", || {
             let v = self.model.point(s, w).map_err(|e| model_error(e, None))?;
-            let e = self.model.exact_point(s, w).map_err(|e| model_error(e, None))?;
+            let e = self
+                .model
+                .exact_point(s, w)
+                .map_err(|e| model_error(e, None))?;
             Ok((v, e))
         })?;
-        Ok(PyPoint::new(inner, exact.as_ref(), self.model.route().as_str()))
+        Ok(PyPoint::new(
+            inner,
+            exact.as_ref(),
+            self.model.route().as_str(),
+        ))
     }
 
     /// W0_max, the largest stable WOB, at each rotary speed (``drillstab wob-limit``).
@@ -456,10 +463,13 @@ impl PyModel {
     /// of the run).
     ///
     /// ``perturb`` kicks the bit speed at t = 0, ``perturb_axial`` the axial bit
-    /// velocity; ``max_step`` bounds the integration step.
+    /// velocity; ``max_step`` bounds the integration step. ``start="stuck-bit"`` starts
+    /// from the bit brought to rest (``simulate --start stuck-bit``); ``from_state``, the
+    /// ``"end_state"`` of an earlier run's dict (JSON text, as ``end_state.json``), continues
+    /// from it (``simulate --from``).
     #[pyo3(signature = (
         speed, wob, duration = None, *, perturb = None, perturb_axial = None, rows = 6000,
-        window = 0.5, max_step = None
+        window = 0.5, max_step = None, start = "kick", from_state = None
     ))]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
@@ -473,8 +483,34 @@ impl PyModel {
         rows: i64,
         window: f64,
         max_step: Option<&Bound<'py, PyAny>>,
+        start: &str,
+        from_state: Option<&str>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let (speed, wob) = self.speed_wob(speed, wob)?;
+        let start = match (from_state, start) {
+            (Some(text), "kick") => {
+                let state: drillstab::sim::EndState = serde_json::from_str(text).map_err(|e| {
+                    value_error(format!(
+                        "from_state: not an end state ({e}); accepted: the \"end_state\" of an \
+                         earlier run's dict, or the text of its end_state.json"
+                    ))
+                })?;
+                state
+                    .check()
+                    .map_err(|why| value_error(format!("from_state: {why}")))?;
+                drillstab::sim::Start::From(std::sync::Arc::new(state))
+            }
+            (Some(_), other) => return Err(value_error(format!(
+                "start {other:?} with from_state: a run continued from a state has no other start"
+            ))),
+            (None, "kick") => drillstab::sim::Start::Kick,
+            (None, "stuck-bit") => drillstab::sim::Start::StuckBit,
+            (None, other) => {
+                return Err(value_error(format!(
+                    "start {other:?}: accepted \"kick\" or \"stuck-bit\""
+                )))
+            }
+        };
         let duration = match optional_quantity("duration", duration, Dimension::Time)? {
             Some(q) => {
                 limits::check_duration(q.value).map_err(|e| limit_error("duration", &q.shown, e))?
@@ -501,6 +537,7 @@ impl PyModel {
             max_step,
             output_rows: rows,
             analysis_fraction: window,
+            start,
             ..SimOptions::default()
         };
         let model = &self.model;
@@ -539,13 +576,11 @@ impl PyModel {
         let off: Vec<bool> = r.samples.iter().map(|s| s.off_bottom).collect();
         out.set_item("stuck", bool_array(py, &stuck)?)?;
         out.set_item("off_bottom", bool_array(py, &off)?)?;
-        let summary = SimulationRecord::of(
-            model,
-            &r,
-            duration,
-            (&drillstab::sim::Start::Kick, (kick, kick_axial)),
-        );
+        let summary =
+            SimulationRecord::of(model, &r, duration, (&options.start, (kick, kick_axial)));
         out.set_item("summary", crate::json::to_py(py, &summary)?)?;
+        let end = serde_json::to_string(&r.end).map_err(|e| value_error(e.to_string()))?;
+        out.set_item("end_state", end)?;
         Ok(out)
     }
 

@@ -396,3 +396,20 @@ def test_memory_budget(model):
         drillstab.set_max_memory(2 << 30)
     with pytest.raises(ValueError):
         drillstab.set_max_memory(0)
+
+
+def test_a_run_continues_from_the_end_state_of_another(model):
+    """A bistable point of the default set (162.86 rpm, 135 kN): the stuck-bit run's state at
+    300 kN, continued at 135 kN, stays in large oscillation; the kick decays (as
+    `simulate --start stuck-bit` and `simulate --from` on the command line)."""
+    first = model.simulate("162.86 rpm", "300 kN", "40 s", rows=100, start="stuck-bit")
+    assert first["summary"]["integration"]["start"] == "stuck-bit"
+    cont = model.simulate("162.86 rpm", "135 kN", "40 s", rows=100, from_state=first["end_state"])
+    assert cont["summary"]["integration"]["start"] == "from-state"
+    kicked = model.simulate("162.86 rpm", "135 kN", "40 s", rows=100)
+    assert cont["summary"]["stick_slip_severity"] > 0.3
+    assert kicked["summary"]["regime"] == "steady"
+    with pytest.raises(ValueError, match="from_state"):
+        model.simulate("150 rpm", "100 kN", from_state='{"rotary_speed": 1}')
+    with pytest.raises(ValueError, match="start"):
+        model.simulate("150 rpm", "100 kN", start="sideways")

@@ -495,20 +495,42 @@ pub enum ReceptanceError {
     /// The band where the loops matter does not end within [`MAX_EXACT_MODES`] modes.
     #[error(
         "route \"exact\": the {family} modes stay within reach of the bit loops up to \
-         {frequency:.0} rad/s ({modes} modes computed) — with damping that falls off with frequency \
-         (mass-proportional: ratio α/(2ω)) the velocity-weakening and cutting gains keep every \
-         high mode near instability, so the continuous string has no band limit; accepted: add \
-         stiffness-proportional damping (damping.model = \"rayleigh\" with a stiffness rate > 0), \
-         modal damping ratios, or --route modal with fixed mode counts"
+         {frequency:.0} rad/s ({modes} modes computed) — {why}; accepted: {accepted}"
     )]
     BandTooWide {
         /// The family (`axial` or `torsional`).
         family: &'static str,
+        /// Why the band does not end, for this damping.
+        why: &'static str,
+        /// What would make it end.
+        accepted: &'static str,
         /// The highest frequency reached [rad/s].
         frequency: f64,
         /// The number of modes computed.
         modes: usize,
     },
+}
+
+/// What a set with modal damping ratios can change when its band has no end.
+const MODAL_BAND_ACCEPTED: &str = "larger modal damping ratios (damping.axial_ratio, \
+     damping.torsional_ratio), or --route modal with fixed mode counts";
+
+/// Why the band of the bit loops has no end under `damping`, and what would end it.
+fn band_refusal(damping: StringDamping) -> (&'static str, &'static str) {
+    match damping {
+        StringDamping::ModalRatio { .. } => (
+            "the cutting and velocity-weakening gains are large against the modal damping \
+             (a stiff rock contact: every mode's resonance peak stays above the band's gain)",
+            MODAL_BAND_ACCEPTED,
+        ),
+        StringDamping::Field(_) => (
+            "with damping that falls off with frequency (mass-proportional: ratio α/(2ω)) the \
+             velocity-weakening and cutting gains keep every high mode near instability, so the \
+             continuous string has no band limit",
+            "add stiffness-proportional damping (damping.model = \"rayleigh\" with a stiffness \
+             rate > 0), modal damping ratios, or --route modal with fixed mode counts",
+        ),
+    }
 }
 
 fn family_name(family: Family) -> &'static str {
@@ -572,8 +594,11 @@ pub fn band_modes(
             return Ok((set, band_top));
         }
         if count >= MAX_EXACT_MODES {
+            let (why, accepted) = band_refusal(damping);
             return Err(ReceptanceError::BandTooWide {
                 family: family_name(family),
+                why,
+                accepted,
                 frequency: highest,
                 modes: count,
             });
@@ -747,6 +772,8 @@ fn converged_modal_sum(
         if 16 * k >= MAX_EXACT_MODES {
             return Err(ReceptanceError::BandTooWide {
                 family: family_name(family),
+                why: "the modal sum with its tail term does not converge within that many modes",
+                accepted: MODAL_BAND_ACCEPTED,
                 frequency: set.modes.last().map_or(0.0, |m| m.omega),
                 modes: 2 * k,
             });
