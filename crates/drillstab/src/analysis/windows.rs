@@ -4,7 +4,7 @@
 //! axial loop A = 1 + E k_w R_a (bit bounce) and the friction loop B = 1 + λ c_μ0 R_t
 //! (stick-slip). Each loop's count of right-half-plane zeros Z(Ω) is a step function of Ω: it
 //! changes only at the speeds where a pair of roots crosses the imaginary axis, which are the
-//! candidates of [`loop_crossing_speeds`] (every crossing frequency ω of the loop, every delay
+//! candidates of [`super::wob_limit::loop_crossing_speeds`] (every crossing frequency ω of the loop, every delay
 //! τ0 = (θ + 2πj)/ω that puts a root there). At a crossing λ = iω of f(λ; Ω) = 0 the root moves
 //! with the speed as
 //!
