@@ -3,8 +3,11 @@
 //! response from its envelope ([`envelope_growth`]) and compare them with the rightmost
 //! characteristic root of the linearization ([`DrillingModel::point`]).
 //!
-//! * Channel and kick follow the linear critical mode: torsional → bit-speed kick
-//!   ε·Ω and the channel Φ̇_b − Ω; axial → axial-velocity kick ε·V0 and the channel U̇_b − V0
+//! * Start: along the linear critical mode ([`crate::nonlinear::kick::along_mode`], its
+//!   larger bit deviation ε·Ω or ε·V0, every other mode at rest), so that the envelope grows
+//!   at σ* from the first cycle even where several roots are unstable; where the mode is not
+//!   found, a bit-speed kick ε·Ω (torsional critical mode) or an axial-velocity kick ε·V0.
+//!   The channel follows the mode: Φ̇_b − Ω (torsional) or U̇_b − V0 (axial)
 //!   (ε = [`VerifyOptions::relative_kick`], default 1e-7, so the motion stays linear).
 //! * Duration: long enough for `periods` periods of the critical mode and for the envelope
 //!   to change by e⁴ (|σ*| T ≥ 4), capped at `max_duration`; for a growing mode also
