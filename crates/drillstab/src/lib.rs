@@ -58,6 +58,7 @@
 
 pub mod analysis;
 pub mod bit;
+pub mod boundary;
 pub mod budget;
 pub mod dde;
 pub mod finite_mode;

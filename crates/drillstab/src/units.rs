@@ -54,13 +54,21 @@ pub enum Dimension {
     Mass,
     /// N·m
     Torque,
+    /// kg·m² (a moment of inertia, e.g. the top drive's)
+    MomentOfInertia,
+    /// N·m·s/rad (a rotational damping coefficient, e.g. a speed controller's proportional gain)
+    RotationalDamping,
+    /// N·m/rad (a rotational stiffness, e.g. a speed controller's integral gain)
+    RotationalStiffness,
+    /// Hz (cycles per second)
+    Frequency,
     /// a pure number
     Dimensionless,
 }
 
 impl Dimension {
     /// Every dimension, in declaration order.
-    pub const ALL: [Dimension; 15] = [
+    pub const ALL: [Dimension; 19] = [
         Dimension::Length,
         Dimension::Area,
         Dimension::Force,
@@ -75,6 +83,10 @@ impl Dimension {
         Dimension::LinearDamping,
         Dimension::Mass,
         Dimension::Torque,
+        Dimension::MomentOfInertia,
+        Dimension::RotationalDamping,
+        Dimension::RotationalStiffness,
+        Dimension::Frequency,
         Dimension::Dimensionless,
     ];
 
@@ -95,6 +107,10 @@ impl Dimension {
             Dimension::LinearDamping => "a linear damping coefficient",
             Dimension::Mass => "a mass",
             Dimension::Torque => "a torque",
+            Dimension::MomentOfInertia => "a moment of inertia",
+            Dimension::RotationalDamping => "a rotational damping coefficient",
+            Dimension::RotationalStiffness => "a rotational stiffness",
+            Dimension::Frequency => "a frequency",
             Dimension::Dimensionless => "a dimensionless number",
         }
     }
@@ -122,6 +138,10 @@ impl Dimension {
             Dimension::LinearDamping => "N*s/m",
             Dimension::Mass => "kg",
             Dimension::Torque => "N*m",
+            Dimension::MomentOfInertia => "kg*m^2",
+            Dimension::RotationalDamping => "N*m*s/rad",
+            Dimension::RotationalStiffness => "N*m/rad",
+            Dimension::Frequency => "Hz",
             Dimension::Dimensionless => "",
         }
     }
@@ -305,6 +325,28 @@ const TORQUE: &[UnitDef] = &[
     u(&["kN*m", "kNm"], dec(1.0, 3)),
     u(&["ft*lbf", "lbf*ft"], FT_LBF),
 ];
+// 1 lb·ft² = 0.45359237 kg × 0.3048² m² = 0.0421401100938048 kg·m²
+const LB_FT2: Factor = dec(0.042_140_110_093_804_8, 0);
+const MOMENT_OF_INERTIA: &[UnitDef] = &[
+    u(&["kg*m^2", "kgm^2"], dec(1.0, 0)),
+    u(&["t*m^2"], dec(1.0, 3)),
+    u(&["lb*ft^2"], LB_FT2),
+];
+const ROTATIONAL_DAMPING: &[UnitDef] = &[
+    u(&["N*m*s/rad", "N*m*s", "Nms/rad", "Nms"], dec(1.0, 0)),
+    u(&["kN*m*s/rad", "kN*m*s"], dec(1.0, 3)),
+    u(&["ft*lbf*s/rad", "ft*lbf*s"], FT_LBF),
+];
+const ROTATIONAL_STIFFNESS: &[UnitDef] = &[
+    u(&["N*m/rad", "Nm/rad"], dec(1.0, 0)),
+    u(&["kN*m/rad", "kNm/rad"], dec(1.0, 3)),
+    u(&["ft*lbf/rad"], FT_LBF),
+];
+const FREQUENCY: &[UnitDef] = &[
+    u(&["Hz", "1/s", "s^-1"], dec(1.0, 0)),
+    u(&["mHz"], dec(1.0, -3)),
+    u(&["1/min", "min^-1"], ratio(1.0, 0, 60.0)),
+];
 const DIMENSIONLESS: &[UnitDef] = &[u(&["%"], dec(1.0, -2))];
 
 fn table(dim: Dimension) -> &'static [UnitDef] {
@@ -323,6 +365,10 @@ fn table(dim: Dimension) -> &'static [UnitDef] {
         Dimension::LinearDamping => LINEAR_DAMPING,
         Dimension::Mass => MASS,
         Dimension::Torque => TORQUE,
+        Dimension::MomentOfInertia => MOMENT_OF_INERTIA,
+        Dimension::RotationalDamping => ROTATIONAL_DAMPING,
+        Dimension::RotationalStiffness => ROTATIONAL_STIFFNESS,
+        Dimension::Frequency => FREQUENCY,
         Dimension::Dimensionless => DIMENSIONLESS,
     }
 }
@@ -345,6 +391,10 @@ pub fn format_units(dim: Dimension) -> &'static str {
         Dimension::LinearDamping => "N*s/m, N.s/m, Ns/m, kN*s/m",
         Dimension::Mass => "kg, g, t, lb",
         Dimension::Torque => "N*m, N.m, kN*m, ft*lbf",
+        Dimension::MomentOfInertia => "kg*m^2, t*m^2, lb*ft^2",
+        Dimension::RotationalDamping => "N*m*s/rad, kN*m*s/rad, ft*lbf*s/rad",
+        Dimension::RotationalStiffness => "N*m/rad, kN*m/rad, ft*lbf/rad",
+        Dimension::Frequency => "Hz, mHz, 1/s, 1/min",
         Dimension::Dimensionless => "a plain number, or %",
     }
 }

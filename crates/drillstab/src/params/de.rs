@@ -414,6 +414,30 @@ pub(super) fn decay<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<f64,
         .unwrap_or(f64::NAN))
 }
 
+/// An optional quantity: `deserialize_with` on an `Option<f64>` field with `default`.
+macro_rules! optional_quantity_fields {
+    ($($name:ident: $dim:ident, $cond:ident;)*) => {$(
+        #[doc = concat!("An optional ", stringify!($dim), " quantity, ", stringify!($cond), ".")]
+        pub(super) fn $name<'de, D: Deserializer<'de>>(
+            d: D,
+        ) -> std::result::Result<Option<f64>, D::Error> {
+            field(d, Dimension::$dim, Cond::$cond).map(Some)
+        }
+    )*};
+}
+
+optional_quantity_fields! {
+    inertia: MomentOfInertia, NonNegative;
+    rotational_damping: RotationalDamping, NonNegative;
+    rotational_stiffness: RotationalStiffness, NonNegative;
+    frequency: Frequency, Positive;
+    max_torque: Torque, Positive;
+}
+
+pub(super) fn ideal_controller() -> super::Controller {
+    super::Controller::Ideal
+}
+
 pub(super) fn standard_gravity() -> f64 {
     9.81
 }
@@ -845,6 +869,10 @@ pub(super) fn set_path(root: &mut Value, key_path: &str, value: &str) -> Result<
             reason: "no parameter tree".into(),
         });
     };
+    if parts[0] == "top_drive" && !top.contains_key("top_drive") {
+        // the optional table is left out of the tree of an ideal top drive
+        top.insert("top_drive".into(), Value::Table(toml::Table::new()));
+    }
     let Some(Value::Table(table)) = top.get_mut(parts[0]) else {
         return Err(ParamError::UnknownKey {
             key: key_path.to_string(),

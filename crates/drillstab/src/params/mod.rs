@@ -59,6 +59,10 @@ pub struct Params {
     pub model: ModelOptions,
     /// Numerical analysis settings.
     pub analysis: Analysis,
+    /// The top drive and its speed controller (optional table `[top_drive]`, default the
+    /// ideal speed source; written out only when it is not ideal).
+    #[serde(default, skip_serializing_if = "TopDrive::is_ideal")]
+    pub top_drive: TopDrive,
 }
 
 /// The drill string: piecewise-constant sections.
@@ -356,6 +360,86 @@ named_enum! {
         ConstantVelocity = "constant-velocity",
         /// 2-DOF lumped limit (docs/model.md#top-boundary-conditions).
         Lumped = "lumped",
+    }
+}
+
+named_enum! {
+    /// The top drive's speed controller (docs/model.md#the-top-drive-in-the-loop).
+    Controller("top-drive controller") {
+        /// The rotary speed is imposed exactly: a clamped top for every perturbation.
+        Ideal = "ideal",
+        /// A PI speed loop with the gains given.
+        Pi = "pi",
+        /// A PI speed loop tuned to absorb torsional waves at the tuning frequency.
+        SoftSpeed = "soft-speed",
+        /// Torque feedback that makes the top a matched damper for torsional waves.
+        ZTorque = "z-torque",
+    }
+}
+
+/// The top drive and its speed controller, as given (docs/model.md#the-top-drive-in-the-loop).
+/// Every key but `controller` is optional; `crate::boundary` resolves the defaults and
+/// the gains that the soft-speed and z-torque rules derive from the string.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TopDrive {
+    /// The speed controller (default "ideal").
+    #[serde(default = "de::ideal_controller")]
+    pub controller: Controller,
+    /// J_td [kg·m²] ≥ 0: top drive and gearbox, referred to the string.
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "de::inertia"
+    )]
+    pub inertia: Option<f64>,
+    /// k_p [N·m·s/rad] ≥ 0 (`pi` only; derived by soft-speed and z-torque).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "de::rotational_damping"
+    )]
+    pub proportional_gain: Option<f64>,
+    /// k_i [N·m/rad] ≥ 0 (`pi` only; derived by soft-speed and z-torque).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "de::rotational_stiffness"
+    )]
+    pub integral_gain: Option<f64>,
+    /// f_tune [Hz] > 0 (soft-speed, z-torque): default the string's first torsional frequency.
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "de::frequency"
+    )]
+    pub tuning_frequency: Option<f64>,
+    /// T_max [N·m] > 0: the motor's torque limit (simulation).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "de::max_torque"
+    )]
+    pub max_torque: Option<f64>,
+}
+
+impl Default for TopDrive {
+    fn default() -> Self {
+        Self {
+            controller: Controller::Ideal,
+            inertia: None,
+            proportional_gain: None,
+            integral_gain: None,
+            tuning_frequency: None,
+            max_torque: None,
+        }
+    }
+}
+
+impl TopDrive {
+    /// The ideal speed source (today's clamped torsional top).
+    pub fn is_ideal(&self) -> bool {
+        self.controller == Controller::Ideal
     }
 }
 
@@ -716,8 +800,68 @@ fn validate(p: &mut Params, root: &Value) -> Result<Vec<String>> {
                 de::quantity(raw, dim, cond).map_err(|reason| invalid("friction.decay", reason))?
         }
     }
+    check_top_drive(&p.top_drive, root, &mut warnings)?;
     check_derived(p)?;
     Ok(warnings)
+}
+
+/// The keys of `[top_drive]` that each controller reads (the rest are refused or warned).
+fn check_top_drive(t: &TopDrive, root: &Value, warnings: &mut Vec<String>) -> Result<()> {
+    let given = |k: &str| at(root, &format!("top_drive.{k}")).map(show);
+    let name = t.controller.as_str();
+    let gains = ["proportional_gain", "integral_gain"];
+    match t.controller {
+        Controller::Ideal => {
+            for k in [
+                "inertia",
+                gains[0],
+                gains[1],
+                "tuning_frequency",
+                "max_torque",
+            ] {
+                if let Some(v) = given(k) {
+                    warnings.push(format!(
+                        "top_drive.{k} = {v}: ignored with top_drive.controller = \"ideal\" \
+                         (the rotary speed is imposed exactly)"
+                    ));
+                }
+            }
+        }
+        Controller::Pi => {
+            if t.proportional_gain == Some(0.0) {
+                return Err(ParamError::InvalidValue {
+                    key: "top_drive.proportional_gain".into(),
+                    value: given("proportional_gain").unwrap_or_default(),
+                    reason: "a PI speed loop without proportional gain leaves the top drive's \
+                             own mode J_td λ² + k_i = 0 undamped; accepted: a positive \
+                             rotational damping, e.g. \"10000 N*m*s/rad\""
+                        .into(),
+                });
+            }
+            if let Some(v) = given("tuning_frequency") {
+                warnings.push(format!(
+                    "top_drive.tuning_frequency = {v}: ignored by controller = \"pi\" (the \
+                     gains are given); it tunes \"soft-speed\" and \"z-torque\""
+                ));
+            }
+        }
+        Controller::SoftSpeed | Controller::ZTorque => {
+            for k in gains {
+                if let Some(v) = given(k) {
+                    return Err(ParamError::InvalidValue {
+                        key: format!("top_drive.{k}"),
+                        value: v,
+                        reason: format!(
+                            "controller = \"{name}\" derives its gains from the string and the \
+                             tuning frequency; set top_drive.tuning_frequency, or use \
+                             controller = \"pi\" to give the gains"
+                        ),
+                    });
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The scale of derived quantities the model computes with, in SI: every one must be
