@@ -28,12 +28,23 @@ pub struct ParamsArg {
     /// Same as --set model.top=...
     #[arg(long, value_name = "hook|constant-velocity|lumped")]
     pub top: Option<String>,
+    /// The top drive's speed controller: "ideal" (the rotary speed imposed exactly, the
+    /// default), "pi" (the gains of top_drive.proportional_gain and integral_gain),
+    /// "soft-speed" (tuned to absorb torsional waves) or "z-torque" (torque feedback);
+    /// docs/model.md#the-top-drive-in-the-loop. Same as --set top_drive.controller=...
+    #[arg(long, value_name = "ideal|pi|soft-speed|z-torque")]
+    pub top_drive: Option<String>,
 }
 
 impl ParamsArg {
     /// Loads and validates the set; warnings go to stderr.
     pub fn load(&self) -> anyhow::Result<Params> {
         let mut p = self.load_sets()?;
+        if let Some(t) = &self.top_drive {
+            p = p
+                .with_override("top_drive.controller", t)
+                .map_err(|e| input_error(format!("--top-drive {t:?}: {e}")))?;
+        }
         if let Some(t) = &self.top {
             p = p.with_override("model.top", t).map_err(|_| {
                 input_error(format!(
@@ -105,6 +116,9 @@ impl ParamsArg {
         }
         if let Some(r) = &self.route {
             overrides.push(format!("analysis.route={r}"));
+        }
+        if let Some(t) = &self.top_drive {
+            overrides.push(format!("top_drive.controller={t}"));
         }
         drillstab::report::records::ModelInputs::of(model, file, overrides)
     }
@@ -222,11 +236,24 @@ pub fn route_line(model: &drillstab::analysis::DrillingModel) -> String {
         count(s.axial_modes, s.residual[0]),
         count(s.torsional_modes, s.residual[1])
     );
-    match model.route() {
+    let route = match model.route() {
         drillstab::params::Route::Exact => {
             format!("route exact (bit receptances of the continuous string, no mode count); {sdm}")
         }
         drillstab::params::Route::Modal => format!("route modal (finite-mode model); {sdm}"),
+    };
+    match top_drive_line(model) {
+        Some(t) => format!("{route}\ntop drive         {t}"),
+        None => route,
+    }
+}
+
+/// The top drive's controller and gains, None for the ideal top.
+pub fn top_drive_line(model: &drillstab::analysis::DrillingModel) -> Option<String> {
+    let sections = drillstab::structure::section_props(&model.params);
+    match drillstab::boundary::TorsionalTop::of(&model.params.top_drive, &sections) {
+        Ok(drillstab::boundary::TorsionalTop::TopDrive(t)) => Some(t.describe()),
+        _ => None,
     }
 }
 

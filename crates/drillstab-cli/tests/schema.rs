@@ -98,8 +98,24 @@ const DIMENSIONLESS: &[&str] = &[
 
 /// Unit suffixes of keys (SI, plus rpm and Hz).
 const UNITS: &[&str] = &[
-    "_rad_s", "_rpm", "_N", "_m", "_s", "_1_s", "_hz", "_N_m", "_m_s", "_m_h", "_kg", "_kg_m2",
-    "_N_s_m", "_N_rad_s", "_m2", "_m4", "_N_m_rad",
+    "_rad_s",
+    "_rpm",
+    "_N",
+    "_m",
+    "_s",
+    "_1_s",
+    "_hz",
+    "_N_m",
+    "_m_s",
+    "_m_h",
+    "_kg",
+    "_kg_m2",
+    "_N_s_m",
+    "_N_rad_s",
+    "_m2",
+    "_m4",
+    "_N_m_rad",
+    "_N_m_s_rad",
 ];
 
 /// Every key whose value is (or holds) a number names its unit, or is dimensionless.

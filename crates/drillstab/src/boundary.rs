@@ -190,8 +190,8 @@ impl TopDrive {
             .map(|w| format!(", tuned at {:.4} Hz", w / (2.0 * std::f64::consts::PI)))
             .unwrap_or_default();
         format!(
-            "top drive {}: J_td = {} kg·m², k_p = {:.6} N·m·s/rad, k_i = {:.6} N·m/rad{tuned} \
-             (pipe impedance ζ = {:.6} N·m·s/rad)",
+            "{}: J_td = {} kg·m², k_p = {:.6e} N·m·s/rad, k_i = {:.6e} N·m/rad{tuned} \
+             (pipe impedance ζ = {:.6e} N·m·s/rad)",
             self.controller, z.inertia, z.damping, z.stiffness, self.pipe_impedance
         )
     }

@@ -6,6 +6,7 @@
 //! [`crate::sim`]. This module sits below both.
 
 use crate::bit::BitRock;
+use crate::boundary::TorsionalTop;
 use crate::dde::{DdeError, Method, StepChoice};
 use crate::linear::{linearize, Linearization, Variants};
 use crate::modes::ModesError;
@@ -66,11 +67,12 @@ impl Receptances {
         Ok(Self {
             route: Route::Exact,
             axial: receptance::exact(&sections, axial_family, damping(true), &|_| gains.axial)?,
-            torsional: receptance::exact(
+            torsional: receptance::exact_with_top(
                 &sections,
                 Family::TorsionalFixedFree,
                 damping(false),
                 &|w| gains.torsional_band_gain(w),
+                TorsionalTop::of(&p.top_drive, &sections)?.impedance(),
             )?,
         })
     }

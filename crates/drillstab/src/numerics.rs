@@ -332,7 +332,7 @@ fn winding_in(f: &dyn Fn(c64) -> c64, rect: &Rect, poles: &[c64], max_step: f64)
 }
 
 /// Newton's method on f from z0 (central-difference derivative), at most 50 steps.
-fn newton_in(f: &dyn Fn(c64) -> c64, z0: c64, scale: f64) -> Option<c64> {
+pub(crate) fn newton_in(f: &dyn Fn(c64) -> c64, z0: c64, scale: f64) -> Option<c64> {
     let mut z = z0;
     for _ in 0..50 {
         let h = 1e-7 * z.norm().max(scale);

@@ -47,6 +47,7 @@
 //! of the band where the bit loops can matter ([`LoopGains`]), for the frequency grids of the
 //! root counts.
 
+use crate::boundary::TopImpedance;
 use crate::modes::{Family, ModeSet, ModesError, SectionProps};
 use crate::params::FieldDamping;
 use faer::linalg::solvers::Solve;
@@ -189,6 +190,8 @@ pub struct ModalSum {
     /// (m, c_r) of the rigid-body term 1/(mλ² + c_rλ), free top only
     rigid: Option<(f64, f64)>,
     terms: Vec<ModalTerm>,
+    /// the number of exact modes among `terms` (a tail term may follow them)
+    kept: usize,
     /// constant remainder of the residual flexibility not carried by a tail term
     residual: f64,
 }
@@ -302,6 +305,164 @@ impl TransferMatrix {
     }
 }
 
+/// The torsional bit receptance of a string whose top is held by an impedance Z(λ)
+/// (`crate::boundary`): with the top rotation θ as a coordinate beside the clamped-top
+/// modes ψ_k (a Craig–Bampton split φ(x) = θ + Σ q_k ψ_k(x)),
+///
+/// ```text
+/// R(λ) = A(λ) + P(λ)²/Q(λ),   Q(λ) = Z(λ) + K_top(λ)
+/// ```
+///
+/// A the bit receptance on a clamped top, P = φ_bit/θ the top-to-bit transmission with a
+/// free bit, K_top the torque needed to turn the top of the string (bit free) per unit
+/// angle. Z → ∞ gives A back. Q has the poles of the clamped string and its zeros are the
+/// poles of R, so F·Q (F the characteristic function) has the zeros of F and only the
+/// known poles of the clamped string: the counted root search uses it.
+///
+/// * Field damping: R by the flexibility recursion of [`TransferMatrix`] started at
+///   w = u/N = 1/Z at the top (homogeneous coordinates, so that Z = 0 is fine); K_top by the
+///   stiffness recursion from the free bit up, y ← (y − EA*γ tanh γℓ)/(1 − y tanh γℓ/(EA*γ)),
+///   K_top = −y; P = Π 1/(cosh γℓ (1 − y tanh γℓ/(EA*γ))) over the sections, bit to top.
+/// * Modal damping (ratios on the clamped-top modes, the top's rigid rotation undamped by
+///   the string): with s_k = ∫ρJψ_k dx = GJ ψ_k'(0)/ω_k², c_k = s_kψ_k(L)/m_k,
+///   j_k = s_k²/m_k and D_k = λ² + 2ζω_kλ + ω_k²,
+///   P = 1 − λ²Σ c_k/D_k and K_top = λ²J_s − λ⁴Σ j_k/D_k. Since Σ_all c_k = 1 and
+///   Σ_all j_k = J_s (the expansion of 1 in the modes), the modes left out enter through
+///   static remainders: P = [1 − Σ_{k≤K} c_k] + Σ_{k≤K} c_k (2ζω_kλ + ω_k²)/D_k
+///   − λ²(p_s − Σ_{k≤K} c_k/ω_k²), p_s = ∫ I(x)/GJ dx (I(x) the inertia below x), and
+///   K_top = λ²(J_s − Σ_{k≤K} j_k) + λ²Σ_{k≤K} j_k (2ζω_kλ + ω_k²)/D_k.
+#[derive(Debug, Clone)]
+pub struct Driven {
+    top: TopImpedance,
+    /// The bit receptance on a clamped top (a [`ModalSum`] or a [`TransferMatrix`]).
+    clamped: Receptance,
+    /// Its resonances (the poles of Q).
+    clamped_resonances: Vec<Resonance>,
+    /// The modal coupling (modal damping only).
+    coupling: Option<ModalCoupling>,
+}
+
+/// The sums of [`Driven`] for modal damping.
+#[derive(Debug, Clone)]
+struct ModalCoupling {
+    /// (c_k, j_k, 2ζω_k, ω_k) of the kept modes.
+    terms: Vec<[f64; 4]>,
+    /// 1 − Σ c_k
+    transmission_rest: f64,
+    /// p_s − Σ c_k/ω_k²
+    transmission_flexibility: f64,
+    /// J_s − Σ j_k
+    inertia_rest: f64,
+    /// k_s − Σ j_k/ω_k², k_s = Σ_all j_k/ω_k² = ∫ I(x)²/GJ dx
+    inertia_flexibility: f64,
+}
+
+impl ModalCoupling {
+    /// (P, K_top) at λ.
+    fn at(&self, lambda: c64) -> (c64, c64) {
+        let l2 = lambda * lambda;
+        let mut p = c64::new(self.transmission_rest, 0.0) - l2 * self.transmission_flexibility;
+        let mut k = l2 * self.inertia_rest - l2 * l2 * self.inertia_flexibility;
+        for &[c, j, rate, w] in &self.terms {
+            let stiff = lambda * rate + c64::new(w * w, 0.0);
+            let x = stiff / (l2 + stiff);
+            p += x * c;
+            k += l2 * x * j;
+        }
+        (p, k)
+    }
+}
+
+impl Driven {
+    /// R(λ).
+    fn at(&self, lambda: c64) -> c64 {
+        let z = self.top.at(lambda);
+        match (&self.clamped, &self.coupling) {
+            (Receptance::TransferMatrix(tm), _) => tm.with_top(lambda, z),
+            (a, Some(m)) => {
+                let (p, k) = m.at(lambda);
+                a.at(lambda) + p * p / (z + k)
+            }
+            (a, None) => a.at(lambda),
+        }
+    }
+
+    /// Q(λ) = Z(λ) + K_top(λ).
+    pub fn top_factor(&self, lambda: c64) -> c64 {
+        let z = self.top.at(lambda);
+        match (&self.clamped, &self.coupling) {
+            (Receptance::TransferMatrix(tm), _) => z + tm.top_stiffness(lambda),
+            (_, Some(m)) => z + m.at(lambda).1,
+            _ => z,
+        }
+    }
+
+    /// P(λ) = φ_bit/θ_top with a free bit: what the bit does per unit top rotation.
+    pub fn transmission(&self, lambda: c64) -> c64 {
+        match (&self.clamped, &self.coupling) {
+            (Receptance::TransferMatrix(tm), _) => tm.transmission(lambda),
+            (_, Some(m)) => m.at(lambda).0,
+            _ => c64::new(1.0, 0.0),
+        }
+    }
+}
+
+impl TransferMatrix {
+    /// (EA*γ tanh γℓ, tanh γℓ/(EA*γ), γℓ) of each section at λ, top to bit.
+    fn section_terms(&self, lambda: c64) -> impl Iterator<Item = (c64, c64, c64)> + '_ {
+        let one = c64::new(1.0, 0.0);
+        let kv = one + lambda * self.damping.stiffness_rate;
+        let g2c2 = lambda * (lambda + self.damping.mass_rate) / kv;
+        self.sections.iter().map(move |s| {
+            let gamma2 = g2c2 / s.speed_squared;
+            let x = gamma2.sqrt() * s.length;
+            let t = tanh_over_x(x);
+            let z = kv * s.stiffness;
+            (z * gamma2 * s.length * t, t * s.length / z, x)
+        })
+    }
+
+    /// The bit flexibility with the top held by an impedance z: w = 1/z at the top, in
+    /// homogeneous coordinates w = num/den (normalized per section).
+    fn with_top(&self, lambda: c64, z: c64) -> c64 {
+        let (mut num, mut den) = (c64::new(1.0, 0.0), z);
+        for (stiff, flex, _) in self.section_terms(lambda) {
+            let (n, d) = (num + flex * den, den + stiff * num);
+            let scale = n.norm().max(d.norm());
+            (num, den) = if scale > 0.0 && scale.is_finite() {
+                (n / scale, d / scale)
+            } else {
+                (n, d)
+            };
+        }
+        num / den
+    }
+
+    /// K_top = −y at the top, y = N/u carried up from the free bit (y = 0).
+    fn top_stiffness(&self, lambda: c64) -> c64 {
+        let one = c64::new(1.0, 0.0);
+        let terms: Vec<(c64, c64, c64)> = self.section_terms(lambda).collect();
+        let mut y = c64::new(0.0, 0.0);
+        for &(stiff, flex, _) in terms.iter().rev() {
+            y = (y - stiff) / (one - y * flex);
+        }
+        -y
+    }
+
+    /// P = u_bit/u_top with a free bit: Π over the sections of u_bottom/u_top =
+    /// 1/(cosh γℓ (1 − y_bottom tanh γℓ/(EA*γ))).
+    fn transmission(&self, lambda: c64) -> c64 {
+        let one = c64::new(1.0, 0.0);
+        let terms: Vec<(c64, c64, c64)> = self.section_terms(lambda).collect();
+        let (mut y, mut p) = (c64::new(0.0, 0.0), one);
+        for &(stiff, flex, x) in terms.iter().rev() {
+            p /= x.cosh() * (one - y * flex);
+            y = (y - stiff) / (one - y * flex);
+        }
+        p
+    }
+}
+
 /// A receptance at the bit.
 #[derive(Debug, Clone)]
 pub enum Receptance {
@@ -311,6 +472,8 @@ pub enum Receptance {
     ModalSum(ModalSum),
     /// The exact receptance of a stepped string with field-equation damping.
     TransferMatrix(TransferMatrix),
+    /// The exact torsional receptance of a string whose top is held by an impedance.
+    Driven(Box<Driven>),
 }
 
 impl Receptance {
@@ -320,6 +483,7 @@ impl Receptance {
             Receptance::Coordinates(c) => c.at(lambda),
             Receptance::ModalSum(m) => m.at(lambda),
             Receptance::TransferMatrix(t) => t.at(lambda),
+            Receptance::Driven(d) => d.at(lambda),
         }
     }
 }
@@ -364,7 +528,12 @@ impl BitReceptance {
             out.push((c64::new(-c, 0.0) + disc) / (2.0 * m));
             out.push((c64::new(-c, 0.0) - disc) / (2.0 * m));
         };
-        match &self.receptance {
+        // with a driven top, the poles of R·Q (see `Driven`): the clamped string's
+        let (receptance, resonances) = match &self.receptance {
+            Receptance::Driven(d) => (&d.clamped, &d.clamped_resonances[..]),
+            r => (r, &self.resonances[..]),
+        };
+        match receptance {
             Receptance::Coordinates(co) => {
                 for i in 0..co.mass.len() {
                     if co.beta[i] != 0.0 && co.mass[i] > 0.0 {
@@ -385,12 +554,22 @@ impl BitReceptance {
                 if !tm.top_fixed {
                     quadratic(1.0, tm.damping.mass_rate, 0.0);
                 }
-                for r in &self.resonances {
+                for r in resonances {
                     quadratic(1.0, r.bandwidth, r.frequency * r.frequency);
                 }
             }
+            Receptance::Driven(_) => {}
         }
         out
+    }
+
+    /// Q(λ) = Z(λ) + K_top(λ) of a driven top ([`Driven::top_factor`]), None otherwise:
+    /// F·Q has the poles of [`BitReceptance::poles`] and the zeros of F.
+    pub fn top_factor(&self, lambda: c64) -> Option<c64> {
+        match &self.receptance {
+            Receptance::Driven(d) => Some(d.top_factor(lambda)),
+            _ => None,
+        }
     }
 
     /// Number of modes a modal sum keeps (None for the other kinds).
@@ -680,7 +859,111 @@ fn modal_sum(
     ModalSum {
         rigid,
         terms,
+        kept: k,
         residual,
+    }
+}
+
+/// [`exact`] with the torsional top held by an impedance (`top`, None = clamped): the
+/// [`Driven`] receptance, whose resonances for the grids are the clamped string's, the free
+/// string's and the top drive's on the rigid string, J λ² + (c + ...)λ + k with J the top's
+/// plus the string's inertia.
+pub fn exact_with_top(
+    sections: &[SectionProps],
+    family: Family,
+    damping: StringDamping,
+    gain: &dyn Fn(f64) -> f64,
+    top: Option<TopImpedance>,
+) -> Result<BitReceptance, ReceptanceError> {
+    let Some(top) = top.filter(|_| family == Family::TorsionalFixedFree) else {
+        return exact(sections, family, damping, gain);
+    };
+    let (mut set, band_top) = band_modes(sections, family, damping, gain, BAND_GAIN)?;
+    let clamped = clamped_receptance(sections, family, damping, &mut set, band_top)?;
+    let clamped_resonances = resonances_of(&set, damping, band_top);
+    let coupling = match &clamped {
+        Receptance::ModalSum(ms) => Some(modal_coupling(sections, &set, ms.kept, damping)),
+        _ => None,
+    };
+    let mut resonances = clamped_resonances.clone();
+    // the string with a free top: the axial free-free problem with (G, J) for (E, A)
+    let swapped: Vec<SectionProps> = sections
+        .iter()
+        .map(|s| SectionProps {
+            youngs_modulus: s.shear_modulus,
+            area: s.polar_moment,
+            ..*s
+        })
+        .collect();
+    let in_band = set.modes.iter().filter(|m| m.omega <= band_top).count();
+    let free = ModeSet::compute(&swapped, Family::AxialFreeFree, in_band + 2)?;
+    resonances.extend(resonances_of(&free, damping, band_top));
+    let inertia: f64 = sections
+        .iter()
+        .map(|s| s.density * s.polar_moment * s.length)
+        .sum();
+    let (m, c, k) = (top.inertia + inertia, top.damping, top.stiffness);
+    if k > 0.0 {
+        resonances.push(Resonance {
+            frequency: (k / m).sqrt(),
+            bandwidth: c / m,
+            participation: 1.0 / m,
+        });
+    }
+    resonances.retain(|r| r.frequency.is_finite() && r.frequency > 0.0);
+    resonances.sort_by(|a, b| a.frequency.total_cmp(&b.frequency));
+    Ok(BitReceptance {
+        receptance: Receptance::Driven(Box::new(Driven {
+            top,
+            clamped,
+            clamped_resonances,
+            coupling,
+        })),
+        resonances,
+        band_top,
+    })
+}
+
+/// The sums of [`Driven`] over the first `kept` modes of `set` (clamped-top torsion).
+fn modal_coupling(
+    sections: &[SectionProps],
+    set: &ModeSet,
+    kept: usize,
+    damping: StringDamping,
+) -> ModalCoupling {
+    let gj_top = sections
+        .first()
+        .map_or(0.0, |s| s.shear_modulus * s.polar_moment);
+    let (mut rest_c, mut flex_c, mut rest_j, mut flex_j) = (1.0, 0.0, 0.0, 0.0);
+    // p_s = ∫ I/GJ and k_s = ∫ I²/GJ, I(x) the inertia below x, section by section up
+    let (mut below, mut p_s, mut k_s) = (0.0, 0.0, 0.0);
+    for s in sections.iter().rev() {
+        let (rho_j, l, gj) = (
+            s.density * s.polar_moment,
+            s.length,
+            s.shear_modulus * s.polar_moment,
+        );
+        p_s += (below * l + rho_j * l * l / 2.0) / gj;
+        k_s += (below * below * l + below * rho_j * l * l + rho_j * rho_j * l * l * l / 3.0) / gj;
+        below += rho_j * l;
+    }
+    let mut terms = Vec::with_capacity(kept);
+    for (i, m) in set.modes[..kept.min(set.modes.len())].iter().enumerate() {
+        let w2 = m.omega * m.omega;
+        let s_k = gj_top * set.slope(i, 0.0) / w2;
+        let (c, j) = (s_k * m.bit / m.modal_mass, s_k * s_k / m.modal_mass);
+        rest_c -= c;
+        flex_c += c / w2;
+        rest_j += j;
+        flex_j += j / w2;
+        terms.push([c, j, bandwidth(damping, m.omega), m.omega]);
+    }
+    ModalCoupling {
+        terms,
+        transmission_rest: rest_c,
+        transmission_flexibility: p_s - flex_c,
+        inertia_rest: below - rest_j,
+        inertia_flexibility: k_s - flex_j,
     }
 }
 
@@ -696,7 +979,25 @@ pub fn exact(
 ) -> Result<BitReceptance, ReceptanceError> {
     let (mut set, band_top) = band_modes(sections, family, damping, gain, BAND_GAIN)?;
     let resonances = resonances_of(&set, damping, band_top);
-    let receptance = match damping {
+    let receptance = clamped_receptance(sections, family, damping, &mut set, band_top)?;
+    Ok(BitReceptance {
+        receptance,
+        resonances,
+        band_top,
+    })
+}
+
+/// The receptance of `family` with its own top condition (free axial, fixed axial, clamped
+/// torsional top): transfer matrices for field damping, else the converged modal sum over
+/// `set` (which grows as needed).
+fn clamped_receptance(
+    sections: &[SectionProps],
+    family: Family,
+    damping: StringDamping,
+    set: &mut ModeSet,
+    band_top: f64,
+) -> Result<Receptance, ReceptanceError> {
+    Ok(match damping {
         StringDamping::Field(field) => {
             let axial = !matches!(family, Family::TorsionalFixedFree);
             Receptance::TransferMatrix(TransferMatrix {
@@ -728,14 +1029,9 @@ pub fn exact(
                 (m, rigid_body_drag)
             });
             Receptance::ModalSum(converged_modal_sum(
-                sections, family, damping, g, rigid, &mut set, band_top,
+                sections, family, damping, g, rigid, set, band_top,
             )?)
         }
-    };
-    Ok(BitReceptance {
-        receptance,
-        resonances,
-        band_top,
     })
 }
 
@@ -959,5 +1255,172 @@ mod tests {
         assert!(c16 < e16 / 50.0, "{c16} vs {e16}");
         // with the matched tail term: at round-off already from K = 16 here
         assert!(c16 < 1e-9 && c64_ < 1e-9, "{c16} {c64_}");
+    }
+
+    fn torsional_tm(sections: &[SectionProps]) -> TransferMatrix {
+        let rec = exact(
+            sections,
+            Family::TorsionalFixedFree,
+            StringDamping::Field(FieldDamping {
+                mass_rate: 1.0,
+                stiffness_rate: 0.0,
+            }),
+            &|_| 1.0,
+        )
+        .unwrap();
+        match rec.receptance {
+            Receptance::TransferMatrix(mut t) => {
+                t.damping = undamped();
+                t
+            }
+            _ => unreachable!(),
+        }
+    }
+
+    fn zeta_of(s: &SectionProps) -> f64 {
+        crate::boundary::characteristic_impedance(s)
+    }
+
+    /// docs/validation.md: a matched termination absorbs torsional waves. One uniform
+    /// undamped pipe, J_td = 0, k_i = 0, k_p = ζ: R_t(iω) = 1/(iωζ) at every ω (to 1e-9).
+    #[test]
+    fn matched_top_absorbs_torsional_waves() {
+        let s = pipe(3000.0);
+        let tm = torsional_tm(&[s]);
+        let zeta = zeta_of(&s);
+        let top = TopImpedance {
+            inertia: 0.0,
+            damping: zeta,
+            stiffness: 0.0,
+        };
+        for w in [0.05, 1.0, 2.6, 7.3, 40.0, 333.0] {
+            let l = c64::new(0.0, w);
+            let r = tm.with_top(l, top.at(l));
+            let want = c64::new(1.0, 0.0) / (l * zeta);
+            assert!(rel(r, want) < 1e-9, "ω = {w}: {r} vs {want}");
+        }
+        // and the transmission is a pure delay: |P(iω)| = 1 … not with a free bit, where
+        // the wave reflects: P = 1/cos(ωL/c) for an undamped uniform shaft
+        let c = (s.shear_modulus / s.density).sqrt();
+        for w in [0.3, 1.7] {
+            let p = tm.transmission(c64::new(0.0, w));
+            let want = 1.0 / (w * s.length / c).cos();
+            assert!(
+                (p - c64::new(want, 0.0)).norm() < 1e-9 * want.abs(),
+                "{p} vs {want}"
+            );
+        }
+    }
+
+    /// A lumped bit inertia J_b below a matched pipe: R_t = 1/(J_bλ² + ζλ), so the friction
+    /// loop 1 + λ c_μ R_t has its root at λ = −(ζ + c_μ)/J_b: unstable exactly where
+    /// K_f|μ'| = −c_μ > ζ (the soft-speed principle). The inertia is a short stiff section.
+    #[test]
+    fn friction_loop_on_a_matched_pipe_is_unstable_beyond_the_impedance() {
+        let s = pipe(3000.0);
+        let j_b = 400.0;
+        let bit = SectionProps {
+            length: 0.01,
+            shear_modulus: 79e9 * 1e6,
+            density: j_b / (s.polar_moment * 0.01),
+            ..s
+        };
+        let tm = torsional_tm(&[s, bit]);
+        let zeta = zeta_of(&s);
+        let top = TopImpedance {
+            inertia: 0.0,
+            damping: zeta,
+            stiffness: 0.0,
+        };
+        for w in [0.2, 3.0, 20.0] {
+            let l = c64::new(0.0, w);
+            let want = c64::new(1.0, 0.0) / (l * l * j_b + l * zeta);
+            assert!(rel(tm.with_top(l, top.at(l)), want) < 1e-6, "ω = {w}");
+        }
+        for c_mu in [-0.5 * zeta, -1.5 * zeta] {
+            let root = c64::new(-(zeta + c_mu) / j_b, 0.0);
+            let f = |l: c64| c64::new(1.0, 0.0) + l * c_mu * tm.with_top(l, top.at(l));
+            let found =
+                crate::numerics::newton_in(&f, root * 0.9 + c64::new(0.0, 1e-3), 1.0).unwrap();
+            assert!(
+                (found - root).norm() < 1e-6 * root.norm(),
+                "{found} vs {root}"
+            );
+            assert_eq!(found.re > 0.0, -c_mu > zeta);
+        }
+    }
+
+    /// The modal-damping form R = A + P²/Q over clamped-top modes with its static
+    /// remainders equals the transfer matrices on an undamped stepped string (off the axis),
+    /// and converges as the mode count grows.
+    #[test]
+    fn driven_modal_sum_equals_the_transfer_matrix() {
+        let s = [pipe(1000.0), {
+            let mut b = pipe(200.0);
+            b.polar_moment = 8.2273e-5;
+            b.area = 1.9078e-2;
+            b
+        }];
+        let tm = torsional_tm(&s);
+        let none = StringDamping::ModalRatio {
+            ratio: 0.0,
+            rigid_body_drag: 0.0,
+        };
+        let g = static_flexibility(&s, Family::TorsionalFixedFree);
+        let set = ModeSet::compute(&s, Family::TorsionalFixedFree, 1024).unwrap();
+        let top = TopImpedance {
+            inertia: 2000.0,
+            damping: 300.0,
+            stiffness: 2e4,
+        };
+        let driven = |k: usize| Driven {
+            top,
+            clamped: Receptance::ModalSum(modal_sum(&set, k, none, g, None)),
+            clamped_resonances: Vec::new(),
+            coupling: Some(modal_coupling(&s, &set, k, none)),
+        };
+        let mut last = f64::INFINITY;
+        for k in [16, 64, 256] {
+            let d = driven(k);
+            let mut err = 0.0f64;
+            for l in [
+                c64::new(0.3, 2.0),
+                c64::new(-0.2, 11.0),
+                c64::new(0.5, 40.0),
+            ] {
+                err = err.max(rel(d.at(l), tm.with_top(l, top.at(l))));
+                let q = d.top_factor(l);
+                let q_tm = top.at(l) + tm.top_stiffness(l);
+                err = err.max(rel(q, q_tm));
+                err = err.max(rel(d.transmission(l), tm.transmission(l)));
+            }
+            eprintln!("K = {k}: {err:e}");
+            assert!(err < last, "K = {k}: {err} after {last}");
+            last = err;
+        }
+        assert!(last < 1e-7, "{last}");
+    }
+
+    /// Stiff limit: as k_p, k_i → ∞ the driven receptance tends to the clamped one, the
+    /// error falling like 1/k.
+    #[test]
+    fn stiff_top_tends_to_the_clamped_top() {
+        let s = [pipe(1000.0)];
+        let tm = torsional_tm(&s);
+        let l = c64::new(0.1, 3.0);
+        let clamped = tm.at(l);
+        let err = |k: f64| {
+            let top = TopImpedance {
+                inertia: 2000.0,
+                damping: k,
+                stiffness: k,
+            };
+            rel(tm.with_top(l, top.at(l)), clamped)
+        };
+        let (e1, e2, e3) = (err(1e6), err(1e8), err(1e10));
+        assert!(
+            e1 < 1e-2 && e2 < e1 / 50.0 && e3 < e2 / 50.0,
+            "{e1} {e2} {e3}"
+        );
     }
 }

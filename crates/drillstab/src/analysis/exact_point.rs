@@ -229,7 +229,12 @@ pub(crate) fn certified_roots(
     grid: &[f64],
     unstable: usize,
 ) -> Option<(Vec<c64>, Rect)> {
-    let f = |l: c64| ch.characteristic(l, d0);
+    // with a driven top, F·Q: the zeros of F, the known poles of the clamped string
+    let torsion_in = ch.has_torsional_poles(d0);
+    let f = |l: c64| match ch.top_factor(l).filter(|_| torsion_in) {
+        Some(q) => ch.characteristic(l, d0) * q,
+        None => ch.characteristic(l, d0),
+    };
     let top = *grid.last()?;
     let eps = 0.5 * grid[0];
     let period = ch.blades_times_speed();

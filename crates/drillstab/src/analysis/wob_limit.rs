@@ -329,10 +329,21 @@ impl DepthOfCutCharacteristic {
         if let Some(i) = poles.iter().position(|p| p.norm() == 0.0) {
             poles.swap_remove(i);
         }
-        if self.c_mu0 != 0.0 || depth_of_cut > 0.0 {
+        if self.has_torsional_poles(depth_of_cut) {
             poles.extend(self.receptances.torsional.poles());
         }
         poles
+    }
+
+    /// Whether F(·; d0) has the torsional receptance's poles (c_μ ≠ 0 or d0 > 0).
+    pub fn has_torsional_poles(&self, depth_of_cut: f64) -> bool {
+        self.c_mu0 != 0.0 || depth_of_cut > 0.0
+    }
+
+    /// Q(λ) of a driven torsional top (`receptance::Driven`), None for a clamped one: F·Q
+    /// has the zeros of F and, with the torsional terms, the poles of [`Self::poles`].
+    pub fn top_factor(&self, lambda: c64) -> Option<c64> {
+        self.receptances.torsional.top_factor(lambda)
     }
 
     /// Whether C couples axial and torsional coordinates (then the factorization fails).

@@ -195,6 +195,7 @@ fn default_parses_without_warnings_and_equals_rec() {
             steps_per_delay: None,
             route: Route::Exact,
         },
+        top_drive: TopDrive::default(),
     };
     // Exact equality: the unit conversions of the file are exact decimal shifts.
     assert_eq!(p, expected);
@@ -1236,5 +1237,79 @@ fn serde_layer_messages() {
              state_dependent_delay, velocity_weakening, regenerative"
         ),
         "{e}"
+    );
+}
+
+/// `[top_drive]`: optional, left out of the tree when ideal, settable with --set on a set
+/// that has none; bad values name the key, the value and what is accepted.
+#[test]
+fn top_drive_keys_are_read_and_checked() {
+    let p = Params::default();
+    assert!(p.top_drive.is_ideal());
+    assert!(!p.to_toml_string().contains("top_drive"));
+    let (q, _) = p
+        .with_overrides(&[
+            ("top_drive.controller", "pi"),
+            ("top_drive.inertia", "1500 kg*m^2"),
+            ("top_drive.proportional_gain", "8 kN*m*s/rad"),
+            ("top_drive.integral_gain", "12000 N*m/rad"),
+        ])
+        .unwrap();
+    assert_eq!(q.top_drive.controller, Controller::Pi);
+    assert_eq!(q.top_drive.inertia, Some(1500.0));
+    assert_eq!(q.top_drive.proportional_gain, Some(8000.0));
+    assert_eq!(q.top_drive.integral_gain, Some(12000.0));
+    // round trip through the file layout
+    let (r, _) = Params::from_toml_str(&q.to_toml_string()).unwrap();
+    assert_eq!(r, q);
+    let err = |pairs: &[(&str, &str)]| p.with_overrides(pairs).unwrap_err().to_string();
+    let e = err(&[("top_drive.controller", "fuzzy")]);
+    assert!(
+        e.contains("top_drive.controller") && e.contains("soft-speed"),
+        "{e}"
+    );
+    let e = err(&[
+        ("top_drive.controller", "pi"),
+        ("top_drive.inertia", "-5 kg*m^2"),
+    ]);
+    assert!(e.contains("top_drive.inertia") && e.contains("-5"), "{e}");
+    let e = err(&[
+        ("top_drive.controller", "pi"),
+        ("top_drive.proportional_gain", "0"),
+    ]);
+    assert!(
+        e.contains("top_drive.proportional_gain") && e.contains("undamped"),
+        "{e}"
+    );
+    let e = err(&[
+        ("top_drive.controller", "soft-speed"),
+        ("top_drive.tuning_frequency", "0 Hz"),
+    ]);
+    assert!(
+        e.contains("top_drive.tuning_frequency") && e.contains("positive"),
+        "{e}"
+    );
+    let e = err(&[
+        ("top_drive.controller", "soft-speed"),
+        ("top_drive.integral_gain", "5"),
+    ]);
+    assert!(
+        e.contains("top_drive.integral_gain") && e.contains("derives"),
+        "{e}"
+    );
+    let e = err(&[
+        ("top_drive.controller", "pi"),
+        ("top_drive.max_torque", "0 N*m"),
+    ]);
+    assert!(e.contains("top_drive.max_torque"), "{e}");
+    let e = err(&[("top_drive.gain", "5")]);
+    assert!(
+        e.contains("top_drive.gain") && e.contains("proportional_gain"),
+        "{e}"
+    );
+    let (_, warnings) = p.with_overrides(&[("top_drive.inertia", "5")]).unwrap();
+    assert!(
+        warnings.iter().any(|w| w.contains("ignored")),
+        "{warnings:?}"
     );
 }

@@ -186,6 +186,55 @@ pub struct ModelInputs {
     pub top: String,
     /// Mode counts of the finite-mode (SDM) model used for checks and time simulation.
     pub sdm_modes: SdmModes,
+    /// The top drive and the gains its controller uses (absent for the ideal top, which
+    /// imposes the rotary speed exactly).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub top_drive: Option<TopDriveRecord>,
+}
+
+/// A top drive under a speed controller, as the analysis used it
+/// (docs/model.md#the-top-drive-in-the-loop).
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TopDriveRecord {
+    /// `pi`, `soft-speed` or `z-torque`.
+    pub controller: String,
+    /// J_td, the inertia in the top's impedance [kg·m²] (0 for z-torque's stiff loop).
+    pub inertia_kg_m2: f64,
+    /// k_p, given or derived [N·m·s/rad].
+    pub proportional_gain_N_m_s_rad: f64,
+    /// k_i, given or derived [N·m/rad].
+    pub integral_gain_N_m_rad: f64,
+    /// The tuning frequency of soft-speed and z-torque [Hz] (null for pi).
+    pub tuning_frequency_hz: Option<f64>,
+    /// The motor torque limit [N·m].
+    pub max_torque_N_m: f64,
+    /// ζ = J √(Gρ) of the top section [N·m·s/rad].
+    pub pipe_impedance_N_m_s_rad: f64,
+}
+
+impl TopDriveRecord {
+    /// The record of a resolved top drive.
+    pub fn of(t: &crate::boundary::TopDrive) -> Self {
+        Self {
+            controller: t.controller.as_str().to_string(),
+            inertia_kg_m2: t.impedance.inertia,
+            proportional_gain_N_m_s_rad: t.impedance.damping,
+            integral_gain_N_m_rad: t.impedance.stiffness,
+            tuning_frequency_hz: t.tuning_frequency.map(|w| w / (2.0 * std::f64::consts::PI)),
+            max_torque_N_m: t.max_torque,
+            pipe_impedance_N_m_s_rad: t.pipe_impedance,
+        }
+    }
+
+    /// The record of a model's top drive (None for the ideal top).
+    pub fn of_model(model: &DrillingModel) -> Option<Self> {
+        let sections = crate::structure::section_props(&model.params);
+        match crate::boundary::TorsionalTop::of(&model.params.top_drive, &sections) {
+            Ok(crate::boundary::TorsionalTop::TopDrive(t)) => Some(Self::of(&t)),
+            _ => None,
+        }
+    }
 }
 
 impl ModelInputs {
@@ -203,6 +252,7 @@ impl ModelInputs {
                 axial_residual_flexibility: s.residual[0],
                 torsional_residual_flexibility: s.residual[1],
             },
+            top_drive: TopDriveRecord::of_model(model),
         }
     }
 }
