@@ -563,6 +563,15 @@ impl BitReceptance {
         out
     }
 
+    /// P(λ) = φ_bit/θ_top with a free bit ([`Driven::transmission`]) of a driven top, None
+    /// for the other kinds (a clamped top does not move).
+    pub fn transmission(&self, lambda: c64) -> Option<c64> {
+        match &self.receptance {
+            Receptance::Driven(d) => Some(d.transmission(lambda)),
+            _ => None,
+        }
+    }
+
     /// Q(λ) = Z(λ) + K_top(λ) of a driven top ([`Driven::top_factor`]), None otherwise:
     /// F·Q has the poles of [`BitReceptance::poles`] and the zeros of F.
     pub fn top_factor(&self, lambda: c64) -> Option<c64> {
