@@ -888,10 +888,15 @@ pub fn exact_with_top(
         return exact(sections, family, damping, gain);
     };
     let (mut set, band_top) = band_modes(sections, family, damping, gain, BAND_GAIN)?;
-    let clamped = clamped_receptance(sections, family, damping, &mut set, band_top)?;
+    let mut clamped = clamped_receptance(sections, family, damping, &mut set, band_top)?;
     let clamped_resonances = resonances_of(&set, damping, band_top);
-    let coupling = match &clamped {
-        Receptance::ModalSum(ms) => Some(modal_coupling(sections, &set, ms.kept, damping)),
+    let coupling = match &mut clamped {
+        Receptance::ModalSum(ms) => {
+            let (sum, coupling) =
+                converged_coupling(sections, damping, &mut set, band_top, ms, top)?;
+            *ms = sum;
+            Some(coupling)
+        }
         _ => None,
     };
     let mut resonances = clamped_resonances.clone();
@@ -931,6 +936,57 @@ pub fn exact_with_top(
         resonances,
         band_top,
     })
+}
+
+/// The modal sum and the coupling sums of [`Driven`], K doubled from the clamped sum's
+/// until P and K_top on the band change by less than [`MODAL_SUM_TOLERANCE`] (relative to
+/// their largest value there).
+fn converged_coupling(
+    sections: &[SectionProps],
+    damping: StringDamping,
+    set: &mut ModeSet,
+    band_top: f64,
+    clamped: &ModalSum,
+    top: TopImpedance,
+) -> Result<(ModalSum, ModalCoupling), ReceptanceError> {
+    let family = Family::TorsionalFixedFree;
+    let samples = band_samples(set, band_top);
+    let g = static_flexibility(sections, family);
+    let mut k = clamped.kept.max(8);
+    let mut coarse = (clamped.clone(), modal_coupling(sections, set, k, damping));
+    loop {
+        if set.modes.len() < 16 * k {
+            *set = ModeSet::compute(sections, family, 16 * k)?;
+        }
+        let fine = (
+            modal_sum(set, 2 * k, damping, g, None),
+            modal_coupling(sections, set, 2 * k, damping),
+        );
+        let r = |(a, m): &(ModalSum, ModalCoupling), l: c64| {
+            let (p, q) = m.at(l);
+            a.at(l) + p * p / (top.at(l) + q)
+        };
+        let (mut diff, mut size) = (0.0f64, 0.0f64);
+        for &l in &samples {
+            let f = r(&fine, l);
+            diff = diff.max((f - r(&coarse, l)).norm());
+            size = size.max(f.norm());
+        }
+        if diff <= MODAL_SUM_TOLERANCE * size {
+            return Ok(coarse);
+        }
+        if 16 * k >= MAX_EXACT_MODES {
+            return Err(ReceptanceError::BandTooWide {
+                family: family_name(family),
+                why: "the receptance with the top drive does not converge within that many modes",
+                accepted: MODAL_BAND_ACCEPTED,
+                frequency: set.modes.last().map_or(0.0, |m| m.omega),
+                modes: 2 * k,
+            });
+        }
+        k *= 2;
+        coarse = fine;
+    }
 }
 
 /// The sums of [`Driven`] over the first `kept` modes of `set` (clamped-top torsion).

@@ -13,7 +13,10 @@ fn with_top(p: &Params, controller: &str) -> DrillingModel {
 }
 
 fn hard_rock() -> Params {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/field/hard_rock_pdc.toml");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/field/hard_rock_pdc.toml"
+    );
     Params::from_path(std::path::Path::new(path)).unwrap().0
 }
 
