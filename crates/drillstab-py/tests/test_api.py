@@ -451,3 +451,19 @@ def test_plausibility_flags(model):
     assert v.steady.plausibility == v.plausibility
     assert model.steady("120 rpm", "80 kN").plausibility == []
     assert model.point("120 rpm", "80 kN").to_dict()["plausibility"] == []
+
+
+def test_top_drive_keys_and_their_errors():
+    """The top drive is a parameter table: set it like any key; a soft top damps the
+    stick-slip mode (the exact route's rightmost root moves left); bad values are
+    ValueErrors naming the key, the value and what is accepted."""
+    p = drillstab.Params()
+    ideal = drillstab.Model(p).point("120 rpm", "80 kN")
+    p.set("top_drive.controller", "z-torque")
+    soft = drillstab.Model(p).point("120 rpm", "80 kN")
+    assert soft.exact["rightmost_roots"][0]["re_1_s"] < ideal.exact["rightmost_roots"][0]["re_1_s"]
+    with pytest.raises(ValueError, match=r"top_drive.controller.*soft-speed"):
+        p.set("top_drive.controller", "fuzzy")
+    with pytest.raises(ValueError, match=r"top_drive.inertia.*-3"):
+        p.set("top_drive.inertia", "-3 kg*m^2")
+    assert "z-torque" in p.to_toml()
