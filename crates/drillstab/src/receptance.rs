@@ -201,14 +201,20 @@ impl ModalSum {
         if lambda.re == 0.0 {
             return self.on_axis(lambda.im);
         }
-        let l2 = lambda * lambda;
-        let mut h = c64::new(self.residual, 0.0);
+        // φ/d = φ d̄/|d|² per term in real arithmetic, d = λ² + cλ + ω² (one division)
+        let (lr, li) = (lambda.re, lambda.im);
+        let (l2r, l2i) = (lr * lr - li * li, 2.0 * lr * li);
+        let (mut re, mut im) = (self.residual, 0.0);
         for t in &self.terms {
-            h += c64::new(t.participation, 0.0)
-                / (l2 + lambda * t.rate + c64::new(t.omega * t.omega, 0.0));
+            let dr = l2r + lr * t.rate + t.omega * t.omega;
+            let di = l2i + li * t.rate;
+            let s = t.participation / (dr * dr + di * di);
+            re += s * dr;
+            im -= s * di;
         }
+        let mut h = c64::new(re, im);
         if let Some((m, c)) = self.rigid {
-            h += c64::new(1.0, 0.0) / (l2 * m + lambda * c);
+            h += c64::new(1.0, 0.0) / (lambda * lambda * m + lambda * c);
         }
         h
     }
