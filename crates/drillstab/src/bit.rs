@@ -1,7 +1,38 @@
 //! Bit–rock interaction: cutting and wearflat forces, velocity-weakening friction
 //! (docs/model.md#bit-rock-law; Detournay & Defourny 1992, Richard, Germay & Detournay 2007).
 
-use crate::params::{Friction, FrictionActsOn, Params};
+use crate::params::{Friction, FrictionActsOn, FrictionLaw, Params};
+
+/// The friction law μ(ω) and its slope belong to the bit: the parameter layer only reads
+/// the law's name and constants (docs/model.md#velocity-weakening-friction). A new law is a
+/// name in `params::FrictionLaw` and an arm of each function here.
+impl Friction {
+    /// μ(ω) for the bit speed magnitude ω = |ω_b| [rad/s] (docs/model.md#velocity-weakening-friction).
+    pub fn coefficient(&self, omega: f64) -> f64 {
+        let w = omega.abs();
+        let dmu = self.static_coefficient - self.kinetic_coefficient;
+        match self.law {
+            FrictionLaw::Exponential => self.kinetic_coefficient + dmu * (-self.decay * w).exp(),
+            FrictionLaw::Gaussian => {
+                self.kinetic_coefficient + dmu * (-(w / self.decay).powi(2)).exp()
+            }
+            FrictionLaw::Constant => self.kinetic_coefficient,
+        }
+    }
+
+    /// dμ/dω at ω > 0 [s/rad] (docs/model.md#velocity-weakening-friction); negative under velocity weakening.
+    pub fn slope(&self, omega: f64) -> f64 {
+        let dmu = self.static_coefficient - self.kinetic_coefficient;
+        match self.law {
+            FrictionLaw::Exponential => -self.decay * dmu * (-self.decay * omega).exp(),
+            FrictionLaw::Gaussian => {
+                let x = omega / self.decay;
+                -2.0 * x / self.decay * dmu * (-x * x).exp()
+            }
+            FrictionLaw::Constant => 0.0,
+        }
+    }
+}
 
 /// The bit–rock law of one bit in one rock, SI.
 #[derive(Debug, Clone, PartialEq)]
