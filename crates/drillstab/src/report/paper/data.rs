@@ -51,6 +51,9 @@ pub struct PaperData {
     /// The full model, then velocity weakening, regeneration and the state-dependent delay
     /// switched off in turn.
     pub variants: Vec<Curve>,
+    /// The ideal torsional top, then the top drive under a stiff PI, soft-speed and
+    /// z-torque (docs/model.md#the-top-drive-in-the-loop).
+    pub top_drive: Vec<Curve>,
     /// The parameter studies.
     pub studies: Vec<StudyData>,
     /// The steady axial speed.
@@ -165,6 +168,7 @@ impl PaperData {
             damping,
             top,
             variants,
+            top_drive,
         } = model_variants(&model, &speeds, observer)?;
         progress("parameter studies");
         let studies = parameter_studies(params, &speeds)?;
@@ -186,6 +190,7 @@ impl PaperData {
             damping,
             top,
             variants,
+            top_drive,
             studies,
             rop,
             convergence,
@@ -246,7 +251,13 @@ fn model_variants(
         NoVelocityWeakening,
         NoRegeneration,
         ConstantDelay,
-    ];
+    ]
+    .into_iter()
+    .chain(TOP_DRIVES.iter().map(|c| Override {
+        key: "top_drive.controller".into(),
+        value: (*c).into(),
+    }))
+    .collect::<Vec<_>>();
     let mut task = WobLimitTask::new(speeds.to_vec());
     task.compare = comparisons.iter().map(|c| (c.label(), c.clone())).collect();
     let curves = task.run(model, observer)?.curves;
@@ -274,18 +285,38 @@ fn model_variants(
         labelled(5, regeneration),
         labelled(6, "constant delay (r = 0)"),
     ];
+    let ideal = match params.top_drive.controller {
+        crate::params::Controller::Ideal => "ideal speed source (clamped torsional top)",
+        _ => "the parameter set's top drive",
+    };
+    let top_drive = std::iter::once(labelled(0, ideal))
+        .chain(TOP_DRIVES.iter().enumerate().map(|(i, c)| {
+            let label = match *c {
+                "pi" => "stiff PI speed loop (field gains)",
+                "soft-speed" => "soft-speed (tuned to the stick-slip frequency)",
+                _ => "z-torque (torque feedback, matched to the pipe)",
+            };
+            labelled(7 + i, label)
+        }))
+        .collect();
     Ok(Variants {
         damping,
         top,
         variants,
+        top_drive,
     })
 }
 
-/// The curves of sections 2–4 ([`PaperData::damping`], `top` and `variants`).
+/// The controllers of the top-drive section, after the ideal top.
+const TOP_DRIVES: [&str; 3] = ["pi", "soft-speed", "z-torque"];
+
+/// The curves of sections 2–4 and of the top drive ([`PaperData::damping`], `top`,
+/// `variants` and `top_drive`).
 struct Variants {
     damping: Vec<Curve>,
     top: [Curve; 2],
     variants: Vec<Curve>,
+    top_drive: Vec<Curve>,
 }
 
 /// One parameter study to run: key path, name, values (label, SI value).

@@ -82,6 +82,7 @@ pub const SECTIONS: &[SectionFn] = &[
     damping,
     top,
     variants,
+    top_drive,
     parameters,
     rop,
     convergence,
@@ -339,6 +340,39 @@ fn variants(d: &PaperData, w: &mut Writer) -> Result<Rendered, PaperError> {
         section,
         findings: variant_findings(d, w.units),
     })
+}
+
+/// 5. The top drive in the loop: W0_max(Ω) with the ideal top and three controllers.
+fn top_drive(d: &PaperData, w: &mut Writer) -> Result<Rendered, PaperError> {
+    let ideal = &d.top_drive[0];
+    let base_area = ideal.stable_area();
+    let findings = d.top_drive[1..]
+        .iter()
+        .map(|c| {
+            let area = if base_area > 0.0 {
+                format!("{:.0} %", 100.0 * c.stable_area() / base_area)
+            } else {
+                "no stable area to compare with".into()
+            };
+            format!(
+                "With the top drive under {}, the stable area under W0_max(Ω) is {} of the ideal top's; its W0_max(Ω) {}.",
+                c.label,
+                area,
+                shape(c, w.units)
+            )
+        })
+        .collect();
+    let title = "W0_max with the top drive's speed controller in the loop";
+    let (files, svg) = curves_figure(w, "wob_max_top_drive", &d.top_drive, title)?;
+    let section = Section {
+        id: "fig-top-drive".into(),
+        title: "The top drive in the loop: ideal speed source, stiff PI, soft-speed, z-torque".into(),
+        intro: "<p>The torsional top as an impedance Z(λ) = J_td λ² + k_p λ + k_i (docs/model.md#the-top-drive-in-the-loop): the ideal top imposes the rotary speed exactly (a clamped top for perturbations); soft-speed makes the top's mobility equal to the pipe's characteristic impedance at the stick-slip frequency; z-torque makes it a matched dashpot. The axial loop (bit bounce) does not depend on the torsional top.</p>".into(),
+        figures: vec![svg],
+        files,
+        ..Default::default()
+    };
+    Ok(Rendered { section, findings })
 }
 
 /// "is B instead of A" followed by `detail`, or "is the same, A" when the two read the same
