@@ -694,6 +694,7 @@ impl crate::shard::ShardedCommand for StudyShards {
     fn compute(
         spec: &StudySpec,
         units: &[usize],
+        _out: Option<&Path>,
         sink: crate::shard::Sink<'_, StudyRow>,
     ) -> anyhow::Result<()> {
         use rayon::prelude::*;

@@ -15,7 +15,7 @@ use crate::input_error;
 use crate::shard::{Print, Shard, ShardedCommand, Sink};
 use anyhow::Context;
 use drillstab::limits::Limited;
-use drillstab::nonlinear::NonlinearOptions;
+use drillstab::nonlinear::{MapRun, NonlinearOptions};
 use drillstab::params::Params;
 use drillstab::report::nonlinear_figures::{class_figure, severity_figure};
 use drillstab::report::records::{to_csv, to_json, MapResult, MapRow, Output};
@@ -94,6 +94,12 @@ pub struct Args {
     /// assemble the parts with `drillstab merge OUT DIR...` (docs/sharding.md).
     #[arg(long, value_name = "i/N", allow_hyphen_values = true)]
     shard: Option<String>,
+    /// Also write, for every point whose large disturbance started from its neighbour's
+    /// attractor, that start (the neighbour run's end state, up to a few MB each) to
+    /// DIR/states/; the row's `large_from_state` names the file, and `drillstab simulate
+    /// --speed S --wob W --from DIR/<file>` reruns the point's large disturbance.
+    #[arg(long)]
+    save_states: bool,
     /// Print map.json on stdout.
     #[arg(long)]
     json: bool,
@@ -115,6 +121,9 @@ pub struct MapSpec {
     pub points_per_period: f64,
     /// The unit system of the figures.
     pub units: String,
+    /// `--save-states`: the starts of the neighbour-started runs are written to states/.
+    #[serde(default)]
+    pub save_states: bool,
     pub drillstab_version: String,
 }
 
@@ -157,7 +166,12 @@ impl ShardedCommand for MapShards {
         spec.speeds_rad_s.len()
     }
 
-    fn compute(spec: &MapSpec, units: &[usize], sink: Sink<'_, Column>) -> anyhow::Result<()> {
+    fn compute(
+        spec: &MapSpec,
+        units: &[usize],
+        out: Option<&Path>,
+        sink: Sink<'_, Column>,
+    ) -> anyhow::Result<()> {
         let model = crate::common::build_model(&spec.params()?)?;
         let options = spec.options();
         units.par_iter().try_for_each(|&i| {
@@ -169,7 +183,7 @@ impl ShardedCommand for MapShards {
                 )
                 .into());
             }
-            sink(i, compute_column(&model, spec, i, &options)?)
+            sink(i, compute_column(&model, spec, i, &options, out)?)
         })
     }
 
@@ -271,6 +285,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         kick_fraction: options.kick,
         points_per_period: options.sim.points_per_period,
         units: crate::common::units().as_str().to_string(),
+        save_states: args.save_states,
         drillstab_version: env!("CARGO_PKG_VERSION").to_string(),
     };
     let _ = STOP.set(crate::chart_cmd::stop_flag()?);
@@ -291,23 +306,84 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     done
 }
 
-/// Speed `index`: W0_max there and the map points in ascending WOB.
+/// Speed `index`: W0_max there and the map points in ascending WOB; with
+/// `spec.save_states`, the starts of the neighbour-started runs written to `out/states/`
+/// (before the row is appended: a kill between the two leaves a state that the resumed
+/// run writes again, with the same bytes).
 pub fn compute_column(
     model: &DrillingModel,
     spec: &MapSpec,
     index: usize,
     options: &NonlinearOptions,
+    out: Option<&Path>,
 ) -> anyhow::Result<Column> {
     let w = spec.speeds_rad_s[index];
-    let (wob_max, rows) =
-        MapResult::column(model, w, &spec.wobs_N, options).map_err(|e| match e {
+    let (wob_max, nodes) =
+        MapResult::column_nodes(model, w, &spec.wobs_N, options).map_err(|e| match e {
             SimError::Model(e) => crate::common::model_error(e),
             e => anyhow::Error::new(e).context(format!("map at {w} rad/s")),
         })?;
+    let mut rows: Vec<MapRow> = nodes.iter().map(MapRow::of).collect();
+    if spec.save_states {
+        for (row, node) in rows.iter_mut().zip(&nodes) {
+            let Some(from) = node.large.from else {
+                continue;
+            };
+            let source = nodes.iter().position(|n| n.wob == from.wob);
+            let (Some(j), Some(run)) = (source, from.run) else {
+                anyhow::bail!("map at {w} rad/s: the start of a point is not a point of its speed");
+            };
+            let name = state_file(index, j, run);
+            if let Some(dir) = out {
+                let end = match run {
+                    MapRun::Kick => &nodes[j].small.end,
+                    MapRun::Large => &nodes[j].large.end,
+                };
+                std::fs::create_dir_all(dir.join(STATES))?;
+                write_atomic(&dir.join(&name), serde_json::to_string(&**end)?.as_bytes())?;
+            }
+            row.large.from_state = Some(name);
+        }
+    }
     Ok(Column {
         wob_max_N: wob_max,
         rows,
     })
+}
+
+/// The directory of `--save-states` in the map's `--out`.
+pub const STATES: &str = "states";
+
+/// The file of `--save-states` of the end state of run `run` at the grid point
+/// (`speed`, `wob`) (0-based indices), relative to the map's `--out`.
+fn state_file(speed: usize, wob: usize, run: MapRun) -> String {
+    format!("{STATES}/{speed:03}-{wob:03}-{}.json", run.as_str())
+}
+
+/// The merge of map shards: the rows ([`crate::shard::merge_as`]), then every shard's
+/// `states/` copied into `out/states/` (the files of the unsharded run).
+pub fn merge(out: &Path, shards: &[crate::shard::ShardDir]) -> anyhow::Result<()> {
+    crate::shard::merge_as::<MapShards>(out, shards)?;
+    for s in shards {
+        let from = s.dir.join(STATES);
+        let Ok(entries) = std::fs::read_dir(&from) else {
+            continue;
+        };
+        let mut names: Vec<_> = entries
+            .map(|e| e.map(|e| e.file_name()))
+            .collect::<Result<_, _>>()?;
+        names.sort();
+        std::fs::create_dir_all(out.join(STATES))?;
+        for name in names {
+            if !name.to_string_lossy().ends_with(".json") {
+                continue;
+            }
+            let bytes = std::fs::read(from.join(&name))
+                .with_context(|| format!("merge: cannot read {}", from.join(&name).display()))?;
+            write_atomic(&out.join(STATES).join(&name), &bytes)?;
+        }
+    }
+    Ok(())
 }
 
 /// map.json, map.csv and the figures (into `dir` when given) from the spec and the

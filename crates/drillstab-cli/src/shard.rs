@@ -46,7 +46,7 @@
 //! ```ignore
 //! pub const REGISTRY: &[(&str, MergeFn)] = &[
 //!     ("study", merge_as::<crate::limit_cmd::StudyShards>),
-//!     ("map", merge_as::<crate::map_cmd::MapShards>),
+//!     ("map", crate::map_cmd::merge),
 //! ];
 //! ```
 
@@ -155,9 +155,14 @@ pub trait ShardedCommand {
     /// The number of units of a run.
     fn units(spec: &Self::Spec) -> usize;
     /// Computes `units` (ascending, a subset of `0..units(spec)`), handing each row to
-    /// `sink` (in any order, from any thread).
-    fn compute(spec: &Self::Spec, units: &[usize], sink: Sink<'_, Self::Row>)
-        -> anyhow::Result<()>;
+    /// `sink` (in any order, from any thread); `out` is the run's directory, if it has one
+    /// (for files beside the rows, e.g. `map --save-states`).
+    fn compute(
+        spec: &Self::Spec,
+        units: &[usize],
+        out: Option<&Path>,
+        sink: Sink<'_, Self::Row>,
+    ) -> anyhow::Result<()>;
     /// Writes the outputs of the whole run into `out` (when given) from all rows in unit
     /// order, printing what `print` asks for.
     fn finish(
@@ -237,7 +242,7 @@ pub fn run<C: ShardedCommand>(
         _ => {
             let all: Vec<usize> = (0..units).collect();
             let lines = std::sync::Mutex::new(BTreeMap::new());
-            C::compute(&spec, &all, &|unit, row| {
+            C::compute(&spec, &all, out, &|unit, row| {
                 let text = encode(&row)?;
                 lines
                     .lock()
@@ -403,7 +408,7 @@ fn run_shard<C: ShardedCommand>(
         .open(&rows_path)
         .with_context(|| format!("cannot write {}", rows_path.display()))?;
     let file = std::sync::Mutex::new(file);
-    C::compute(spec, &todo, &|unit, row| {
+    C::compute(spec, &todo, Some(dir), &|unit, row| {
         let mut line = encode(&Line { unit, row })?;
         line.push('\n');
         let mut f = file
@@ -618,7 +623,7 @@ pub type MergeFn = fn(&Path, &[ShardDir]) -> anyhow::Result<()>;
 /// The sharded commands and their merges: one line per command.
 pub const REGISTRY: &[(&str, MergeFn)] = &[
     ("study", merge_as::<crate::limit_cmd::StudyShards>),
-    ("map", merge_as::<crate::map_cmd::MapShards>),
+    ("map", crate::map_cmd::merge),
 ];
 
 /// The merge of one command: every shard's rows, checked against its units, in unit order,

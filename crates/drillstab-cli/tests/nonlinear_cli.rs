@@ -99,12 +99,13 @@ fn refused(args: &[String], needles: &[&str]) -> String {
     err
 }
 
-/// Every file of `dir` but the lock file (whose content is the writer's process id).
+/// Every file of `dir` but the lock file (whose content is the writer's process id), not
+/// those of its subdirectories.
 fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
     std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap())
-        .filter(|e| e.file_name() != ".drillstab.lock")
+        .filter(|e| e.file_name() != ".drillstab.lock" && e.path().is_file())
         .map(|e| {
             (
                 e.file_name().to_string_lossy().to_string(),
@@ -887,5 +888,132 @@ fn sweep_runs_up_then_down_and_units_change_only_the_display() {
         let b = std::fs::read_to_string(field.join(f)).unwrap();
         assert!(a.contains("kN") && !a.contains("klbf"), "{f} in SI");
         assert!(b.contains("klbf"), "{f} in field units");
+    }
+}
+
+/// A map whose two points at 162.86 rpm are bistable (135 kN: the kick decays, the
+/// stick-slip cycle of 300 kN followed down persists) and unstable (300 kN), with the
+/// starts of its neighbour-started runs saved.
+const BISTABLE_MAP: &[&str] = &[
+    "map",
+    "--speed",
+    "162.86 rpm..170 rpm",
+    "--wob",
+    "135 kN..300 kN",
+    "--save-states",
+];
+
+/// Each run of a map point is reproduced by one `drillstab simulate` from the start its
+/// row records: the plain kick by `--perturb <kick_perturbation_rad_s>`, the stuck bit by
+/// `--start stuck-bit`, the neighbour's attractor by `--from <large_from_state>` (written
+/// by `--save-states`), each over the map's longest time; the simulated regime is the one
+/// of the row (a run the map stopped on departing is not a regime to reproduce). The map
+/// has a bistable point, whose two classes are both reproduced.
+#[test]
+fn a_map_cell_is_reproduced_by_one_simulation_from_its_recorded_start() {
+    let t = tempfile::tempdir().unwrap();
+    let dir = t.path().join("m");
+    let doc = json(&ok(&with(
+        BISTABLE_MAP,
+        &[
+            "--grid",
+            "1x2",
+            "--max-time",
+            "200 s",
+            "--out",
+            &path(&dir),
+            "--json",
+            "-q",
+        ],
+    )));
+    let res = &doc["result"];
+    let max_time = res["max_time_s"].as_f64().unwrap();
+    let points = res["points"].as_array().unwrap();
+    assert_eq!(points[0]["class"], "bistable", "{}", points[0]);
+    let mut reproduced = 0;
+    for (k, p) in points.iter().enumerate() {
+        let speed = format!("{} rpm", p["speed_rpm"].as_f64().unwrap());
+        let wob = format!("{} N", p["wob_N"].as_f64().unwrap());
+        for run in ["kick", "large"] {
+            let r = &p[run];
+            if r["end"] == "departing" {
+                continue;
+            }
+            let start: Vec<String> = match r["start"].as_str().unwrap() {
+                "kick" => {
+                    let kick = r["perturbation_rad_s"].as_f64().unwrap();
+                    vec!["--perturb".into(), format!("{kick} rad/s")]
+                }
+                "stuck-bit" => vec!["--start".into(), "stuck-bit".into()],
+                "neighbour" => {
+                    let file = dir.join(r["from_state"].as_str().unwrap());
+                    assert!(file.is_file(), "{file:?}");
+                    // the neighbour is the next higher WOB at the same speed
+                    assert_eq!(r["from_speed_rad_s"], p["speed_rad_s"]);
+                    assert_eq!(r["from_wob_N"], points[k + 1]["wob_N"]);
+                    vec!["--from".into(), path(&file)]
+                }
+                other => panic!("start {other} of {p}"),
+            };
+            let out = t.path().join(format!("sim_{k}_{run}"));
+            let mut args: Vec<String> = [
+                "simulate",
+                "-q",
+                "--no-plots",
+                "--json",
+                "--speed",
+                &speed,
+                "--wob",
+                &wob,
+                "--rows",
+                "10",
+            ]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+            args.extend(["--duration".into(), format!("{max_time} s")]);
+            args.extend(start);
+            args.extend(["--out".into(), path(&out)]);
+            let sim = json(&ok(&args));
+            assert_eq!(
+                sim["result"]["regime"], r["regime"],
+                "point {k} run {run}: drillstab {args:?}"
+            );
+            reproduced += 1;
+        }
+    }
+    assert!(reproduced >= 3, "{reproduced} runs reproduced");
+}
+
+/// `--save-states` in shards: the merge gathers every shard's states/ into the states/ of
+/// the unsharded run, byte for byte, and the rows name them alike.
+#[test]
+fn saved_states_of_shards_merge_to_those_of_the_unsharded_run() {
+    let t = tempfile::tempdir().unwrap();
+    let whole = t.path().join("whole");
+    let map = with(BISTABLE_MAP, &["--grid", "2x2", "--max-time", "40 s", "-q"]);
+    ok(&with(&map, &["--out", &path(&whole)]));
+    let shards: Vec<PathBuf> = (1..=2)
+        .map(|i| {
+            let d = t.path().join(format!("s{i}"));
+            ok(&with(
+                &map,
+                &["--shard", &format!("{i}/2"), "--out", &path(&d)],
+            ));
+            d
+        })
+        .collect();
+    let merged = t.path().join("merged");
+    ok(&merge(&merged, &[&shards[0], &shards[1]]));
+    assert_same_outputs(&whole, &merged, "2 shards with --save-states");
+    let states = files(&whole.join("states"));
+    assert_eq!(states.len(), 2, "one neighbour start per speed");
+    assert!(states == files(&merged.join("states")), "states/ differ");
+    let csv = std::fs::read_to_string(whole.join("map.csv")).unwrap();
+    for name in states.keys() {
+        assert!(
+            csv.contains(&format!("states/{name}")),
+            "{name} not in {csv}"
+        );
     }
 }

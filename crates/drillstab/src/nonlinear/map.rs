@@ -8,7 +8,9 @@
 //! Python and the paper), and the map is the same whatever the thread count or the order
 //! in which the speeds are computed.
 
-use super::{linear, run, Class, Linear, NonlinearOptions, Outcome, StartKind};
+use super::{
+    linear, run, Class, Linear, MapRun, NonlinearOptions, Outcome, StartKind, StartSource,
+};
 use crate::model::DrillingModel;
 use crate::sim::{Regime, SimError, Start};
 
@@ -43,12 +45,19 @@ pub fn map_speed(
     for &wob in wobs.iter().rev() {
         let lin = linear(model, rotary_speed, wob)?;
         let at = (rotary_speed, wob);
-        let small = run(model, at, &lin, (StartKind::Kick, Start::Kick), options)?;
-        let large_start = match nodes.last().and_then(neighbour_attractor) {
-            Some(end) => (StartKind::Neighbour, Start::From(end)),
-            None => (StartKind::StuckBit, Start::StuckBit),
+        let small = run(
+            model,
+            at,
+            &lin,
+            (StartKind::Kick, Start::Kick),
+            None,
+            options,
+        )?;
+        let (large_start, from) = match nodes.last().and_then(neighbour_attractor) {
+            Some((end, from)) => ((StartKind::Neighbour, Start::From(end)), Some(from)),
+            None => ((StartKind::StuckBit, Start::StuckBit), None),
         };
-        let large = run(model, at, &lin, large_start, &follow)?;
+        let large = run(model, at, &lin, large_start, from, &follow)?;
         nodes.push(MapNode {
             rotary_speed,
             wob,
@@ -67,11 +76,21 @@ pub fn map_speed(
 /// when it stopped unidentified (a slow cycle near the boundary: following it keeps the
 /// chain of warm starts unbroken, so that one undecided point does not restart every
 /// point below it from a stuck bit).
-fn neighbour_attractor(node: &MapNode) -> Option<std::sync::Arc<crate::sim::EndState>> {
+/// Returned with the run it is the end of.
+fn neighbour_attractor(
+    node: &MapNode,
+) -> Option<(std::sync::Arc<crate::sim::EndState>, StartSource)> {
     let off_steady = |o: &Outcome| o.attractor.is_none() && o.summary.regime != Regime::Steady;
-    [&node.large, &node.small]
+    [(&node.large, MapRun::Large), (&node.small, MapRun::Kick)]
         .into_iter()
-        .find(|o: &&Outcome| o.other())
-        .or_else(|| off_steady(&node.large).then_some(&node.large))
-        .map(|o| o.end.clone())
+        .find(|(o, _)| o.other())
+        .or_else(|| off_steady(&node.large).then_some((&node.large, MapRun::Large)))
+        .map(|(o, run)| {
+            let from = StartSource {
+                rotary_speed: node.rotary_speed,
+                wob: node.wob,
+                run: Some(run),
+            };
+            (o.end.clone(), from)
+        })
 }

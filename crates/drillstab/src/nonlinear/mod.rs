@@ -115,9 +115,11 @@ impl Default for NonlinearOptions {
 )]
 #[serde(rename_all = "kebab-case")]
 pub enum StartKind {
-    /// The steady state with a small kick of the bit speed (at a linearly unstable point,
-    /// displaced along its growing mode).
+    /// The steady state with a small kick of the bit speed κΩ (`simulate --perturb`).
     Kick,
+    /// At a linearly unstable point whose growth a segment can see: the steady state
+    /// displaced along its growing mode by the relative size κ ([`kick`]).
+    GrowingMode,
     /// The bit brought to rest and held.
     StuckBit,
     /// The end state of the neighbouring point's attractor (or, in a sweep, of the
@@ -125,11 +127,48 @@ pub enum StartKind {
     Neighbour,
 }
 
+/// Which of the two runs of a map point.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum MapRun {
+    /// Run (a), the small kick.
+    Kick,
+    /// Run (b), the large disturbance.
+    Large,
+}
+
+impl MapRun {
+    /// `kick` or `large`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            MapRun::Kick => "kick",
+            MapRun::Large => "large",
+        }
+    }
+}
+
+/// The run whose end state a run started from ([`StartKind::Neighbour`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StartSource {
+    /// Ω of that run [rad/s].
+    pub rotary_speed: f64,
+    /// W0 of that run \[N\].
+    pub wob: f64,
+    /// Which run of that map point (None in a sweep: its one run).
+    pub run: Option<MapRun>,
+}
+
 /// What one run ended on.
 #[derive(Debug, Clone)]
 pub struct Outcome {
     /// How it started.
     pub start: StartKind,
+    /// The bit-speed kick of a [`StartKind::Kick`] start [rad/s] (κΩ).
+    pub kick: Option<f64>,
+    /// The run a [`StartKind::Neighbour`] start continued from.
+    pub from: Option<StartSource>,
     /// The attractor identified (None: not within the longest time).
     pub attractor: Option<AttractorKind>,
     /// The simulated time \[s\].
@@ -215,19 +254,23 @@ fn run(
     (rotary_speed, wob): (f64, f64),
     linear: &Linear,
     start: (StartKind, Start),
+    from: Option<StartSource>,
     options: &NonlinearOptions,
 ) -> Result<Outcome, SimError> {
     let mut sim = options.sim.clone();
     sim.duration = options.max_time;
     sim.perturbation.bit_speed = options.kick * rotary_speed;
     sim.perturbation.bit_axial_velocity = 0.0;
-    sim.start = match start {
+    let (kind, start) = match start {
         (StartKind::Kick, _) if mode_kick(model, linear, &options.test) => {
             kick::along_mode(model, (rotary_speed, wob), linear.root, options.kick)
-                .map_or(Start::Kick, |end| Start::From(Arc::new(end)))
+                .map_or((StartKind::Kick, Start::Kick), |end| {
+                    (StartKind::GrowingMode, Start::From(Arc::new(end)))
+                })
         }
-        (_, start) => start,
+        start => start,
     };
+    sim.start = start;
     // a smooth cycle of a stable point is told from a slow decay after one e-folding
     // time; if that is beyond the longest run, the point will be undecided either way
     let decay_time = 1.0 / linear.growth_rate.abs();
@@ -242,7 +285,9 @@ fn run(
     });
     let r = simulate(model, rotary_speed, wob, &sim)?;
     Ok(Outcome {
-        start: start.0,
+        start: kind,
+        kick: (kind == StartKind::Kick).then_some(sim.perturbation.bit_speed),
+        from: (kind == StartKind::Neighbour).then_some(from).flatten(),
         attractor: r.attractor,
         time: r.time,
         summary: r.summary,

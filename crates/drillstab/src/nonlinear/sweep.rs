@@ -4,7 +4,7 @@
 //! attractors at the same point, the model is bistable there and the motion depends on
 //! the path.
 
-use super::{linear, run, Linear, NonlinearOptions, Outcome, StartKind};
+use super::{linear, run, Linear, NonlinearOptions, Outcome, StartKind, StartSource};
 use crate::model::DrillingModel;
 use crate::sim::{SimError, Start};
 
@@ -105,18 +105,23 @@ pub fn sweep(
     let mut runs = 0;
     let mut leg = |order: &mut dyn Iterator<Item = &f64>,
                    direction: Direction,
-                   mut from: Option<std::sync::Arc<crate::sim::EndState>>|
+                   mut from: Option<(std::sync::Arc<crate::sim::EndState>, StartSource)>|
      -> Result<Vec<SweepPoint>, SimError> {
         let mut points = Vec::new();
         for &value in order {
             let (w, wob) = axis.point(value);
             let lin = linear(model, w, wob)?;
-            let start = match from.take() {
-                Some(end) => (StartKind::Neighbour, Start::From(end)),
-                None => (StartKind::Kick, Start::Kick),
+            let (start, source) = match from.take() {
+                Some((end, source)) => ((StartKind::Neighbour, Start::From(end)), Some(source)),
+                None => ((StartKind::Kick, Start::Kick), None),
             };
-            let outcome = run(model, (w, wob), &lin, start, options)?;
-            from = Some(outcome.end.clone());
+            let outcome = run(model, (w, wob), &lin, start, source, options)?;
+            let source = StartSource {
+                rotary_speed: w,
+                wob,
+                run: None,
+            };
+            from = Some((outcome.end.clone(), source));
             points.push(SweepPoint {
                 value,
                 rotary_speed: w,
@@ -133,7 +138,14 @@ pub fn sweep(
         Ok(points)
     };
     let up = leg(&mut values.iter(), Direction::Up, None)?;
-    let top = up.last().map(|p| p.outcome.end.clone());
+    let top = up.last().map(|p| {
+        let source = StartSource {
+            rotary_speed: p.rotary_speed,
+            wob: p.wob,
+            run: None,
+        };
+        (p.outcome.end.clone(), source)
+    });
     let mut down = leg(&mut values.iter().rev(), Direction::Down, top)?;
     down.reverse();
     Ok(SweepResult { axis, up, down })

@@ -1463,11 +1463,29 @@ pub fn json_schema(command: &str) -> Option<serde_json::Value> {
 /// The end of one run of a map or a sweep.
 #[derive(Debug, Clone, Serialize, serde::Deserialize, JsonSchema)]
 pub struct RunRecord {
-    /// How the run started: `kick` (the steady state with a small kick of the bit speed, or
-    /// at a linearly unstable point started on its growing mode),
-    /// `stuck-bit` (the bit brought to rest and held), `neighbour` (the end state of the
-    /// neighbouring point's attractor; in a sweep, of the previous point).
+    /// How the run started: `kick` (the steady state with the bit speed kicked by
+    /// `perturbation_rad_s`: `drillstab simulate --perturb`), `growing-mode` (at a linearly
+    /// unstable point, the steady state displaced along its growing mode by the map's
+    /// `kick_fraction`), `stuck-bit` (the bit brought to rest and held: `simulate --start
+    /// stuck-bit`), `neighbour` (the end state of the run at `from_speed_rad_s`,
+    /// `from_wob_N`: in a map, the `from_run` of the next higher WOB; in a sweep, the
+    /// previous point; `simulate --from` that run's end state, which `map --save-states`
+    /// writes to `from_state`).
     pub start: crate::nonlinear::StartKind,
+    /// The bit-speed kick of a `kick` start [rad/s] (null for the other starts).
+    pub perturbation_rad_s: Option<f64>,
+    /// Ω of the run a `neighbour` start continued from [rad/s] (null for the other starts).
+    pub from_speed_rad_s: Option<f64>,
+    /// W0 of the run a `neighbour` start continued from \[N\] (null for the other starts).
+    pub from_wob_N: Option<f64>,
+    /// Which run of that map point it continued from: `kick` or `large` (null in a sweep
+    /// and for the other starts).
+    pub from_run: Option<crate::nonlinear::MapRun>,
+    /// The file, relative to the map's `--out`, that `drillstab map --save-states` wrote
+    /// the state of a `neighbour` start to (`states/<speed index>-<WOB index>-<run>.json`,
+    /// 0-based grid indices of the run continued from); null without `--save-states`, in
+    /// a sweep, and for the other starts.
+    pub from_state: Option<String>,
     /// What the run ended on: `steady`, `recurrent` (a limit cycle or a bounded recurrent
     /// motion: consecutive segments alike), `irregular` (five segments in a row stick or
     /// leave the rock without repeating: a chaotic motion, at a point not linearly
@@ -1502,33 +1520,36 @@ impl RunRecord {
     /// off bottom, mean ROP V0) — not of the last segment of the decay, which the test may
     /// take while it is still large (three segments each decaying by more than ε_t).
     pub fn of(o: &crate::nonlinear::Outcome) -> Self {
-        if o.steady() {
-            let (omega, v0) = (o.end.rotary_speed, o.end.v0);
-            return RunRecord {
-                start: o.start,
-                end: o.attractor,
-                regime: "steady".to_string(),
-                time_s: o.time,
-                stick_slip_severity: Some(0.0),
-                bit_speed_min_rad_s: omega,
-                bit_speed_max_rad_s: omega,
-                stuck_fraction: 0.0,
-                off_bottom_fraction: 0.0,
-                mean_rop_m_h: v0 * 3600.0,
-            };
-        }
         let s = &o.summary;
+        let (omega, v0) = (o.end.rotary_speed, o.end.v0);
+        let (regime, severity, bit_speed, stuck, off_bottom, rop) = if o.steady() {
+            ("steady", Some(0.0), (omega, omega), 0.0, 0.0, v0)
+        } else {
+            (
+                s.regime.as_str(),
+                Some(s.stick_slip_severity).filter(|v| v.is_finite()),
+                (s.min_bit_speed, s.max_bit_speed),
+                s.stuck_fraction,
+                s.off_bottom_fraction,
+                s.mean_rop,
+            )
+        };
         RunRecord {
             start: o.start,
+            perturbation_rad_s: o.kick,
+            from_speed_rad_s: o.from.map(|f| f.rotary_speed),
+            from_wob_N: o.from.map(|f| f.wob),
+            from_run: o.from.and_then(|f| f.run),
+            from_state: None,
             end: o.attractor,
-            regime: s.regime.as_str().to_string(),
+            regime: regime.to_string(),
             time_s: o.time,
-            stick_slip_severity: Some(s.stick_slip_severity).filter(|v| v.is_finite()),
-            bit_speed_min_rad_s: s.min_bit_speed,
-            bit_speed_max_rad_s: s.max_bit_speed,
-            stuck_fraction: s.stuck_fraction,
-            off_bottom_fraction: s.off_bottom_fraction,
-            mean_rop_m_h: s.mean_rop * 3600.0,
+            stick_slip_severity: severity,
+            bit_speed_min_rad_s: bit_speed.0,
+            bit_speed_max_rad_s: bit_speed.1,
+            stuck_fraction: stuck,
+            off_bottom_fraction: off_bottom,
+            mean_rop_m_h: rop * 3600.0,
         }
     }
 }
@@ -1639,11 +1660,23 @@ impl MapResult {
         wobs: &[f64],
         options: &crate::nonlinear::NonlinearOptions,
     ) -> Result<(Option<f64>, Vec<MapRow>), crate::sim::SimError> {
+        let (limit, nodes) = Self::column_nodes(model, rotary_speed, wobs, options)?;
+        Ok((limit, nodes.iter().map(MapRow::of).collect()))
+    }
+
+    /// [`MapResult::column`] with the points as computed (their runs' end states kept: the
+    /// CLI's `map --save-states`).
+    pub fn column_nodes(
+        model: &DrillingModel,
+        rotary_speed: f64,
+        wobs: &[f64],
+        options: &crate::nonlinear::NonlinearOptions,
+    ) -> Result<(Option<f64>, Vec<crate::nonlinear::MapNode>), crate::sim::SimError> {
         let options_limit = crate::analysis::wob_limit::WobLimitOptions::default();
         let limit =
             crate::analysis::wob_limit::wob_limit_with(model, rotary_speed, &options_limit)?;
         let nodes = crate::nonlinear::map_speed(model, rotary_speed, wobs, options)?;
-        Ok((limit.wob(), nodes.iter().map(MapRow::of).collect()))
+        Ok((limit.wob(), nodes))
     }
 
     /// The result of a map over `speeds` x `wobs` \[rad/s\], \[N\] run with `options`,
