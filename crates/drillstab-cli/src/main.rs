@@ -116,8 +116,8 @@ enum Command {
     /// Maximum allowable WOB W0_max at one or more rotary speeds
     /// (docs/model.md#w0_max-and-the-threshold-speed).
     WobLimit(limit_cmd::WobLimitArgs),
-    /// Threshold speed below which drilling is unstable at every WOB
-    /// (docs/model.md#w0_max-and-the-threshold-speed).
+    /// Threshold speed: above it drilling is stable at small WOB, below it only in the
+    /// stability windows it lists (docs/model.md#w0_max-and-the-threshold-speed).
     Threshold(limit_cmd::ThresholdArgs),
     /// Parameter study: W0_max curves and threshold speeds for several values of one key.
     Study(limit_cmd::StudyArgs),

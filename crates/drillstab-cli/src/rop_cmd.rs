@@ -122,31 +122,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             f.symbol
         );
         match &curves.threshold {
-            Some(t) => {
-                let rpm = drillstab::report::units::RPM_PER_RAD_S;
-                let within = t
-                    .windows
-                    .as_ref()
-                    .map(drillstab::report::figures::stability_windows)
-                    .unwrap_or_default();
-                if within.is_empty() {
-                    println!(
-                        "threshold speed {:.2} rpm: below it steady drilling is unstable at every WOB",
-                        t.rotary_speed * rpm
-                    );
-                } else {
-                    let list: Vec<String> = within
-                        .iter()
-                        .map(|i| format!("{:.2}-{:.2} rpm", i.0 * rpm, i.1 * rpm))
-                        .collect();
-                    println!(
-                        "threshold speed {:.2} rpm: below it steady drilling is unstable at small WOB except in the stability window{} {} (shaded in rop_vs_speed)",
-                        t.rotary_speed * rpm,
-                        if within.len() == 1 { "" } else { "s" },
-                        list.join(", ")
-                    );
-                }
-            }
+            Some(t) => println!("{}", threshold_summary(t)),
             None => println!("no threshold speed in the search range"),
         }
         let unstable = vs_speed.iter().chain(&vs_wob).filter(|r| !r.stable).count();
@@ -160,4 +136,36 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         args.out.display()
     ));
     Ok(())
+}
+
+/// The summary line of the threshold speed: what it says below it, from its stability
+/// windows (`threshold`'s own wording): the windows below it, none at all in the range
+/// walked, or that the windows were not found (then no claim about the speeds below).
+fn threshold_summary(t: &drillstab::Threshold) -> String {
+    let rpm = drillstab::report::units::RPM_PER_RAD_S;
+    let head = format!("threshold speed {:.2} rpm", t.rotary_speed * rpm);
+    let Some(w) = &t.windows else {
+        return format!(
+            "{head}: the stability windows below it were not found; wob-limit and chart give \
+             W0_max per speed"
+        );
+    };
+    let within = drillstab::report::figures::stability_windows(w);
+    if within.is_empty() {
+        return format!(
+            "{head}: no stability window below it: steady drilling is unstable at small WOB \
+             (W0 -> W_f+) at every speed from {:.2} rpm up to it",
+            w.range.0 * rpm
+        );
+    }
+    let list: Vec<String> = within
+        .iter()
+        .map(|i| format!("{:.2}-{:.2} rpm", i.0 * rpm, i.1 * rpm))
+        .collect();
+    format!(
+        "{head}: below it steady drilling is unstable at small WOB except in the stability \
+         window{} {} (shaded in rop_vs_speed; wob-limit gives W0_max there)",
+        if within.len() == 1 { "" } else { "s" },
+        list.join(", ")
+    )
 }

@@ -387,3 +387,46 @@ fn sdm_confirm_gives_the_certified_limit_by_the_sdm() {
         "{err}"
     );
 }
+
+/// `rop`'s summary says what the threshold's windows say: on the hard-rock PDC string the
+/// stability window 126.43–244.67 rpm below the threshold 278.37 rpm (as `threshold` finds
+/// it, docs/validation.md#field-cases), never "unstable at every WOB"; on the default set,
+/// which has no window, that no window was found, from the bottom of the walked range.
+#[test]
+fn rop_summary_names_the_stability_windows_below_the_threshold() {
+    let field = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/field/hard_rock_pdc.toml"
+    );
+    let summary = |extra: &[&str]| -> String {
+        let dir = tempfile::tempdir().unwrap();
+        let out = drillstab()
+            .args(["rop", "-q", "--out"])
+            .arg(dir.path())
+            .args(extra)
+            .assert()
+            .success()
+            .get_output()
+            .stdout
+            .clone();
+        let text = String::from_utf8(out).unwrap();
+        text.lines()
+            .find(|l| l.starts_with("threshold speed"))
+            .unwrap_or_else(|| panic!("no threshold line in {text}"))
+            .to_string()
+    };
+    let hard = summary(&["--params", field]);
+    assert!(
+        hard.starts_with("threshold speed 278.37 rpm: ")
+            && hard.contains("except in the stability window 126.43-244.67 rpm")
+            && !hard.contains("every"),
+        "{hard}"
+    );
+    let default = summary(&[]);
+    assert!(
+        default.starts_with("threshold speed 99.98 rpm: no stability window below it")
+            && default.contains("at every speed from 5.00 rpm up to it")
+            && !default.contains("every WOB"),
+        "{default}"
+    );
+}

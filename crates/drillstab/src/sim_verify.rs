@@ -259,7 +259,7 @@ pub fn verify_across_boundary_with_progress(
         WobMax::UnstableAtEveryWob => {
             return Err(BoundaryError::NoBoundary {
                 rotary_speed,
-                what: "unstable at every WOB (below the threshold speed)".into(),
+                what: "unstable at every WOB (a speed outside the stability windows)".into(),
             })
         }
         WobMax::NoLimitBelow { ceiling } => {

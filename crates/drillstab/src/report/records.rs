@@ -524,7 +524,9 @@ impl WobLimitRecord {
     }
 }
 
-/// The threshold speed Ω_th: below it drilling is unstable at every WOB.
+/// The threshold speed Ω_th: the top of the highest speed interval unstable at small WOB
+/// (W0 → W_f⁺). Above it every speed is stable there; below it drilling is unstable at
+/// small WOB except in the stability windows (`windows`), where W0_max is finite.
 #[derive(Debug, Clone, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ThresholdRecord {
