@@ -312,7 +312,7 @@ impl PyWobLimit {
     fn speed_rpm(&self) -> f64 {
         self.record.speed_rpm
     }
-    /// "limit", "unstable-at-every-wob" (below the threshold speed) or
+    /// "limit", "unstable-at-every-wob" (below the threshold speed, outside its windows) or
     /// "no-limit-below-ceiling".
     #[getter]
     fn status(&self) -> &'static str {

@@ -59,7 +59,8 @@ pub enum WobMax {
         /// steady depth of cut at W0_max [m per revolution]
         depth_of_cut: f64,
     },
-    /// Unstable as W0 → W_f⁺ (below the threshold speed): no WOB drills smoothly.
+    /// Unstable as W0 → W_f⁺ (below the threshold speed, outside its stability windows): no
+    /// WOB drills smoothly.
     UnstableAtEveryWob,
     /// Stable for every W0 in (W_f, `ceiling`]: no limit found up to the search ceiling.
     NoLimitBelow {
