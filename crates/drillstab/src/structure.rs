@@ -8,10 +8,46 @@
 //! * lumped 2-DOF: q = [u_b, φ_b], pipe as axial and torsional springs, BHA plus a third of
 //!   the pipe as mass and inertia (docs/model.md#top-boundary-conditions).
 //!
-//! Torsional coordinates are always on fixed–free shaft modes (ideal speed source at the
-//! top).
+//! Torsional coordinates are on fixed–free (clamped-top) shaft modes ψ_k: with the ideal
+//! speed source at the top these are the coordinates themselves.
+//!
+//! # The top drive (docs/model.md#the-top-drive-in-the-loop)
+//!
+//! With a top drive ([`TorsionalTop::TopDrive`], impedance Z(λ) = J_td λ² + k_p λ + k_i) the
+//! top rotation θ is a coordinate of its own, by a Craig–Bampton reduction
+//! φ(x, t) = θ(t) + Σ_k p_k(t) ψ_k(x) on the same clamped-top modes:
+//!
+//! ```text
+//! M_cb = [[J_s + J_td, sᵀ], [s, diag m_k]],   J_s = ∫ρJ dx,  s_k = ∫ρJ ψ_k dx
+//! K_cb = [[k_i, 0], [0, diag m_k ω_k²]]
+//! C_cb = [[k_p, 0], [0, C_modes]]             (modal damping)
+//! C_cb = [[k_p + α J_s, α sᵀ], [α s, diag m_k(α + β ω_k²)]]   (field damping α, β)
+//! φ_b = θ + Σ_k ψ_k(L) p_k
+//! ```
+//!
+//! **How damping carries over.** Modal damping (a ratio on the clamped-top modes) is the
+//! string's damping of its *deformation relative to the top*: it stays on the p_k exactly
+//! as with the ideal top, and the rigid rotation θ carries none (the top drive's k_p is the
+//! only damping of θ). Field damping c = α ρJ + β GJ ∂²/∂x² acts in the absolute frame: its
+//! mass-proportional part drags the rigid rotation too, so C_cb = α M_string + β K_string in
+//! the Craig–Bampton basis (M_string, K_string the string's own mass and stiffness without
+//! J_td and k_i), and the static drag load gains e_θ = α J_s. The residual-flexibility
+//! coordinate (the static bit flexibility of the modes left out) stays a bit-only
+//! coordinate with no coupling to θ: the left-out modes' inertial coupling s_k to the top
+//! is dropped with their dynamics (it is O(s_k²/m_k), small for high modes).
+//!
+//! [`Structure`] keeps M and K diagonal, so the block [θ, p_1..p_n] is diagonalized by the
+//! generalized symmetric eigenproblem K_cb v = ω² M_cb v (Rayleigh–Ritz, Vᵀ M_cb V = I), and
+//! C_cb, the bit participation and the drag load are carried into that basis (C dense in
+//! the torsional block). The residual coordinate follows, unchanged. With k_i = 0 one
+//! coordinate has zero frequency (the string turns freely as a whole under the pure
+//! dashpot k_p, like the axial rigid body U of the hook model): its stiffness is set to 0
+//! exactly. [`TopDriveCoordinates`] keeps the basis, so that θ = γᵀq and the p_k can be
+//! read back (the simulation's motor torque and top loads). The ideal top does not take
+//! this path: its numbers are bit-identical to those without a top drive.
 
-use crate::modes::{Family, ModeSet, SectionProps};
+use crate::boundary::{TopDrive, TorsionalTop};
+use crate::modes::{Family, ModeSet, ModesError, SectionProps};
 use crate::params::{Damping, ModeCount, Params, TopBoundary};
 use crate::receptance::{self, LoopGains, ReceptanceError, StringDamping};
 use faer::Mat;
@@ -55,6 +91,25 @@ pub struct Structure {
     pub omega_max: f64,
     /// Natural frequency of each coordinate [rad/s] (0 for U)
     pub natural_frequency: Vec<f64>,
+    /// The top drive's coordinates (None: the ideal torsional top, clamped for
+    /// perturbations).
+    pub top_drive: Option<TopDriveCoordinates>,
+}
+
+/// The torsional coordinates of a structure with a top drive (module documentation): the
+/// drive, and how the Craig–Bampton coordinates [θ, p_1..p_n] follow from the coordinates.
+#[derive(Debug, Clone)]
+pub struct TopDriveCoordinates {
+    /// The top drive.
+    pub drive: TopDrive,
+    /// γ: the top rotation θ = γᵀq (length n_q; zero outside the torsional block).
+    pub top_rotation: Vec<f64>,
+    /// V (1 + n) × n_v: column i holds [θ, p_1..p_n] of the i-th coordinate of the
+    /// diagonalized block (the first n_v torsional coordinates; the residual coordinate,
+    /// if any, is not in it).
+    pub basis: Mat<f64>,
+    /// J_s = ∫ρJ dx [kg·m²], the string's polar inertia.
+    pub string_inertia: f64,
 }
 
 impl Structure {
@@ -92,6 +147,7 @@ impl Structure {
             total_mass: axial.iter().map(|x| x.0).sum(),
             omega_max: freq.iter().copied().fold(0.0, f64::max),
             natural_frequency: freq,
+            top_drive: None,
         }
     }
 
@@ -106,6 +162,180 @@ impl Structure {
     pub fn is_residual(&self, i: usize) -> bool {
         (self.residual[0] && i + 1 == self.n_axial) || (self.residual[1] && i + 1 == self.n_q())
     }
+}
+
+impl Structure {
+    /// The structure with the top rotation θ as a coordinate (module documentation): the
+    /// torsional coordinates of `self` are taken as the clamped-top modes (the first
+    /// `coupling.len()`, then the residual coordinate if the block has one), J_s =
+    /// `string_inertia` and s_k = `coupling`; `mass_rate` α of field damping adds α J_s and
+    /// α s_k (0 for modal damping). The block [θ, p_1..p_n] is diagonalized; see
+    /// [`TopDriveCoordinates`].
+    pub fn attach_top_drive(
+        &mut self,
+        drive: TopDrive,
+        string_inertia: f64,
+        coupling: &[f64],
+        mass_rate: f64,
+    ) -> Result<(), ModesError> {
+        let z = drive.impedance;
+        let (na, n) = (self.n_axial, coupling.len());
+        let nb = n + 1;
+        let has_residual = self.n_torsional > n;
+        let t0 = na; // first torsional coordinate
+        // Craig–Bampton matrices, order [θ, p_1..p_n]
+        let mut m = Mat::<f64>::zeros(nb, nb);
+        let mut k = Mat::<f64>::zeros(nb, nb);
+        let mut c = Mat::<f64>::zeros(nb, nb);
+        m[(0, 0)] = string_inertia + z.inertia;
+        k[(0, 0)] = z.stiffness;
+        c[(0, 0)] = z.damping + mass_rate * string_inertia;
+        let mut beta = vec![1.0; nb];
+        let mut drag = vec![mass_rate * string_inertia; nb];
+        for a in 0..n {
+            m[(0, a + 1)] = coupling[a];
+            m[(a + 1, 0)] = coupling[a];
+            m[(a + 1, a + 1)] = self.mass[t0 + a];
+            k[(a + 1, a + 1)] = self.stiffness[t0 + a];
+            c[(0, a + 1)] = mass_rate * coupling[a];
+            c[(a + 1, 0)] = mass_rate * coupling[a];
+            for b in 0..n {
+                c[(a + 1, b + 1)] = self.damping[(t0 + a, t0 + b)];
+            }
+            beta[a + 1] = self.bit_torsional[t0 + a];
+            drag[a + 1] = self.torsional_drag_load[a];
+        }
+        let (omega2, v) = arrow_eigen(&m, &k, z.stiffness == 0.0).ok_or(ModesError::Overflow {
+            index: 0,
+            quantity: "top-drive coordinates (mass matrix not positive definite)",
+        })?;
+        // into the new basis: β' = Vᵀβ, e' = Vᵀe, C' = Vᵀ C V; signs with β'_i ≥ 0
+        let mut v = v;
+        for i in 0..nb {
+            let b: f64 = (0..nb).map(|r| v[(r, i)] * beta[r]).sum();
+            let flip = if b != 0.0 {
+                b < 0.0
+            } else {
+                let big = (0..nb)
+                    .max_by(|&x, &y| v[(x, i)].abs().total_cmp(&v[(y, i)].abs()))
+                    .unwrap_or(0);
+                v[(big, i)] < 0.0
+            };
+            if flip {
+                for r in 0..nb {
+                    v[(r, i)] = -v[(r, i)];
+                }
+            }
+        }
+        let proj = |x: &[f64], i: usize| (0..nb).map(|r| v[(r, i)] * x[r]).sum::<f64>();
+        let cv = &c * &v;
+        let c_new = v.transpose() * &cv;
+        let nt = nb + usize::from(has_residual);
+        let nq = na + nt;
+        let old_res = t0 + n; // the residual coordinate in the old numbering
+        let mut damping = Mat::<f64>::zeros(nq, nq);
+        for i in 0..na {
+            for j in 0..na {
+                damping[(i, j)] = self.damping[(i, j)];
+            }
+        }
+        for i in 0..nb {
+            for j in 0..nb {
+                // symmetric to round-off: the mean of the two halves
+                damping[(t0 + i, t0 + j)] = 0.5 * (c_new[(i, j)] + c_new[(j, i)]);
+            }
+        }
+        let mut mass = self.mass[..na].to_vec();
+        let mut stiffness = self.stiffness[..na].to_vec();
+        let mut freq = self.natural_frequency[..na].to_vec();
+        let mut bit_t = vec![0.0; na];
+        let mut top_rotation = vec![0.0; nq];
+        let mut drag_new = Vec::with_capacity(nt);
+        for (i, w2) in omega2.iter().enumerate() {
+            mass.push(1.0);
+            stiffness.push(*w2);
+            freq.push(w2.sqrt());
+            bit_t.push(proj(&beta, i));
+            drag_new.push(proj(&drag, i));
+            top_rotation[t0 + i] = v[(0, i)];
+        }
+        if has_residual {
+            damping[(nq - 1, nq - 1)] = self.damping[(old_res, old_res)];
+            mass.push(self.mass[old_res]);
+            stiffness.push(self.stiffness[old_res]);
+            freq.push(self.natural_frequency[old_res]);
+            bit_t.push(self.bit_torsional[old_res]);
+            drag_new.push(0.0);
+        }
+        let mut bit_a = self.bit_axial[..na].to_vec();
+        bit_a.resize(nq, 0.0);
+        self.n_torsional = nt;
+        self.mass = mass;
+        self.stiffness = stiffness;
+        self.damping = damping;
+        self.bit_axial = bit_a;
+        self.bit_torsional = bit_t;
+        self.torsional_drag_load = drag_new;
+        self.omega_max = freq.iter().copied().fold(0.0, f64::max);
+        self.natural_frequency = freq;
+        self.top_drive = Some(TopDriveCoordinates {
+            drive,
+            top_rotation,
+            basis: v,
+            string_inertia,
+        });
+        Ok(())
+    }
+}
+
+/// K v = ω² M v for the Craig–Bampton block (order [θ, p_1..p_n]): M an arrow matrix
+/// (diagonal but for the θ row and column), K diagonal. Cholesky with θ last is explicit,
+/// M = L Lᵀ, L = [[D^½, 0], [wᵀ, σ]], w = D^{-½}s, σ² = M_θθ − wᵀw; then
+/// A = L⁻¹ K L⁻ᵀ is an arrow matrix too, its eigenvectors U give V = L⁻ᵀU with
+/// VᵀMV = I, VᵀKV = diag ω² (ascending). `rigid`: K_θθ = 0, the lowest ω² is set to 0
+/// exactly. Returns (ω², V) with V in the order [θ, p_1..p_n]; None if M is not positive
+/// definite.
+fn arrow_eigen(m: &Mat<f64>, k: &Mat<f64>, rigid: bool) -> Option<(Vec<f64>, Mat<f64>)> {
+    let nb = m.nrows();
+    let n = nb - 1;
+    let p: Vec<f64> = (0..n).map(|a| 1.0 / m[(a + 1, a + 1)].sqrt()).collect();
+    let w: Vec<f64> = (0..n).map(|a| p[a] * m[(0, a + 1)]).collect();
+    let sigma2 = m[(0, 0)] - w.iter().map(|x| x * x).sum::<f64>();
+    if !(sigma2 > 0.0 && p.iter().all(|x| x.is_finite() && *x > 0.0)) {
+        return None;
+    }
+    let sigma = sigma2.sqrt();
+    // L⁻¹ = [[P, 0], [uᵀ, 1/σ]], u = −P w/σ
+    let u: Vec<f64> = (0..n).map(|a| -p[a] * w[a] / sigma).collect();
+    // A in the order [p_1..p_n, θ]
+    let mut a = Mat::<f64>::zeros(nb, nb);
+    let mut last = k[(0, 0)] / sigma2;
+    for i in 0..n {
+        let kp = k[(i + 1, i + 1)];
+        a[(i, i)] = p[i] * kp * p[i];
+        a[(i, n)] = p[i] * kp * u[i];
+        a[(n, i)] = a[(i, n)];
+        last += u[i] * kp * u[i];
+    }
+    a[(n, n)] = last;
+    let eig = a.self_adjoint_eigen(faer::Side::Lower).ok()?;
+    let (us, s) = (eig.U(), eig.S());
+    let mut omega2: Vec<f64> = (0..nb).map(|i| s[i].max(0.0)).collect();
+    if rigid {
+        omega2[0] = 0.0;
+    }
+    // V = L⁻ᵀ U, L⁻ᵀ = [[P, u], [0, 1/σ]], back in the order [θ, p]
+    let v = Mat::from_fn(nb, nb, |r, i| {
+        if r == 0 {
+            us[(n, i)] / sigma
+        } else {
+            let a = r - 1;
+            p[a] * us[(a, i)] + u[a] * us[(n, i)]
+        }
+    });
+    let finite = omega2.iter().all(|x| x.is_finite())
+        && (0..nb).all(|r| (0..nb).all(|i| v[(r, i)].is_finite()));
+    finite.then_some((omega2, v))
 }
 
 /// The section properties of the parameter set, top down.
@@ -307,7 +537,15 @@ impl Structure {
         let sections = section_props(p);
         let total_mass: f64 = sections.iter().map(|s| s.density * s.area * s.length).sum();
         if p.model.top == TopBoundary::Lumped {
-            return Ok(Self::lumped(p, &sections, total_mass));
+            let mut s = Self::lumped(p, &sections, total_mass);
+            if let TorsionalTop::TopDrive(drive) = TorsionalTop::of(&p.top_drive, &sections)? {
+                // the lumped inertia is the string's; its one "mode" is the twist of the
+                // pipe spring with unit bit participation, s = I
+                let i = s.mass[1];
+                let alpha = p.damping.field().map_or(0.0, |(_, t)| t.mass_rate);
+                s.attach_top_drive(drive, i, &[i], alpha)?;
+            }
+            return Ok(s);
         }
         let hook = p.model.top == TopBoundary::Hook;
         let axial_family = axial_family(p.model.top);
@@ -373,7 +611,7 @@ impl Structure {
             .collect();
         let freq = col(5);
         let damping = col(2);
-        Ok(Self {
+        let mut built = Self {
             top: p.model.top,
             n_axial,
             n_torsional,
@@ -391,7 +629,22 @@ impl Structure {
             total_mass,
             omega_max: freq.iter().copied().fold(0.0, f64::max),
             natural_frequency: freq,
-        })
+            top_drive: None,
+        };
+        if let TorsionalTop::TopDrive(drive) = TorsionalTop::of(&p.top_drive, &sections)? {
+            let rho_j = |i: usize, _: f64| sections[i].density * sections[i].polar_moment;
+            let coupling = torsion.modes.load_vector(rho_j);
+            let inertia: f64 = sections
+                .iter()
+                .map(|x| x.density * x.polar_moment * x.length)
+                .sum();
+            let alpha = match dt {
+                StringDamping::Field(f) => f.mass_rate,
+                StringDamping::ModalRatio { .. } => 0.0,
+            };
+            built.attach_top_drive(drive, inertia, &coupling, alpha)?;
+        }
+        Ok(built)
     }
 
     /// Lumped 2-DOF model: the last section is the BHA, the others the pipe; springs
@@ -460,6 +713,7 @@ impl Structure {
             total_mass,
             omega_max: w_a.max(w_t),
             natural_frequency: vec![w_a, w_t],
+            top_drive: None,
         }
     }
 }
