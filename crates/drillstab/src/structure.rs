@@ -183,7 +183,7 @@ impl Structure {
         let nb = n + 1;
         let has_residual = self.n_torsional > n;
         let t0 = na; // first torsional coordinate
-        // Craig–Bampton matrices, order [θ, p_1..p_n]
+                     // Craig–Bampton matrices, order [θ, p_1..p_n]
         let mut m = Mat::<f64>::zeros(nb, nb);
         let mut k = Mat::<f64>::zeros(nb, nb);
         let mut c = Mat::<f64>::zeros(nb, nb);
@@ -207,7 +207,7 @@ impl Structure {
         }
         let (omega2, v) = arrow_eigen(&m, &k, z.stiffness == 0.0).ok_or(ModesError::Overflow {
             index: 0,
-            quantity: "top-drive coordinates (mass matrix not positive definite)",
+            quantity: "top-drive coordinates (no inertia at the top: J_td = 0 above a string whose retained modes carry all of its inertia)",
         })?;
         // into the new basis: β' = Vᵀβ, e' = Vᵀe, C' = Vᵀ C V; signs with β'_i ≥ 0
         let mut v = v;
@@ -301,7 +301,10 @@ fn arrow_eigen(m: &Mat<f64>, k: &Mat<f64>, rigid: bool) -> Option<(Vec<f64>, Mat
     let p: Vec<f64> = (0..n).map(|a| 1.0 / m[(a + 1, a + 1)].sqrt()).collect();
     let w: Vec<f64> = (0..n).map(|a| p[a] * m[(0, a + 1)]).collect();
     let sigma2 = m[(0, 0)] - w.iter().map(|x| x * x).sum::<f64>();
-    if !(sigma2 > 0.0 && p.iter().all(|x| x.is_finite() && *x > 0.0)) {
+    // σ² is the inertia at the top that no retained mode carries (J_td plus the left-out
+    // modes' share of J_s): zero only for a massless top node (J_td = 0 above a lumped
+    // string), which has no second-order model
+    if !(sigma2 > 1e-12 * m[(0, 0)] && p.iter().all(|x| x.is_finite() && *x > 0.0)) {
         return None;
     }
     let sigma = sigma2.sqrt();
@@ -715,5 +718,250 @@ impl Structure {
             natural_frequency: vec![w_a, w_t],
             top_drive: None,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::boundary::TopImpedance;
+    use crate::params::Controller;
+    use faer::c64;
+
+    fn pi_drive(inertia: f64, damping: f64, stiffness: f64) -> TopDrive {
+        TopDrive {
+            controller: Controller::Pi,
+            impedance: TopImpedance {
+                inertia,
+                damping,
+                stiffness,
+            },
+            max_torque: 6e4,
+            tuning_frequency: None,
+            pipe_impedance: 1.0,
+        }
+    }
+
+    /// The eigenvalues of the torsional block's friction loop
+    /// M q̈ + (C + c_μ β_tβ_tᵀ) q̇ + K q = 0 in state space.
+    fn friction_loop_roots(s: &Structure, c_mu: f64) -> Vec<c64> {
+        let (t0, nt) = (s.n_axial, s.n_torsional);
+        let bt = &s.bit_torsional;
+        let a = Mat::<f64>::from_fn(2 * nt, 2 * nt, |r, c| {
+            if r < nt {
+                f64::from(u8::from(c == r + nt))
+            } else {
+                let (i, j) = (r - nt, c % nt);
+                let m = s.mass[t0 + i];
+                if c < nt {
+                    if i == j {
+                        -s.stiffness[t0 + i] / m
+                    } else {
+                        0.0
+                    }
+                } else {
+                    -(s.damping[(t0 + i, t0 + j)] + c_mu * bt[t0 + i] * bt[t0 + j]) / m
+                }
+            }
+        });
+        a.eigenvalues().unwrap()
+    }
+
+    /// The roots of a real polynomial c_0 + c_1 λ + … + c_n λⁿ: companion eigenvalues,
+    /// polished by Newton on the polynomial.
+    fn poly_roots(c: &[f64]) -> Vec<c64> {
+        let n = c.len() - 1;
+        let comp = Mat::<f64>::from_fn(n, n, |r, k| {
+            if r == 0 {
+                -c[n - 1 - k] / c[n]
+            } else {
+                f64::from(u8::from(k + 1 == r))
+            }
+        });
+        let eval = |l: c64| {
+            let (mut p, mut dp) = (c64::new(0.0, 0.0), c64::new(0.0, 0.0));
+            for &ci in c.iter().rev() {
+                dp = dp * l + p;
+                p = p * l + c64::new(ci, 0.0);
+            }
+            (p, dp)
+        };
+        comp.eigenvalues()
+            .unwrap()
+            .into_iter()
+            .map(|mut l| {
+                for _ in 0..8 {
+                    let (p, dp) = eval(l);
+                    if dp.norm() > 0.0 {
+                        l -= p / dp;
+                    }
+                }
+                l
+            })
+            .collect()
+    }
+
+    /// Lumped closed form: a rigid BHA inertia J_b on a torsional spring k below a PI top
+    /// drive (J_td, k_p, k_i), no string damping, the friction slope c_μ at the bit:
+    /// (J_td λ² + k_p λ + k_i + k)(J_b λ² + c_μ λ + k) − k² = 0. The roots of the
+    /// diagonalized Craig–Bampton structure agree with the hand-derived quartic to 1e-10.
+    #[test]
+    fn lumped_top_drive_has_the_hand_derived_friction_polynomial() {
+        for &(jb, k, jtd, kp, ki, c_mu) in &[
+            (300.0, 1000.0, 2000.0, 1e4, 2e4, -40.0),
+            (450.0, 2500.0, 800.0, 3e3, 5e3, 25.0),
+            (300.0, 1000.0, 500.0, 500.0, 0.0, -10.0),
+        ] {
+            let mut s =
+                Structure::from_lumped(&[(5e4, 0.0, 0.0)], &[(jb, k, 0.0)], TopBoundary::Hook);
+            s.attach_top_drive(pi_drive(jtd, kp, ki), jb, &[jb], 0.0)
+                .unwrap();
+            assert_eq!((s.n_axial, s.n_torsional, s.n_q()), (1, 2, 3));
+            assert_eq!(s.bit_axial, vec![1.0, 0.0, 0.0]);
+            // (a λ² + b λ + c)(d λ² + e λ + f) − k²
+            let (a, b, c, d, e, f) = (jtd, kp, ki + k, jb, c_mu, k);
+            let quartic = [
+                c * f - k * k,
+                b * f + c * e,
+                a * f + b * e + c * d,
+                a * e + b * d,
+                a * d,
+            ];
+            let want = poly_roots(&quartic);
+            let got = friction_loop_roots(&s, c_mu);
+            for w in &want {
+                let err = got
+                    .iter()
+                    .map(|g| (g - w).norm())
+                    .fold(f64::INFINITY, f64::min);
+                assert!(
+                    err <= 1e-10 * w.norm().max(1.0),
+                    "root {w} of the quartic: nearest eigenvalue off by {err:e} ({got:?})"
+                );
+            }
+            if ki == 0.0 {
+                assert_eq!(s.stiffness[1], 0.0, "the free rotation has zero frequency");
+                assert_eq!(s.natural_frequency[1], 0.0);
+            }
+        }
+    }
+
+    /// The Craig–Bampton matrices back from the diagonalized block: V⁻¹ = VᵀM_cb gives
+    /// M_cb = V⁻ᵀV⁻¹ and C_cb = V⁻ᵀ C' V⁻¹ (C' the structure's torsional block).
+    fn craig_bampton(s: &Structure) -> (Mat<f64>, Mat<f64>) {
+        let td = s.top_drive.as_ref().unwrap();
+        let nb = td.basis.ncols();
+        let t0 = s.n_axial;
+        let vinv = {
+            use faer::linalg::solvers::DenseSolveCore;
+            td.basis.partial_piv_lu().inverse()
+        };
+        let c = Mat::<f64>::from_fn(nb, nb, |i, j| s.damping[(t0 + i, t0 + j)]);
+        let m = vinv.transpose() * &vinv;
+        let c = vinv.transpose() * &c * &vinv;
+        (m, c)
+    }
+
+    fn with_pi(mut p: Params, modes: usize) -> Structure {
+        p.model.torsional_modes = ModeCount::Fixed(modes);
+        p.top_drive.controller = crate::params::Controller::Pi;
+        let bit = crate::bit::BitRock::from_params(&p);
+        Structure::from_params(&p, &crate::model::band_gains(&p, &bit)).unwrap()
+    }
+
+    /// How damping carries over (module documentation): modal damping stays on the
+    /// clamped-top modes and leaves the rigid rotation θ undamped but for k_p; field damping
+    /// α ρJ drags θ by α J_s and couples it to p_k by α s_k. Read back from the diagonalized
+    /// structure and compared with J_s = Σ ρJL and the modes' ∫ρJψ_k computed apart.
+    #[test]
+    fn damping_carries_over_as_documented() {
+        let p = Params::default();
+        let sections = section_props(&p);
+        let js: f64 = sections
+            .iter()
+            .map(|x| x.density * x.polar_moment * x.length)
+            .sum();
+        let n = 6;
+        let modes = ModeSet::compute(&sections, Family::TorsionalFixedFree, n).unwrap();
+        let coupling = modes.load_vector(|i, _| sections[i].density * sections[i].polar_moment);
+        let (kp, jtd) = (
+            crate::boundary::DEFAULT_PROPORTIONAL_GAIN,
+            crate::boundary::DEFAULT_INERTIA,
+        );
+        let close = |a: f64, b: f64, scale: f64, what: &str| {
+            assert!((a - b).abs() <= 1e-9 * scale, "{what}: {a} vs {b}");
+        };
+        // modal damping ζ_t
+        let s = with_pi(p.clone(), n);
+        assert_eq!(s.n_torsional, n + 1);
+        let (m, c) = craig_bampton(&s);
+        let zeta = match p.damping {
+            Damping::Modal {
+                torsional_ratio, ..
+            } => torsional_ratio,
+            _ => unreachable!(),
+        };
+        close(m[(0, 0)], js + jtd, js + jtd, "M_θθ = J_s + J_td");
+        close(c[(0, 0)], kp, kp, "C_θθ = k_p");
+        for k in 0..n {
+            let md = &modes.modes[k];
+            close(m[(0, k + 1)], coupling[k], js, "M_θk = s_k");
+            close(m[(k + 1, k + 1)], md.modal_mass, js, "M_kk = m_k");
+            close(c[(0, k + 1)], 0.0, kp, "C_θk = 0");
+            let ck = 2.0 * zeta * md.omega * md.modal_mass;
+            close(c[(k + 1, k + 1)], ck, kp, "C_kk = 2ζω_k m_k");
+        }
+        // the modes carry less than the string's inertia, and more of it as n grows
+        let carried: f64 = (0..n)
+            .map(|k| coupling[k] * coupling[k] / modes.modes[k].modal_mass)
+            .sum();
+        assert!(carried < js && carried > 0.8 * js, "{carried} of {js}");
+        // mass-proportional damping α in the absolute frame
+        let alpha = 0.5;
+        let mut pm = p.clone();
+        pm.damping = Damping::MassProportional {
+            axial_rate: alpha,
+            torsional_rate: alpha,
+        };
+        let s = with_pi(pm, n);
+        let (_, c) = craig_bampton(&s);
+        close(c[(0, 0)], kp + alpha * js, kp, "C_θθ = k_p + α J_s");
+        for k in 0..n {
+            let md = &modes.modes[k];
+            close(c[(0, k + 1)], alpha * coupling[k], kp, "C_θk = α s_k");
+            close(c[(k + 1, k + 1)], alpha * md.modal_mass, kp, "C_kk = α m_k");
+        }
+        // and the static drag load of the rigid rotation, e_θ = α J_s, in the new basis
+        let td = s.top_drive.as_ref().unwrap();
+        for i in 0..=n {
+            let mut e_cb = alpha * js * td.basis[(0, i)];
+            for k in 0..n {
+                e_cb += alpha * coupling[k] * td.basis[(k + 1, i)];
+            }
+            close(s.torsional_drag_load[i], e_cb, alpha * js, "drag load");
+        }
+    }
+
+    /// The ideal top leaves the structure as it was; a top drive adds θ: the bit sees
+    /// φ_b = θ + Σψ_k(L)p_k and θ = γᵀq.
+    #[test]
+    fn top_rotation_and_bit_participation_in_the_new_basis() {
+        let p = Params::default();
+        let s = with_pi(p, 4);
+        let td = s.top_drive.as_ref().unwrap();
+        let t0 = s.n_axial;
+        let sections = section_props(&Params::default());
+        let modes = ModeSet::compute(&sections, Family::TorsionalFixedFree, 4).unwrap();
+        for i in 0..5 {
+            let v = |r: usize| td.basis[(r, i)];
+            let beta = v(0) + (0..4).map(|k| modes.modes[k].bit * v(k + 1)).sum::<f64>();
+            assert!((s.bit_torsional[t0 + i] - beta).abs() <= 1e-12 * beta.abs().max(1e-3));
+            assert!(s.bit_torsional[t0 + i] >= 0.0);
+            assert_eq!(td.top_rotation[t0 + i], v(0));
+            assert_eq!(s.mass[t0 + i], 1.0);
+        }
+        assert!(s.natural_frequency[t0..t0 + 5]
+            .windows(2)
+            .all(|w| w[0] <= w[1]));
     }
 }

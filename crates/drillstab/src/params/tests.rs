@@ -195,6 +195,7 @@ fn default_parses_without_warnings_and_equals_rec() {
             steps_per_delay: None,
             route: Route::Exact,
         },
+        top_drive: TopDrive::default(),
     };
     // Exact equality: the unit conversions of the file are exact decimal shifts.
     assert_eq!(p, expected);
