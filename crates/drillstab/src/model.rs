@@ -502,19 +502,25 @@ impl DrillingModel {
 
     /// Steady state at rotary speed Ω [rad/s] and nominal WOB W0 \[N\] (docs/model.md#steady-state).
     /// With a hook or constant-velocity top, W0 above the string weight m·g (a negative
-    /// hook load) is refused.
+    /// hook load) is refused; with a top drive, a steady torque above its
+    /// `top_drive.max_torque` (a stalled top drive: [`crate::steady::check_top_drive_torque`]).
     pub fn steady(&self, rotary_speed: f64, wob: f64) -> Result<SteadyState, ModelError> {
         let weight = self.params.string.gravity * self.structure.total_mass;
         if self.structure.top != crate::params::TopBoundary::Lumped && weight > 0.0 && wob > weight
         {
             return Err(OperatingPointError::AboveWeight { wob, weight }.into());
         }
-        Ok(steady_state(
-            &self.bit,
-            self.structure.rigid_body_drag,
-            rotary_speed,
-            wob,
-        )?)
+        let steady = steady_state(&self.bit, self.structure.rigid_body_drag, rotary_speed, wob)?;
+        if let Some(td) = &self.structure.top_drive {
+            let alpha = self
+                .params
+                .damping
+                .field()
+                .map_or(0.0, |(_, t)| t.mass_rate);
+            let drag = alpha * td.string_inertia * rotary_speed;
+            crate::steady::check_top_drive_torque(&steady, drag, td.drive.max_torque)?;
+        }
+        Ok(steady)
     }
 
     /// [`crate::steady::steady_or_idle`]: V0 = 0 below the wearflat load instead of an error.

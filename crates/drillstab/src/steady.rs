@@ -33,6 +33,29 @@ pub enum OperatingPointError {
         /// m·g \[N\]
         weight: f64,
     },
+    #[error(
+        "top_drive.max_torque = {max_torque:.1} N·m is below the steady torque the top drive \
+         must deliver at {rotary_speed:.4} rad/s and wob = {wob_kn:.3} kN: {needed:.1} N·m \
+         (torque on bit {bit_torque:.1} N·m + the string's drag {drag_torque:.1} N·m); a \
+         stalled top drive has no steady drilling state; accepted: top_drive.max_torque above \
+         {needed:.1} N·m, or a lower WOB or speed",
+        wob_kn = .wob / 1e3
+    )]
+    /// The top drive cannot deliver the steady torque: it stalls.
+    TopDriveStall {
+        /// T_max [N·m]
+        max_torque: f64,
+        /// T̄ + drag [N·m]
+        needed: f64,
+        /// T̄ [N·m]
+        bit_torque: f64,
+        /// Ω∫c_t dx [N·m]
+        drag_torque: f64,
+        /// Ω [rad/s]
+        rotary_speed: f64,
+        /// W0 \[N\]
+        wob: f64,
+    },
     #[error("{name} = {value}: {accepted}")]
     /// An invalid input to the steady state.
     Invalid {
@@ -112,6 +135,29 @@ pub fn steady_state(
     })
 }
 
+/// The torque a top drive must deliver in steady drilling, T̄ + Ω∫c_t dx (the torque on
+/// bit and the string's steady drag, `drag_torque`), against its limit `max_torque`: the
+/// speed loop's integral holds the mean top speed at Ω, so the steady state is the ideal
+/// top's as long as the motor can deliver that torque.
+pub fn check_top_drive_torque(
+    steady: &SteadyState,
+    drag_torque: f64,
+    max_torque: f64,
+) -> Result<(), OperatingPointError> {
+    let needed = steady.torque + drag_torque;
+    if needed.abs() > max_torque {
+        return Err(OperatingPointError::TopDriveStall {
+            max_torque,
+            needed,
+            bit_torque: steady.torque,
+            drag_torque,
+            rotary_speed: steady.rotary_speed,
+            wob: steady.wob,
+        });
+    }
+    Ok(())
+}
+
 /// The steady state, or — when the bit does not cut (W0 ≤ aσℓ) — the idle state of
 /// docs/model.md#steady-state: V0 = 0, d0 = 0, the wearflats carry the whole WOB W0 and the torque is
 /// their friction ½aγμ(Ω)W0. For rate-of-penetration curves that run through W_f.
@@ -163,6 +209,23 @@ mod tests {
         assert!((s.v0 * 1e3 - 17.0861).abs() < 5e-5);
         assert!((s.depth_of_cut * 1e3 - 10.7355).abs() < 5e-5);
         assert!((s.wob_bit - (50e3 - 28_340.0 * s.v0)).abs() < 1e-6);
+    }
+
+    /// The stalled top drive: refused when T̄ + drag exceeds the limit, with the key, the
+    /// limit and the torque needed in the message; allowed at the limit.
+    #[test]
+    fn a_top_drive_below_the_steady_torque_stalls() {
+        let bit = BitRock::from_params(&Params::default());
+        let s = steady_state(&bit, 0.0, 10.0, 80e3).unwrap();
+        let drag = 0.5 * 120.0 * 10.0;
+        let needed = s.torque + drag;
+        assert!(check_top_drive_torque(&s, drag, needed).is_ok());
+        let e = check_top_drive_torque(&s, drag, 0.5 * needed).unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.starts_with("top_drive.max_torque = "), "{msg}");
+        assert!(msg.contains(&format!("{needed:.1} N·m")), "{msg}");
+        assert!(msg.contains(&format!("{:.1} N·m", 0.5 * needed)), "{msg}");
+        assert!(matches!(e, OperatingPointError::TopDriveStall { .. }));
     }
 
     #[test]
