@@ -433,6 +433,8 @@ mod tests {
             bit_angle_deviation: 0.0,
             top_torque: f64::NAN,
             hook_load: f64::NAN,
+            top_speed: f64::NAN,
+            motor_torque: f64::NAN,
             stuck,
             off_bottom: false,
         };

@@ -327,6 +327,12 @@ pub struct Sample {
     pub top_torque: f64,
     /// Hook load H \[N\] (NaN when not defined: see [`TopLoads`])
     pub hook_load: f64,
+    /// Top speed θ̇ = Ω + γᵀẏ [rad/s] with a top drive (NaN for the ideal top, whose
+    /// speed is Ω)
+    pub top_speed: f64,
+    /// The top drive's motor torque T_m [N·m], saturated at ±max_torque (NaN for the
+    /// ideal top)
+    pub motor_torque: f64,
     /// The bit is stuck: the stick constraint holds its speed at 0.
     pub stuck: bool,
     /// The bit is off bottom (depth of cut ≤ 0).
@@ -417,6 +423,11 @@ pub struct SimResult {
     pub time: f64,
     /// The state at the end, to continue from.
     pub end: EndState,
+    /// The top drive of the run (None: the ideal top).
+    pub top_drive: Option<crate::boundary::TopDrive>,
+    /// Fraction of the recorded samples with the motor torque at its limit (0 without a
+    /// top drive).
+    pub saturated_fraction: f64,
 }
 
 /// Simulates the drilling model at rotary speed Ω [rad/s] and nominal WOB W0 \[N\], with the
@@ -492,9 +503,25 @@ impl TopLoads {
         let sections = section_props(p);
         let weight = p.string.gravity * s.total_mass;
         if s.top == TopBoundary::Lumped {
+            // with a top drive the spring's torque K_t p, p = Σ_i V_{1,i} q_i
+            let torque_coeff = match &s.top_drive {
+                None => Vec::new(),
+                Some(td) => {
+                    let k_t = 1.0
+                        / sections[..sections.len().saturating_sub(1).max(1)]
+                            .iter()
+                            .map(|x| x.length / (x.shear_modulus * x.polar_moment))
+                            .sum::<f64>();
+                    let mut c = vec![0.0; s.n_q()];
+                    for i in 0..td.basis.ncols() {
+                        c[s.n_axial + i] = -k_t * td.basis[(1, i)];
+                    }
+                    c
+                }
+            };
             return Ok(Self {
                 torque_offset: 0.0,
-                torque_coeff: Vec::new(),
+                torque_coeff,
                 hook: HookLoad::None,
             });
         }
@@ -503,8 +530,23 @@ impl TopLoads {
         let torsion = ModeSet::compute(&sections, Family::TorsionalFixedFree, s.torsional_modes)?;
         let mut torque_coeff = vec![0.0; nq];
         let gj = first.shear_modulus * first.polar_moment;
-        for k in 0..s.torsional_modes {
-            torque_coeff[s.n_axial + k] = -gj * torsion.slope(k, 0.0);
+        let slopes: Vec<f64> = (0..s.torsional_modes)
+            .map(|k| -gj * torsion.slope(k, 0.0))
+            .collect();
+        match &s.top_drive {
+            None => {
+                for (k, c) in slopes.iter().enumerate() {
+                    torque_coeff[s.n_axial + k] = *c;
+                }
+            }
+            // the string's torque at the top, −GJ Σ ψ_k'(0) p_k, p_k = Σ_i V_{k+1,i} q_i
+            Some(td) => {
+                for i in 0..td.basis.ncols() {
+                    torque_coeff[s.n_axial + i] = (0..slopes.len())
+                        .map(|k| slopes[k] * td.basis[(k + 1, i)])
+                        .sum();
+                }
+            }
         }
         let inertia: f64 = sections
             .iter()
@@ -572,7 +614,8 @@ pub fn simulate_with_top(
              variant only; the simulation always uses the regenerative depth of cut",
         ));
     }
-    let rhs = Rhs::new(structure, bit, variants, steady, &o)?;
+    let drag_torque = top.map_or(0.0, |t| t.torque_offset);
+    let rhs = Rhs::new(structure, bit, variants, steady, &o, drag_torque)?;
     let plan = o.plan(&rhs, steady)?;
     let mut rk = Rk4::new(structure.n_q());
     let (mut hist, mut s) = start(&rhs, &plan, options, &mut rk.acc)?;
@@ -618,7 +661,19 @@ pub fn simulate_with_top(
         None => window.finish(rhs.v0),
     };
     let keep = hist.nodes().len().saturating_sub(plan.keep);
+    let saturated_fraction = match &rhs.motor {
+        Some(m) => {
+            let at = samples
+                .iter()
+                .filter(|x| x.motor_torque.abs() >= m.max_torque)
+                .count();
+            at as f64 / samples.len().max(1) as f64
+        }
+        None => 0.0,
+    };
     Ok(SimResult {
+        top_drive: structure.top_drive.as_ref().map(|t| t.drive),
+        saturated_fraction,
         steady: *steady,
         wob_bar: rhs.w_bar,
         torque_bar: rhs.t_bar,
@@ -699,7 +754,17 @@ fn advance(
     s: &mut State,
 ) -> Result<f64, SimError> {
     let t = n as f64 * h;
+    // anti-windup: the integral stops over a step that starts with the motor saturated
+    let frozen = rhs
+        .motor
+        .as_ref()
+        .filter(|m| m.saturated(&s.y, &s.yd))
+        .map(|m| m.top(&s.y, &s.yd).0);
     let speed_prev = rk.step_located(rhs, hist, t, h, s);
+    if let (Some(m), Some(before)) = (&rhs.motor, frozen) {
+        m.windup
+            .set(m.windup.get() + (m.top(&s.y, &s.yd).0 - before));
+    }
     let t_new = (n + 1) as f64 * h;
     rk.switch_stick(rhs, hist, t_new, speed_prev, s);
     if !(s.y.iter().chain(&s.yd).all(|v| v.is_finite()) && s.e.tau.is_finite()) {
@@ -731,7 +796,7 @@ fn window_sample(rhs: &Rhs, t: f64, s: &State) -> WindowSample {
 fn record(rhs: &Rhs, top: Option<&TopLoads>, t: f64, s: &State) -> Sample {
     let (st, y, yd, e) = (rhs.s, &s.y, &s.yd, &s.e);
     let [u, ud, p, pd] = rhs.bit_state(y, yd);
-    let lumped = st.top == TopBoundary::Lumped;
+    let lumped = st.top == TopBoundary::Lumped && st.top_drive.is_none();
     let top_torque = if lumped {
         let j = st.n_axial;
         rhs.t_bar - st.stiffness[j] * y[j] - st.damping[(j, j)] * yd[j]
@@ -750,7 +815,13 @@ fn record(rhs: &Rhs, top: Option<&TopLoads>, t: f64, s: &State) -> Sample {
         }
         _ => f64::NAN,
     };
+    let (top_speed, motor_torque) = match &rhs.motor {
+        Some(m) => (rhs.omega + m.top(y, yd).1, m.torques(y, yd).1),
+        None => (f64::NAN, f64::NAN),
+    };
     Sample {
+        top_speed,
+        motor_torque,
         time: t,
         bit_speed: rhs.omega + pd,
         bit_axial_velocity: rhs.v0 + ud,

@@ -88,6 +88,57 @@ pub(super) struct Rhs<'a> {
     /// sums over these spans are bit-identical to sums over all coordinates)
     axial: std::ops::Range<usize>,
     torsional: std::ops::Range<usize>,
+    /// the top drive's motor (None: the ideal top)
+    pub motor: Option<Motor>,
+}
+
+/// The top drive's motor in the simulation (module documentation of [`crate::sim`]): the
+/// structure carries the linear speed loop (J_td, k_p, k_i on θ); the motor adds the
+/// difference between the saturated torque and the linear one,
+///
+/// ```text
+/// T_lin = T̄_m − k_p θ̃̇ − k_i θ̃,   T_m = clamp(T_lin + k_i w, ±T_max),   ΔF = γ (T_m − T_lin)
+/// ```
+///
+/// with T̄_m = T̄ + Ω∫c_t dx the steady motor torque, θ̃ = γᵀy and w the windup offset of
+/// the integral (∫(Ω − θ̇)dt = −θ̃ + w): anti-windup stops the integral while the motor is
+/// saturated, so w grows by the change of θ̃ over every step that starts saturated
+/// (resolved to the step, like the kinks of the contact law). Unsaturated with w = 0,
+/// ΔF = 0 exactly.
+pub(super) struct Motor {
+    /// γ: θ̃ = γᵀy
+    pub gamma: Vec<f64>,
+    span: std::ops::Range<usize>,
+    k_p: f64,
+    k_i: f64,
+    /// T̄_m [N·m]
+    pub steady_torque: f64,
+    /// T_max [N·m]
+    pub max_torque: f64,
+    /// w \[rad\]
+    pub windup: std::cell::Cell<f64>,
+}
+
+impl Motor {
+    /// (θ̃, θ̃̇).
+    pub fn top(&self, y: &[f64], yd: &[f64]) -> (f64, f64) {
+        dot2(&self.gamma, (y, yd), self.span.clone())
+    }
+
+    /// (T_lin, T_m) at (y, ẏ).
+    pub fn torques(&self, y: &[f64], yd: &[f64]) -> (f64, f64) {
+        let (th, thd) = self.top(y, yd);
+        let lin = self.steady_torque - self.k_p * thd - self.k_i * th;
+        let demand = lin + self.k_i * self.windup.get();
+        (lin, demand.clamp(-self.max_torque, self.max_torque))
+    }
+
+    /// The unsaturated demand is beyond the limit.
+    pub fn saturated(&self, y: &[f64], yd: &[f64]) -> bool {
+        let (th, thd) = self.top(y, yd);
+        let lin = self.steady_torque - self.k_p * thd - self.k_i * th;
+        (lin + self.k_i * self.windup.get()).abs() > self.max_torque
+    }
 }
 
 /// (bᵀx, bᵀv) over the coordinates `span`.
@@ -116,13 +167,15 @@ fn span(b: &[f64]) -> std::ops::Range<usize> {
 
 impl<'a> Rhs<'a> {
     /// The constants of the run: τ0 = 2π/(NΩ), d0 = N V0 τ0, δ_d, M⁻¹, β_tᵀM⁻¹β_t,
-    /// β_aᵀM⁻¹β_a (both must be > 0), and W̄ = W(d0), T̄ = T_c(d0) + ½aγμ(Ω)N_f(d0).
+    /// β_aᵀM⁻¹β_a (both must be > 0), and W̄ = W(d0), T̄ = T_c(d0) + ½aγμ(Ω)N_f(d0); with
+    /// a top drive its [`Motor`], whose steady torque is T̄ + `drag_torque`.
     pub fn new(
         structure: &'a Structure,
         bit: &'a BitRock,
         variants: Variants,
         steady: &SteadyState,
         o: &Valid,
+        drag_torque: f64,
     ) -> Result<Self, SimError> {
         let nq = structure.n_q();
         let omega = steady.rotary_speed;
@@ -168,15 +221,28 @@ impl<'a> Rhs<'a> {
             damping_diagonal: None,
             axial: span(&structure.bit_axial),
             torsional: span(&structure.bit_torsional),
+            motor: None,
         };
         let diagonal = (0..nq).all(|i| (0..nq).all(|j| i == j || structure.damping[(i, j)] == 0.0));
         let (a, r) = (&rhs.axial, &rhs.torsional);
         let disjoint = a.end <= r.start || r.end <= a.start;
-        rhs.damping_diagonal =
-            (diagonal && disjoint).then(|| (0..nq).map(|i| structure.damping[(i, i)]).collect());
+        rhs.damping_diagonal = (diagonal && disjoint && structure.top_drive.is_none())
+            .then(|| (0..nq).map(|i| structure.damping[(i, i)]).collect());
         let c = bit.contact_loads(d0, rhs.delta_d);
         rhs.w_bar = c.wob;
         rhs.t_bar = c.cutting_torque + bit.friction_arm() * rhs.mu(omega) * c.friction_normal;
+        rhs.motor = structure.top_drive.as_ref().map(|td| {
+            let z = td.drive.impedance;
+            Motor {
+                span: span(&td.top_rotation),
+                gamma: td.top_rotation.clone(),
+                k_p: z.damping,
+                k_i: z.stiffness,
+                steady_torque: rhs.t_bar + drag_torque,
+                max_torque: td.drive.max_torque,
+                windup: std::cell::Cell::new(0.0),
+            }
+        });
         Ok(rhs)
     }
 
@@ -305,12 +371,19 @@ impl<'a> Rhs<'a> {
             }
             return num / self.bt_mb;
         }
+        let motor = self.motor.as_ref().map(|m| {
+            let (lin, sat) = m.torques(y, yd);
+            (&m.gamma, sat - lin)
+        });
         for i in 0..nq {
             let mut f = -self.s.stiffness[i] * y[i];
             for &(j, c) in &self.damping_rows[i] {
                 f -= c * yd[j];
             }
             f += dw * ba[i] + self.t_bar * bt[i];
+            if let Some((gamma, corr)) = motor {
+                f += gamma[i] * corr;
+            }
             acc[i] = f;
             num += bt[i] * self.inv_m[i] * f;
         }
