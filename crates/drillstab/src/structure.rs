@@ -935,8 +935,8 @@ mod tests {
         let td = s.top_drive.as_ref().unwrap();
         for i in 0..=n {
             let mut e_cb = alpha * js * td.basis[(0, i)];
-            for k in 0..n {
-                e_cb += alpha * coupling[k] * td.basis[(k + 1, i)];
+            for (k, sk) in coupling.iter().enumerate() {
+                e_cb += alpha * sk * td.basis[(k + 1, i)];
             }
             close(s.torsional_drag_load[i], e_cb, alpha * js, "drag load");
         }
