@@ -142,6 +142,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut w = std::io::BufWriter::new(file);
     let has_top_torque = r.samples.iter().any(|s| s.top_torque.is_finite());
     let has_hook_load = r.samples.iter().any(|s| s.hook_load.is_finite());
+    // a top drive: its speed and motor torque (saturated at top_drive.max_torque)
+    let has_top_drive = r.top_drive.is_some();
     write!(
         w,
         "t_s,bit_speed_rad_s,bit_speed_rpm,bit_axial_velocity_m_s,depth_of_cut_m,wob_bit_N,\
@@ -152,6 +154,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     if has_hook_load {
         write!(w, ",hook_load_N")?;
+    }
+    if has_top_drive {
+        write!(w, ",top_speed_rad_s,motor_torque_N_m")?;
     }
     writeln!(w)?;
     for s in &r.samples {
@@ -176,6 +181,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
         if has_hook_load {
             write!(w, ",{}", csv_number(s.hook_load))?;
+        }
+        if has_top_drive {
+            write!(
+                w,
+                ",{},{}",
+                csv_number(s.top_speed),
+                csv_number(s.motor_torque)
+            )?;
         }
         writeln!(w)?;
     }
@@ -213,6 +226,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             100.0 * sm.off_bottom_fraction,
             sm.dominant_frequency
         );
+        if let Some(td) = &r.top_drive {
+            println!(
+                "{}; motor torque at its limit ±{:.1} N·m in {:.1} % of the samples \
+                 (timeseries.csv: top_speed_rad_s, motor_torque_N_m)",
+                td.describe(),
+                td.max_torque,
+                100.0 * r.saturated_fraction
+            );
+        }
         crate::common::print_plausibility(&flags);
     }
     crate::common::wrote(format!(
