@@ -156,7 +156,48 @@ impl Coordinates {
         (0..n).map(|i| x[(i, 0)] * self.beta[i]).sum()
     }
 
+    /// The eigenvalues of λ²M + λC + K (dense C: a top drive couples the coordinates),
+    /// from the companion matrix [[0, I], [−M⁻¹K, −M⁻¹C]]; coordinates of zero mass carry
+    /// no pole.
+    fn pencil_eigenvalues(&self) -> Vec<c64> {
+        let live: Vec<usize> = (0..self.mass.len())
+            .filter(|&i| self.mass[i] > 0.0)
+            .collect();
+        let n = live.len();
+        let a = Mat::<f64>::from_fn(2 * n, 2 * n, |r, c| {
+            if r < n {
+                f64::from(u8::from(c == r + n))
+            } else {
+                let i = live[r - n];
+                let m = self.mass[i];
+                if c < n {
+                    if live[c] == i {
+                        -self.stiffness[i] / m
+                    } else {
+                        0.0
+                    }
+                } else {
+                    -self.damping[(i, live[c - n])] / m
+                }
+            }
+        });
+        a.eigenvalues().unwrap_or_default()
+    }
+
     fn resonances(&self) -> Vec<Resonance> {
+        if self.damping_diag.is_none() {
+            // the damped modes of the coupled coordinates: |λ| and −2 Re λ per pair
+            return self
+                .pencil_eigenvalues()
+                .into_iter()
+                .filter(|l| l.im > 0.0)
+                .map(|l| Resonance {
+                    frequency: l.norm(),
+                    bandwidth: -2.0 * l.re,
+                    participation: 0.0,
+                })
+                .collect();
+        }
         (0..self.mass.len())
             .filter(|&i| self.stiffness[i] > 0.0 && self.mass[i] > 0.0 && self.beta[i] != 0.0)
             .map(|i| {
@@ -213,6 +254,20 @@ impl ModalSum {
             im -= s * di;
         }
         let mut h = c64::new(re, im);
+        if let Some((m, c)) = self.rigid {
+            h += c64::new(1.0, 0.0) / (lambda * lambda * m + lambda * c);
+        }
+        h
+    }
+
+    /// The residual, the rigid-body term and the terms from `from` on (the tail term of
+    /// a driven top's sum: the kept modes are summed with the coupling).
+    fn rest_at(&self, lambda: c64, from: usize) -> c64 {
+        let mut h = c64::new(self.residual, 0.0);
+        for t in &self.terms[from.min(self.terms.len())..] {
+            h += c64::new(t.participation, 0.0)
+                / (lambda * lambda + lambda * t.rate + c64::new(t.omega * t.omega, 0.0));
+        }
         if let Some((m, c)) = self.rigid {
             h += c64::new(1.0, 0.0) / (lambda * lambda * m + lambda * c);
         }
@@ -366,16 +421,35 @@ struct ModalCoupling {
 impl ModalCoupling {
     /// (P, K_top) at λ.
     fn at(&self, lambda: c64) -> (c64, c64) {
-        let l2 = lambda * lambda;
-        let mut p = c64::new(self.transmission_rest, 0.0) - l2 * self.transmission_flexibility;
-        let mut k = l2 * self.inertia_rest - l2 * l2 * self.inertia_flexibility;
-        for &[c, j, rate, w] in &self.terms {
-            let stiff = lambda * rate + c64::new(w * w, 0.0);
-            let x = stiff / (l2 + stiff);
-            p += x * c;
-            k += l2 * x * j;
-        }
+        let (p, k, _) = self.sums(lambda, None);
         (p, k)
+    }
+
+    /// (P, K_top, Σ φ_k/D_k over the kept modes of `clamped`) at λ, in real arithmetic with
+    /// one division per mode: x_k = (2ζω_kλ + ω_k²)/D_k = s_k/D_k is shared by the sums.
+    fn sums(&self, lambda: c64, clamped: Option<&ModalSum>) -> (c64, c64, c64) {
+        let (lr, li) = (lambda.re, lambda.im);
+        let (l2r, l2i) = (lr * lr - li * li, 2.0 * lr * li);
+        let l2 = c64::new(l2r, l2i);
+        let (mut pr, mut pi, mut kr, mut ki, mut ar, mut ai) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let phi = |i: usize| clamped.map_or(0.0, |a| a.terms[i].participation);
+        for (i, &[c, j, rate, w]) in self.terms.iter().enumerate() {
+            let (sr, si) = (w * w + lr * rate, li * rate);
+            let (dr, di) = (l2r + sr, l2i + si);
+            let n = 1.0 / (dr * dr + di * di);
+            let (ir, ii) = (dr * n, -di * n); // 1/D_k
+            let (xr, xi) = (sr * ir - si * ii, sr * ii + si * ir);
+            pr += c * xr;
+            pi += c * xi;
+            kr += j * xr;
+            ki += j * xi;
+            let f = phi(i);
+            ar += f * ir;
+            ai += f * ii;
+        }
+        let p = c64::new(self.transmission_rest + pr, pi) - l2 * self.transmission_flexibility;
+        let k = l2 * (self.inertia_rest + c64::new(kr, ki)) - l2 * l2 * self.inertia_flexibility;
+        (p, k, c64::new(ar, ai))
     }
 }
 
@@ -385,6 +459,10 @@ impl Driven {
         let z = self.top.at(lambda);
         match (&self.clamped, &self.coupling) {
             (Receptance::TransferMatrix(tm), _) => tm.with_top(lambda, z),
+            (Receptance::ModalSum(a), Some(m)) => {
+                let (p, k, kept) = m.sums(lambda, Some(a));
+                a.rest_at(lambda, m.terms.len()) + kept + p * p / (z + k)
+            }
             (a, Some(m)) => {
                 let (p, k) = m.at(lambda);
                 a.at(lambda) + p * p / (z + k)
@@ -540,6 +618,9 @@ impl BitReceptance {
             r => (r, &self.resonances[..]),
         };
         match receptance {
+            Receptance::Coordinates(co) if co.damping_diag.is_none() => {
+                return co.pencil_eigenvalues();
+            }
             Receptance::Coordinates(co) => {
                 for i in 0..co.mass.len() {
                     if co.beta[i] != 0.0 && co.mass[i] > 0.0 {

@@ -1302,6 +1302,22 @@ fn top_drive_keys_are_read_and_checked() {
         ("top_drive.max_torque", "0 N*m"),
     ]);
     assert!(e.contains("top_drive.max_torque"), "{e}");
+    let e = err(&[
+        ("top_drive.controller", "pi"),
+        ("top_drive.integral_gain", "0"),
+    ]);
+    assert!(
+        e.contains("top_drive.integral_gain") && e.contains("integral action"),
+        "{e}"
+    );
+    let e = err(&[
+        ("top_drive.controller", "soft-speed"),
+        ("top_drive.inertia", "0"),
+    ]);
+    assert!(
+        e.contains("top_drive.inertia") && e.contains("integral action"),
+        "{e}"
+    );
     let e = err(&[("top_drive.gain", "5")]);
     assert!(
         e.contains("top_drive.gain") && e.contains("proportional_gain"),
