@@ -39,3 +39,30 @@ fn bit_bounce_threshold_does_not_depend_on_the_torsional_top() {
         }
     }
 }
+
+/// On the default route (exact, finite-mode model grown to agree), soft-speed moves W0_max
+/// at 150 rpm from 160 kN (ideal top) to 243 kN, and the simulation with the controller
+/// confirms both sides of the new boundary: growth rates within 1 % of the linear ones.
+#[test]
+fn soft_speed_raises_w0_max_and_the_simulation_confirms_it() {
+    use drillstab::analysis::wob_limit::wob_limit;
+    use drillstab::sim_verify::{verify_point, VerifyOptions};
+    let speed = 150.0 * std::f64::consts::PI / 30.0;
+    let limit = |m: &DrillingModel| wob_limit(m, speed).unwrap().wob().unwrap();
+    let ideal = limit(&DrillingModel::new(&Params::default()).unwrap());
+    let soft = with_top(&Params::default(), "soft-speed");
+    let w0 = limit(&soft);
+    assert!((ideal - 160.018e3).abs() < 0.01e3, "{ideal}");
+    assert!((w0 - 242.971e3).abs() < 0.01e3, "{w0}");
+    for (wob, stable) in [(0.95 * w0, true), (1.05 * w0, false)] {
+        let v = verify_point(&soft, speed, wob, &VerifyOptions::default()).unwrap();
+        assert_eq!(v.linear.stable, stable);
+        assert!(v.agree && v.growth_matches, "{v:?}");
+        let g = v.measured_growth.unwrap();
+        assert!(
+            (g - v.linear.growth_rate).abs() <= 0.01 * v.linear.growth_rate.abs(),
+            "{g} vs {}",
+            v.linear.growth_rate
+        );
+    }
+}
