@@ -66,3 +66,48 @@ fn soft_speed_raises_w0_max_and_the_simulation_confirms_it() {
         );
     }
 }
+
+/// With a top drive, the finite-mode model (the top rotation as a Craig–Bampton coordinate)
+/// converges to the exact route as the torsional mode count grows: the bit receptance R_t(iω)
+/// over 0.5–60 rad/s under soft-speed, plain truncation at 4, 8, 16, 32, 64 torsional modes
+/// (error falling like 1/n: 6.8e-3, 5.0e-4, 2.4e-4, 1.0e-4, 5.4e-5), and the stick-slip root
+/// at 120 rpm / 80 kN within 2e-5 (there the 16 axial modes set the error).
+#[test]
+fn finite_mode_top_drive_converges_to_the_exact_route() {
+    use faer::c64;
+    const TOP: &str = "soft-speed";
+    let speed = 4.0 * std::f64::consts::PI;
+    let soft = |extra: &[(&str, &str)]| {
+        let mut sets = vec![("top_drive.controller", TOP)];
+        sets.extend_from_slice(extra);
+        DrillingModel::new(&Params::default().with_overrides(&sets).unwrap().0).unwrap()
+    };
+    let exact = soft(&[]);
+    let target = exact.exact_point(speed, 80e3).unwrap().unwrap().roots[0];
+    let mut last = f64::INFINITY;
+    for n in ["4", "8", "16", "32", "64"] {
+        let m = soft(&[
+            ("analysis.route", "modal"),
+            ("model.axial_modes", "16"),
+            ("model.torsional_modes", n),
+        ]);
+        let (mut diff, mut size) = (0.0f64, 0.0f64);
+        for k in 0..=60 {
+            let l = c64::new(0.0, 0.5 * 120f64.powf(k as f64 / 60.0));
+            let (a, b) = (
+                m.receptances.torsional.at(l),
+                exact.receptances.torsional.at(l),
+            );
+            diff = diff.max((a - b).norm());
+            size = size.max(b.norm());
+        }
+        let err = diff / size;
+        let root = m.point(speed, 80e3).unwrap().rightmost_root;
+        let root_err = (root - target).norm() / target.norm();
+        eprintln!("n_t = {n}: R_t error {err:e}, root {root} vs {target} ({root_err:e})");
+        assert!(err < 0.6 * last, "n_t = {n}: {err} after {last}");
+        assert!(root_err < 1e-4, "{root_err}");
+        last = err;
+    }
+    assert!(last < 0.01, "{last}");
+}
