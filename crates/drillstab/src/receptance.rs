@@ -486,6 +486,14 @@ impl Receptance {
             Receptance::Driven(d) => d.at(lambda),
         }
     }
+
+    /// P(λ) of a driven top ([`Driven::transmission`]), None for the other kinds.
+    pub fn transmission(&self, lambda: c64) -> Option<c64> {
+        match self {
+            Receptance::Driven(d) => Some(d.transmission(lambda)),
+            _ => None,
+        }
+    }
 }
 
 /// A receptance with the resonances of its band.
@@ -996,6 +1004,53 @@ pub fn exact(
     })
 }
 
+/// The transfer-matrix receptance of `family` under field damping (no modes needed).
+fn transfer_matrix(sections: &[SectionProps], family: Family, field: FieldDamping) -> TransferMatrix {
+    let axial = !matches!(family, Family::TorsionalFixedFree);
+    TransferMatrix {
+        sections: sections
+            .iter()
+            .map(|s| {
+                let (stiff, modulus) = if axial {
+                    (s.youngs_modulus * s.area, s.youngs_modulus)
+                } else {
+                    (s.shear_modulus * s.polar_moment, s.shear_modulus)
+                };
+                FieldSection {
+                    length: s.length,
+                    stiffness: stiff,
+                    speed_squared: modulus / s.density,
+                }
+            })
+            .collect(),
+        top_fixed: !matches!(family, Family::AxialFreeFree),
+        damping: field,
+    }
+}
+
+/// The receptance of `family` of a field-damped string by transfer matrices alone, with
+/// the torsional top held by `top` (None: the family's own top): no modes and no band, so
+/// an undamped string is accepted (its values on λ = iω are finite between resonances).
+/// For evaluation only (`drillstab response`): it lists no resonances, so the root counts
+/// cannot use it; [`exact_with_top`] is the route's receptance.
+pub fn field_receptance(
+    sections: &[SectionProps],
+    family: Family,
+    field: FieldDamping,
+    top: Option<TopImpedance>,
+) -> Receptance {
+    let tm = Receptance::TransferMatrix(transfer_matrix(sections, family, field));
+    match top.filter(|_| family == Family::TorsionalFixedFree) {
+        None => tm,
+        Some(top) => Receptance::Driven(Box::new(Driven {
+            top,
+            clamped: tm,
+            clamped_resonances: Vec::new(),
+            coupling: None,
+        })),
+    }
+}
+
 /// The receptance of `family` with its own top condition (free axial, fixed axial, clamped
 /// torsional top): transfer matrices for field damping, else the converged modal sum over
 /// `set` (which grows as needed).
@@ -1008,26 +1063,7 @@ fn clamped_receptance(
 ) -> Result<Receptance, ReceptanceError> {
     Ok(match damping {
         StringDamping::Field(field) => {
-            let axial = !matches!(family, Family::TorsionalFixedFree);
-            Receptance::TransferMatrix(TransferMatrix {
-                sections: sections
-                    .iter()
-                    .map(|s| {
-                        let (stiff, modulus) = if axial {
-                            (s.youngs_modulus * s.area, s.youngs_modulus)
-                        } else {
-                            (s.shear_modulus * s.polar_moment, s.shear_modulus)
-                        };
-                        FieldSection {
-                            length: s.length,
-                            stiffness: stiff,
-                            speed_squared: modulus / s.density,
-                        }
-                    })
-                    .collect(),
-                top_fixed: !matches!(family, Family::AxialFreeFree),
-                damping: field,
-            })
+            Receptance::TransferMatrix(transfer_matrix(sections, family, field))
         }
         StringDamping::ModalRatio {
             rigid_body_drag, ..

@@ -68,7 +68,7 @@ fn map_figure(
             width: 2,
             ..Default::default()
         }],
-        markers: Vec::new(),
+        ..Default::default()
     }
 }
 

@@ -1,4 +1,5 @@
-//! Figures as PNG and SVG: shaded regions, lines and markers on linear axes, with a legend.
+//! Figures as PNG and SVG: shaded regions, lines and markers on linear axes (or a
+//! logarithmic x axis), with a legend.
 //! One drawing routine serves both backends; the fonts are embedded (DejaVu Sans), so no
 //! system font library is needed.
 
@@ -119,6 +120,9 @@ pub struct Figure {
     pub lines: Vec<Line>,
     /// Markers, drawn last.
     pub markers: Vec<Marker>,
+    /// A logarithmic x axis (data and `x_range` in linear units, x > 0; ticks labelled
+    /// with the values).
+    pub x_log: bool,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -214,6 +218,19 @@ pub fn format_tick(v: f64, decimals: usize) -> String {
         .all(|c| c == '0' || c == '.')
     {
         s.trim_start_matches('-').to_string()
+    } else {
+        s
+    }
+}
+
+/// The label of a tick at log10 x = `v` on a logarithmic axis: x with 3 significant digits
+/// (0.01, 0.0316, 1, 31.6, 1000).
+fn log_tick(v: f64) -> String {
+    let x = 10f64.powf(v);
+    let digits = (2 - x.log10().floor() as i32).max(0) as usize;
+    let s = format!("{:.*}", digits, x);
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
     } else {
         s
     }
@@ -442,7 +459,14 @@ impl Figure {
             .map_err(|e| self.error(&e))?;
         let dx = tick_decimals(&ticks_of(xr));
         let dy = tick_decimals(&ticks_of(yr));
-        let fx = move |v: &f64| format_tick(*v, dx);
+        let log = self.x_log;
+        let fx = move |v: &f64| {
+            if log {
+                log_tick(*v)
+            } else {
+                format_tick(*v, dx)
+            }
+        };
         let fy = move |v: &f64| format_tick(*v, dy);
         chart
             .configure_mesh()
@@ -546,11 +570,33 @@ impl Figure {
         }
     }
 
+    /// The figure with every x replaced by log10 x when the x axis is logarithmic (the
+    /// drawing works in those coordinates; only the tick labels show the values).
+    fn prepared(&self) -> std::borrow::Cow<'_, Figure> {
+        if !self.x_log {
+            return std::borrow::Cow::Borrowed(self);
+        }
+        let l = |x: f64| if x > 0.0 { x.log10() } else { f64::NAN };
+        let mut f = self.clone();
+        f.x_range = f.x_range.map(|(a, b)| (l(a), l(b)));
+        for line in &mut f.lines {
+            line.points.iter_mut().for_each(|p| p.0 = l(p.0));
+        }
+        for r in &mut f.rects {
+            r.x = (l(r.x.0), l(r.x.1));
+        }
+        for m in &mut f.markers {
+            m.point.0 = l(m.point.0);
+        }
+        std::borrow::Cow::Owned(f)
+    }
+
     /// Where the legend goes: the first of upper right, upper left, lower right, lower
     /// left whose box covers no line or marker, else outside (right of the plot area).
     pub fn legend_placement(&self) -> Result<LegendPlacement, PlotError> {
-        let (frame, size) = self.frame()?;
-        Ok(self.placement_in(&frame, size))
+        let fig = self.prepared();
+        let (frame, size) = fig.frame()?;
+        Ok(fig.placement_in(&frame, size))
     }
 
     fn placement_in(&self, frame: &Frame, size: (i32, i32)) -> LegendPlacement {
@@ -761,6 +807,10 @@ impl Figure {
 
     /// The figure as an SVG document.
     pub fn to_svg(&self) -> Result<String, PlotError> {
+        self.prepared().svg_prepared()
+    }
+
+    fn svg_prepared(&self) -> Result<String, PlotError> {
         let (frame, placement, legend, size) = self.layout()?;
         let mut text = String::new();
         {
@@ -773,6 +823,10 @@ impl Figure {
     /// Writes stem.png and stem.svg, each to a temporary file in the same directory that is
     /// then renamed over the target (a reader never sees a half-written figure).
     pub fn write(&self, stem: &Path) -> Result<(), PlotError> {
+        self.prepared().write_prepared(stem)
+    }
+
+    fn write_prepared(&self, stem: &Path) -> Result<(), PlotError> {
         let io = |e: std::io::Error| PlotError::Draw {
             what: self.title.clone(),
             message: e.to_string(),
@@ -786,7 +840,7 @@ impl Figure {
             self.draw(root, &frame, placement, legend)?;
         }
         std::fs::rename(&png_tmp, &png).map_err(io)?;
-        let svg = self.to_svg()?;
+        let svg = self.svg_prepared()?;
         super::write_atomic(&stem.with_extension("svg"), svg.as_bytes()).map_err(io)
     }
 }

@@ -19,12 +19,14 @@ pub mod chart;
 pub mod explain;
 pub mod limits;
 pub mod point;
+pub mod response;
 pub mod simulate;
 
 pub use chart::{ChartOutcome, ChartTask, KnownNodes};
 pub use explain::{DerivedQuantities, ExplainTask};
 pub use limits::{SpeedItem, ThresholdTask, WobLimitOutcome, WobLimitTask};
 pub use point::{PointOutcome, PointTask};
+pub use response::{ResponseResult, ResponseRow, ResponseTask};
 pub use simulate::{SimulateOutcome, SimulateTask};
 
 use crate::units::{parse_quantity, Dimension};
