@@ -19,6 +19,9 @@ pub fn range_example(dim: Dimension) -> &'static str {
     match dim {
         Dimension::Force => "25 kN..300 kN",
         Dimension::AngularVelocity => "10 rpm..300 rpm",
+        Dimension::Frequency => "0.01 Hz..10 Hz",
+        Dimension::RotationalDamping => "1000 N*m*s/rad..100000 N*m*s/rad",
+        Dimension::RotationalStiffness => "0 N*m/rad..200000 N*m/rad",
         _ => "FROM..TO with units",
     }
 }

@@ -1462,6 +1462,8 @@ pub const JSON_COMMANDS: &[&str] = &[
     "study",
     "map",
     "sweep",
+    "response",
+    "tune",
 ];
 
 /// The JSON Schema (draft 2020-12) of the `--json` document of `command`; None for a
@@ -1487,6 +1489,8 @@ pub fn json_schema(command: &str) -> Option<serde_json::Value> {
         "study" => schema_for!(Doc<StudyResult>),
         "map" => schema_for!(Doc<MapResult>),
         "sweep" => schema_for!(Doc<SweepRecord>),
+        "response" => schema_for!(Doc<crate::task::ResponseResult>),
+        "tune" => schema_for!(Doc<crate::task::TuneResult>),
         _ => return None,
     };
     let mut v = serde_json::to_value(schema).ok()?;

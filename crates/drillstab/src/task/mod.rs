@@ -21,6 +21,7 @@ pub mod limits;
 pub mod point;
 pub mod response;
 pub mod simulate;
+pub mod tune;
 
 pub use chart::{ChartOutcome, ChartTask, KnownNodes};
 pub use explain::{DerivedQuantities, ExplainTask};
@@ -28,6 +29,7 @@ pub use limits::{SpeedItem, ThresholdTask, WobLimitOutcome, WobLimitTask};
 pub use point::{PointOutcome, PointTask};
 pub use response::{ResponseResult, ResponseRow, ResponseTask};
 pub use simulate::{SimulateOutcome, SimulateTask};
+pub use tune::{TuneOutcome, TuneResult, TuneTask};
 
 use crate::units::{parse_quantity, Dimension};
 use crate::ModelError;
