@@ -9,10 +9,12 @@ mod map_cmd;
 mod model_cmd;
 mod observe;
 mod paper_cmd;
+mod response_cmd;
 mod rop_cmd;
 mod shard;
 mod simulate_cmd;
 mod sweep_cmd;
+mod tune_cmd;
 mod verify_cmd;
 
 use clap::{Parser, Subcommand};
@@ -63,6 +65,10 @@ const SIGNED_VALUES: &[&str] = &[
     "speed_levels",
     "tolerance",
     "window",
+    "kp",
+    "ki",
+    "tuning_frequency",
+    "frequency",
 ];
 
 /// The command line, with [`SIGNED_VALUES`] accepting leading hyphens in every subcommand.
@@ -128,6 +134,12 @@ enum Command {
     /// Hysteresis sweep: WOB (or speed) stepped up and down, each simulation continued from
     /// the last (docs/model.md#nonlinear-maps).
     Sweep(sweep_cmd::Args),
+    /// Frequency response of the string as the linear analysis sees it: bit receptances
+    /// R_a(iω), R_t(iω), the top-to-bit transmission and the top drive's reflection.
+    Response(response_cmd::Args),
+    /// Top-drive gains (pi: k_p, k_i; soft-speed: the tuning frequency) that maximise
+    /// W0_max at a speed or the stable area over a speed range.
+    Tune(tune_cmd::Args),
     /// Assemble the shard directories of one `--shard i/N` run (map or study) into OUT: exactly
     /// the files the unsharded run writes (docs/sharding.md).
     Merge(shard::MergeArgs),
@@ -315,6 +327,8 @@ fn main() -> ExitCode {
         Command::Study(args) => limit_cmd::run_study(args),
         Command::Map(args) => map_cmd::run(args),
         Command::Sweep(args) => sweep_cmd::run(args),
+        Command::Response(args) => response_cmd::run(args),
+        Command::Tune(args) => tune_cmd::run(args),
         Command::Merge(args) => shard::merge(args),
         Command::Schema(args) => model_cmd::schema(args),
     };

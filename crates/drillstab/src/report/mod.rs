@@ -8,6 +8,7 @@ pub mod nonlinear_figures;
 pub mod paper;
 pub mod plot;
 pub mod records;
+pub mod response_figures;
 pub mod sim_figures;
 pub mod units;
 

@@ -690,7 +690,6 @@ impl TuneTask {
         let ex = self
             .excess(&model, true)
             .map_err(|e| TaskError::model(e, &what))?;
-        let w_f = model.bit.wearflat_force();
         let objective = self.objective(&ex.iter().map(|x| x.0).collect::<Vec<_>>());
         let sections = section_props(p);
         let top = TorsionalTop::of(&p.top_drive, &sections)
@@ -720,7 +719,7 @@ impl TuneTask {
                 objective_wob_max_N: single.then(|| wob(&ex[0].1)).flatten(),
                 stable_area_N_rad_s: (!single).then_some(objective),
             },
-            if single { objective + w_f } else { objective },
+            objective,
         ))
     }
 }
