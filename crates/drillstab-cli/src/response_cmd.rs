@@ -30,7 +30,8 @@ pub struct Args {
 pub fn run(args: Args) -> anyhow::Result<()> {
     use drillstab::analysis::ModelError;
     use drillstab::receptance::ReceptanceError;
-    let points = crate::common::parse_count("--points", &args.points, 2..=ResponseTask::MAX_POINTS)?;
+    let points =
+        crate::common::parse_count("--points", &args.points, 2..=ResponseTask::MAX_POINTS)?;
     let task = ResponseTask::parse(&args.frequency, points).map_err(task_error)?;
     let params = args.params.load()?;
     let progress = Progress::new();
@@ -53,14 +54,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             let r = task
                 .run_without_band(&params, &e.to_string(), &progress)
                 .map_err(task_error)?;
-            // the inputs as every document has them: the finite-mode model of the modal
-            // route gives the SDM counts; the response itself is the continuous string's
-            let mut modal = params.clone();
-            modal.analysis.route = drillstab::params::Route::Modal;
-            let m = crate::common::build_model(&modal)?;
-            let mut inputs = args.params.inputs(&m);
-            inputs.route = "exact".into();
-            (r, inputs)
+            (r, inputs_without_model(&args.params, &params))
         }
         Err(e) => return Err(crate::common::model_error(e)),
     };
@@ -125,5 +119,46 @@ fn print_table(r: &drillstab::task::ResponseResult) {
             show(row.transmission_magnitude, row.transmission_phase_deg),
             show(row.reflection_magnitude, row.reflection_phase_deg),
         );
+    }
+}
+
+/// The inputs of the document when no model could be built (the exact route refuses the
+/// set): no finite-mode model either, so its mode counts are 0.
+fn inputs_without_model(
+    given: &ParamsArg,
+    p: &drillstab::Params,
+) -> drillstab::report::records::ModelInputs {
+    use drillstab::report::records::{ModelInputs, SdmModes, TopDriveRecord};
+    let sections = drillstab::structure::section_props(p);
+    let top_drive = match drillstab::boundary::TorsionalTop::of(&p.top_drive, &sections) {
+        Ok(drillstab::boundary::TorsionalTop::TopDrive(t)) => Some(TopDriveRecord::of(&t)),
+        _ => None,
+    };
+    let mut overrides = given.set.clone();
+    if let Some(t) = &given.top {
+        overrides.push(format!("model.top={t}"));
+    }
+    if let Some(r) = &given.route {
+        overrides.push(format!("analysis.route={r}"));
+    }
+    if let Some(t) = &given.top_drive {
+        overrides.push(format!("top_drive.controller={t}"));
+    }
+    eprintln!("note: no finite-mode model is built either: inputs.sdm_modes are 0");
+    ModelInputs {
+        parameters: given
+            .params
+            .as_ref()
+            .map_or_else(|| "default".to_string(), |p| p.display().to_string()),
+        overrides,
+        route: p.analysis.route.as_str().to_string(),
+        top: p.model.top.as_str().to_string(),
+        sdm_modes: SdmModes {
+            axial: 0,
+            torsional: 0,
+            axial_residual_flexibility: false,
+            torsional_residual_flexibility: false,
+        },
+        top_drive,
     }
 }

@@ -52,7 +52,11 @@ pub struct Args {
     params: ParamsArg,
 }
 
-fn bound(arg: drillstab::task::Arg, text: &Option<String>, dim: Dimension) -> anyhow::Result<Option<Bound>> {
+fn bound(
+    arg: drillstab::task::Arg,
+    text: &Option<String>,
+    dim: Dimension,
+) -> anyhow::Result<Option<Bound>> {
     text.as_deref()
         .map(|t| Bound::parse(arg, t, dim))
         .transpose()
@@ -60,7 +64,8 @@ fn bound(arg: drillstab::task::Arg, text: &Option<String>, dim: Dimension) -> an
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let points = crate::common::parse_count("--points", &args.points, 2..=crate::common::MAX_SPEEDS)?;
+    let points =
+        crate::common::parse_count("--points", &args.points, 2..=crate::common::MAX_SPEEDS)?;
     let grid = crate::common::parse_count("--grid", &args.grid, 2..=25)?;
     let refine = crate::common::parse_count("--refine", &args.refine, 0..=1000)?;
     let speeds = TuneTask::speeds_of(&args.speed, points).map_err(task_error)?;
@@ -134,8 +139,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         };
         let curves = outcome.curves(&speeds, &progress).map_err(task_error)?;
         let title = match r.speeds_rad_s.as_slice() {
-            [s] => format!("W0_max before and after tuning ({} at {:.1} rpm)", r.tuned.controller, s * RPM),
-            _ => format!("W0_max before and after tuning ({}, stable area)", r.tuned.controller),
+            [s] => format!(
+                "W0_max before and after tuning ({} at {:.1} rpm)",
+                r.tuned.controller,
+                s * RPM
+            ),
+            _ => format!(
+                "W0_max before and after tuning ({}, stable area)",
+                r.tuned.controller
+            ),
         };
         let figure = drillstab::report::limit_figures::wob_limit_figure(
             &curves,
@@ -207,7 +219,11 @@ fn print_result(r: &drillstab::task::TuneResult, seconds: f64) {
         "k_p [N·m·s/rad]",
         "k_i [N·m/rad]",
         "f_s [Hz]",
-        if single { "W0_max (certified)" } else { "stable area (certified)" }
+        if single {
+            "W0_max (certified)"
+        } else {
+            "stable area (certified)"
+        }
     );
     for c in [&r.ideal, &r.start, &r.tuned] {
         println!(
@@ -216,12 +232,17 @@ fn print_result(r: &drillstab::task::TuneResult, seconds: f64) {
             c.controller,
             gain(c.proportional_gain_N_m_s_rad),
             gain(c.integral_gain_N_m_rad),
-            c.tuning_frequency_hz.map_or("-".into(), |v| format!("{v:.5}")),
+            c.tuning_frequency_hz
+                .map_or("-".into(), |v| format!("{v:.5}")),
             value(c)
         );
     }
     let pct = |x: Option<f64>| x.map_or("n/a".to_string(), |x| format!("{:+.2} %", 100.0 * x));
-    let what = if single { "W0_max − W_f" } else { "stable area" };
+    let what = if single {
+        "W0_max − W_f"
+    } else {
+        "stable area"
+    };
     println!(
         "bought        {what}: {} against the ideal top, {} against the start",
         pct(r.relative_gain_over_ideal),

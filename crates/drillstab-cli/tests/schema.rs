@@ -94,6 +94,18 @@ const DIMENSIONLESS: &[&str] = &[
     "bistable",
     "unstable",
     "undecided",
+    "transmission_re",
+    "transmission_im",
+    "transmission_magnitude",
+    "reflection_re",
+    "reflection_im",
+    "reflection_magnitude",
+    "grid_points_per_axis",
+    "grid_evaluations",
+    "refinement_evaluations",
+    "failed_evaluations",
+    "relative_gain_over_ideal",
+    "relative_gain_over_start",
 ];
 
 /// Unit suffixes of keys (SI, plus rpm and Hz).
@@ -116,6 +128,9 @@ const UNITS: &[&str] = &[
     "_m4",
     "_N_m_rad",
     "_N_m_s_rad",
+    "_m_N",
+    "_rad_N_m",
+    "_deg",
 ];
 
 /// Every key whose value is (or holds) a number names its unit, or is dimensionless.
@@ -308,6 +323,25 @@ fn every_json_document_validates_against_its_schema() {
                 "20 s",
                 "--out",
                 &sweep,
+                "--json",
+            ],
+        ),
+        (
+            "response",
+            vec!["response", "--points", "5", "--top-drive", "pi", "--json"],
+        ),
+        (
+            "tune",
+            vec![
+                "tune",
+                "--speed",
+                "120 rpm",
+                "--ki",
+                "20000 N*m/rad",
+                "--grid",
+                "3",
+                "--refine",
+                "4",
                 "--json",
             ],
         ),

@@ -1005,7 +1005,11 @@ pub fn exact(
 }
 
 /// The transfer-matrix receptance of `family` under field damping (no modes needed).
-fn transfer_matrix(sections: &[SectionProps], family: Family, field: FieldDamping) -> TransferMatrix {
+fn transfer_matrix(
+    sections: &[SectionProps],
+    family: Family,
+    field: FieldDamping,
+) -> TransferMatrix {
     let axial = !matches!(family, Family::TorsionalFixedFree);
     TransferMatrix {
         sections: sections

@@ -11,7 +11,10 @@ type Pick = fn(&ResponseRow) -> (Option<f64>, Option<f64>);
 fn curves(r: &ResponseResult) -> Vec<(&'static str, Pick)> {
     let mut out: Vec<(&'static str, Pick)> = vec![
         ("R_a, axial bit receptance [dB re 1 m/N]", |w| {
-            (w.axial_receptance_magnitude_m_N, w.axial_receptance_phase_deg)
+            (
+                w.axial_receptance_magnitude_m_N,
+                w.axial_receptance_phase_deg,
+            )
         }),
         ("R_t, torsional bit receptance [dB re 1 rad/(N m)]", |w| {
             (

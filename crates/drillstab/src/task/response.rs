@@ -279,8 +279,7 @@ impl ResponseTask {
             damping: 1.0,
             stiffness: 0.0,
         };
-        let rp =
-            receptance::field_receptance(&sections, Family::TorsionalFixedFree, ft, Some(any));
+        let rp = receptance::field_receptance(&sections, Family::TorsionalFixedFree, ft, Some(any));
         Ok(self.evaluate(
             &Evaluators {
                 axial: &|l| Some(ra.at(l)),
@@ -553,7 +552,10 @@ mod tests {
             for w in [0.1, 1.0, 3.3, 10.0, 40.0] {
                 let l = c64::new(0.0, w);
                 let (pa, pb) = (a.transmission(l).unwrap(), b.transmission(l).unwrap());
-                assert!((pa - pb).norm() <= 1e-12 * pa.norm().max(1.0), "{w}: {pa} {pb}");
+                assert!(
+                    (pa - pb).norm() <= 1e-12 * pa.norm().max(1.0),
+                    "{w}: {pa} {pb}"
+                );
                 // while R itself does depend on the top
                 assert!((a.at(l) - b.at(l)).norm() > 1e-6 * a.at(l).norm());
             }
@@ -562,11 +564,7 @@ mod tests {
 
     #[test]
     fn bad_ranges_name_the_flag_the_value_and_what_is_accepted() {
-        let msg = |t: &str, n| {
-            ResponseTask::parse(t, n)
-                .unwrap_err()
-                .message(Front::Cli)
-        };
+        let msg = |t: &str, n| ResponseTask::parse(t, n).unwrap_err().message(Front::Cli);
         assert!(msg("0 Hz..10 Hz", 10).starts_with("--frequency \"0 Hz..10 Hz\": "));
         assert!(msg("0 Hz..10 Hz", 10).contains("above 0"));
         assert!(msg("10 Hz..1 Hz", 10).contains("upper end must exceed"));

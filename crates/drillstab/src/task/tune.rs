@@ -313,7 +313,11 @@ impl TuneTask {
                 .map_err(|e| TaskError::input(SPEED, &g.shown, e))
         };
         if !text.contains("..") {
-            return Ok(vec![one(Given::parse(SPEED, text, Dimension::AngularVelocity)?)?]);
+            return Ok(vec![one(Given::parse(
+                SPEED,
+                text,
+                Dimension::AngularVelocity,
+            )?)?]);
         }
         let r = Given::range(SPEED, text, Dimension::AngularVelocity)?;
         for v in [r.lo, r.hi] {
@@ -450,7 +454,10 @@ impl TuneTask {
             ],
             TuneControl::SoftSpeed { .. } => vec![
                 ("top_drive.controller".into(), "soft-speed".into()),
-                ("top_drive.tuning_frequency".into(), format!("{} Hz", values[0])),
+                (
+                    "top_drive.tuning_frequency".into(),
+                    format!("{} Hz", values[0]),
+                ),
             ],
         };
         let pairs: Vec<(&str, &str)> = texts
@@ -539,7 +546,9 @@ impl TuneTask {
                     f64::NEG_INFINITY
                 }
             };
-            memo.lock().unwrap_or_else(|e| e.into_inner()).insert(key, v);
+            memo.lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .insert(key, v);
             observer.advance(1);
             Ok(v)
         };
@@ -612,13 +621,10 @@ impl TuneTask {
         let on_bound = t_best.iter().any(|&t| t <= 0.0 || t >= 1.0);
         let relative = |a: f64, b: f64| (b > 0.0).then(|| (a - b) / b);
         let bounds = |arg: Arg| {
-            coords
-                .iter()
-                .find(|(a, _)| *a == arg)
-                .map(|(_, b)| {
-                    let (lo, hi) = b.ends();
-                    [lo, hi]
-                })
+            coords.iter().find(|(a, _)| *a == arg).map(|(_, b)| {
+                let (lo, hi) = b.ends();
+                [lo, hi]
+            })
         };
         let spacing: Vec<String> = coords
             .iter()
@@ -820,7 +826,11 @@ fn nelder_mead(
         // shrink towards the best
         let best = simplex[0].0.clone();
         for v in simplex.iter_mut().skip(1) {
-            let x: Vec<f64> = v.0.iter().zip(&best).map(|(a, b)| b + 0.5 * (a - b)).collect();
+            let x: Vec<f64> =
+                v.0.iter()
+                    .zip(&best)
+                    .map(|(a, b)| b + 0.5 * (a - b))
+                    .collect();
             let fx = f(&x)?;
             *v = (x, fx);
             spent += 1;
@@ -842,10 +852,16 @@ mod tests {
     fn nelder_mead_finds_interior_and_edge_maxima() {
         let f = |t: &[f64]| Ok(-(t[0] - 0.37).powi(2) - 2.0 * (t[1] - 0.81).powi(2));
         let x = nelder_mead(&f, &[0.2, 0.4], 0.1, 1e-6, 500).unwrap();
-        assert!((x[0] - 0.37).abs() < 1e-5 && (x[1] - 0.81).abs() < 1e-5, "{x:?}");
+        assert!(
+            (x[0] - 0.37).abs() < 1e-5 && (x[1] - 0.81).abs() < 1e-5,
+            "{x:?}"
+        );
         let g = |t: &[f64]| Ok(t[0] - (t[1] - 0.5).powi(2));
         let x = nelder_mead(&g, &[0.5, 0.2], 0.1, 1e-6, 500).unwrap();
-        assert!((x[0] - 1.0).abs() < 1e-6 && (x[1] - 0.5).abs() < 1e-4, "{x:?}");
+        assert!(
+            (x[0] - 1.0).abs() < 1e-6 && (x[1] - 0.5).abs() < 1e-4,
+            "{x:?}"
+        );
     }
 
     /// With k_i fixed, the tuned k_p is the optimum of a dense scan of W0_max(k_p) at
@@ -856,7 +872,11 @@ mod tests {
     fn the_tuned_gain_is_the_dense_scan_optimum() {
         let p = Params::default();
         let speed = 120.0 / crate::report::units::RPM_PER_RAD_S;
-        let kp = given(KP, "10 N*m*s/rad..100000 N*m*s/rad", Dimension::RotationalDamping);
+        let kp = given(
+            KP,
+            "10 N*m*s/rad..100000 N*m*s/rad",
+            Dimension::RotationalDamping,
+        );
         let ki = given(KI, "20000 N*m/rad", Dimension::RotationalStiffness);
         let task = TuneTask::new(
             TuneControl::Pi {
@@ -911,19 +931,31 @@ mod tests {
                 .message(Front::Cli)
         };
         let m = msg(pi("-5..100", "0..1000"));
-        assert!(m.starts_with("--kp \"-5..100\": ") && m.contains("> 0"), "{m}");
+        assert!(
+            m.starts_with("--kp \"-5..100\": ") && m.contains("> 0"),
+            "{m}"
+        );
         let m = msg(pi("1..100", "-1..1000"));
-        assert!(m.starts_with("--ki \"-1..1000\": ") && m.contains("≥ 0"), "{m}");
+        assert!(
+            m.starts_with("--ki \"-1..1000\": ") && m.contains("≥ 0"),
+            "{m}"
+        );
         let m = Bound::parse(KP, "100..1", Dimension::RotationalDamping)
             .unwrap_err()
             .message(Front::Cli);
-        assert!(m.starts_with("--kp \"100..1\": the upper end must exceed"), "{m}");
+        assert!(
+            m.starts_with("--kp \"100..1\": the upper end must exceed"),
+            "{m}"
+        );
         let m = msg(pi("100", "1000"));
         assert!(m.contains("every coordinate is fixed"), "{m}");
         let m = TuneTask::speeds_of("2000 rpm", 2)
             .unwrap_err()
             .message(Front::Cli);
-        assert!(m.starts_with("--speed \"2000 rpm\": ") && m.contains("1000 rpm"), "{m}");
+        assert!(
+            m.starts_with("--speed \"2000 rpm\": ") && m.contains("1000 rpm"),
+            "{m}"
+        );
         let m = TuneTask::speeds_of("300 rpm..10 rpm", 5)
             .unwrap_err()
             .message(Front::Cli);
