@@ -237,6 +237,15 @@ fn print_result(r: &drillstab::task::TuneResult, seconds: f64) {
             value(c)
         );
     }
+    for c in [&r.ideal, &r.start, &r.tuned] {
+        if c.uncertified_speeds > 0 {
+            println!(
+                "note: {}: {} speed(s) not certified (the root count and its SDM fallback could \
+                 not decide); the D-subdivision's W0_max is given there",
+                c.label, c.uncertified_speeds
+            );
+        }
+    }
     let pct = |x: Option<f64>| x.map_or("n/a".to_string(), |x| format!("{:+.2} %", 100.0 * x));
     let what = if single {
         "W0_max − W_f"

@@ -106,6 +106,7 @@ const DIMENSIONLESS: &[&str] = &[
     "failed_evaluations",
     "relative_gain_over_ideal",
     "relative_gain_over_start",
+    "uncertified_speeds",
 ];
 
 /// Unit suffixes of keys (SI, plus rpm and Hz).

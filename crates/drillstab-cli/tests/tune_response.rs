@@ -25,7 +25,7 @@ fn uniform_rod() -> String {
 /// says so and evaluates the transfer matrices alone.
 #[test]
 fn response_shows_the_matched_termination() {
-    let inch = 0.0254;
+    let inch = 0.0254f64;
     let (od, id) = (5.0 * inch, 4.276 * inch);
     let polar = std::f64::consts::PI / 32.0 * (od.powi(4) - id.powi(4));
     let zeta = polar * (79e9f64 * 7850.0).sqrt();

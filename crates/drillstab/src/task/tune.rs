@@ -170,6 +170,9 @@ pub struct TuneCandidate {
     pub objective_wob_max_N: Option<f64>,
     /// The objective with a range: ∫ (W0_max − W_f) dΩ [N·rad/s] (null with one speed).
     pub stable_area_N_rad_s: Option<f64>,
+    /// Speeds whose W0_max the root count (and its SDM fallback) could not certify: the
+    /// D-subdivision's value is given there.
+    pub uncertified_speeds: usize,
 }
 
 /// The search as run.
@@ -474,23 +477,39 @@ impl TuneTask {
         &self,
         model: &DrillingModel,
         confirm: bool,
-    ) -> Result<Vec<(f64, WobMax)>, crate::ModelError> {
+    ) -> Result<Vec<(f64, WobMax, bool)>, crate::ModelError> {
         let options = WobLimitOptions {
             confirm,
             sdm_confirmation: false,
             wob_ceiling: None,
         };
         let w_f = model.bit.wearflat_force();
-        let limits = wob_limit::wob_limits(model, &self.speeds, &options)?;
+        // a certificate the engine cannot give (the SDM fallback of an unclean count can be
+        // unresolved at low speed): the D-subdivision's value, counted as uncertified
+        let plain = WobLimitOptions {
+            confirm: false,
+            ..options
+        };
+        let limits: Vec<(wob_limit::WobLimit, bool)> = self
+            .speeds
+            .par_iter()
+            .map(|&w| match wob_limit::wob_limit_with(model, w, &options) {
+                Ok(l) => Ok((l, true)),
+                Err(_) if confirm => {
+                    wob_limit::wob_limit_with(model, w, &plain).map(|l| (l, false))
+                }
+                Err(e) => Err(e),
+            })
+            .collect::<Result<_, _>>()?;
         Ok(limits
             .iter()
-            .map(|l| {
+            .map(|(l, certified)| {
                 let e = match l.wob_max {
                     WobMax::Limit { wob, .. } => wob - w_f,
                     WobMax::UnstableAtEveryWob => 0.0,
                     WobMax::NoLimitBelow { ceiling } => ceiling - w_f,
                 };
-                (e.max(0.0), l.wob_max)
+                (e.max(0.0), l.wob_max, *certified)
             })
             .collect())
     }
@@ -724,6 +743,7 @@ impl TuneTask {
                 wob_max_N: ex.iter().map(|x| wob(&x.1)).collect(),
                 objective_wob_max_N: single.then(|| wob(&ex[0].1)).flatten(),
                 stable_area_N_rad_s: (!single).then_some(objective),
+                uncertified_speeds: ex.iter().filter(|x| !x.2).count(),
             },
             objective,
         ))
