@@ -19,13 +19,17 @@ pub mod chart;
 pub mod explain;
 pub mod limits;
 pub mod point;
+pub mod response;
 pub mod simulate;
+pub mod tune;
 
 pub use chart::{ChartOutcome, ChartTask, KnownNodes};
 pub use explain::{DerivedQuantities, ExplainTask};
 pub use limits::{SpeedItem, ThresholdTask, WobLimitOutcome, WobLimitTask};
 pub use point::{PointOutcome, PointTask};
+pub use response::{ResponseResult, ResponseRow, ResponseTask};
 pub use simulate::{SimulateOutcome, SimulateTask};
+pub use tune::{TuneOutcome, TuneResult, TuneTask};
 
 use crate::units::{parse_quantity, Dimension};
 use crate::ModelError;
