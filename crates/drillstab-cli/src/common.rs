@@ -40,11 +40,6 @@ impl ParamsArg {
     /// Loads and validates the set; warnings go to stderr.
     pub fn load(&self) -> anyhow::Result<Params> {
         let mut p = self.load_sets()?;
-        if let Some(t) = &self.top_drive {
-            p = p
-                .with_override("top_drive.controller", t)
-                .map_err(|e| input_error(format!("--top-drive {t:?}: {e}")))?;
-        }
         if let Some(t) = &self.top {
             p = p.with_override("model.top", t).map_err(|_| {
                 input_error(format!(
@@ -61,7 +56,13 @@ impl ParamsArg {
     }
 
     fn load_sets(&self) -> anyhow::Result<Params> {
-        let base = self.load_file()?;
+        let mut base = self.load_file()?;
+        // --top-drive first, so that --set top_drive.KEY=… applies to that controller
+        if let Some(t) = &self.top_drive {
+            base = base
+                .with_override("top_drive.controller", t)
+                .map_err(|e| input_error(format!("--top-drive {t:?}: {e}")))?;
+        }
         if self.set.is_empty() {
             return Ok(base);
         }
@@ -184,7 +185,8 @@ pub fn model_error(e: drillstab::analysis::ModelError) -> anyhow::Error {
         ModelError::OperatingPoint(_)
         | ModelError::Receptance(ReceptanceError::Undamped { .. })
         | ModelError::Receptance(ReceptanceError::QuasiStatic)
-        | ModelError::Receptance(ReceptanceError::BandTooWide { .. }) => input_error(e.to_string()),
+        | ModelError::Receptance(ReceptanceError::BandTooWide { .. })
+        | ModelError::Unsupported(_) => input_error(e.to_string()),
         other => anyhow::Error::new(other),
     }
 }

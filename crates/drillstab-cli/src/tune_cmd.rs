@@ -28,7 +28,7 @@ pub struct Args {
     /// (ζ the pipe's torsional impedance).
     #[arg(long, value_name = "RANGE")]
     kp: Option<String>,
-    /// k_i bounds FROM..TO or a fixed value [N·m/rad]; default 0..200000 N*m/rad.
+    /// k_i bounds FROM..TO or a fixed value [N·m/rad]; default 200..200000 N*m/rad.
     #[arg(long, value_name = "RANGE")]
     ki: Option<String>,
     /// soft-speed: tuning frequency bounds FROM..TO [Hz]; default 0.25..4 × the first

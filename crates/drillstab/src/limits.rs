@@ -358,7 +358,8 @@ impl ModelError {
             ModelError::OperatingPoint(_)
             | ModelError::Receptance(ReceptanceError::Undamped { .. })
             | ModelError::Receptance(ReceptanceError::QuasiStatic)
-            | ModelError::Receptance(ReceptanceError::BandTooWide { .. }) => true,
+            | ModelError::Receptance(ReceptanceError::BandTooWide { .. })
+            | ModelError::Unsupported(_) => true,
             ModelError::Dde(d) => d.is_input_size(),
             _ => false,
         }

@@ -93,6 +93,9 @@ pub enum ModelError {
     #[error("stability analysis: {0}")]
     /// The stability analysis of the linear DDE failed.
     Dde(#[from] DdeError),
+    #[error("{0}")]
+    /// A model this analysis does not handle (the message says what to change).
+    Unsupported(String),
 }
 
 /// Which motion carries most of the energy of the critical mode.

@@ -27,6 +27,18 @@ impl DrillingModel {
     /// the delay-free quasi-static model (no regeneration), the eigenvalues of its state
     /// matrix (k = 0).
     fn spectrum_of(&self, lin: &Linearization) -> Result<(dde::Spectrum, usize), ModelError> {
+        if let Some(t) = &self.structure.top_drive {
+            if t.drive.impedance.stiffness == 0.0 {
+                // θ then has a zero root of its own besides the hook model's trivial one
+                return Err(ModelError::Unsupported(format!(
+                    "the finite-mode model (SDM) of a top drive without integral action \
+                     (k_i = 0, {}) has a second zero root that the SDM does not remove; give \
+                     top_drive.integral_gain > 0 (controller = \"pi\"), a top_drive.inertia > 0 \
+                     (soft-speed), or use the exact route alone (`response`)",
+                    t.drive.controller
+                )));
+            }
+        }
         let trivial = lin.has_trivial_root.then_some(TRIVIAL_TOLERANCE);
         if !self.variants.regenerative {
             return Ok((crate::dde::ode::ode_spectrum(lin.dde.a(), trivial)?, 0));

@@ -810,17 +810,6 @@ fn check_top_drive(t: &TopDrive, root: &Value, warnings: &mut Vec<String>) -> Re
                         .into(),
                 });
             }
-            if t.integral_gain == Some(0.0) {
-                return Err(ParamError::InvalidValue {
-                    key: "top_drive.integral_gain".into(),
-                    value: given("integral_gain").unwrap_or_default(),
-                    reason: "a speed loop without integral action lets the mean top speed droop \
-                             below the set point and leaves a second zero root, which the \
-                             analysis does not handle; accepted: a positive rotational \
-                             stiffness, e.g. \"20000 N*m/rad\""
-                        .into(),
-                });
-            }
             if let Some(v) = given("tuning_frequency") {
                 warnings.push(format!(
                     "top_drive.tuning_frequency = {v}: ignored by controller = \"pi\" (the \
@@ -829,16 +818,6 @@ fn check_top_drive(t: &TopDrive, root: &Value, warnings: &mut Vec<String>) -> Re
             }
         }
         Controller::SoftSpeed | Controller::ZTorque => {
-            if t.controller == Controller::SoftSpeed && t.inertia == Some(0.0) {
-                return Err(ParamError::InvalidValue {
-                    key: "top_drive.inertia".into(),
-                    value: given("inertia").unwrap_or_default(),
-                    reason: "soft-speed sets k_i = J_td ω_s², so a top drive without inertia \
-                             has no integral action; accepted: a positive moment of inertia, \
-                             e.g. \"2000 kg*m^2\""
-                        .into(),
-                });
-            }
             for k in gains {
                 if let Some(v) = given(k) {
                     return Err(ParamError::InvalidValue {

@@ -58,7 +58,7 @@ pub enum Bound {
 }
 
 impl Bound {
-    /// A value ("20000 N*m/rad": fixed) or a range ("0..200000 N*m/rad") of `dim` for `arg`.
+    /// A value ("20000 N*m/rad": fixed) or a range ("200..200000 N*m/rad") of `dim` for `arg`.
     pub fn parse(arg: Arg, text: &str, dim: Dimension) -> Result<Self, TaskError> {
         if text.contains("..") {
             Given::range(arg, text, dim).map(Bound::Range)
@@ -291,6 +291,9 @@ impl TuneTask {
     pub const KP_MAX: f64 = 100_000.0;
     /// Default lower k_p as a multiple of ζ.
     pub const KP_MIN_PER_ZETA: f64 = 0.1;
+    /// Default lower k_i [N·m/rad] (a speed loop needs integral action, see
+    /// `params::TopDrive`).
+    pub const KI_MIN: f64 = 200.0;
     /// Default upper k_i [N·m/rad].
     pub const KI_MAX: f64 = 200_000.0;
     /// Default tuning frequency bounds as multiples of the first torsional frequency.
@@ -359,7 +362,7 @@ impl TuneTask {
                 });
                 let ki = ki
                     .clone()
-                    .unwrap_or_else(|| range(0.0, Self::KI_MAX, "N*m/rad"));
+                    .unwrap_or_else(|| range(Self::KI_MIN, Self::KI_MAX, "N*m/rad"));
                 let (lo, hi) = kp.ends();
                 if !(lo > 0.0 && hi.is_finite()) {
                     return Err(TaskError::input(
@@ -371,12 +374,13 @@ impl TuneTask {
                     ));
                 }
                 let (lo, hi) = ki.ends();
-                if !(lo >= 0.0 && hi.is_finite()) {
+                if !(lo > 0.0 && hi.is_finite()) {
                     return Err(TaskError::input(
                         KI,
                         ki.shown(),
-                        "the integral gain must be finite and ≥ 0; accepted: a value or \
-                         FROM..TO with 0 ≤ FROM < TO, e.g. \"0 N*m/rad..200000 N*m/rad\"",
+                        "the integral gain must be finite and > 0 (without integral action \
+                         the mean top speed droops); accepted: a value or FROM..TO with \
+                         0 < FROM < TO, e.g. \"200 N*m/rad..200000 N*m/rad\"",
                     ));
                 }
                 vec![(KP, kp), (KI, ki)]
