@@ -407,7 +407,7 @@ pub struct TopDrive {
         deserialize_with = "de::rotational_stiffness"
     )]
     pub integral_gain: Option<f64>,
-    /// f_tune [Hz] > 0 (soft-speed, z-torque): default the string's first torsional frequency.
+    /// f_tune \[Hz\] > 0 (soft-speed, z-torque): default the string's first torsional frequency.
     #[serde(
         default,
         skip_serializing_if = "Option::is_none",

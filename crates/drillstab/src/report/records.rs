@@ -205,7 +205,7 @@ pub struct TopDriveRecord {
     pub proportional_gain_N_m_s_rad: f64,
     /// k_i, given or derived [N·m/rad].
     pub integral_gain_N_m_rad: f64,
-    /// The tuning frequency of soft-speed and z-torque [Hz] (null for pi).
+    /// The tuning frequency of soft-speed and z-torque \[Hz\] (null for pi).
     pub tuning_frequency_hz: Option<f64>,
     /// The motor torque limit [N·m].
     pub max_torque_N_m: f64,

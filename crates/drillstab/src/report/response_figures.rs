@@ -1,6 +1,6 @@
 //! The Bode figures of `drillstab response`: magnitude (in dB re 1 SI unit, so that R_a
 //! [m/N], R_t [rad/(N·m)] and the dimensionless P and r share one axis) and phase
-//! [degrees], against a logarithmic frequency axis.
+//! \[degrees\], against a logarithmic frequency axis.
 
 use super::plot::{Figure, Line, PALETTE};
 use crate::task::{ResponseResult, ResponseRow};

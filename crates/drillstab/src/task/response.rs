@@ -40,7 +40,7 @@ pub const POINTS: Arg = Arg::new("--points", "points");
 /// The frequency response over a log-spaced range.
 #[derive(Debug, Clone)]
 pub struct ResponseTask {
-    /// The frequency range [Hz], lo > 0.
+    /// The frequency range \[Hz\], lo > 0.
     pub frequency: GivenRange,
     /// The number of frequencies, log-spaced from lo to hi (both included).
     pub points: usize,
@@ -61,7 +61,7 @@ pub struct ResponseRow {
     pub axial_receptance_im_m_N: Option<f64>,
     /// |R_a(iω)| [m/N]
     pub axial_receptance_magnitude_m_N: Option<f64>,
-    /// arg R_a(iω) [degrees], in (−180, 180]
+    /// arg R_a(iω) \[degrees\], in (−180, 180]
     pub axial_receptance_phase_deg: Option<f64>,
     /// Re R_t(iω) [rad/(N·m)]
     pub torsional_receptance_re_rad_N_m: Option<f64>,
@@ -69,7 +69,7 @@ pub struct ResponseRow {
     pub torsional_receptance_im_rad_N_m: Option<f64>,
     /// |R_t(iω)| [rad/(N·m)]
     pub torsional_receptance_magnitude_rad_N_m: Option<f64>,
-    /// arg R_t(iω) [degrees], in (−180, 180]
+    /// arg R_t(iω) \[degrees\], in (−180, 180]
     pub torsional_receptance_phase_deg: Option<f64>,
     /// Re P(iω), P = φ_bit/θ_top with a free bit
     pub transmission_re: Option<f64>,
@@ -77,7 +77,7 @@ pub struct ResponseRow {
     pub transmission_im: Option<f64>,
     /// |P(iω)|: bit speed amplitude per unit top speed amplitude
     pub transmission_magnitude: Option<f64>,
-    /// arg P(iω) [degrees], in (−180, 180]
+    /// arg P(iω) \[degrees\], in (−180, 180]
     pub transmission_phase_deg: Option<f64>,
     /// Re r(iω) of the top drive (null for the ideal top, r = −1)
     pub reflection_re: Option<f64>,
@@ -85,7 +85,7 @@ pub struct ResponseRow {
     pub reflection_im: Option<f64>,
     /// |r(iω)|: 0 matched (waves absorbed), 1 total reflection
     pub reflection_magnitude: Option<f64>,
-    /// arg r(iω) [degrees], in (−180, 180]
+    /// arg r(iω) \[degrees\], in (−180, 180]
     pub reflection_phase_deg: Option<f64>,
 }
 
