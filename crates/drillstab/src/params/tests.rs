@@ -1302,22 +1302,14 @@ fn top_drive_keys_are_read_and_checked() {
         ("top_drive.max_torque", "0 N*m"),
     ]);
     assert!(e.contains("top_drive.max_torque"), "{e}");
-    let e = err(&[
-        ("top_drive.controller", "pi"),
-        ("top_drive.integral_gain", "0"),
-    ]);
-    assert!(
-        e.contains("top_drive.integral_gain") && e.contains("integral action"),
-        "{e}"
-    );
-    let e = err(&[
-        ("top_drive.controller", "soft-speed"),
-        ("top_drive.inertia", "0"),
-    ]);
-    assert!(
-        e.contains("top_drive.inertia") && e.contains("integral action"),
-        "{e}"
-    );
+    // k_i = 0 (a matched termination) is a valid top for the exact route; the SDM refuses
+    // it where it is needed (`ModelError::Unsupported`)
+    assert!(p
+        .with_overrides(&[
+            ("top_drive.controller", "pi"),
+            ("top_drive.integral_gain", "0")
+        ])
+        .is_ok());
     let e = err(&[("top_drive.gain", "5")]);
     assert!(
         e.contains("top_drive.gain") && e.contains("proportional_gain"),

@@ -552,8 +552,10 @@ mod tests {
             for w in [0.1, 1.0, 3.3, 10.0, 40.0] {
                 let l = c64::new(0.0, w);
                 let (pa, pb) = (a.transmission(l).unwrap(), b.transmission(l).unwrap());
+                // (to the modal sums' convergence: the mode count they stop at depends
+                // on the top, since R is what they converge to 1e-7: 1.3e-9 seen at 40 rad/s)
                 assert!(
-                    (pa - pb).norm() <= 1e-12 * pa.norm().max(1.0),
+                    (pa - pb).norm() <= 1e-7 * pa.norm().max(1.0),
                     "{w}: {pa} {pb}"
                 );
                 // while R itself does depend on the top

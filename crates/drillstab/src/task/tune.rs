@@ -954,14 +954,14 @@ mod tests {
                 .unwrap_err()
                 .message(Front::Cli)
         };
-        let m = msg(pi("-5..100", "0..1000"));
+        let m = msg(pi("-5..100", "1..1000"));
         assert!(
             m.starts_with("--kp \"-5..100\": ") && m.contains("> 0"),
             "{m}"
         );
         let m = msg(pi("1..100", "-1..1000"));
         assert!(
-            m.starts_with("--ki \"-1..1000\": ") && m.contains("≥ 0"),
+            m.starts_with("--ki \"-1..1000\": ") && m.contains("> 0"),
             "{m}"
         );
         let m = Bound::parse(KP, "100..1", Dimension::RotationalDamping)
