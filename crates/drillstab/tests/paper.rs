@@ -29,6 +29,7 @@ fn report_has_every_section_with_content() {
         "fig-damping",
         "fig-top",
         "fig-variants",
+        "fig-top-drive",
         "fig-parameters",
         "fig-rop",
         "tab-convergence",
