@@ -77,7 +77,7 @@ fn bad_input_exits_2_naming_the_flag_the_value_and_what_is_accepted() {
     let e = refused(&["tune", "--speed", "120 rpm", "--kp", "-5..100"]);
     assert!(e.contains("--kp \"-5..100\"") && e.contains("> 0"), "{e}");
     let e = refused(&["tune", "--speed", "120 rpm", "--ki", "-1..100"]);
-    assert!(e.contains("--ki \"-1..100\"") && e.contains("≥ 0"), "{e}");
+    assert!(e.contains("--ki \"-1..100\"") && e.contains("> 0"), "{e}");
     let e = refused(&["tune", "--speed", "120 rpm", "--kp", "1e5..10"]);
     assert!(
         e.contains("--kp \"1e5..10\"") && e.contains("upper end must exceed"),
