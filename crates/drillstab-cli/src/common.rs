@@ -252,11 +252,11 @@ pub fn route_line(model: &drillstab::analysis::DrillingModel) -> String {
 
 /// The top drive's controller and gains, None for the ideal top.
 pub fn top_drive_line(model: &drillstab::analysis::DrillingModel) -> Option<String> {
-    let sections = drillstab::structure::section_props(&model.params);
-    match drillstab::boundary::TorsionalTop::of(&model.params.top_drive, &sections) {
-        Ok(drillstab::boundary::TorsionalTop::TopDrive(t)) => Some(t.describe()),
-        _ => None,
-    }
+    model
+        .structure
+        .top_drive
+        .as_ref()
+        .map(|t| t.drive.describe())
 }
 
 pub use drillstab::units::range_example;

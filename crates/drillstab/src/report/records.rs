@@ -229,11 +229,11 @@ impl TopDriveRecord {
 
     /// The record of a model's top drive (None for the ideal top).
     pub fn of_model(model: &DrillingModel) -> Option<Self> {
-        let sections = crate::structure::section_props(&model.params);
-        match crate::boundary::TorsionalTop::of(&model.params.top_drive, &sections) {
-            Ok(crate::boundary::TorsionalTop::TopDrive(t)) => Some(Self::of(&t)),
-            _ => None,
-        }
+        model
+            .structure
+            .top_drive
+            .as_ref()
+            .map(|t| Self::of(&t.drive))
     }
 }
 
